@@ -1,0 +1,33 @@
+//! The f64 CPU reference: every covered pixel of a G-buffer shaded with the formulas of
+//! `models`, in parallel over pixels.
+use crate::gbuffer::GBuffer;
+use crate::models::{shade, Surface};
+use crate::output::Radiance;
+use crate::scene::Scene;
+use glam::{DVec3, Vec3};
+use rayon::prelude::*;
+
+pub fn render(scene: &Scene, gb: &GBuffer) -> Radiance {
+    let eye = scene.camera.eye;
+    let pixels = gb
+        .texels
+        .par_iter()
+        .with_min_len(1024)
+        .map(|t| {
+            if !t.covered() {
+                return DVec3::ZERO;
+            }
+            let s = Surface {
+                position: Vec3::from(t.position).as_dvec3(),
+                raw_normal: Vec3::from(t.normal).as_dvec3(),
+            };
+            let material = &scene.materials[t.material as usize];
+            shade(&material.shading, &scene.lights, scene.convention, eye, &s)
+        })
+        .collect();
+    Radiance {
+        width: gb.width,
+        height: gb.height,
+        pixels,
+    }
+}

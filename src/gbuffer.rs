@@ -1,0 +1,145 @@
+//! The G-buffer: what the CPU rasterizer leaves for both shading paths, and its EXR/PNG dumps.
+use crate::error::{Error, Result};
+use image::{ImageBuffer, Luma, Rgb, Rgba};
+use std::path::Path;
+
+/// Material id of a pixel that no triangle covers.
+pub const NO_MATERIAL: u32 = u32::MAX;
+
+/// One pixel. f32 storage: both the f64 CPU reference and the GPU read these same values, so
+/// their comparison measures shading error alone.
+#[derive(Clone, Copy, Debug, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+#[repr(C)]
+pub struct Texel {
+    /// World-space position.
+    pub position: [f32; 3],
+    /// Camera distance along the view axis (-z_c); +inf where uncovered.
+    pub depth: f32,
+    /// Raw interpolated normal (not renormalized).
+    pub normal: [f32; 3],
+    pub material: u32,
+}
+
+impl Texel {
+    pub const EMPTY: Texel = Texel {
+        position: [0.0; 3],
+        depth: f32::INFINITY,
+        normal: [0.0; 3],
+        material: NO_MATERIAL,
+    };
+    pub fn covered(&self) -> bool {
+        self.material != NO_MATERIAL
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct GBuffer {
+    pub width: u32,
+    pub height: u32,
+    /// Row-major, row 0 at the top.
+    pub texels: Vec<Texel>,
+}
+
+impl GBuffer {
+    pub fn new(width: u32, height: u32) -> GBuffer {
+        GBuffer {
+            width,
+            height,
+            texels: vec![Texel::EMPTY; width as usize * height as usize],
+        }
+    }
+
+    /// Indices of covered pixels, in row-major order: the compacted work list of a shading pass.
+    pub fn covered_indices(&self) -> Vec<u32> {
+        (0..self.texels.len() as u32)
+            .filter(|&i| self.texels[i as usize].covered())
+            .collect()
+    }
+
+    pub fn covered_count(&self) -> usize {
+        self.texels.iter().filter(|t| t.covered()).count()
+    }
+
+    /// Writes position.exr, normal.exr, depth.exr and PNG previews into `dir`. Each file is
+    /// written to a temporary name first, so a failure leaves no half-written dump.
+    pub fn write_dir(&self, dir: &Path) -> Result<()> {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let (w, h) = (self.width, self.height);
+        let texel = |x: u32, y: u32| &self.texels[(y * w + x) as usize];
+        let position = ImageBuffer::<Rgba<f32>, _>::from_fn(w, h, |x, y| {
+            let t = texel(x, y);
+            Rgba([t.position[0], t.position[1], t.position[2], t.covered() as u32 as f32])
+        });
+        let normal = ImageBuffer::<Rgb<f32>, _>::from_fn(w, h, |x, y| Rgb(texel(x, y).normal));
+        let depth = ImageBuffer::<Rgb<f32>, _>::from_fn(w, h, |x, y| {
+            let t = texel(x, y);
+            let d = if t.covered() { t.depth } else { 0.0 };
+            Rgb([d, d, d])
+        });
+        save(dir, "position.exr", &position)?;
+        save(dir, "normal.exr", &normal)?;
+        save(dir, "depth.exr", &depth)?;
+
+        let normal_png = ImageBuffer::<Rgb<u8>, _>::from_fn(w, h, |x, y| {
+            let t = texel(x, y);
+            if !t.covered() {
+                return Rgb([0, 0, 0]);
+            }
+            Rgb(t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8))
+        });
+        // Depth preview: near is white, far is dark, the covered range stretched to 32..255.
+        let covered = self.texels.iter().filter(|t| t.covered());
+        let (near, far) = covered.fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), t| (a.min(t.depth), b.max(t.depth)));
+        let span = (far - near).max(1e-20);
+        let depth_png = ImageBuffer::<Luma<u8>, _>::from_fn(w, h, |x, y| {
+            let t = texel(x, y);
+            if !t.covered() {
+                return Luma([0]);
+            }
+            Luma([(255.0 - (t.depth - near) / span * 223.0).round() as u8])
+        });
+        let coverage_png = ImageBuffer::<Luma<u8>, _>::from_fn(w, h, |x, y| Luma([if texel(x, y).covered() { 255 } else { 0 }]));
+        save(dir, "normal.png", &normal_png)?;
+        save(dir, "depth.png", &depth_png)?;
+        save(dir, "coverage.png", &coverage_png)?;
+        Ok(())
+    }
+}
+
+/// Saves an image atomically: encode to `name.partial.ext`, then rename.
+pub fn save<P, C>(dir: &Path, name: &str, img: &ImageBuffer<P, C>) -> Result<()>
+where
+    P: image::Pixel + image::PixelWithColorType,
+    [P::Subpixel]: image::EncodableLayout,
+    C: std::ops::Deref<Target = [P::Subpixel]>,
+{
+    save_as(&dir.join(name), img)
+}
+
+pub fn save_as<P, C>(path: &Path, img: &ImageBuffer<P, C>) -> Result<()>
+where
+    P: image::Pixel + image::PixelWithColorType,
+    [P::Subpixel]: image::EncodableLayout,
+    C: std::ops::Deref<Target = [P::Subpixel]>,
+{
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let format = match ext.as_str() {
+        "png" => image::ImageFormat::Png,
+        "exr" => image::ImageFormat::OpenExr,
+        _ => {
+            return Err(Error::Image {
+                path: path.to_path_buf(),
+                message: "unsupported image extension (use .png or .exr)".into(),
+            })
+        }
+    };
+    let tmp = path.with_extension(format!("partial.{ext}"));
+    img.save_with_format(&tmp, format).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        Error::Image {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        }
+    })?;
+    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+}

@@ -1,0 +1,109 @@
+//! OBJ meshes through tobj: triangulated, single-indexed, validated, with normals guaranteed.
+use crate::error::{Error, Result};
+use glam::DVec3;
+use std::path::Path;
+
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub positions: Vec<DVec3>,
+    pub normals: Vec<DVec3>,
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl Mesh {
+    pub fn load(path: &Path) -> Result<Mesh> {
+        let err = |message: String| Error::Mesh {
+            file: path.to_path_buf(),
+            message,
+        };
+        if !path.is_file() {
+            return Err(err("mesh file not found".into()));
+        }
+        let opts = tobj::LoadOptions {
+            triangulate: true,
+            single_index: true,
+            ignore_points: true,
+            ignore_lines: true,
+        };
+        // The material library result is dropped on purpose: the seed teapot names a
+        // Teapot.mtl that does not exist, and shading never reads OBJ materials.
+        let (models, _materials) = tobj::load_obj(path, &opts).map_err(|e| err(format!("not a readable OBJ file: {e}")))?;
+        let mut mesh = Mesh::default();
+        let mut missing_normals = false;
+        for model in &models {
+            let m = &model.mesh;
+            let base = mesh.positions.len();
+            let nv = m.positions.len() / 3;
+            if m.positions.len() % 3 != 0 {
+                return Err(err(format!("object \"{}\": positions are not triples", model.name)));
+            }
+            for (i, p) in m.positions.chunks_exact(3).enumerate() {
+                let v = DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64);
+                if !v.is_finite() {
+                    return Err(err(format!("object \"{}\": vertex {} is not finite: {v:?}", model.name, i + 1)));
+                }
+                mesh.positions.push(v);
+            }
+            if m.normals.len() == m.positions.len() {
+                mesh.normals
+                    .extend(m.normals.chunks_exact(3).map(|n| DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64)));
+            } else {
+                missing_normals = true;
+                mesh.normals.extend(std::iter::repeat_n(DVec3::ZERO, nv));
+            }
+            if m.indices.len() % 3 != 0 {
+                return Err(err(format!("object \"{}\": face indices are not a triangle list", model.name)));
+            }
+            for (t, tri) in m.indices.chunks_exact(3).enumerate() {
+                if let Some(&bad) = tri.iter().find(|&&i| i as usize >= nv) {
+                    return Err(err(format!(
+                        "object \"{}\": triangle {} references vertex {} but the object has {nv} vertices",
+                        model.name,
+                        t + 1,
+                        bad as i64 + 1
+                    )));
+                }
+                mesh.triangles
+                    .push([tri[0] + base as u32, tri[1] + base as u32, tri[2] + base as u32]);
+            }
+        }
+        if mesh.triangles.is_empty() {
+            return Err(err("the mesh has no faces (empty mesh)".into()));
+        }
+        if missing_normals || mesh.normals.iter().any(|n| !n.is_finite()) {
+            mesh.compute_normals();
+        }
+        Ok(mesh)
+    }
+
+    /// Area-weighted vertex normals: the unnormalized face cross product is the area weight.
+    pub fn compute_normals(&mut self) {
+        let mut acc = vec![DVec3::ZERO; self.positions.len()];
+        for t in &self.triangles {
+            let [a, b, c] = t.map(|i| self.positions[i as usize]);
+            let n = (b - a).cross(c - a);
+            for &i in t {
+                acc[i as usize] += n;
+            }
+        }
+        self.normals = acc.into_iter().map(|n| n.normalize_or_zero()).collect();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn area_weighted_normals_of_a_quad_point_up() {
+        let mut m = Mesh {
+            positions: vec![DVec3::ZERO, DVec3::X, DVec3::new(1.0, 0.0, -1.0), DVec3::NEG_Z],
+            normals: vec![],
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+        };
+        m.compute_normals();
+        for n in &m.normals {
+            assert!((*n - DVec3::Y).length() < 1e-12, "{n:?}");
+        }
+    }
+}

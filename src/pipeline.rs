@@ -1,0 +1,40 @@
+//! Scene file -> meshes -> G-buffer: the part both shading paths share.
+use crate::error::Result;
+use crate::gbuffer::GBuffer;
+use crate::mesh::Mesh;
+use crate::raster::rasterize;
+use crate::scene::Scene;
+use std::path::Path;
+
+pub struct Prepared {
+    pub scene: Scene,
+    pub gbuffer: GBuffer,
+}
+
+/// Loads every mesh of the scene once (objects sharing a file share the load).
+pub fn load_meshes(scene: &Scene) -> Result<Vec<Mesh>> {
+    let mut cache: Vec<(std::path::PathBuf, Mesh)> = Vec::new();
+    scene
+        .objects
+        .iter()
+        .map(|o| {
+            if let Some((_, m)) = cache.iter().find(|(p, _)| *p == o.mesh) {
+                return Ok(m.clone());
+            }
+            let m = Mesh::load(&o.mesh)?;
+            cache.push((o.mesh.clone(), m.clone()));
+            Ok(m)
+        })
+        .collect()
+}
+
+pub fn prepare(path: &Path) -> Result<Prepared> {
+    let scene = Scene::load(path)?;
+    prepare_scene(scene)
+}
+
+pub fn prepare_scene(scene: Scene) -> Result<Prepared> {
+    let meshes = load_meshes(&scene)?;
+    let gbuffer = rasterize(&scene, &meshes);
+    Ok(Prepared { scene, gbuffer })
+}

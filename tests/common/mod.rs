@@ -1,0 +1,55 @@
+//! Helpers shared by the integration tests: where the seed data lives, image comparison.
+#![allow(dead_code)]
+use std::path::PathBuf;
+
+/// `../shared/seed-framework` beside the project (override: SHADELAB_SEED_DIR). Missing data
+/// fails the test under CI and skips it (with a note) elsewhere.
+pub fn seed_dir() -> Option<PathBuf> {
+    let dir = std::env::var_os("SHADELAB_SEED_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/seed-framework"));
+    if dir.join("Teapot.obj").is_file() {
+        return Some(dir);
+    }
+    if std::env::var_os("CI").is_some() {
+        panic!("seed data not found at {} (CI must provide ../shared/seed-framework)", dir.display());
+    }
+    eprintln!("note: seed data not found at {}; test skipped", dir.display());
+    None
+}
+
+/// The six seed tests: (name, scene file, reference image).
+pub const SEED_TESTS: [(&str, &str, &str); 6] = [
+    ("Lambert Renderer", "lambert-renderer.toml", "LambertRenderer.png"),
+    ("Phong Reflectance Model", "phong-reflectance-model.toml", "PhongReflectanceModel.png"),
+    ("Reflectance Renderer: Lambert", "reflectance-lambert.toml", "LambertRenderer.png"),
+    (
+        "Reflectance Renderer: Lambert with multiple lightSources",
+        "reflectance-lambert-multiple-lights.toml",
+        "ReflectanceRendererMultipleLightSources.png",
+    ),
+    ("Cook-Torrance: Lambert + Cook-Torrance", "cook-torrance-lambert.toml", "Cook-Torrance.png"),
+    ("OrenNayar", "oren-nayar.toml", "OrenNayar.png"),
+];
+
+/// Largest per-channel difference and the number of pixels that differ at all.
+pub fn image_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> (u8, usize) {
+    assert_eq!(a.dimensions(), b.dimensions(), "image sizes differ");
+    let mut max = 0u8;
+    let mut count = 0usize;
+    for (p, q) in a.pixels().zip(b.pixels()) {
+        let d = (0..4).map(|c| p.0[c].abs_diff(q.0[c])).max().unwrap();
+        max = max.max(d);
+        count += (d > 0) as usize;
+    }
+    (max, count)
+}
+
+/// The bar of the seed tests: at most 1 level, at most 0.05 % of the pixels differing.
+pub fn assert_meets_seed_bar(name: &str, img: &image::RgbaImage, gold: &image::RgbaImage) {
+    let (max, count) = image_diff(img, gold);
+    let total = (gold.width() * gold.height()) as usize;
+    eprintln!("{name}: max diff {max}, {count} of {total} pixels differ");
+    assert!(max <= 1, "{name}: largest difference {max} levels (bar: 1)");
+    assert!(count * 2000 <= total, "{name}: {count} pixels differ (bar: 0.05 % = {})", total / 2000);
+}
