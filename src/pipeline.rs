@@ -11,18 +11,27 @@ pub struct Prepared {
     pub gbuffer: GBuffer,
 }
 
-/// Loads every mesh of the scene once (objects sharing a file share the load).
+/// Loads every mesh of the scene once (objects sharing a file share the load) and places it
+/// in world space with the object's transform.
 pub fn load_meshes(scene: &Scene) -> Result<Vec<Mesh>> {
     let mut cache: Vec<(std::path::PathBuf, Mesh)> = Vec::new();
     scene
         .objects
         .iter()
         .map(|o| {
-            if let Some((_, m)) = cache.iter().find(|(p, _)| *p == o.mesh) {
-                return Ok(m.clone());
+            let mut m = match cache.iter().find(|(p, _)| *p == o.mesh) {
+                Some((_, m)) => m.clone(),
+                None => {
+                    let m = Mesh::load(&o.mesh)?;
+                    cache.push((o.mesh.clone(), m.clone()));
+                    m
+                }
+            };
+            let t = o.transform;
+            if !t.is_identity() {
+                m.positions.iter_mut().for_each(|p| *p = t.point(*p));
+                m.normals.iter_mut().for_each(|n| *n = t.rotate(*n));
             }
-            let m = Mesh::load(&o.mesh)?;
-            cache.push((o.mesh.clone(), m.clone()));
             Ok(m)
         })
         .collect()

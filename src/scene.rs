@@ -72,6 +72,34 @@ pub struct Material {
 pub struct Object {
     pub mesh: PathBuf,
     pub material: usize,
+    /// World placement: p' = translate + R_y(rotate_y) * (scale * p). Uniform scale and a
+    /// rotation keep normals valid with the rotation alone.
+    pub transform: Transform,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Transform {
+    pub translate: DVec3,
+    pub scale: f64,
+    pub rotate_y_deg: f64,
+}
+
+impl Transform {
+    pub const IDENTITY: Transform = Transform {
+        translate: DVec3::ZERO,
+        scale: 1.0,
+        rotate_y_deg: 0.0,
+    };
+    pub fn is_identity(&self) -> bool {
+        *self == Transform::IDENTITY
+    }
+    pub fn rotate(&self, v: DVec3) -> DVec3 {
+        let (s, c) = self.rotate_y_deg.to_radians().sin_cos();
+        DVec3::new(c * v.x + s * v.z, v.y, -s * v.x + c * v.z)
+    }
+    pub fn point(&self, p: DVec3) -> DVec3 {
+        self.translate + self.rotate(p * self.scale)
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -174,6 +202,9 @@ struct RawLight {
 struct RawObject {
     mesh: Spanned<String>,
     material: Spanned<String>,
+    translate: Option<V3>,
+    scale: Option<Spanned<Num>>,
+    rotate_y: Option<Spanned<Num>>,
 }
 
 #[derive(Deserialize)]
@@ -373,9 +404,24 @@ impl RawScene {
                     ),
                 )
             })?;
+            let transform = Transform {
+                translate: match &o.translate {
+                    Some(t) => finite3(src, &format!("objects[{i}].translate"), t)?,
+                    None => DVec3::ZERO,
+                },
+                scale: match &o.scale {
+                    Some(s) => scalar(src, &format!("objects[{i}].scale"), s, |x| x > 0.0, "> 0")?,
+                    None => 1.0,
+                },
+                rotate_y_deg: match &o.rotate_y {
+                    Some(r) => scalar(src, &format!("objects[{i}].rotate_y"), r, |_| true, "(degrees)")?,
+                    None => 0.0,
+                },
+            };
             objects.push(Object {
                 mesh: dir.join(o.mesh.get_ref()),
                 material,
+                transform,
             });
         }
         Ok(Scene {

@@ -41,7 +41,8 @@ pub fn fresnel(vh: f64, r0: f64) -> f64 {
 pub fn get_radiance(p: &CookTorrance, v: DVec3, l: DVec3, n: DVec3) -> DVec3 {
     let h = safe_normalize(l + v);
     let (nh, nv, nl, vh) = (n.dot(h), n.dot(v), n.dot(l), v.dot(h));
-    let vn = if nv.abs() < CT_VN_MIN { CT_VN_MIN.copysign(nv) } else { nv };
+    // The sign test (not copysign) treats -0 as positive, as the GLSL twin does.
+    let vn = if nv.abs() >= CT_VN_MIN { nv } else if nv < 0.0 { -CT_VN_MIN } else { CT_VN_MIN };
     let s = fresnel(vh, p.r0) * beckmann(nh, p.m) * geometry(nh, nv, nl, vh);
     p.albedo * (s / (p.denominator * vn))
 }

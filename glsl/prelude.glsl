@@ -1,0 +1,52 @@
+// Types, bindings and parameter access shared by every generated shading entry point.
+// The entry defines PRECISION_F16, PRECISION_F32 or PRECISION_F64, SEED (0/1) and LIGHT_COUNT.
+#if PRECISION_F64
+#define REAL double
+#define VEC3 dvec3
+#define PREAL double
+#define OVEC4 dvec4
+#define GEOM_REAL double
+#define GEOM_VEC3 dvec3
+#elif PRECISION_F16
+#define REAL float16_t
+#define VEC3 f16vec3
+#define PREAL float
+#define OVEC4 vec4
+// Directions are formed in f32 (distances overflow f16); the formulas then run in f16.
+#define GEOM_REAL float
+#define GEOM_VEC3 vec3
+#else
+#define REAL float
+#define VEC3 vec3
+#define PREAL float
+#define OVEC4 vec4
+#define GEOM_REAL float
+#define GEOM_VEC3 vec3
+#endif
+
+layout(local_size_x_id = 0) in;
+
+// One covered pixel: position.xyz + depth, raw normal.xyz + material id bits (gbuffer.rs Texel).
+struct Texel {
+    vec4 pd;
+    vec4 nm;
+};
+
+layout(std430, binding = 0) readonly buffer Texels { Texel texels[]; };
+// eye (3), then per light position (3), color (3), ambient (3), then material parameters at
+// the offsets the generated code names.
+layout(std430, binding = 1) readonly buffer Params { PREAL prm[]; };
+layout(std430, binding = 2) writeonly buffer Radiance { OVEC4 radiance[]; };
+
+layout(push_constant) uniform Push {
+    uint count;
+} pc;
+
+REAL P(uint i) { return REAL(prm[i]); }
+VEC3 P3(uint i) { return VEC3(prm[i], prm[i + 1u], prm[i + 2u]); }
+GEOM_VEC3 G3(uint i) { return GEOM_VEC3(prm[i], prm[i + 1u], prm[i + 2u]); }
+
+GEOM_VEC3 eye_position() { return G3(0u); }
+GEOM_VEC3 light_position(int i) { return G3(3u + 9u * uint(i)); }
+VEC3 light_color(int i) { return P3(6u + 9u * uint(i)); }
+VEC3 light_ambient(int i) { return P3(9u + 9u * uint(i)); }

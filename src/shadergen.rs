@@ -1,0 +1,198 @@
+//! Per-scene specialisation of the shading compute shader: only the models and BRDF terms the
+//! scene uses are included, the light count is a compile-time constant, and each material's
+//! parameters are read at offsets fixed in the generated code. Parameter *values* live in a
+//! buffer, so editing a colour or roughness reuses the cached SPIR-V.
+use crate::models::guards;
+use crate::scene::{Brdf, Convention, Phi, Scene, Shading};
+use std::collections::BTreeSet;
+use std::fmt::Write;
+
+/// Working precision of the shading arithmetic.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, clap::ValueEnum, serde::Serialize)]
+pub enum Precision {
+    F16,
+    F32,
+    F64,
+}
+
+impl Precision {
+    pub const ALL: [Precision; 3] = [Precision::F16, Precision::F32, Precision::F64];
+    pub fn name(self) -> &'static str {
+        match self {
+            Precision::F16 => "f16",
+            Precision::F32 => "f32",
+            Precision::F64 => "f64",
+        }
+    }
+    /// Bytes of one parameter value in the params buffer.
+    pub fn param_bytes(self) -> usize {
+        if self == Precision::F64 {
+            8
+        } else {
+            4
+        }
+    }
+    /// Bytes of one output pixel (a vec4 or dvec4).
+    pub fn output_bytes(self) -> usize {
+        4 * self.param_bytes()
+    }
+}
+
+/// The GLSL files, embedded so that the binary needs no source tree at run time.
+pub const GLSL_SOURCES: &[(&str, &str)] = &[
+    ("prelude.glsl", include_str!("../glsl/prelude.glsl")),
+    ("math.glsl", include_str!("../glsl/math.glsl")),
+    ("guards.glsl", include_str!("../glsl/guards.glsl")),
+    ("geometry.glsl", include_str!("../glsl/geometry.glsl")),
+    ("lambert.glsl", include_str!("../glsl/lambert.glsl")),
+    ("phong.glsl", include_str!("../glsl/phong.glsl")),
+    ("reflectance.glsl", include_str!("../glsl/reflectance.glsl")),
+    ("lambert_brdf.glsl", include_str!("../glsl/lambert_brdf.glsl")),
+    ("cook_torrance.glsl", include_str!("../glsl/cook_torrance.glsl")),
+    ("oren_nayar.glsl", include_str!("../glsl/oren_nayar.glsl")),
+    ("main.glsl", include_str!("../glsl/main.glsl")),
+];
+
+/// A generated entry point and the parameter block it reads.
+#[derive(Clone, Debug)]
+pub struct ShaderPlan {
+    pub source: String,
+    /// eye, lights, then material parameters; uploaded in the working precision (f32 for f16).
+    pub params: Vec<f64>,
+    /// The model files compiled in, for reports.
+    pub models: Vec<&'static str>,
+}
+
+struct Gen {
+    params: Vec<f64>,
+    used: BTreeSet<&'static str>,
+}
+
+impl Gen {
+    /// Appends values to the parameter block and returns the offset of the first.
+    fn push(&mut self, v: &[f64]) -> usize {
+        let at = self.params.len();
+        self.params.extend_from_slice(v);
+        at
+    }
+    fn push3(&mut self, v: glam::DVec3) -> usize {
+        self.push(&v.to_array())
+    }
+
+    fn brdf_term(&mut self, b: &Brdf) -> String {
+        match b {
+            Brdf::Lambert { albedo } => {
+                self.used.insert("lambert_brdf.glsl");
+                format!("lambert_brdf(P3({}u))", self.push3(*albedo))
+            }
+            Brdf::CookTorrance(p) => {
+                self.used.insert("cook_torrance.glsl");
+                let o = self.push3(p.albedo);
+                self.push(&[p.m, p.r0, p.denominator]);
+                format!("cook_torrance(P3({o}u), P({}u), P({}u), P({}u), g.v, g.l, g.n)", o + 3, o + 4, o + 5)
+            }
+            Brdf::OrenNayar(p) => {
+                self.used.insert("oren_nayar.glsl");
+                let o = self.push3(p.albedo);
+                self.push(&[p.sigma2]);
+                let az = (p.phi == Phi::Azimuth) as i32;
+                format!("oren_nayar(P3({o}u), P({}u), {az}, g.v, g.l, g.n)", o + 3)
+            }
+        }
+    }
+
+    /// The statement that adds one light's contribution of one material to `acc`.
+    fn material(&mut self, s: &Shading) -> String {
+        match s {
+            Shading::Lambert { albedo } => {
+                self.used.insert("lambert.glsl");
+                format!("acc += lambert_radiance(P({}u), light_color(i), g);", self.push(&[*albedo]))
+            }
+            Shading::Phong(m) => {
+                self.used.insert("phong.glsl");
+                let o = self.push3(m.ambient);
+                self.push3(m.diffuse);
+                self.push3(m.specular);
+                self.push(&[m.shininess]);
+                format!(
+                    "acc += phong_radiance(P3({o}u), P3({}u), P3({}u), P({}u), light_color(i), light_ambient(i), g);",
+                    o + 3,
+                    o + 6,
+                    o + 9
+                )
+            }
+            Shading::Brdf { brdfs } => {
+                self.used.insert("reflectance.glsl");
+                let terms: Vec<String> = brdfs.iter().map(|b| self.brdf_term(b)).collect();
+                format!(
+                    "if (g.ln > REAL(0)) acc += reflectance_radiance({}, light_color(i), g);",
+                    terms.join("\n                + ")
+                )
+            }
+        }
+    }
+}
+
+/// Generates the compute shader for `scene` at `precision`.
+pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
+    let mut g = Gen {
+        params: Vec::new(),
+        used: BTreeSet::new(),
+    };
+    g.push3(scene.camera.eye);
+    for l in &scene.lights {
+        g.push3(l.position);
+        g.push3(l.color);
+        g.push3(l.ambient);
+    }
+    // Only materials that some object uses get code.
+    let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
+    let cases: Vec<(usize, String)> = used
+        .iter()
+        .map(|&m| (m, g.material(&scene.materials[m].shading)))
+        .collect();
+
+    let mut src = String::new();
+    src.push_str("#version 450\n");
+    match precision {
+        Precision::F16 => src.push_str("#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n#define PRECISION_F16 1\n"),
+        Precision::F32 => src.push_str("#define PRECISION_F32 1\n"),
+        Precision::F64 => src.push_str("#define PRECISION_F64 1\n"),
+    }
+    for p in Precision::ALL.iter().filter(|&&p| p != precision) {
+        let _ = writeln!(src, "#define PRECISION_{} 0", p.name().to_uppercase());
+    }
+    let _ = writeln!(src, "#define SEED {}", (scene.convention == Convention::Seed) as i32);
+    let _ = writeln!(src, "#define LIGHT_COUNT {}", scene.lights.len());
+    for (k, v) in guards::glsl_defines() {
+        let _ = writeln!(src, "#define {k} {v}");
+    }
+    for f in ["prelude.glsl", "math.glsl", "guards.glsl", "geometry.glsl"] {
+        let _ = writeln!(src, "#include \"{f}\"");
+    }
+    // Model files in a fixed order (their dependencies first).
+    for f in ["lambert.glsl", "phong.glsl", "reflectance.glsl", "lambert_brdf.glsl", "cook_torrance.glsl", "oren_nayar.glsl"] {
+        if g.used.contains(f) {
+            let _ = writeln!(src, "#include \"{f}\"");
+        }
+    }
+    src.push_str("\nVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
+    src.push_str("    VEC3 acc = VEC3(0);\n    GEOM_VEC3 eye = eye_position();\n");
+    src.push_str("    for (int i = 0; i < LIGHT_COUNT; ++i) {\n");
+    src.push_str("        Geometry g = make_geometry(p, raw_n, eye, light_position(i));\n");
+    if cases.len() == 1 {
+        let _ = writeln!(src, "        {}", cases[0].1);
+    } else {
+        src.push_str("        switch (material) {\n");
+        for (m, code) in &cases {
+            let _ = writeln!(src, "        case {m}u:\n            {code}\n            break;");
+        }
+        src.push_str("        default:\n            break;\n        }\n");
+    }
+    src.push_str("    }\n    return acc;\n}\n\n#include \"main.glsl\"\n");
+    ShaderPlan {
+        source: src,
+        params: g.params,
+        models: g.used.into_iter().collect(),
+    }
+}
