@@ -27,7 +27,13 @@ impl Mesh {
         };
         // The material library result is dropped on purpose: the seed teapot names a
         // Teapot.mtl that does not exist, and shading never reads OBJ materials.
-        let (models, _materials) = tobj::load_obj(path, &opts).map_err(|e| err(format!("not a readable OBJ file: {e}")))?;
+        let (models, _materials) = tobj::load_obj(path, &opts).map_err(|e| {
+            let at = std::fs::read_to_string(path).ok().and_then(|t| locate_bad_face(&t));
+            match at {
+                Some((line, msg)) => err(format!("line {line}: {msg}")),
+                None => err(format!("not a readable OBJ file: {e}")),
+            }
+        })?;
         let mut mesh = Mesh::default();
         let mut missing_normals = false;
         for model in &models {
@@ -88,6 +94,29 @@ impl Mesh {
         }
         self.normals = acc.into_iter().map(|n| n.normalize_or_zero()).collect();
     }
+}
+
+/// tobj reports a bad face index without its line: find the first face that references a
+/// vertex not defined before it (OBJ indices are 1-based, negative ones count back).
+fn locate_bad_face(text: &str) -> Option<(usize, String)> {
+    let mut vertices = 0i64;
+    for (no, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => vertices += 1,
+            Some("f") => {
+                for w in words {
+                    let idx: i64 = w.split('/').next()?.parse().ok()?;
+                    let resolved = if idx < 0 { vertices + idx + 1 } else { idx };
+                    if resolved < 1 || resolved > vertices {
+                        return Some((no + 1, format!("face references vertex {idx}, but {vertices} vertices are defined before it")));
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    None
 }
 
 #[cfg(test)]

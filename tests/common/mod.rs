@@ -53,3 +53,24 @@ pub fn assert_meets_seed_bar(name: &str, img: &image::RgbaImage, gold: &image::R
     assert!(max <= 1, "{name}: largest difference {max} levels (bar: 1)");
     assert!(count * 2000 <= total, "{name}: {count} pixels differ (bar: 0.05 % = {})", total / 2000);
 }
+
+/// A fresh directory under the target dir for one test's files.
+pub fn scratch_dir(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Runs the shadelab binary; returns (exit code, stdout, stderr).
+pub fn shadelab(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(args)
+        .output()
+        .expect("run shadelab");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}

@@ -1,0 +1,151 @@
+//! One test per class of bad input: the message a user gets names the file, the line and the
+//! key, the exit status is 1, nothing panics and no output file is left behind.
+mod common;
+use common::*;
+
+const GOOD: &str = r#"convention = "exact"
+[image]
+width = 64
+height = 48
+[camera]
+eye = [0.0, 0.0, 9.0]
+target = [0.0, 0.0, 0.0]
+up = [0.0, 1.0, 0.0]
+[[lights]]
+position = [-4.0, 4.0, 5.0]
+color = [0.3, 0.3, 0.3]
+[[objects]]
+mesh = "tri.obj"
+material = "m"
+[materials.m]
+shading = "brdf"
+[[materials.m.brdfs]]
+model = "cook-torrance"
+albedo = [0.7, 0.7, 0.7]
+roughness = 0.4
+r0 = 0.2
+"#;
+
+const TRI: &str = "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n";
+
+/// Renders `scene` (with `obj` as tri.obj) on the CPU and returns (code, stderr).
+fn render(name: &str, scene: &str, obj: &str) -> (i32, String) {
+    let dir = scratch_dir(name);
+    std::fs::write(dir.join("scene.toml"), scene).unwrap();
+    std::fs::write(dir.join("tri.obj"), obj).unwrap();
+    let out = dir.join("out.png");
+    let (code, _, err) = shadelab(&["render", dir.join("scene.toml").to_str().unwrap(), "--device", "cpu", "-o", out.to_str().unwrap()]);
+    eprintln!("{name}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    if code != 0 {
+        assert!(!out.exists(), "a failed render left {}", out.display());
+        assert!(!dir.join("out.partial.png").exists());
+    }
+    (code, err)
+}
+
+fn expect(name: &str, scene: &str, obj: &str, needles: &[&str]) {
+    let (code, err) = render(name, scene, obj);
+    assert_eq!(code, 1, "{name}: expected failure, got {code}: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{name}: message lacks {n:?}:\n{err}");
+    }
+}
+
+#[test]
+fn the_good_scene_renders() {
+    let (code, err) = render("good", GOOD, TRI);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn malformed_toml_names_file_and_line() {
+    let bad = GOOD.replace("height = 48", "height = = 48");
+    expect("malformed", &bad, TRI, &["scene.toml:4:"]);
+}
+
+#[test]
+fn unknown_key_is_rejected_with_its_name() {
+    let bad = GOOD.replace("height = 48", "height = 48\nheigth = 48");
+    expect("unknown-key", &bad, TRI, &["scene.toml:5:", "heigth"]);
+}
+
+#[test]
+fn unknown_shading_lists_the_valid_ones() {
+    let bad = GOOD.replace("shading = \"brdf\"", "shading = \"blinn\"");
+    expect("unknown-shading", &bad, TRI, &["scene.toml:16:", "materials.m.shading", "unknown shading \"blinn\"", "\"phong\""]);
+}
+
+#[test]
+fn unknown_model_lists_the_valid_ones() {
+    let bad = GOOD.replace("model = \"cook-torrance\"", "model = \"ggx\"");
+    expect("unknown-model", &bad, TRI, &["scene.toml:18:", "materials.m.brdfs[0].model", "\"oren-nayar\""]);
+}
+
+#[test]
+fn key_of_another_model_is_rejected() {
+    let bad = GOOD.replace("r0 = 0.2", "r0 = 0.2\nsigma2 = 0.3");
+    expect("foreign-key", &bad, TRI, &["scene.toml:22:", "`sigma2` does not belong to model = \"cook-torrance\""]);
+}
+
+#[test]
+fn missing_mesh_file() {
+    let bad = GOOD.replace("tri.obj", "nowhere.obj");
+    expect("missing-mesh", &bad, TRI, &["nowhere.obj", "not found"]);
+}
+
+#[test]
+fn obj_with_an_out_of_range_index() {
+    expect("bad-index", GOOD, "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 7\n", &["tri.obj: line 4:", "vertex 7", "3 vertices"]);
+}
+
+#[test]
+fn empty_mesh() {
+    expect("empty-mesh", GOOD, "# nothing here\n", &["tri.obj", "empty mesh"]);
+}
+
+#[test]
+fn zero_size_image() {
+    let bad = GOOD.replace("width = 64", "width = 0");
+    expect("zero-size", &bad, TRI, &["scene.toml:3:", "image.width", "got 0"]);
+}
+
+#[test]
+fn nan_roughness() {
+    let bad = GOOD.replace("roughness = 0.4", "roughness = nan");
+    expect("nan-roughness", &bad, TRI, &["scene.toml:20:", "materials.m.brdfs[0].roughness", "got NaN"]);
+}
+
+#[test]
+fn negative_roughness() {
+    let bad = GOOD.replace("roughness = 0.4", "roughness = -0.4");
+    expect("negative-roughness", &bad, TRI, &["scene.toml:20:", "roughness", "> 0", "got -0.4"]);
+}
+
+#[test]
+fn missing_required_key() {
+    let bad = GOOD.replace("r0 = 0.2\n", "");
+    expect("missing-r0", &bad, TRI, &["missing key `materials.m.brdfs[0].r0`"]);
+}
+
+#[test]
+fn unknown_material_reference() {
+    let bad = GOOD.replace("material = \"m\"", "material = \"steel\"");
+    expect("unknown-material", &bad, TRI, &["scene.toml:14:", "no material \"steel\" (defined: m)"]);
+}
+
+#[test]
+fn integer_values_are_accepted_for_numbers() {
+    let ok = GOOD.replace("roughness = 0.4", "roughness = 1");
+    assert_eq!(render("integer", &ok, TRI).0, 0);
+}
+
+#[test]
+fn eval_rejects_a_zero_direction() {
+    let dir = scratch_dir("eval-zero");
+    let f = dir.join("brdf.toml");
+    std::fs::write(&f, "[brdf]\nmodel = \"lambert\"\nalbedo = [1, 1, 1]\n").unwrap();
+    let (code, _, err) = shadelab(&["eval", f.to_str().unwrap(), "--l=0,0,0", "--v=0,0,1", "--n=0,0,1"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("zero vector"), "{err}");
+}
