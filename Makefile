@@ -1,0 +1,41 @@
+# shadelab: `make demo` renders the demo scene, `make test` runs the whole suite. Both install
+# the Debian packages they need when absent (apt-get, as root).
+DEBS := mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers \
+        libshaderc-dev glslang-dev spirv-tools pkg-config
+CARGO ?= cargo
+# lavapipe, pinned; the validation layer on for the tests (the suite fails on any message).
+LVP_ICD := /usr/share/vulkan/icd.d/lvp_icd.x86_64.json
+TEST_ENV := SHADELAB_VALIDATION=1 MESA_SHADER_CACHE_DISABLE=true \
+            SHADELAB_CACHE_DIR=$(CURDIR)/target/spirv-cache-test
+
+.PHONY: all deps build demo test bench clippy clean
+
+all: build
+
+deps:
+	@missing=""; for p in $(DEBS); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  if [ "$$(id -u)" -ne 0 ]; then echo "run as root (or: sudo apt-get install$$missing)"; exit 1; fi; \
+	  DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 1; }
+
+build: deps
+	$(CARGO) build --release
+
+demo: build
+	./target/release/shadelab render assets/scenes/demo.toml -o demo.png --exr demo.exr --timings
+	@echo "wrote demo.png and demo.exr"
+
+test: deps
+	$(TEST_ENV) $(CARGO) test --release
+
+clippy:
+	$(CARGO) clippy --release --all-targets -- -D warnings
+
+clean:
+	$(CARGO) clean
