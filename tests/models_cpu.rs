@@ -52,7 +52,7 @@ fn lambert_renderer_leaves_faces_turned_away_from_the_light_untouched() {
     let s = Surface { position: DVec3::ZERO, raw_normal: DVec3::Z };
     let light = Light { position: DVec3::new(0.0, 0.0, -5.0), color: DVec3::ONE, ambient: DVec3::ZERO };
     for conv in [Convention::Seed, Convention::Exact] {
-        let c = shade(&Shading::Lambert { albedo: 0.7 }, &[light.clone()], conv, DVec3::new(0.0, 0.0, 9.0), &s);
+        let c = shade(&Shading::Lambert { albedo: 0.7 }, std::slice::from_ref(&light), conv, DVec3::new(0.0, 0.0, 9.0), &s);
         assert_eq!(c, DVec3::ZERO);
     }
 }
@@ -167,7 +167,7 @@ fn phong_with_shininess_0_has_a_view_independent_specular() {
     let s = Surface { position: DVec3::ZERO, raw_normal: DVec3::Z };
     for v in directions(50) {
         // x^0 = 1 even where <R,V> <= 0: the specular term is rS * IC wherever <L,N> > 0.
-        let c = shade(&Shading::Phong(m), &[light.clone()], Convention::Exact, at(v), &s);
+        let c = shade(&Shading::Phong(m), std::slice::from_ref(&light), Convention::Exact, at(v), &s);
         assert_eq!(c, DVec3::splat(0.5), "{v}");
     }
 }
@@ -183,10 +183,10 @@ fn a_light_behind_the_surface_contributes_nothing() {
     ];
     for conv in [Convention::Seed, Convention::Exact] {
         for sh in &shadings {
-            assert_eq!(shade(sh, &[behind.clone()], conv, DVec3::new(0.0, 0.0, 9.0), &s), DVec3::ZERO);
+            assert_eq!(shade(sh, std::slice::from_ref(&behind), conv, DVec3::new(0.0, 0.0, 9.0), &s), DVec3::ZERO);
         }
         // Phong keeps only its ambient term.
-        let c = shade(&Shading::Phong(phong), &[behind.clone()], conv, DVec3::new(0.0, 0.0, 9.0), &s);
+        let c = shade(&Shading::Phong(phong), std::slice::from_ref(&behind), conv, DVec3::new(0.0, 0.0, 9.0), &s);
         assert_eq!(c, DVec3::splat(0.1));
     }
 }

@@ -16,7 +16,8 @@ pub struct CookTorrance {
 pub fn beckmann(nh: f64, m: f64) -> f64 {
     let c2 = nh * nh;
     let t = (1.0 - c2) / (c2 * m * m);
-    if !(t <= CT_EXPONENT_MAX) {
+    // Also catches t = NaN, as the GLSL twin's `!(t <= max)` does.
+    if t.is_nan() || t > CT_EXPONENT_MAX {
         return 0.0;
     }
     (-t).exp() / (4.0 * m * m * c2 * c2)

@@ -27,8 +27,8 @@ pub const ON_PROJ_MIN: f64 = 1e-4;
 /// normalize(v), or zero where |v| < NORMALIZE_MIN_LEN.
 pub fn safe_normalize(v: DVec3) -> DVec3 {
     let len = v.length();
-    // Written as in GLSL, where f16 rounds the threshold to 0: zero length is always caught.
-    if len > 0.0 && len >= NORMALIZE_MIN_LEN {
+    // (GLSL adds `len > 0`: in f16 the threshold rounds to 0, and zero must still be caught.)
+    if len >= NORMALIZE_MIN_LEN {
         v / len
     } else {
         DVec3::ZERO

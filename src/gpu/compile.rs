@@ -1,0 +1,318 @@
+//! GLSL -> SPIR-V with shaderc, from sources embedded in the binary, with a disk cache.
+//!
+//! Sources come from a table of (file name, text) that the caller fills with include_str!, so
+//! the binary needs no shader files at run time and `#include "x.glsl"` resolves inside the
+//! table. A compile costs 100+ ms; a cache hit costs well under 1 ms.
+
+use super::atomic_write::write_atomic;
+use super::error::GpuError;
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+pub const SPIRV_MAGIC: u32 = 0x0723_0203;
+/// Bump when compile options change, so old cache entries are not reused.
+const OPTIONS_TAG: &str = "glsl-compute main vulkan1.1 opt=performance v1";
+
+pub type SourceTable = &'static [(&'static str, &'static str)];
+
+#[derive(Debug, Clone)]
+pub struct Compiled {
+    pub spirv: Vec<u32>,
+    pub from_cache: bool,
+    /// Wall time of this call: a cache read or a full shaderc compile.
+    pub compile_ms: f64,
+}
+
+pub struct ShaderCompiler {
+    compiler: shaderc::Compiler,
+    sources: SourceTable,
+    cache_dir: Option<PathBuf>,
+}
+
+impl std::fmt::Debug for ShaderCompiler {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let names: Vec<&str> = self.sources.iter().map(|s| s.0).collect();
+        f.debug_struct("ShaderCompiler")
+            .field("sources", &names)
+            .field("cache_dir", &self.cache_dir)
+            .finish()
+    }
+}
+
+/// `a/b/../c.glsl` -> `a/c.glsl`, so relative includes match table keys.
+fn normalize(path: &str) -> String {
+    let mut parts: Vec<&str> = Vec::new();
+    for p in path.split('/') {
+        match p {
+            "" | "." => {}
+            ".." => {
+                parts.pop();
+            }
+            p => parts.push(p),
+        }
+    }
+    parts.join("/")
+}
+
+/// First glslang error as (file, line, message); the rest of the log is appended to the
+/// message. glslang writes `file:line: error: text` (or `file: error: text`).
+fn parse_glslang_error(log: &str, entry: &str) -> (String, u32, String) {
+    let mut first: Option<(String, u32, String)> = None;
+    let mut rest = Vec::new();
+    for line in log.lines().map(str::trim).filter(|l| !l.is_empty()) {
+        if first.is_none() {
+            if let Some(pos) = line.find(": error: ") {
+                let (loc, msg) = (&line[..pos], &line[pos + ": error: ".len()..]);
+                let parsed = match loc.rsplit_once(':') {
+                    Some((file, ln))
+                        if ln.chars().all(|c| c.is_ascii_digit()) && !ln.is_empty() =>
+                    {
+                        (file.to_string(), ln.parse().unwrap_or(0))
+                    }
+                    _ => (loc.to_string(), 0),
+                };
+                first = Some((parsed.0, parsed.1, msg.trim().to_string()));
+                continue;
+            }
+        }
+        rest.push(line);
+    }
+    match first {
+        Some((file, line, mut msg)) => {
+            let others: Vec<&str> = rest
+                .into_iter()
+                .filter(|l| !l.ends_with("compilation errors.  No code generated."))
+                .collect();
+            if !others.is_empty() {
+                msg.push('\n');
+                msg.push_str(&others.join("\n"));
+            }
+            (file, line, msg)
+        }
+        None => (entry.to_string(), 0, log.trim().to_string()),
+    }
+}
+
+/// A cache file is valid SPIR-V if it is whole words, has at least the 5-word header and
+/// starts with the magic number.
+fn decode_spirv(bytes: &[u8]) -> Option<Vec<u32>> {
+    if !bytes.len().is_multiple_of(4) || bytes.len() < 20 {
+        return None;
+    }
+    let words: Vec<u32> = bytes
+        .chunks_exact(4)
+        .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
+        .collect();
+    (words[0] == SPIRV_MAGIC).then_some(words)
+}
+
+impl ShaderCompiler {
+    /// `cache_dir`: where compiled SPIR-V is kept; `None` disables the disk cache. Use
+    /// `ShaderCompiler::default_cache_dir()` for the standard location.
+    pub fn new(
+        sources: SourceTable,
+        cache_dir: Option<PathBuf>,
+    ) -> Result<ShaderCompiler, GpuError> {
+        let compiler = shaderc::Compiler::new().map_err(|e| GpuError::Compile {
+            file: "<shaderc>".into(),
+            line: 0,
+            message: format!("cannot initialise shaderc: {e}"),
+        })?;
+        Ok(ShaderCompiler {
+            compiler,
+            sources,
+            cache_dir,
+        })
+    }
+
+    /// `$SHADELAB_CACHE_DIR` (empty or "off" disables), else `$XDG_CACHE_HOME/shadelab/spirv`,
+    /// else `$HOME/.cache/shadelab/spirv`, else none.
+    pub fn default_cache_dir() -> Option<PathBuf> {
+        let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty());
+        if let Some(v) = std::env::var_os("SHADELAB_CACHE_DIR") {
+            return (!v.is_empty() && v != "off").then(|| PathBuf::from(v));
+        }
+        if let Some(x) = var("XDG_CACHE_HOME") {
+            return Some(PathBuf::from(x).join("shadelab/spirv"));
+        }
+        var("HOME").map(|h| PathBuf::from(h).join(".cache/shadelab/spirv"))
+    }
+
+    pub fn cache_dir(&self) -> Option<&Path> {
+        self.cache_dir.as_deref()
+    }
+
+    fn source(&self, name: &str) -> Option<&'static str> {
+        self.sources
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, t)| *t)
+    }
+
+    /// Hex sha256 over everything that can change the output.
+    pub fn cache_key(&self, entry: &str, defines: &[(String, String)]) -> String {
+        let mut h = Sha256::new();
+        let mut field = |b: &[u8]| {
+            h.update((b.len() as u64).to_le_bytes()); // length-prefixed: no ambiguous joins
+            h.update(b);
+        };
+        let (v, r) = shaderc::get_spirv_version();
+        field(format!("shaderc-rs 0.10 spirv {v}.{r}").as_bytes());
+        field(concat!("shadelab ", env!("CARGO_PKG_VERSION")).as_bytes());
+        field(OPTIONS_TAG.as_bytes());
+        field(entry.as_bytes());
+        for (name, text) in self.sources {
+            field(name.as_bytes());
+            field(text.as_bytes());
+        }
+        let mut d: Vec<&(String, String)> = defines.iter().collect();
+        d.sort();
+        for (k, val) in d {
+            field(k.as_bytes());
+            field(val.as_bytes());
+        }
+        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    }
+
+    /// Compile `entry` (a table key) as a compute shader with `#define k v` for each define.
+    pub fn compile(&self, entry: &str, defines: &[(String, String)]) -> Result<Compiled, GpuError> {
+        let start = Instant::now();
+        let text = self.source(entry).ok_or_else(|| GpuError::Compile {
+            file: entry.to_string(),
+            line: 0,
+            message: format!(
+                "no such shader in the embedded source table (known: {})",
+                self.known()
+            ),
+        })?;
+        let cache_file = self
+            .cache_dir
+            .as_ref()
+            .map(|d| d.join(format!("{}.spv", self.cache_key(entry, defines))));
+        if let Some(spirv) = cache_file
+            .as_ref()
+            .and_then(|p| std::fs::read(p).ok())
+            .and_then(|b| decode_spirv(&b))
+        {
+            return Ok(Compiled {
+                spirv,
+                from_cache: true,
+                compile_ms: ms(start),
+            });
+        }
+
+        let mut opts = shaderc::CompileOptions::new().map_err(|e| GpuError::Compile {
+            file: entry.into(),
+            line: 0,
+            message: format!("cannot create shaderc options: {e}"),
+        })?;
+        opts.set_target_env(
+            shaderc::TargetEnv::Vulkan,
+            shaderc::EnvVersion::Vulkan1_1 as u32,
+        );
+        opts.set_optimization_level(shaderc::OptimizationLevel::Performance);
+        for (k, v) in defines {
+            opts.add_macro_definition(k, Some(v));
+        }
+        opts.set_include_callback(|requested, kind, requester, _depth| {
+            let dir = requester.rsplit_once('/').map_or("", |(d, _)| d);
+            let relative = normalize(&format!("{dir}/{requested}"));
+            let candidates = match kind {
+                shaderc::IncludeType::Relative => vec![relative, normalize(requested)],
+                shaderc::IncludeType::Standard => vec![normalize(requested)],
+            };
+            candidates
+                .into_iter()
+                .find_map(|name| self.source(&name).map(|t| (name, t)))
+                .map(|(name, t)| shaderc::ResolvedInclude {
+                    resolved_name: name,
+                    content: t.to_string(),
+                })
+                .ok_or_else(|| {
+                    format!(
+                        "'{requested}' is not in the embedded shader table (known: {})",
+                        self.known()
+                    )
+                })
+        });
+        let artifact = self
+            .compiler
+            .compile_into_spirv(
+                text,
+                shaderc::ShaderKind::Compute,
+                entry,
+                "main",
+                Some(&opts),
+            )
+            .map_err(|e| {
+                let log = match &e {
+                    shaderc::Error::CompilationError(_, log) => log.clone(),
+                    other => other.to_string(),
+                };
+                let (file, line, message) = parse_glslang_error(&log, entry);
+                GpuError::Compile {
+                    file,
+                    line,
+                    message,
+                }
+            })?;
+        let spirv = artifact.as_binary().to_vec();
+        if let Some(p) = &cache_file {
+            // Best effort: a read-only cache must not fail the compile.
+            let _ = write_atomic(p, artifact.as_binary_u8());
+        }
+        Ok(Compiled {
+            spirv,
+            from_cache: false,
+            compile_ms: ms(start),
+        })
+    }
+
+    fn known(&self) -> String {
+        self.sources
+            .iter()
+            .map(|s| s.0)
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
+fn ms(start: Instant) -> f64 {
+    start.elapsed().as_secs_f64() * 1e3
+}
+
+#[cfg(test)]
+mod unit {
+    use super::*;
+
+    #[test]
+    fn parses_included_file_errors() {
+        let log = "helper.glsl:3: error: 'undefined_thing' : undeclared identifier\n\
+                   helper.glsl:3: error: '' : compilation terminated\n2 errors generated.\n";
+        let (f, l, m) = parse_glslang_error(log, "main.comp");
+        assert_eq!((f.as_str(), l), ("helper.glsl", 3));
+        assert!(
+            m.starts_with("'undefined_thing' : undeclared identifier"),
+            "{m}"
+        );
+        let (f, l, _) = parse_glslang_error("main.comp: error: linking failed", "main.comp");
+        assert_eq!((f.as_str(), l), ("main.comp", 0));
+        let (f, l, m) = parse_glslang_error("something odd", "main.comp");
+        assert_eq!(
+            (f.as_str(), l, m.as_str()),
+            ("main.comp", 0, "something odd")
+        );
+    }
+
+    #[test]
+    fn normalizes_paths_and_rejects_bad_spirv() {
+        assert_eq!(normalize("models/../common.glsl"), "common.glsl");
+        assert_eq!(normalize("/a/./b.glsl"), "a/b.glsl");
+        assert!(decode_spirv(&[1, 2, 3]).is_none());
+        assert!(decode_spirv(&[0u8; 20]).is_none());
+        let mut ok = SPIRV_MAGIC.to_le_bytes().to_vec();
+        ok.extend([0u8; 16]);
+        assert_eq!(decode_spirv(&ok).unwrap()[0], SPIRV_MAGIC);
+    }
+}

@@ -1,0 +1,337 @@
+//! Physical-device choice and logical-device creation: which device, which queue family,
+//! which optional features (f64, f16) get enabled, and what the device reports (DeviceInfo).
+//!
+//! Ownership: `DeviceInner` owns the `VkDevice` (and, through `InstanceOwner`, the instance)
+//! and is shared through an `Arc` by the context and every object created from it (buffers,
+//! pipelines). Whatever the user drops first, the device is destroyed last.
+
+use super::error::{GpuError, VkCall};
+use super::instance::{driver_env, InstanceOwner};
+use ash::vk;
+use std::ffi::CString;
+
+/// What the selected device is and can do; plain data, cheap to clone and print.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DeviceInfo {
+    pub name: String,
+    /// "cpu", "discrete", "integrated", "virtual" or "other".
+    pub device_type: String,
+    /// driverName and driverInfo (VkPhysicalDeviceDriverProperties), "unknown" before 1.2.
+    pub driver: String,
+    pub api_version: String,
+    pub vendor_id: u32,
+    pub device_id: u32,
+    /// shaderFloat64, enabled on the device when true.
+    pub supports_f64: bool,
+    /// shaderFloat16 (arithmetic), enabled on the device when true.
+    pub supports_f16: bool,
+    /// storageBuffer16BitAccess (float16_t in SSBOs), enabled on the device when true.
+    pub supports_f16_storage: bool,
+    pub max_storage_buffer_range: u64,
+    pub min_storage_buffer_offset_alignment: u64,
+    pub max_memory_allocation_size: u64,
+    /// Granularity of flushes of non-coherent memory.
+    pub non_coherent_atom_size: u64,
+    pub max_push_constants_size: u32,
+    pub max_storage_buffers_per_stage: u32,
+    pub max_compute_workgroup_count: [u32; 3],
+    pub max_compute_workgroup_size: [u32; 3],
+    pub max_compute_workgroup_invocations: u32,
+    pub subgroup_size: u32,
+    /// Nanoseconds per timestamp tick.
+    pub timestamp_period: f32,
+    pub timestamps_supported: bool,
+    pub timestamp_valid_bits: u32,
+    pub is_cpu: bool,
+    pub queue_family: u32,
+}
+
+/// The device and what buffers and pipelines need to know about it. Shared by `Arc`.
+pub(crate) struct DeviceInner {
+    pub(crate) device: ash::Device,
+    pub(crate) memory_properties: vk::PhysicalDeviceMemoryProperties,
+    pub(crate) non_coherent_atom_size: u64,
+    pub(crate) max_memory_allocation_size: u64,
+    /// Present when VK_EXT_debug_utils is on: names objects for validation messages.
+    pub(crate) debug_utils: Option<ash::ext::debug_utils::Device>,
+    // Declared last: dropped after DeviceInner::drop has destroyed the device.
+    pub(crate) _instance: InstanceOwner,
+}
+
+impl DeviceInner {
+    /// Attach a human label to an object so validation messages name it.
+    pub(crate) fn set_name<H: vk::Handle>(&self, handle: H, label: &str) {
+        if let (Some(du), Ok(name)) = (&self.debug_utils, CString::new(label)) {
+            let info = vk::DebugUtilsObjectNameInfoEXT::default()
+                .object_handle(handle)
+                .object_name(&name);
+            // SAFETY: handle belongs to this device; naming failure is harmless.
+            let _ = unsafe { du.set_debug_utils_object_name(&info) };
+        }
+    }
+}
+
+impl Drop for DeviceInner {
+    fn drop(&mut self) {
+        // SAFETY: every child object holds an Arc to us, so all of them are gone by now.
+        unsafe {
+            let _ = self.device.device_wait_idle();
+            self.device.destroy_device(None);
+        }
+    }
+}
+
+fn c_chars(raw: &[std::ffi::c_char]) -> String {
+    // Vulkan's fixed-size name arrays: bytes up to the first NUL.
+    let bytes: Vec<u8> = raw
+        .iter()
+        .take_while(|&&c| c != 0)
+        .map(|&c| c as u8)
+        .collect();
+    String::from_utf8_lossy(&bytes).into_owned()
+}
+
+fn type_name(t: vk::PhysicalDeviceType) -> &'static str {
+    match t {
+        vk::PhysicalDeviceType::CPU => "cpu",
+        vk::PhysicalDeviceType::DISCRETE_GPU => "discrete",
+        vk::PhysicalDeviceType::INTEGRATED_GPU => "integrated",
+        vk::PhysicalDeviceType::VIRTUAL_GPU => "virtual",
+        _ => "other",
+    }
+}
+
+/// Default preference: lavapipe (CPU) first because the lab's reference numbers are measured
+/// there, then real GPUs.
+fn type_rank(t: vk::PhysicalDeviceType) -> u32 {
+    match t {
+        vk::PhysicalDeviceType::CPU => 0,
+        vk::PhysicalDeviceType::DISCRETE_GPU => 1,
+        vk::PhysicalDeviceType::INTEGRATED_GPU => 2,
+        vk::PhysicalDeviceType::VIRTUAL_GPU => 3,
+        _ => 4,
+    }
+}
+
+pub(crate) fn version_string(v: u32) -> String {
+    format!(
+        "{}.{}.{}",
+        vk::api_version_major(v),
+        vk::api_version_minor(v),
+        vk::api_version_patch(v)
+    )
+}
+
+pub(crate) struct Candidate {
+    pub(crate) handle: vk::PhysicalDevice,
+    pub(crate) props: vk::PhysicalDeviceProperties,
+    pub(crate) name: String,
+    pub(crate) compute_family: Option<u32>,
+}
+
+/// Enumerate, pick (see `select_device`) and check the device; returns it with the compute
+/// queue family to use.
+pub(crate) fn choose_device(
+    instance: &ash::Instance,
+    wanted: Option<&str>,
+) -> Result<(Candidate, u32), GpuError> {
+    // SAFETY: valid instance.
+    let physical =
+        unsafe { instance.enumerate_physical_devices() }.map_err(|e| GpuError::NoDriver {
+            detail: format!(
+                "vkEnumeratePhysicalDevices failed: {e:?} ({})",
+                driver_env()
+            ),
+        })?;
+    if physical.is_empty() {
+        return Err(GpuError::NoDriver {
+            detail: format!(
+                "the Vulkan loader reports no physical devices ({})",
+                driver_env()
+            ),
+        });
+    }
+    let mut candidates: Vec<Candidate> = physical
+        .iter()
+        .map(|&handle| {
+            // SAFETY: handle from enumerate_physical_devices.
+            let props = unsafe { instance.get_physical_device_properties(handle) };
+            let families = unsafe { instance.get_physical_device_queue_family_properties(handle) };
+            // Prefer a compute family with timestamps (they give the GPU-side timing).
+            let compute = |need_ts: bool| {
+                families.iter().position(|f| {
+                    f.queue_flags.contains(vk::QueueFlags::COMPUTE)
+                        && (!need_ts || f.timestamp_valid_bits > 0)
+                })
+            };
+            let compute_family = compute(true).or_else(|| compute(false)).map(|i| i as u32);
+            Candidate {
+                handle,
+                props,
+                name: c_chars(&props.device_name),
+                compute_family,
+            }
+        })
+        .collect();
+    let chosen = select_device(&candidates, wanted)?;
+    let cand = candidates.swap_remove(chosen);
+    let family = cand
+        .compute_family
+        .ok_or_else(|| GpuError::MissingFeature {
+            feature: "a compute-capable queue family".into(),
+            device: cand.name.clone(),
+        })?;
+    if cand.props.api_version < vk::API_VERSION_1_1 {
+        return Err(GpuError::MissingFeature {
+            feature: format!(
+                "Vulkan 1.1 (device offers {})",
+                version_string(cand.props.api_version)
+            ),
+            device: cand.name.clone(),
+        });
+    }
+    Ok((cand, family))
+}
+
+fn select_device(cands: &[Candidate], wanted: Option<&str>) -> Result<usize, GpuError> {
+    let Some(wanted) = wanted else {
+        // Stable sort: among equal types the loader's order decides; devices without a compute
+        // queue come last.
+        let mut order: Vec<usize> = (0..cands.len()).collect();
+        order.sort_by_key(|&i| {
+            (
+                cands[i].compute_family.is_none(),
+                type_rank(cands[i].props.device_type),
+            )
+        });
+        return Ok(order[0]);
+    };
+    let found = match wanted.trim().parse::<usize>() {
+        Ok(i) if i < cands.len() => Some(i),
+        Ok(_) => None,
+        Err(_) => {
+            let w = wanted.to_lowercase();
+            cands
+                .iter()
+                .position(|c| c.name.to_lowercase().contains(&w))
+        }
+    };
+    found.ok_or_else(|| GpuError::NoSuchDevice {
+        wanted: wanted.to_string(),
+        available: cands
+            .iter()
+            .enumerate()
+            .map(|(i, c)| format!("{i}: {} ({})", c.name, type_name(c.props.device_type)))
+            .collect(),
+    })
+}
+
+/// The logical device with the features named in `DeviceInfo` enabled, its description and
+/// its memory types. `instance_api`: the version the instance was created with (a device's
+/// usable version is the lower of the two).
+pub(crate) fn create_device(
+    instance: &ash::Instance,
+    instance_api: u32,
+    cand: &Candidate,
+    family: u32,
+) -> Result<(ash::Device, DeviceInfo, vk::PhysicalDeviceMemoryProperties), GpuError> {
+    let pd = cand.handle;
+    let api = cand.props.api_version;
+    // 1.2 structures (driver properties, shaderFloat16) only where both sides have 1.2.
+    let is_12 = api.min(instance_api) >= vk::API_VERSION_1_2;
+
+    let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
+    let mut maint3 = vk::PhysicalDeviceMaintenance3Properties::default();
+    let mut driver = vk::PhysicalDeviceDriverProperties::default();
+    {
+        let mut p2 = vk::PhysicalDeviceProperties2::default()
+            .push_next(&mut subgroup)
+            .push_next(&mut maint3);
+        if is_12 {
+            p2 = p2.push_next(&mut driver);
+        }
+        // SAFETY: the chain only holds structs of the device's API version.
+        unsafe { instance.get_physical_device_properties2(pd, &mut p2) };
+    }
+    let mut storage16 = vk::PhysicalDevice16BitStorageFeatures::default();
+    let mut f16i8 = vk::PhysicalDeviceShaderFloat16Int8Features::default();
+    let core = {
+        let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut storage16);
+        if is_12 {
+            f2 = f2.push_next(&mut f16i8);
+        }
+        unsafe { instance.get_physical_device_features2(pd, &mut f2) };
+        f2.features
+    };
+    let supports_f64 = core.shader_float64 == vk::TRUE;
+    let supports_f16 = is_12 && f16i8.shader_float16 == vk::TRUE;
+    let supports_f16_storage = storage16.storage_buffer16_bit_access == vk::TRUE;
+
+    // Enable exactly what is supported of what the shaders may use.
+    let enabled_core = vk::PhysicalDeviceFeatures::default()
+        .shader_float64(supports_f64)
+        .shader_int64(core.shader_int64 == vk::TRUE)
+        .shader_int16(core.shader_int16 == vk::TRUE);
+    let mut en_storage16 = vk::PhysicalDevice16BitStorageFeatures::default()
+        .storage_buffer16_bit_access(supports_f16_storage);
+    let mut en_f16 =
+        vk::PhysicalDeviceShaderFloat16Int8Features::default().shader_float16(supports_f16);
+    let priorities = [1.0f32];
+    let queues = [vk::DeviceQueueCreateInfo::default()
+        .queue_family_index(family)
+        .queue_priorities(&priorities)];
+    let mut dci = vk::DeviceCreateInfo::default()
+        .queue_create_infos(&queues)
+        .enabled_features(&enabled_core)
+        .push_next(&mut en_storage16);
+    if is_12 {
+        dci = dci.push_next(&mut en_f16);
+    }
+    // SAFETY: features enabled are a subset of those reported.
+    let device = unsafe { instance.create_device(pd, &dci, None) }.vk("vkCreateDevice")?;
+
+    let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
+    let ts_bits = families[family as usize].timestamp_valid_bits;
+    let limits = &cand.props.limits;
+    let driver_text = if is_12 {
+        let name = driver
+            .driver_name_as_c_str()
+            .map(|c| c.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let infos = driver
+            .driver_info_as_c_str()
+            .map(|c| c.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        format!("{name} {infos}").trim().to_string()
+    } else {
+        "unknown".into()
+    };
+    let info = DeviceInfo {
+        name: cand.name.clone(),
+        device_type: type_name(cand.props.device_type).into(),
+        driver: driver_text,
+        api_version: version_string(api),
+        vendor_id: cand.props.vendor_id,
+        device_id: cand.props.device_id,
+        supports_f64,
+        supports_f16,
+        supports_f16_storage,
+        max_storage_buffer_range: limits.max_storage_buffer_range as u64,
+        min_storage_buffer_offset_alignment: limits.min_storage_buffer_offset_alignment.max(1),
+        max_memory_allocation_size: maint3.max_memory_allocation_size,
+        non_coherent_atom_size: limits.non_coherent_atom_size.max(1),
+        max_push_constants_size: limits.max_push_constants_size,
+        max_storage_buffers_per_stage: limits.max_per_stage_descriptor_storage_buffers,
+        max_compute_workgroup_count: limits.max_compute_work_group_count,
+        max_compute_workgroup_size: limits.max_compute_work_group_size,
+        max_compute_workgroup_invocations: limits.max_compute_work_group_invocations,
+        subgroup_size: subgroup.subgroup_size,
+        timestamp_period: limits.timestamp_period,
+        timestamps_supported: ts_bits > 0,
+        timestamp_valid_bits: ts_bits,
+        is_cpu: cand.props.device_type == vk::PhysicalDeviceType::CPU,
+        queue_family: family,
+    };
+    let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
+    Ok((device, info, mem))
+}

@@ -1,0 +1,426 @@
+//! Record, submit and time a batch of dispatches of one pipeline.
+//!
+//! One command buffer per call: timestamps around all dispatches, a compute->compute barrier
+//! only where a later dispatch touches a range an earlier one may have written (independent
+//! chunks of an image run back to back), one compute->host barrier at the end. Everything the
+//! GPU uses is checked first, so misuse becomes an error instead of undefined behaviour.
+
+use super::context::GpuContext;
+use super::device::DeviceInner;
+use super::error::{usage, GpuError, VkCall};
+use super::memory::Buffer;
+use super::pipeline::ComputePipeline;
+use ash::vk;
+use std::time::Instant;
+
+/// A bound window of a buffer. `offset` must be a multiple of
+/// `DeviceInfo::min_storage_buffer_offset_alignment`, `range` at most
+/// `max_storage_buffer_range`.
+#[derive(Debug, Clone, Copy)]
+pub struct BufferRange<'a> {
+    pub buffer: &'a Buffer,
+    pub offset: u64,
+    pub range: u64,
+    /// The shader only reads this binding: no barrier is needed between dispatches that only
+    /// read the same range (e.g. a shared parameter buffer bound by every chunk).
+    pub read_only: bool,
+}
+
+impl<'a> BufferRange<'a> {
+    pub fn new(buffer: &'a Buffer, offset: u64, range: u64) -> Self {
+        BufferRange {
+            buffer,
+            offset,
+            range,
+            read_only: false,
+        }
+    }
+    /// The whole buffer.
+    pub fn whole(buffer: &'a Buffer) -> Self {
+        Self::new(buffer, 0, buffer.size())
+    }
+    pub fn read_only(self) -> Self {
+        BufferRange {
+            read_only: true,
+            ..self
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+pub struct Dispatch<'a> {
+    /// bindings[i] goes to `layout(binding = i)`; exactly `pipeline.n_storage_buffers()`.
+    pub bindings: Vec<BufferRange<'a>>,
+    /// Exactly `pipeline.push_constant_bytes()` bytes (use bytemuck::bytes_of).
+    pub push: Vec<u8>,
+    pub groups: [u32; 3],
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DispatchTiming {
+    /// GPU time between the first and last timestamp, when the queue supports timestamps.
+    pub gpu_ns: Option<f64>,
+    /// CPU wall time from vkQueueSubmit until the fence signalled.
+    pub submit_wait_ns: f64,
+    /// compute->compute barriers inserted between dispatches (0 for independent chunks).
+    pub barriers: u32,
+}
+
+fn check(
+    ctx: &GpuContext,
+    pipeline: &ComputePipeline,
+    dispatches: &[Dispatch],
+) -> Result<(), GpuError> {
+    let info = ctx.info();
+    if !std::sync::Arc::ptr_eq(&pipeline.shared, &ctx.shared) {
+        return Err(usage("the pipeline belongs to another GpuContext"));
+    }
+    for (d, disp) in dispatches.iter().enumerate() {
+        if disp.bindings.len() != pipeline.n_storage_buffers() as usize {
+            return Err(usage(format!(
+                "dispatch {d} binds {} buffers but the pipeline has {} storage-buffer bindings",
+                disp.bindings.len(),
+                pipeline.n_storage_buffers()
+            )));
+        }
+        if disp.push.len() != pipeline.push_constant_bytes() as usize {
+            return Err(usage(format!(
+                "dispatch {d} pushes {} bytes of constants but the pipeline declares {}",
+                disp.push.len(),
+                pipeline.push_constant_bytes()
+            )));
+        }
+        for (axis, (&g, &max)) in disp
+            .groups
+            .iter()
+            .zip(&info.max_compute_workgroup_count)
+            .enumerate()
+        {
+            if g > max {
+                return Err(GpuError::TooLarge {
+                    what: format!("dispatch {d} workgroup count on axis {axis}"),
+                    size: g as u64,
+                    limit: max as u64,
+                });
+            }
+        }
+        for (b, r) in disp.bindings.iter().enumerate() {
+            let name = r.buffer.label();
+            if !r.buffer.same_device(&ctx.shared) {
+                return Err(usage(format!(
+                    "dispatch {d} binding {b}: buffer '{name}' belongs to another GpuContext"
+                )));
+            }
+            if !r
+                .offset
+                .is_multiple_of(info.min_storage_buffer_offset_alignment)
+            {
+                return Err(usage(format!(
+                    "dispatch {d} binding {b}: offset {} into '{name}' is not a multiple of \
+                     minStorageBufferOffsetAlignment = {}",
+                    r.offset, info.min_storage_buffer_offset_alignment
+                )));
+            }
+            if r.range == 0
+                || r.offset
+                    .checked_add(r.range)
+                    .is_none_or(|end| end > r.buffer.size())
+            {
+                return Err(usage(format!(
+                    "dispatch {d} binding {b}: range [{}, +{}) is empty or outside '{name}' ({} bytes)",
+                    r.offset,
+                    r.range,
+                    r.buffer.size()
+                )));
+            }
+            if r.range > info.max_storage_buffer_range {
+                return Err(GpuError::TooLarge {
+                    what: format!("dispatch {d} binding {b} range of '{name}'"),
+                    size: r.range,
+                    limit: info.max_storage_buffer_range,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Resources of one `run`; destroyed on every path, after the GPU is done with them.
+struct Scratch<'a> {
+    shared: &'a DeviceInner,
+    pool: vk::CommandPool,
+    cmd: vk::CommandBuffer,
+    descriptor_pool: vk::DescriptorPool,
+    query_pool: vk::QueryPool,
+    fence: vk::Fence,
+    /// Submitted but not known finished: wait for idle before destroying.
+    in_flight: bool,
+}
+
+impl Drop for Scratch<'_> {
+    fn drop(&mut self) {
+        let dev = &self.shared.device;
+        // SAFETY: after the wait nothing here is in use; null handles are ignored.
+        unsafe {
+            if self.in_flight {
+                let _ = dev.device_wait_idle();
+            }
+            if self.cmd != vk::CommandBuffer::null() {
+                dev.free_command_buffers(self.pool, &[self.cmd]);
+            }
+            dev.destroy_descriptor_pool(self.descriptor_pool, None);
+            dev.destroy_query_pool(self.query_pool, None);
+            dev.destroy_fence(self.fence, None);
+        }
+    }
+}
+
+/// Whether dispatch `next` must wait for the dispatches recorded since the last barrier:
+/// true when a range overlaps one of theirs and either side may write it.
+fn needs_barrier(pending: &[(vk::Buffer, u64, u64, bool)], next: &[BufferRange]) -> bool {
+    next.iter().any(|r| {
+        pending.iter().any(|&(buf, start, end, wrote)| {
+            buf == r.buffer.handle()
+                && r.offset < end
+                && start < r.offset + r.range
+                && (wrote || !r.read_only)
+        })
+    })
+}
+
+/// Nanoseconds between two raw timestamps with `valid_bits` significant bits; the wrapping
+/// difference within those bits stays right if the counter wrapped in between.
+fn timestamp_ns(start: u64, end: u64, valid_bits: u32, period_ns: f32) -> f64 {
+    let mask = if valid_bits >= 64 {
+        u64::MAX
+    } else {
+        (1u64 << valid_bits) - 1
+    };
+    (end.wrapping_sub(start) & mask) as f64 * period_ns as f64
+}
+
+/// Runs `dispatches` in order in one submission and waits for them.
+pub fn run(
+    ctx: &GpuContext,
+    pipeline: &ComputePipeline,
+    dispatches: &[Dispatch],
+) -> Result<DispatchTiming, GpuError> {
+    check(ctx, pipeline, dispatches)?;
+    if dispatches.is_empty() {
+        return Ok(DispatchTiming {
+            gpu_ns: None,
+            submit_wait_ns: 0.0,
+            barriers: 0,
+        });
+    }
+    let info = ctx.info();
+    let shared = &*ctx.shared;
+    let dev = &shared.device;
+    // The pool and the queue need external synchronisation: hold the lock for the whole run.
+    let sub = ctx.submission.lock().unwrap_or_else(|p| p.into_inner());
+    let mut s = Scratch {
+        shared,
+        pool: sub.command_pool,
+        cmd: vk::CommandBuffer::null(),
+        descriptor_pool: vk::DescriptorPool::null(),
+        query_pool: vk::QueryPool::null(),
+        fence: vk::Fence::null(),
+        in_flight: false,
+    };
+    let n_buffers: u32 = dispatches.iter().map(|d| d.bindings.len() as u32).sum();
+
+    // SAFETY (whole block): handles come from this device; lifetimes are managed by Scratch,
+    // and all buffers and the pipeline are borrowed until this function returns.
+    unsafe {
+        let sets: Vec<vk::DescriptorSet> = if n_buffers > 0 {
+            let sizes = [vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::STORAGE_BUFFER,
+                descriptor_count: n_buffers,
+            }];
+            let dp = vk::DescriptorPoolCreateInfo::default()
+                .max_sets(dispatches.len() as u32)
+                .pool_sizes(&sizes);
+            s.descriptor_pool = dev
+                .create_descriptor_pool(&dp, None)
+                .vk("vkCreateDescriptorPool")?;
+            let layouts = vec![pipeline.set_layout; dispatches.len()];
+            let alloc = vk::DescriptorSetAllocateInfo::default()
+                .descriptor_pool(s.descriptor_pool)
+                .set_layouts(&layouts);
+            let sets = dev
+                .allocate_descriptor_sets(&alloc)
+                .vk("vkAllocateDescriptorSets")?;
+            let infos: Vec<Vec<vk::DescriptorBufferInfo>> = dispatches
+                .iter()
+                .map(|d| {
+                    d.bindings
+                        .iter()
+                        .map(|r| vk::DescriptorBufferInfo {
+                            buffer: r.buffer.handle(),
+                            offset: r.offset,
+                            range: r.range,
+                        })
+                        .collect()
+                })
+                .collect();
+            let writes: Vec<vk::WriteDescriptorSet> = sets
+                .iter()
+                .zip(&infos)
+                .flat_map(|(&set, infos)| {
+                    infos.iter().enumerate().map(move |(b, bi)| {
+                        vk::WriteDescriptorSet::default()
+                            .dst_set(set)
+                            .dst_binding(b as u32)
+                            .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                            .buffer_info(std::slice::from_ref(bi))
+                    })
+                })
+                .collect();
+            dev.update_descriptor_sets(&writes, &[]);
+            sets
+        } else {
+            Vec::new()
+        };
+
+        if info.timestamps_supported {
+            let qp = vk::QueryPoolCreateInfo::default()
+                .query_type(vk::QueryType::TIMESTAMP)
+                .query_count(2);
+            s.query_pool = dev.create_query_pool(&qp, None).vk("vkCreateQueryPool")?;
+        }
+        let alloc = vk::CommandBufferAllocateInfo::default()
+            .command_pool(s.pool)
+            .level(vk::CommandBufferLevel::PRIMARY)
+            .command_buffer_count(1);
+        s.cmd = dev
+            .allocate_command_buffers(&alloc)
+            .vk("vkAllocateCommandBuffers")?[0];
+        let cmd = s.cmd;
+        let begin = vk::CommandBufferBeginInfo::default()
+            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        dev.begin_command_buffer(cmd, &begin)
+            .vk("vkBeginCommandBuffer")?;
+        if s.query_pool != vk::QueryPool::null() {
+            dev.cmd_reset_query_pool(cmd, s.query_pool, 0, 2);
+            dev.cmd_write_timestamp(cmd, vk::PipelineStageFlags::TOP_OF_PIPE, s.query_pool, 0);
+        }
+        dev.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.pipeline);
+        let mut pending: Vec<(vk::Buffer, u64, u64, bool)> = Vec::new();
+        let mut barriers = 0;
+        for (i, d) in dispatches.iter().enumerate() {
+            if needs_barrier(&pending, &d.bindings) {
+                let mb = vk::MemoryBarrier::default()
+                    .src_access_mask(vk::AccessFlags::SHADER_WRITE)
+                    .dst_access_mask(vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE);
+                dev.cmd_pipeline_barrier(
+                    cmd,
+                    vk::PipelineStageFlags::COMPUTE_SHADER,
+                    vk::PipelineStageFlags::COMPUTE_SHADER,
+                    vk::DependencyFlags::empty(),
+                    &[mb],
+                    &[],
+                    &[],
+                );
+                barriers += 1;
+                pending.clear();
+            }
+            pending.extend(d.bindings.iter().map(|r| {
+                (
+                    r.buffer.handle(),
+                    r.offset,
+                    r.offset + r.range,
+                    !r.read_only,
+                )
+            }));
+            if !sets.is_empty() {
+                dev.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::COMPUTE,
+                    pipeline.layout,
+                    0,
+                    &sets[i..=i],
+                    &[],
+                );
+            }
+            if !d.push.is_empty() {
+                dev.cmd_push_constants(
+                    cmd,
+                    pipeline.layout,
+                    vk::ShaderStageFlags::COMPUTE,
+                    0,
+                    &d.push,
+                );
+            }
+            if d.groups.iter().all(|&g| g > 0) {
+                dev.cmd_dispatch(cmd, d.groups[0], d.groups[1], d.groups[2]);
+            }
+        }
+        // Make shader writes visible to the host's reads of the mapped memory.
+        let to_host = vk::MemoryBarrier::default()
+            .src_access_mask(vk::AccessFlags::SHADER_WRITE)
+            .dst_access_mask(vk::AccessFlags::HOST_READ);
+        dev.cmd_pipeline_barrier(
+            cmd,
+            vk::PipelineStageFlags::COMPUTE_SHADER,
+            vk::PipelineStageFlags::HOST,
+            vk::DependencyFlags::empty(),
+            &[to_host],
+            &[],
+            &[],
+        );
+        if s.query_pool != vk::QueryPool::null() {
+            dev.cmd_write_timestamp(cmd, vk::PipelineStageFlags::BOTTOM_OF_PIPE, s.query_pool, 1);
+        }
+        dev.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
+
+        s.fence = dev
+            .create_fence(&vk::FenceCreateInfo::default(), None)
+            .vk("vkCreateFence")?;
+        let cmds = [cmd];
+        let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
+        let t0 = Instant::now();
+        dev.queue_submit(sub.queue, &submit, s.fence)
+            .vk("vkQueueSubmit")?;
+        s.in_flight = true;
+        dev.wait_for_fences(&[s.fence], true, u64::MAX)
+            .vk("vkWaitForFences")?;
+        let submit_wait_ns = t0.elapsed().as_secs_f64() * 1e9;
+        s.in_flight = false;
+
+        let gpu_ns = if s.query_pool != vk::QueryPool::null() {
+            let mut ts = [0u64; 2];
+            dev.get_query_pool_results(
+                s.query_pool,
+                0,
+                &mut ts,
+                vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
+            )
+            .vk("vkGetQueryPoolResults")?;
+            Some(timestamp_ns(
+                ts[0],
+                ts[1],
+                info.timestamp_valid_bits,
+                info.timestamp_period,
+            ))
+        } else {
+            None
+        };
+        Ok(DispatchTiming {
+            gpu_ns,
+            submit_wait_ns,
+            barriers,
+        })
+    }
+}
+
+#[cfg(test)]
+mod unit {
+    use super::timestamp_ns;
+
+    #[test]
+    fn timestamps_respect_valid_bits_and_period() {
+        let top = (1u64 << 36) - 1;
+        assert_eq!(timestamp_ns(top - 5, 10 | (7 << 40), 36, 1.0), 16.0);
+        assert_eq!(timestamp_ns(100, 250, 64, 2.5), 375.0);
+    }
+}

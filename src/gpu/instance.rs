@@ -1,0 +1,238 @@
+//! Loader and instance: driver pinning, the Vulkan environment lock, the validation layer and
+//! its debug messenger.
+
+use super::context::Validation;
+use super::device::version_string;
+use super::error::{GpuError, VkCall};
+use ash::vk;
+use std::ffi::{c_void, CStr};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, MutexGuard};
+
+/// Mesa's CPU driver; pinned by default so that instance creation does not probe other ICDs
+/// (Intel/Radeon ICDs on machines without those GPUs cost time and print noise).
+pub const LAVAPIPE_ICD: &str = "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
+pub const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
+/// Upper bound on stored validation messages, so a message storm cannot exhaust memory.
+const MAX_MESSAGES: usize = 10_000;
+
+/// Serialises everything that reads or writes the Vulkan loader's environment variables
+/// (VK_DRIVER_FILES is read by the C loader with getenv, which is not safe against a
+/// concurrent setenv). `GpuContext::new` takes it; code that changes such variables (tests)
+/// should hold it while doing so and call `GpuContext::new_with_env_lock`.
+pub fn vulkan_env_lock() -> MutexGuard<'static, ()> {
+    static LOCK: Mutex<()> = Mutex::new(());
+    LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Set when this process pinned lavapipe itself, so that an explicit `gpu` choice can undo it.
+static PINNED_BY_US: AtomicBool = AtomicBool::new(false);
+
+pub(crate) type Messages = Arc<Mutex<Vec<String>>>;
+
+/// Instance plus the debug messenger; destroyed after the device (see `DeviceInner`).
+pub(crate) struct InstanceOwner {
+    pub(crate) instance: ash::Instance,
+    /// The apiVersion the instance was created with.
+    pub(crate) api_version: u32,
+    pub(crate) debug: Option<(ash::ext::debug_utils::Instance, vk::DebugUtilsMessengerEXT)>,
+    /// Target of the messenger's user-data pointer; must outlive the messenger.
+    pub(crate) messages: Option<Box<Messages>>,
+    /// Keeps libvulkan loaded until the instance is gone.
+    _entry: ash::Entry,
+}
+
+impl Drop for InstanceOwner {
+    fn drop(&mut self) {
+        // SAFETY: the device (if any) was destroyed by DeviceInner::drop before this runs.
+        unsafe {
+            if let Some((loader, messenger)) = &self.debug {
+                loader.destroy_debug_utils_messenger(*messenger, None);
+            }
+            self.instance.destroy_instance(None);
+        }
+    }
+}
+
+unsafe extern "system" fn debug_callback(
+    severity: vk::DebugUtilsMessageSeverityFlagsEXT,
+    types: vk::DebugUtilsMessageTypeFlagsEXT,
+    data: *const vk::DebugUtilsMessengerCallbackDataEXT<'_>,
+    user: *mut c_void,
+) -> vk::Bool32 {
+    // Never unwind into C: a panic here would abort the process.
+    let _ = std::panic::catch_unwind(|| {
+        if data.is_null() || user.is_null() {
+            return;
+        }
+        // SAFETY: the layer passes valid data; `user` is the Box<Messages> in InstanceOwner.
+        let (text, id, messages) = unsafe {
+            let d = &*data;
+            let text = d
+                .message_as_c_str()
+                .map(|c| c.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let id = d
+                .message_id_name_as_c_str()
+                .map(|c| c.to_string_lossy().into_owned());
+            (text, id, &*(user as *const Messages))
+        };
+        let sev = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
+            "ERROR"
+        } else {
+            "WARNING"
+        };
+        let line = match id {
+            Some(id) => format!("[{sev} {types:?}] {id}: {text}"),
+            None => format!("[{sev} {types:?}] {text}"),
+        };
+        let mut m = messages.lock().unwrap_or_else(|p| p.into_inner());
+        if m.len() < MAX_MESSAGES {
+            m.push(line);
+        }
+    });
+    vk::FALSE
+}
+
+pub(crate) fn env_flag(name: &str) -> bool {
+    std::env::var(name)
+        .map(|v| matches!(v.trim(), "1" | "true" | "yes" | "on"))
+        .unwrap_or(false)
+}
+
+/// Describes the loader's driver configuration for NoDriver messages.
+pub(crate) fn driver_env() -> String {
+    let show = |k: &str| match std::env::var(k) {
+        Ok(v) => format!("{k}={v}"),
+        Err(_) => format!("{k} unset"),
+    };
+    format!("{}, {}", show("VK_DRIVER_FILES"), show("VK_ICD_FILENAMES"))
+}
+
+/// Pin lavapipe unless the user configured drivers or asked for a specific device.
+/// Called with the env lock held.
+pub(crate) fn pin_driver(gpu: Option<&str>) {
+    let configured = std::env::var_os("VK_DRIVER_FILES").is_some()
+        || std::env::var_os("VK_ICD_FILENAMES").is_some();
+    match gpu {
+        None if !configured && Path::new(LAVAPIPE_ICD).exists() => {
+            std::env::set_var("VK_DRIVER_FILES", LAVAPIPE_ICD);
+            PINNED_BY_US.store(true, Ordering::SeqCst);
+        }
+        Some(_) if PINNED_BY_US.load(Ordering::SeqCst) => {
+            // An explicit choice must see every driver, not the pin an earlier context set.
+            if std::env::var("VK_DRIVER_FILES").as_deref() == Ok(LAVAPIPE_ICD) {
+                std::env::remove_var("VK_DRIVER_FILES");
+            }
+            PINNED_BY_US.store(false, Ordering::SeqCst);
+        }
+        _ => {}
+    }
+}
+
+pub(crate) fn create_instance(
+    entry: ash::Entry,
+    validation: Validation,
+) -> Result<InstanceOwner, GpuError> {
+    // SAFETY: plain queries on a loaded entry.
+    let loader_version = unsafe { entry.try_enumerate_instance_version() }
+        .ok()
+        .flatten()
+        .unwrap_or(vk::API_VERSION_1_0);
+    if loader_version < vk::API_VERSION_1_1 {
+        return Err(GpuError::NoDriver {
+            detail: format!(
+                "the Vulkan loader only offers {}; 1.1 is needed",
+                version_string(loader_version)
+            ),
+        });
+    }
+    let api = loader_version.min(vk::API_VERSION_1_3);
+
+    let mut use_validation = false;
+    if validation != Validation::Off {
+        let layers = unsafe { entry.enumerate_instance_layer_properties() }.unwrap_or_default();
+        let has_layer = layers
+            .iter()
+            .any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER));
+        // debug_utils may come from the loader/ICD or from the layer itself.
+        let has_debug_utils = |layer: Option<&CStr>| {
+            unsafe { entry.enumerate_instance_extension_properties(layer) }
+                .unwrap_or_default()
+                .iter()
+                .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME))
+        };
+        use_validation =
+            has_layer && (has_debug_utils(None) || has_debug_utils(Some(VALIDATION_LAYER)));
+        if !use_validation && validation == Validation::Required {
+            return Err(GpuError::MissingFeature {
+                feature: "VK_LAYER_KHRONOS_validation with VK_EXT_debug_utils (install vulkan-validationlayers)".into(),
+                device: "this Vulkan installation".into(),
+            });
+        }
+    }
+
+    let app = vk::ApplicationInfo::default()
+        .application_name(c"shadelab")
+        .application_version(1)
+        .engine_name(c"shadelab")
+        .api_version(api);
+    let layers = [VALIDATION_LAYER.as_ptr()];
+    let exts = [ash::ext::debug_utils::NAME.as_ptr()];
+    let messages: Option<Box<Messages>> =
+        use_validation.then(|| Box::new(Arc::new(Mutex::new(Vec::new()))));
+    let user_data = messages.as_ref().map_or(std::ptr::null_mut(), |b| {
+        &**b as *const Messages as *mut c_void
+    });
+    let mut messenger_info = vk::DebugUtilsMessengerCreateInfoEXT::default()
+        .message_severity(
+            vk::DebugUtilsMessageSeverityFlagsEXT::WARNING
+                | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
+        )
+        .message_type(
+            vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
+                | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
+                | vk::DebugUtilsMessageTypeFlagsEXT::PERFORMANCE,
+        )
+        .pfn_user_callback(Some(debug_callback))
+        .user_data(user_data);
+    let mut create = vk::InstanceCreateInfo::default().application_info(&app);
+    if use_validation {
+        // Chained messenger: also catches messages from vkCreateInstance/vkDestroyInstance.
+        create = create
+            .enabled_layer_names(&layers)
+            .enabled_extension_names(&exts)
+            .push_next(&mut messenger_info);
+    }
+    // SAFETY: all pointers in `create` outlive the call.
+    let instance = unsafe { entry.create_instance(&create, None) }.map_err(|e| match e {
+        vk::Result::ERROR_INCOMPATIBLE_DRIVER | vk::Result::ERROR_INITIALIZATION_FAILED => {
+            GpuError::NoDriver {
+                detail: format!(
+                    "vkCreateInstance failed with {e:?}: no usable Vulkan driver ({})",
+                    driver_env()
+                ),
+            }
+        }
+        other => GpuError::Vulkan {
+            call: "vkCreateInstance",
+            result: other,
+        },
+    })?;
+    let mut owner = InstanceOwner {
+        instance,
+        api_version: api,
+        debug: None,
+        messages,
+        _entry: entry,
+    };
+    if use_validation {
+        let loader = ash::ext::debug_utils::Instance::new(&owner._entry, &owner.instance);
+        // SAFETY: valid instance with debug_utils enabled; user data outlives the messenger.
+        let messenger = unsafe { loader.create_debug_utils_messenger(&messenger_info, None) }
+            .vk("vkCreateDebugUtilsMessengerEXT")?;
+        owner.debug = Some((loader, messenger));
+    }
+    Ok(owner)
+}

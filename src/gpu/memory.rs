@@ -1,0 +1,262 @@
+//! Host-visible storage buffers, persistently mapped.
+//!
+//! Host-visible memory keeps the lab simple: the CPU writes the G-buffer straight into the
+//! memory the shader reads and reads results back without staging copies. On lavapipe all
+//! memory is host-visible anyway; on a discrete GPU this trades some bandwidth for simplicity.
+
+use super::context::GpuContext;
+use super::device::DeviceInner;
+use super::error::{usage, GpuError, VkCall};
+use ash::vk;
+use bytemuck::Pod;
+use std::sync::Arc;
+
+pub struct Buffer {
+    shared: Arc<DeviceInner>,
+    buffer: vk::Buffer,
+    memory: vk::DeviceMemory,
+    mapped: *mut u8,
+    size: u64,
+    /// Memory without HOST_COHERENT needs explicit flush (after CPU writes) and invalidate
+    /// (before CPU reads).
+    coherent: bool,
+    label: String,
+}
+
+// SAFETY: the mapping is plain memory owned by this Buffer; writes need `&mut self`, so Rust's
+// aliasing rules cover CPU-side access. GPU access only happens inside `dispatch::run`, which
+// borrows the buffer and blocks until the GPU is done.
+unsafe impl Send for Buffer {}
+unsafe impl Sync for Buffer {}
+
+impl std::fmt::Debug for Buffer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Buffer")
+            .field("label", &self.label)
+            .field("size", &self.size)
+            .finish()
+    }
+}
+
+/// Pick a host-visible type allowed by `type_bits`: coherent first (no flushes), then cached
+/// (fast CPU readback), then device-local (fast GPU access).
+fn choose_memory_type(props: &vk::PhysicalDeviceMemoryProperties, type_bits: u32) -> Option<u32> {
+    let f = vk::MemoryPropertyFlags::HOST_VISIBLE;
+    (0..props.memory_type_count)
+        .filter(|&i| type_bits & (1 << i) != 0)
+        .filter(|&i| props.memory_types[i as usize].property_flags.contains(f))
+        .max_by_key(|&i| {
+            let fl = props.memory_types[i as usize].property_flags;
+            (
+                fl.contains(vk::MemoryPropertyFlags::HOST_COHERENT),
+                fl.contains(vk::MemoryPropertyFlags::HOST_CACHED),
+                fl.contains(vk::MemoryPropertyFlags::DEVICE_LOCAL),
+                std::cmp::Reverse(i), // among equals, the first (Vulkan orders types by preference)
+            )
+        })
+}
+
+impl Buffer {
+    /// A storage buffer of `size_bytes` (> 0) in host-visible memory; its contents are
+    /// undefined until written. `label` names it in validation messages and errors.
+    pub fn new(ctx: &GpuContext, size_bytes: u64, label: &str) -> Result<Buffer, GpuError> {
+        if size_bytes == 0 {
+            return Err(usage(format!(
+                "buffer '{label}' has size 0 (Vulkan forbids empty buffers)"
+            )));
+        }
+        let shared = ctx.shared.clone();
+        if shared.max_memory_allocation_size > 0 && size_bytes > shared.max_memory_allocation_size {
+            return Err(GpuError::TooLarge {
+                what: format!("buffer '{label}'"),
+                size: size_bytes,
+                limit: shared.max_memory_allocation_size,
+            });
+        }
+        let dev = &shared.device;
+        let info = vk::BufferCreateInfo::default()
+            .size(size_bytes)
+            .usage(
+                vk::BufferUsageFlags::STORAGE_BUFFER
+                    | vk::BufferUsageFlags::TRANSFER_SRC
+                    | vk::BufferUsageFlags::TRANSFER_DST,
+            )
+            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        // SAFETY: valid device and create info. Each later failure destroys what exists.
+        let buffer = unsafe { dev.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
+        let req = unsafe { dev.get_buffer_memory_requirements(buffer) };
+        let Some(type_index) = choose_memory_type(&shared.memory_properties, req.memory_type_bits)
+        else {
+            unsafe { dev.destroy_buffer(buffer, None) };
+            return Err(GpuError::MissingFeature {
+                feature: "host-visible memory for storage buffers".into(),
+                device: ctx.info().name.clone(),
+            });
+        };
+        let alloc = vk::MemoryAllocateInfo::default()
+            .allocation_size(req.size)
+            .memory_type_index(type_index);
+        let memory = match unsafe { dev.allocate_memory(&alloc, None) } {
+            Ok(m) => m,
+            Err(e) => {
+                unsafe { dev.destroy_buffer(buffer, None) };
+                return Err(GpuError::Vulkan {
+                    call: "vkAllocateMemory",
+                    result: e,
+                });
+            }
+        };
+        let mapped = unsafe {
+            dev.bind_buffer_memory(buffer, memory, 0).and_then(|_| {
+                dev.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty())
+            })
+        };
+        let mapped = match mapped {
+            Ok(p) => p as *mut u8,
+            Err(e) => {
+                unsafe {
+                    dev.destroy_buffer(buffer, None);
+                    dev.free_memory(memory, None);
+                }
+                return Err(GpuError::Vulkan {
+                    call: "vkBindBufferMemory/vkMapMemory",
+                    result: e,
+                });
+            }
+        };
+        let coherent = shared.memory_properties.memory_types[type_index as usize]
+            .property_flags
+            .contains(vk::MemoryPropertyFlags::HOST_COHERENT);
+        shared.set_name(buffer, label);
+        shared.set_name(memory, label);
+        Ok(Buffer {
+            shared,
+            buffer,
+            memory,
+            mapped,
+            size: size_bytes,
+            coherent,
+            label: label.to_string(),
+        })
+    }
+
+    pub fn size(&self) -> u64 {
+        self.size
+    }
+    pub fn handle(&self) -> vk::Buffer {
+        self.buffer
+    }
+    pub fn label(&self) -> &str {
+        &self.label
+    }
+
+    pub(crate) fn same_device(&self, shared: &Arc<DeviceInner>) -> bool {
+        Arc::ptr_eq(&self.shared, shared)
+    }
+
+    fn check_range(&self, offset: u64, len: u64, op: &str) -> Result<(), GpuError> {
+        match offset.checked_add(len) {
+            Some(end) if end <= self.size => Ok(()),
+            _ => Err(usage(format!(
+                "{op} of {len} bytes at offset {offset} overruns buffer '{}' of {} bytes",
+                self.label, self.size
+            ))),
+        }
+    }
+
+    /// Flush or invalidate `[offset, offset+len)` rounded out to nonCoherentAtomSize.
+    fn sync_range(&self, offset: u64, len: u64, flush: bool) -> Result<(), GpuError> {
+        if self.coherent || len == 0 {
+            return Ok(());
+        }
+        let atom = self.shared.non_coherent_atom_size;
+        let start = offset / atom * atom;
+        let end = (offset + len).div_ceil(atom) * atom;
+        // Rounded up past the allocation end is not allowed: use WHOLE_SIZE there.
+        let size = if end >= self.size {
+            vk::WHOLE_SIZE
+        } else {
+            end - start
+        };
+        let range = vk::MappedMemoryRange::default()
+            .memory(self.memory)
+            .offset(start)
+            .size(size);
+        // SAFETY: memory is mapped for its whole size.
+        unsafe {
+            if flush {
+                self.shared
+                    .device
+                    .flush_mapped_memory_ranges(&[range])
+                    .vk("vkFlushMappedMemoryRanges")
+            } else {
+                self.shared
+                    .device
+                    .invalidate_mapped_memory_ranges(&[range])
+                    .vk("vkInvalidateMappedMemoryRanges")
+            }
+        }
+    }
+
+    pub fn write_bytes(&mut self, offset: u64, bytes: &[u8]) -> Result<(), GpuError> {
+        self.check_range(offset, bytes.len() as u64, "write")?;
+        // SAFETY: range checked; the mapping is valid for `size` bytes and not aliased (&mut).
+        unsafe {
+            std::ptr::copy_nonoverlapping(
+                bytes.as_ptr(),
+                self.mapped.add(offset as usize),
+                bytes.len(),
+            )
+        };
+        self.sync_range(offset, bytes.len() as u64, true)
+    }
+
+    /// Writes `data` at byte 0.
+    pub fn write<T: Pod>(&mut self, data: &[T]) -> Result<(), GpuError> {
+        self.write_bytes(0, bytemuck::cast_slice(data))
+    }
+
+    /// Writes `data` at byte `offset`.
+    pub fn write_at<T: Pod>(&mut self, offset: u64, data: &[T]) -> Result<(), GpuError> {
+        self.write_bytes(offset, bytemuck::cast_slice(data))
+    }
+
+    /// Copies `out.len()` elements starting at byte `offset` into `out`.
+    pub fn read_into<T: Pod>(&self, offset: u64, out: &mut [T]) -> Result<(), GpuError> {
+        let bytes: &mut [u8] = bytemuck::cast_slice_mut(out);
+        self.check_range(offset, bytes.len() as u64, "read")?;
+        self.sync_range(offset, bytes.len() as u64, false)?;
+        // SAFETY: range checked; the GPU is not running on this buffer (see Send/Sync note).
+        unsafe {
+            std::ptr::copy_nonoverlapping(
+                self.mapped.add(offset as usize),
+                bytes.as_mut_ptr(),
+                bytes.len(),
+            )
+        };
+        Ok(())
+    }
+
+    /// `count` elements from byte 0.
+    pub fn read<T: Pod>(&self, count: usize) -> Result<Vec<T>, GpuError> {
+        self.read_at(0, count)
+    }
+
+    /// `count` elements from byte `offset` (no alignment requirement: the data is copied).
+    pub fn read_at<T: Pod>(&self, offset: u64, count: usize) -> Result<Vec<T>, GpuError> {
+        let mut v = vec![T::zeroed(); count];
+        self.read_into(offset, &mut v)?;
+        Ok(v)
+    }
+}
+
+impl Drop for Buffer {
+    fn drop(&mut self) {
+        // SAFETY: dispatch::run waits for its fence before returning, so the GPU is done with
+        // this buffer; the device is alive because we hold an Arc to it.
+        unsafe {
+            self.shared.device.destroy_buffer(self.buffer, None);
+            self.shared.device.free_memory(self.memory, None); // implicitly unmaps
+        }
+    }
+}
