@@ -1,0 +1,113 @@
+//! Rasterizer properties in both conventions, and the G-buffer dumps.
+mod common;
+use common::*;
+use glam::DVec3;
+use shadelab::mesh::Mesh;
+use shadelab::raster::{rasterize, Frame};
+use shadelab::scene::{Convention, Scene};
+use std::path::Path;
+
+fn scene(convention: &str, objects: usize) -> Scene {
+    let mut text = format!(
+        "convention = \"{convention}\"\n[image]\nwidth = 97\nheight = 61\n[camera]\neye = [0.3, 0.8, 6.0]\ntarget = [0.0, 0.0, 0.0]\nup = [0.0, 1.0, 0.0]\nfocal_px = [80.0, 80.0]\n[materials.m]\nshading = \"lambert\"\nalbedo = 1.0\n"
+    );
+    for _ in 0..objects {
+        text.push_str("[[objects]]\nmesh = \"x.obj\"\nmaterial = \"m\"\n");
+    }
+    Scene::parse(&text, Path::new("test.toml")).unwrap()
+}
+
+fn tri(p: [DVec3; 3]) -> Mesh {
+    Mesh { positions: p.to_vec(), normals: vec![DVec3::Z; 3], triangles: vec![[0, 1, 2]] }
+}
+
+/// A tilted quad split along its diagonal.
+fn quad() -> [DVec3; 4] {
+    [DVec3::new(-2.0, -1.5, -1.0), DVec3::new(2.1, -1.2, 0.5), DVec3::new(1.9, 1.4, 1.2), DVec3::new(-1.8, 1.1, -0.7)]
+}
+
+#[test]
+fn exact_fill_rule_covers_shared_edges_exactly_once() {
+    let q = quad();
+    let (a, b) = (tri([q[0], q[1], q[2]]), tri([q[0], q[2], q[3]]));
+    let s1 = scene("exact", 1);
+    let ga = rasterize(&s1, std::slice::from_ref(&a));
+    let gb = rasterize(&s1, std::slice::from_ref(&b));
+    let both = rasterize(&scene("exact", 2), &[a, b]);
+    let mut shared_edge_pixels = 0;
+    for i in 0..both.texels.len() {
+        let (ca, cb) = (ga.texels[i].covered(), gb.texels[i].covered());
+        assert!(!(ca && cb), "pixel {i} covered by both triangles");
+        assert_eq!(ca || cb, both.texels[i].covered());
+        shared_edge_pixels += (ca || cb) as usize;
+    }
+    assert!(shared_edge_pixels > 1000, "{shared_edge_pixels}");
+}
+
+#[test]
+fn exact_interpolation_is_perspective_correct() {
+    let q = quad();
+    let s = scene("exact", 2);
+    let g = rasterize(&s, &[tri([q[0], q[1], q[2]]), tri([q[0], q[2], q[3]])]);
+    let frame = Frame::new(&s.camera);
+    let mut n = 0;
+    for (i, t) in g.texels.iter().enumerate().filter(|(_, t)| t.covered()) {
+        // The interpolated world position must project back onto the pixel centre.
+        let pc = frame.to_camera(glam::Vec3::from(t.position).as_dvec3());
+        let sx = s.camera.principal[0] + s.camera.focal[0] * pc.x / -pc.z;
+        let sy = s.camera.principal[1] - s.camera.focal[1] * pc.y / -pc.z;
+        let (x, y) = ((i % 97) as f64 + 0.5, (i / 97) as f64 + 0.5);
+        assert!((sx - x).abs() < 1e-3 && (sy - y).abs() < 1e-3, "pixel ({x},{y}) -> ({sx},{sy})");
+        assert!((t.depth as f64 + pc.z).abs() < 1e-4 * t.depth as f64);
+        n += 1;
+    }
+    assert!(n > 1000);
+}
+
+#[test]
+fn seed_projection_mirrors_x_and_samples_integer_pixels() {
+    // A small triangle right of the eye (+x) lands left of the image centre in "seed".
+    let s = scene("seed", 1);
+    let m = tri([DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.6, 0.0, 0.0), DVec3::new(1.3, 0.5, 0.0)]);
+    let g = rasterize(&s, &[m.clone()]);
+    let xs: Vec<usize> = (0..g.texels.len()).filter(|&i| g.texels[i].covered()).map(|i| i % 97).collect();
+    assert!(!xs.is_empty() && xs.iter().all(|&x| x < 48), "{xs:?}");
+    let g = rasterize(&scene("exact", 1), &[m]);
+    assert!((0..g.texels.len()).filter(|&i| g.texels[i].covered()).all(|i| i % 97 > 48));
+}
+
+#[test]
+fn seed_normals_are_interpolated_raw_not_renormalized() {
+    let s = scene("seed", 1);
+    let mut m = tri([DVec3::new(-2.0, -1.5, 0.0), DVec3::new(2.0, -1.5, 0.0), DVec3::new(0.0, 1.5, 0.0)]);
+    m.normals = vec![DVec3::X, DVec3::Y, DVec3::Z];
+    let g = rasterize(&s, &[m]);
+    let short = g.texels.iter().filter(|t| t.covered()).filter(|t| glam::Vec3::from(t.normal).length() < 0.99).count();
+    assert!(short > 100, "interior normals of orthogonal corners are shorter than 1 ({short})");
+}
+
+#[test]
+fn gbuffer_dump_is_readable_exr_with_coverage_in_alpha() {
+    let Some(seed) = seed_dir() else { return };
+    let p = shadelab::pipeline::prepare(&seed.join("scenes/lambert-renderer.toml")).unwrap();
+    let dir = scratch_dir("gbuffer-dump");
+    p.gbuffer.write_dir(&dir).unwrap();
+    let pos = image::open(dir.join("position.exr")).unwrap().to_rgba32f();
+    let nrm = image::open(dir.join("normal.exr")).unwrap().to_rgb32f();
+    assert_eq!(pos.dimensions(), (500, 480));
+    let mut covered = 0;
+    for (i, t) in p.gbuffer.texels.iter().enumerate() {
+        let (x, y) = (i as u32 % 500, i as u32 / 500);
+        let a = pos.get_pixel(x, y).0;
+        assert_eq!(a[3], t.covered() as u32 as f32);
+        if t.covered() {
+            assert_eq!([a[0], a[1], a[2]], t.position);
+            assert_eq!(nrm.get_pixel(x, y).0, t.normal);
+            covered += 1;
+        }
+    }
+    assert_eq!(covered, p.gbuffer.covered_count());
+    for f in ["normal.png", "depth.png", "coverage.png", "depth.exr"] {
+        assert!(dir.join(f).is_file(), "{f}");
+    }
+}
