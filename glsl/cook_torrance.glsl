@@ -21,9 +21,9 @@ REAL fresnel(REAL vh, REAL r0) {
     return r0 + (REAL(1) - r0) * (b * b * b * b * b);
 }
 
-VEC3 cook_torrance(VEC3 albedo, REAL m, REAL r0, REAL denominator, VEC3 v, VEC3 l, VEC3 n) {
-    VEC3 h = VEC3(safe_normalize(GEOM_VEC3(l + v)));
-    REAL nh = dot(n, h), nv = dot(n, v), nl = dot(n, l), vh = dot(v, h);
+VEC3 cook_torrance(VEC3 albedo, REAL m, REAL r0, REAL denominator, Geometry g) {
+    VEC3 h = VEC3(safe_normalize(GEOM_VEC3(g.l + g.v)));
+    REAL nh = dot(g.n, h), nv = g.nv, nl = g.nl, vh = dot(g.v, h);
     REAL vn = abs(nv) >= REAL(CT_VN_MIN) ? nv : (nv < REAL(0) ? -REAL(CT_VN_MIN) : REAL(CT_VN_MIN));
     REAL s = fresnel(vh, r0) * beckmann(nh, m) * ct_geometry(nh, nv, nl, vh);
     return albedo * (s / (denominator * vn));

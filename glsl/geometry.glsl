@@ -4,22 +4,92 @@ struct Geometry {
     VEC3 l;   // to the light, normalized
     VEC3 v;   // to the eye, normalized
     REAL ln;  // <L,N> weight: raw normal in the seed convention, normalized in exact
+    REAL nl;  // <L,N> and <V,N> with the normalized normal, accurate near 0
+    REAL nv;
 };
+
+// The geometry of a direction triple (point evaluations): cosines from the vectors.
+Geometry directions_geometry(VEC3 v, VEC3 l, VEC3 n) {
+    Geometry g;
+    g.n = n;
+    g.l = l;
+    g.v = v;
+    g.nl = dot(l, n);
+    g.nv = dot(v, n);
+    g.ln = g.nl;
+    return g;
+}
+
+#if PRECISION_F32 || PRECISION_F16
+// <a - p, n> as if in twice the precision (error-free transformations, Ogita-Rump-Oishi):
+// near the terminator <L,N> is a small difference of O(1) products, and the plain f32 dot
+// of normalized vectors loses ~1e-7 absolute there, i.e. ~1e-7/<L,N> relative.
+float two_sum(float a, float b, out float e) {
+    precise float s = a + b;
+    precise float bb = s - a;
+    precise float err = (a - (s - bb)) + (b - bb);
+    e = err;
+    return s;
+}
+
+// Dekker's product with Veltkamp splitting, not fma: lavapipe lowers fma to mul + add.
+float two_prod(float a, float b, out float e) {
+    precise float ca = 4097.0 * a;
+    precise float ah = ca - (ca - a);
+    precise float al = a - ah;
+    precise float cb = 4097.0 * b;
+    precise float bh = cb - (cb - b);
+    precise float bl = b - bh;
+    precise float p = a * b;
+    precise float err = ((ah * bh - p) + ah * bl + al * bh) + al * bl;
+    e = err;
+    return p;
+}
+
+float dot_of_difference(vec3 a, vec3 p, vec3 n) {
+    precise float s = 0.0;
+    precise float c = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        float dl;
+        float dh = two_sum(a[k], -p[k], dl);  // a - p = dh + dl exactly
+        float qe;
+        float q = two_prod(dh, n[k], qe);  // dh * n = q + qe exactly
+        float se;
+        s = two_sum(s, q, se);
+        c += qe + se + dl * n[k];
+    }
+    return s + c;
+}
+#else
+double dot_of_difference(dvec3 a, dvec3 p, dvec3 n) {
+    return dot(a - p, n);
+}
+#endif
 
 Geometry make_geometry(GEOM_VEC3 p, GEOM_VEC3 raw_n, GEOM_VEC3 eye, GEOM_VEC3 light) {
     GEOM_VEC3 n = safe_normalize(raw_n);
-    GEOM_VEC3 l = safe_normalize(light - p);
-    GEOM_VEC3 v = safe_normalize(eye - p);
+    GEOM_VEC3 d = light - p;
+    GEOM_VEC3 e = eye - p;
+    GEOM_VEC3 l = safe_normalize(d);
+    GEOM_VEC3 v = safe_normalize(e);
+    // Cosines from the unnormalized vectors: <light - p, raw_n> / (|light - p| |raw_n|).
+    GEOM_REAL nlen = length(raw_n);
+    bool lit = n != GEOM_VEC3(0) && l != GEOM_VEC3(0);
+    GEOM_REAL dn = dot_of_difference(light, p, raw_n);
+    GEOM_REAL nl = lit ? dn / (length(d) * nlen) : GEOM_REAL(0);
+    GEOM_REAL nv = (n != GEOM_VEC3(0) && v != GEOM_VEC3(0)) ? dot_of_difference(eye, p, raw_n) / (length(e) * nlen) : GEOM_REAL(0);
 #if SEED
-    GEOM_VEC3 wn = raw_n;
+    // The seed convention weights with the raw normal.
+    GEOM_REAL ln = lit ? dn / length(d) : GEOM_REAL(0);
 #else
-    GEOM_VEC3 wn = n;
+    GEOM_REAL ln = nl;
 #endif
-    GEOM_REAL ln = (n == GEOM_VEC3(0)) ? GEOM_REAL(0) : dot(l, wn);
     Geometry g;
     g.n = VEC3(n);
     g.l = VEC3(l);
     g.v = VEC3(v);
     g.ln = REAL(ln);
+    g.nl = REAL(nl);
+    g.nv = REAL(nv);
     return g;
 }

@@ -1,27 +1,31 @@
 // Oren-Nayar (sheet task 5), twin of src/models/oren_nayar.rs:
 // A = 1 - 0.5 s2/(s2+0.33), B = 0.45 s2/(s2+0.09),
 // getRadiance = albedo * (A + B * max(0, cos(phi_i - phi_o)) * sin(alpha) * tan(beta)).
-// No angle is computed: sines from cosines, the cosine of a difference by the product formula.
-REAL sin_from_cos(REAL c) {
-    return sqrt(max(REAL(1) - c * c, REAL(0)));
-}
+// No angle is computed: sines are cross-product lengths, the cosine of a difference comes
+// from the product formula.
 
 // azimuth: 0 = the sheet's polar reading, 1 = Oren & Nayar's azimuth difference.
-VEC3 oren_nayar(VEC3 albedo, REAL s2, int azimuth, VEC3 v, VEC3 l, VEC3 n) {
+VEC3 oren_nayar(VEC3 albedo, REAL s2, int azimuth, Geometry g) {
     REAL a = REAL(1) - REAL(0.5) * s2 / (s2 + REAL(0.33));
     REAL b = REAL(0.45) * s2 / (s2 + REAL(0.09));
-    REAL ci = dot(l, n);
-    REAL co = max(dot(v, n), REAL(0));
-    REAL si = sin_from_cos(ci), so = sin_from_cos(co);
-    REAL cos_alpha = min(ci, co), cos_beta = max(ci, co);
-    REAL sin_alpha = sin_from_cos(cos_alpha);
-    REAL tan_beta = sin_from_cos(cos_beta) / (cos_beta + REAL(ON_TAN_EPS));
+    REAL ci = g.nl;
+    REAL co = max(g.nv, REAL(0));
+    // Sines as |a x n|: sqrt(1 - c^2) loses all accuracy as c -> 1 (V near N). A view
+    // below the horizon counts as grazing (co = 0, so = 1).
+    REAL si = length(cross(g.l, g.n));
+    REAL so = g.nv > REAL(0) ? length(cross(g.v, g.n)) : REAL(1);
+    // The larger angle has the smaller cosine.
+    bool i_larger = ci <= co;
+    REAL sin_alpha = i_larger ? si : so;
+    REAL cos_beta = i_larger ? co : ci;
+    REAL sin_beta = i_larger ? so : si;
+    REAL tan_beta = sin_beta / (cos_beta + REAL(ON_TAN_EPS));
     REAL cos_phi;
     if (azimuth == 0) {
         cos_phi = ci * co + si * so;
     } else {
-        VEC3 lp = l - dot(l, n) * n;
-        VEC3 vp = v - dot(v, n) * n;
+        VEC3 lp = g.l - ci * g.n;
+        VEC3 vp = g.v - g.nv * g.n;
         REAL ll = length(lp), lv = length(vp);
         cos_phi = (ll < REAL(ON_PROJ_MIN) || lv < REAL(ON_PROJ_MIN)) ? REAL(0) : dot(lp, vp) / (ll * lv);
     }

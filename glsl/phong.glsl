@@ -3,7 +3,7 @@
 // specular only where <L,N> > 0, x^0 = 1 (lavapipe's pow(0,0) is 0).
 VEC3 phong_radiance(VEC3 ambient, VEC3 diffuse, VEC3 specular, REAL shininess,
                     VEC3 light_color, VEC3 light_ambient, Geometry g) {
-    REAL ln = dot(g.l, g.n);
+    REAL ln = g.nl;
     VEC3 result = ambient * light_ambient;
     if (ln > REAL(0)) {
         VEC3 r = REAL(2) * ln * g.n - g.l;

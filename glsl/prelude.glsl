@@ -1,5 +1,6 @@
 // Types, bindings and parameter access shared by every generated shading entry point.
-// The entry defines PRECISION_F16, PRECISION_F32 or PRECISION_F64, SEED (0/1) and LIGHT_COUNT.
+// The entry defines PRECISION_F16, PRECISION_F32 or PRECISION_F64, SEED (0/1), LIGHT_COUNT
+// and EVAL_ENTRY (1 for point evaluations of one BRDF, 0 for shading a G-buffer).
 #if PRECISION_F64
 #define REAL double
 #define VEC3 dvec3
@@ -32,7 +33,12 @@ struct Texel {
     vec4 nm;
 };
 
+#if EVAL_ENTRY
+// (V, L, N) per sample, three vec4s (xyz used): the point evaluations of eval and stress.
+layout(std430, binding = 0) readonly buffer Samples { vec4 samples[]; };
+#else
 layout(std430, binding = 0) readonly buffer Texels { Texel texels[]; };
+#endif
 // eye (3), then per light position (3), color (3), ambient (3), then material parameters at
 // the offsets the generated code names.
 layout(std430, binding = 1) readonly buffer Params { PREAL prm[]; };

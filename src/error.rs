@@ -21,6 +21,8 @@ pub enum Error {
     },
     #[error("{}: {message}", path.display())]
     Image { path: PathBuf, message: String },
+    #[error(transparent)]
+    Gpu(#[from] crate::gpu::GpuError),
     #[error("{0}")]
     Invalid(String),
 }

@@ -2,8 +2,10 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use glam::DVec3;
+use shadelab::gpu::{ContextOptions, GpuShader, ShaderCompiler};
 use shadelab::output::Quantize;
 use shadelab::pipeline::prepare;
+use shadelab::shadergen::Precision;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -27,6 +29,11 @@ enum Command {
         scene: PathBuf,
         #[arg(long, value_enum, default_value = "gpu")]
         device: Device,
+        #[command(flatten)]
+        gpu: GpuArgs,
+        /// Working precision of the GPU shading (the CPU path is always f64).
+        #[arg(long, value_enum, default_value = "f32")]
+        precision: Precision,
         #[arg(short, long, default_value = "out.png")]
         output: PathBuf,
         #[arg(long)]
@@ -44,6 +51,23 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
+    /// Render on the GPU and on the CPU (f64) and print how far apart they are.
+    Diff {
+        scene: PathBuf,
+        #[command(flatten)]
+        gpu: GpuArgs,
+        #[arg(long, value_enum, default_value = "f32")]
+        precision: Precision,
+        /// Per-pixel relative error map (log scale, with a colour bar).
+        #[arg(long)]
+        heatmap: Option<PathBuf>,
+        /// Print one JSON object instead of the table.
+        #[arg(long)]
+        json: bool,
+        /// Exit with status 1 when the largest relative error exceeds this.
+        #[arg(long)]
+        tolerance: Option<f64>,
+    },
     /// Evaluate one BRDF ([brdf] table) at one direction triple: getRadiance, no cosine.
     Eval {
         brdf: PathBuf,
@@ -55,6 +79,11 @@ enum Command {
         n: DVec3,
         #[arg(long)]
         json: bool,
+        /// Only the CPU f64 column (no Vulkan device needed).
+        #[arg(long)]
+        cpu_only: bool,
+        #[command(flatten)]
+        gpu: GpuArgs,
     },
     /// Write the project's Utah teapot (Newell's Bezier patches, tessellated) as OBJ.
     Teapot {
@@ -63,6 +92,28 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
+}
+
+#[derive(clap::Args, Clone, Debug)]
+struct GpuArgs {
+    /// Vulkan device by index or name substring (default: lavapipe, pinned).
+    #[arg(long = "gpu", value_name = "NAME")]
+    name: Option<String>,
+    /// Enable the Khronos validation layer (also SHADELAB_VALIDATION=1).
+    #[arg(long)]
+    validate: bool,
+}
+
+impl GpuArgs {
+    fn open(&self) -> Result<GpuShader> {
+        let cache = ShaderCompiler::default_cache_dir();
+        let opts = ContextOptions {
+            gpu: self.name.clone(),
+            validation: if self.validate { shadelab::gpu::Validation::Required } else { shadelab::gpu::Validation::Off },
+            pipeline_cache: cache.as_ref().map(|d| d.join("pipeline-cache.bin")),
+        };
+        Ok(GpuShader::with_cache(&opts, cache)?)
+    }
 }
 
 fn parse_vec3(s: &str) -> Result<DVec3, String> {
@@ -84,6 +135,21 @@ fn parse_vec3(s: &str) -> Result<DVec3, String> {
     Ok(d)
 }
 
+fn print_metrics(title: &str, m: &shadelab::compare::Metrics) {
+    println!("{title}: {} covered pixels", m.pixels);
+    println!(
+        "{:<8} {:>11} {:>11} {:>11} {:>11} {:>11} {:>9} {:>5} {:>5}",
+        "channel", "max abs", "max rel", "rel>=1e-3", "rmse", "p99.9 abs", "max ulp", "nan", "inf"
+    );
+    for (name, c) in [("r", &m.r), ("g", &m.g), ("b", &m.b), ("all", &m.overall)] {
+        println!(
+            "{name:<8} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>11.3e} {:>9} {:>5} {:>5}",
+            c.max_abs, c.max_rel, c.max_rel_significant, c.rmse, c.p999_abs, c.max_ulp_f32, c.nan, c.inf
+        );
+    }
+    println!("8-bit: {} pixels differ, largest difference {} levels", m.mismatches_8bit, m.max_diff_8bit);
+}
+
 fn main() {
     let cli = Cli::parse();
     if let Err(e) = run(cli) {
@@ -94,13 +160,35 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Render { scene, device, output, exr, srgb, timings } => {
+        Command::Render { scene, device, gpu, precision, output, exr, srgb, timings } => {
             let t0 = Instant::now();
-            let prepared = prepare(&scene)?;
+            // Device start-up overlaps with loading and rasterizing the scene.
+            let (shader, prepared) = match device {
+                Device::Cpu => (None, prepare(&scene)?),
+                Device::Gpu => {
+                    let (s, p) = rayon::join(|| gpu.open(), || prepare(&scene));
+                    (Some(s?), p?)
+                }
+            };
             let t_raster = t0.elapsed();
-            let radiance = match device {
-                Device::Cpu => shadelab::cpu::render(&prepared.scene, &prepared.gbuffer),
-                Device::Gpu => bail!("the GPU path is not available in this build; use --device cpu"),
+            let mut gpu_report = String::new();
+            let radiance = match &shader {
+                None => shadelab::cpu::render(&prepared.scene, &prepared.gbuffer),
+                Some(s) => {
+                    let (r, t) = s.render(&prepared.scene, &prepared.gbuffer, precision)?;
+                    let _ = s.ctx.save_pipeline_cache();
+                    gpu_report = format!(
+                        " [{}: compile {:.1} ms{}, pipeline {:.1} ms, upload {:.1} ms, pass {} ms, readback {:.1} ms]",
+                        s.ctx.info().name,
+                        t.compile_ms,
+                        if t.spirv_from_cache { " (cached)" } else { "" },
+                        t.pipeline_ms,
+                        t.upload_ms,
+                        t.gpu_ms.map_or("?".into(), |g| format!("{g:.2}")),
+                        t.readback_ms
+                    );
+                    r
+                }
             };
             let t_shade = t0.elapsed();
             let q = Quantize::for_convention(prepared.scene.convention, srgb);
@@ -110,10 +198,12 @@ fn run(cli: Cli) -> Result<()> {
             }
             if timings {
                 eprintln!(
-                    "load+raster {:.1} ms, shade {:.1} ms, write {:.1} ms",
+                    "load+raster{} {:.1} ms, shade {:.1} ms{gpu_report}, write {:.1} ms, total {:.1} ms",
+                    if shader.is_some() { " (+device start)" } else { "" },
                     t_raster.as_secs_f64() * 1e3,
                     (t_shade - t_raster).as_secs_f64() * 1e3,
-                    (t0.elapsed() - t_shade).as_secs_f64() * 1e3
+                    (t0.elapsed() - t_shade).as_secs_f64() * 1e3,
+                    t0.elapsed().as_secs_f64() * 1e3
                 );
             }
         }
@@ -127,20 +217,56 @@ fn run(cli: Cli) -> Result<()> {
                 prepared.gbuffer.texels.len()
             );
         }
-        Command::Eval { brdf, l, v, n, json } => {
-            let b = shadelab::scene::load_brdf(&brdf)?;
-            let (l, v, n) = (l.normalize(), v.normalize(), n.normalize());
-            let r = shadelab::models::brdf_radiance(&b, v, l, n);
+        Command::Diff { scene, gpu, precision, heatmap, json, tolerance } => {
+            let (shader, prepared) = rayon::join(|| gpu.open(), || prepare(&scene));
+            let (shader, p) = (shader?, prepared?);
+            let (got, _) = shader.render(&p.scene, &p.gbuffer, precision)?;
+            let reference = shadelab::cpu::render(&p.scene, &p.gbuffer);
+            let q = Quantize::for_convention(p.scene.convention, false);
+            let m = shadelab::compare::compare(&got, &reference, &p.gbuffer, q);
+            if let Some(h) = &heatmap {
+                shadelab::compare::write_heatmap(h, &got, &reference, &p.gbuffer)?;
+            }
             if json {
                 let out = serde_json::json!({
-                    "l": l.to_array(), "v": v.to_array(), "n": n.to_array(),
-                    "cpu-f64": r.to_array(),
+                    "scene": scene, "device": shader.ctx.info().name, "precision": precision.name(),
+                    "metrics": m,
                 });
+                println!("{out}");
+            } else {
+                print_metrics(&format!("{} ({}) vs cpu-f64", precision.name(), shader.ctx.info().name), &m);
+            }
+            if let Some(tol) = tolerance {
+                if !(m.overall.max_rel <= tol) || m.overall.nan + m.overall.inf > 0 {
+                    bail!("largest relative error {:.3e} exceeds the tolerance {tol:e}", m.overall.max_rel);
+                }
+            }
+        }
+        Command::Eval { brdf, l, v, n, json, cpu_only, gpu } => {
+            let b = shadelab::scene::load_brdf(&brdf)?;
+            let (l, v, n) = (l.normalize(), v.normalize(), n.normalize());
+            let mut rows = vec![("cpu-f64".to_string(), shadelab::models::brdf_radiance(&b, v, l, n))];
+            if !cpu_only {
+                let shader = gpu.open()?;
+                for p in Precision::ALL {
+                    if shader.supports(p) {
+                        let r = shader.eval_brdf(&b, &[[v, l, n]], p)?;
+                        rows.push((format!("gpu-{}", p.name()), r[0]));
+                    }
+                }
+            }
+            if json {
+                let mut out = serde_json::json!({ "l": l.to_array(), "v": v.to_array(), "n": n.to_array() });
+                for (k, r) in &rows {
+                    out[k] = serde_json::json!(r.to_array());
+                }
                 println!("{out}");
             } else {
                 println!("L = {l:?}\nV = {v:?}\nN = {n:?}");
                 println!("{:<8} {:>24} {:>24} {:>24}", "path", "r", "g", "b");
-                println!("{:<8} {:>24.17e} {:>24.17e} {:>24.17e}", "cpu-f64", r.x, r.y, r.z);
+                for (k, r) in &rows {
+                    println!("{k:<8} {:>24.17e} {:>24.17e} {:>24.17e}", r.x, r.y, r.z);
+                }
             }
         }
         Command::Teapot { segments, output } => {

@@ -51,6 +51,7 @@ pub const GLSL_SOURCES: &[(&str, &str)] = &[
     ("cook_torrance.glsl", include_str!("../glsl/cook_torrance.glsl")),
     ("oren_nayar.glsl", include_str!("../glsl/oren_nayar.glsl")),
     ("main.glsl", include_str!("../glsl/main.glsl")),
+    ("eval_main.glsl", include_str!("../glsl/eval_main.glsl")),
 ];
 
 /// A generated entry point and the parameter block it reads.
@@ -89,14 +90,14 @@ impl Gen {
                 self.used.insert("cook_torrance.glsl");
                 let o = self.push3(p.albedo);
                 self.push(&[p.m, p.r0, p.denominator]);
-                format!("cook_torrance(P3({o}u), P({}u), P({}u), P({}u), g.v, g.l, g.n)", o + 3, o + 4, o + 5)
+                format!("cook_torrance(P3({o}u), P({}u), P({}u), P({}u), g)", o + 3, o + 4, o + 5)
             }
             Brdf::OrenNayar(p) => {
                 self.used.insert("oren_nayar.glsl");
                 let o = self.push3(p.albedo);
                 self.push(&[p.sigma2]);
                 let az = (p.phi == Phi::Azimuth) as i32;
-                format!("oren_nayar(P3({o}u), P({}u), {az}, g.v, g.l, g.n)", o + 3)
+                format!("oren_nayar(P3({o}u), P({}u), {az}, g)", o + 3)
             }
         }
     }
@@ -133,7 +134,37 @@ impl Gen {
     }
 }
 
-/// Generates the compute shader for `scene` at `precision`.
+/// Version, precision, convention, light count and guard defines, the common includes.
+fn header(precision: Precision, seed: bool, lights: usize, eval: bool) -> String {
+    let mut src = String::from("#version 450\n");
+    if precision == Precision::F16 {
+        src.push_str("#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n");
+    }
+    for p in Precision::ALL {
+        let _ = writeln!(src, "#define PRECISION_{} {}", p.name().to_uppercase(), (p == precision) as i32);
+    }
+    let _ = writeln!(src, "#define SEED {}", seed as i32);
+    let _ = writeln!(src, "#define LIGHT_COUNT {lights}");
+    let _ = writeln!(src, "#define EVAL_ENTRY {}", eval as i32);
+    for (k, v) in guards::glsl_defines() {
+        let _ = writeln!(src, "#define {k} {v}");
+    }
+    for f in ["prelude.glsl", "math.glsl", "guards.glsl", "geometry.glsl"] {
+        let _ = writeln!(src, "#include \"{f}\"");
+    }
+    src
+}
+
+/// Model files in a fixed order (dependencies first), only those used.
+fn includes(src: &mut String, used: &BTreeSet<&'static str>) {
+    for f in ["lambert.glsl", "phong.glsl", "reflectance.glsl", "lambert_brdf.glsl", "cook_torrance.glsl", "oren_nayar.glsl"] {
+        if used.contains(f) {
+            let _ = writeln!(src, "#include \"{f}\"");
+        }
+    }
+}
+
+/// Generates the compute shader that shades `scene`'s G-buffer at `precision`.
 pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
     let mut g = Gen {
         params: Vec::new(),
@@ -152,30 +183,8 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
         .map(|&m| (m, g.material(&scene.materials[m].shading)))
         .collect();
 
-    let mut src = String::new();
-    src.push_str("#version 450\n");
-    match precision {
-        Precision::F16 => src.push_str("#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n#define PRECISION_F16 1\n"),
-        Precision::F32 => src.push_str("#define PRECISION_F32 1\n"),
-        Precision::F64 => src.push_str("#define PRECISION_F64 1\n"),
-    }
-    for p in Precision::ALL.iter().filter(|&&p| p != precision) {
-        let _ = writeln!(src, "#define PRECISION_{} 0", p.name().to_uppercase());
-    }
-    let _ = writeln!(src, "#define SEED {}", (scene.convention == Convention::Seed) as i32);
-    let _ = writeln!(src, "#define LIGHT_COUNT {}", scene.lights.len());
-    for (k, v) in guards::glsl_defines() {
-        let _ = writeln!(src, "#define {k} {v}");
-    }
-    for f in ["prelude.glsl", "math.glsl", "guards.glsl", "geometry.glsl"] {
-        let _ = writeln!(src, "#include \"{f}\"");
-    }
-    // Model files in a fixed order (their dependencies first).
-    for f in ["lambert.glsl", "phong.glsl", "reflectance.glsl", "lambert_brdf.glsl", "cook_torrance.glsl", "oren_nayar.glsl"] {
-        if g.used.contains(f) {
-            let _ = writeln!(src, "#include \"{f}\"");
-        }
-    }
+    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false);
+    includes(&mut src, &g.used);
     src.push_str("\nVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
     src.push_str("    VEC3 acc = VEC3(0);\n    GEOM_VEC3 eye = eye_position();\n");
     src.push_str("    for (int i = 0; i < LIGHT_COUNT; ++i) {\n");
@@ -190,6 +199,26 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
         src.push_str("        default:\n            break;\n        }\n");
     }
     src.push_str("    }\n    return acc;\n}\n\n#include \"main.glsl\"\n");
+    ShaderPlan {
+        source: src,
+        params: g.params,
+        models: g.used.into_iter().collect(),
+    }
+}
+
+/// Generates the point-evaluation shader of one BRDF: getRadiance(V, L, N) per sample.
+pub fn generate_brdf_eval(brdf: &Brdf, precision: Precision) -> ShaderPlan {
+    let mut g = Gen {
+        params: Vec::new(),
+        used: BTreeSet::new(),
+    };
+    let term = g.brdf_term(brdf);
+    let mut src = header(precision, false, 0, true);
+    includes(&mut src, &g.used);
+    let _ = write!(
+        src,
+        "\nVEC3 eval_brdf(Geometry g) {{\n    return {term};\n}}\n\n#include \"eval_main.glsl\"\n"
+    );
     ShaderPlan {
         source: src,
         params: g.params,

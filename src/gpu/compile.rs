@@ -151,7 +151,7 @@ impl ShaderCompiler {
     }
 
     /// Hex sha256 over everything that can change the output.
-    pub fn cache_key(&self, entry: &str, defines: &[(String, String)]) -> String {
+    pub fn cache_key(&self, entry: &str, entry_text: &str, defines: &[(String, String)]) -> String {
         let mut h = Sha256::new();
         let mut field = |b: &[u8]| {
             h.update((b.len() as u64).to_le_bytes()); // length-prefixed: no ambiguous joins
@@ -162,6 +162,7 @@ impl ShaderCompiler {
         field(concat!("shadelab ", env!("CARGO_PKG_VERSION")).as_bytes());
         field(OPTIONS_TAG.as_bytes());
         field(entry.as_bytes());
+        field(entry_text.as_bytes());
         for (name, text) in self.sources {
             field(name.as_bytes());
             field(text.as_bytes());
@@ -177,7 +178,6 @@ impl ShaderCompiler {
 
     /// Compile `entry` (a table key) as a compute shader with `#define k v` for each define.
     pub fn compile(&self, entry: &str, defines: &[(String, String)]) -> Result<Compiled, GpuError> {
-        let start = Instant::now();
         let text = self.source(entry).ok_or_else(|| GpuError::Compile {
             file: entry.to_string(),
             line: 0,
@@ -186,10 +186,22 @@ impl ShaderCompiler {
                 self.known()
             ),
         })?;
+        self.compile_source(entry, text, defines)
+    }
+
+    /// Compile a generated entry point named `entry` (for messages) whose `#include`s resolve
+    /// from the table.
+    pub fn compile_source(
+        &self,
+        entry: &str,
+        text: &str,
+        defines: &[(String, String)],
+    ) -> Result<Compiled, GpuError> {
+        let start = Instant::now();
         let cache_file = self
             .cache_dir
             .as_ref()
-            .map(|d| d.join(format!("{}.spv", self.cache_key(entry, defines))));
+            .map(|d| d.join(format!("{}.spv", self.cache_key(entry, text, defines))));
         if let Some(spirv) = cache_file
             .as_ref()
             .and_then(|p| std::fs::read(p).ok())

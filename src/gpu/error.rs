@@ -59,6 +59,10 @@ pub enum GpuError {
     /// binding count mismatch...). Caught here instead of becoming undefined behaviour.
     #[error("invalid GPU request: {detail}")]
     Usage { detail: String },
+
+    /// The Khronos validation layer reported problems (only when validation is on).
+    #[error("the Vulkan validation layer reported {} message(s):\n{}", messages.len(), messages.join("\n"))]
+    Validation { messages: Vec<String> },
 }
 
 fn list_devices(available: &[String]) -> String {

@@ -21,6 +21,7 @@ pub mod instance;
 pub mod memory;
 pub mod pipeline;
 mod pipeline_cache;
+pub mod shade;
 
 pub use compile::{Compiled, ShaderCompiler, SourceTable};
 pub use context::{ContextOptions, GpuContext, Validation};
@@ -30,6 +31,7 @@ pub use error::GpuError;
 pub use instance::{vulkan_env_lock, LAVAPIPE_ICD};
 pub use memory::Buffer;
 pub use pipeline::ComputePipeline;
+pub use shade::{GpuShader, GpuTiming};
 
 #[cfg(test)]
 mod tests;

@@ -264,7 +264,7 @@ fn spirv_disk_cache_hits_and_survives_corruption() {
     // Corrupt files are recompiled (and rewritten), never used.
     let file = dir.0.join(format!(
         "{}.spv",
-        sc.cache_key("double.comp", &scale_define())
+        sc.cache_key("double.comp", MAIN, &scale_define())
     ));
     for junk in [vec![1u8, 2, 3], vec![0u8; 64]] {
         std::fs::write(&file, junk).unwrap();

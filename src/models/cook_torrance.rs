@@ -2,6 +2,7 @@
 //! H = (L+V)/|L+V|, D = Beckmann, G = min(1, 2|NH||NV|/|VH|, 2|NH||NL|/|VH|),
 //! F = r0 + (1-r0)(1-|<H,V>|)^5.
 use super::guards::{safe_normalize, CT_EXPONENT_MAX, CT_VN_MIN};
+use super::Geometry;
 use glam::DVec3;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,9 +40,9 @@ pub fn fresnel(vh: f64, r0: f64) -> f64 {
     r0 + (1.0 - r0) * (b * b * b * b * b)
 }
 
-pub fn get_radiance(p: &CookTorrance, v: DVec3, l: DVec3, n: DVec3) -> DVec3 {
-    let h = safe_normalize(l + v);
-    let (nh, nv, nl, vh) = (n.dot(h), n.dot(v), n.dot(l), v.dot(h));
+pub fn get_radiance(p: &CookTorrance, g: &Geometry) -> DVec3 {
+    let h = safe_normalize(g.l + g.v);
+    let (nh, nv, nl, vh) = (g.n.dot(h), g.nv, g.nl, g.v.dot(h));
     // The sign test (not copysign) treats -0 as positive, as the GLSL twin does.
     let vn = if nv.abs() >= CT_VN_MIN { nv } else if nv < 0.0 { -CT_VN_MIN } else { CT_VN_MIN };
     let s = fresnel(vh, p.r0) * beckmann(nh, p.m) * geometry(nh, nv, nl, vh);

@@ -24,6 +24,19 @@ pub struct Geometry {
     /// The <L,N> weight: with the raw interpolated normal in the seed convention, with the
     /// normalized one in the exact convention.
     pub ln: f64,
+    /// <L,N> and <V,N> with the normalized normal, each evaluated from the unnormalized
+    /// vectors (the GPU's f32 twin keeps them accurate near 0, where the models are
+    /// ill-conditioned).
+    pub nl: f64,
+    pub nv: f64,
+}
+
+impl Geometry {
+    /// The geometry of a direction triple (point evaluations): cosines from the vectors.
+    pub fn from_directions(v: DVec3, l: DVec3, n: DVec3) -> Geometry {
+        let nl = l.dot(n);
+        Geometry { n, l, v, ln: nl, nl, nv: v.dot(n) }
+    }
 }
 
 /// A surface point as the G-buffer holds it.
@@ -38,22 +51,37 @@ impl Surface {
         let n = safe_normalize(self.raw_normal);
         let l = safe_normalize(light - self.position);
         let v = safe_normalize(eye - self.position);
-        let weight_normal = match convention {
-            Convention::Seed => self.raw_normal,
-            Convention::Exact => n,
+        // <L, N_w> = <light - p, raw_n> / (|light - p| |raw_n|), without |raw_n| in the seed
+        // convention (its weight normal is the raw one). Written from the unnormalized vectors
+        // because the f32 GPU twin evaluates that dot product in double-f32 (accuracy at the
+        // terminator); in f64 it is simply the same value. A normal too short to normalize
+        // or a light at the point lights nothing.
+        let d = light - self.position;
+        let e = eye - self.position;
+        let nlen = self.raw_normal.length();
+        let lit = n != DVec3::ZERO && l != DVec3::ZERO;
+        let nl = if lit { d.dot(self.raw_normal) / (d.length() * nlen) } else { 0.0 };
+        let nv = if n != DVec3::ZERO && v != DVec3::ZERO { e.dot(self.raw_normal) / (e.length() * nlen) } else { 0.0 };
+        let ln = match convention {
+            Convention::Seed if lit => d.dot(self.raw_normal) / d.length(),
+            Convention::Seed => 0.0,
+            Convention::Exact => nl,
         };
-        // A normal too short to normalize lights nothing, whatever the convention.
-        let ln = if n == DVec3::ZERO { 0.0 } else { l.dot(weight_normal) };
-        Geometry { n, l, v, ln }
+        Geometry { n, l, v, ln, nl, nv }
     }
 }
 
 /// getRadiance(V, L, N) of one BRDF: no cosine, no light colour.
 pub fn brdf_radiance(b: &Brdf, v: DVec3, l: DVec3, n: DVec3) -> DVec3 {
+    brdf_radiance_at(b, &Geometry::from_directions(v, l, n))
+}
+
+/// getRadiance of one BRDF for a prepared geometry.
+pub fn brdf_radiance_at(b: &Brdf, g: &Geometry) -> DVec3 {
     match *b {
         Brdf::Lambert { albedo } => lambert_brdf::get_radiance(albedo),
-        Brdf::CookTorrance(ref p) => cook_torrance::get_radiance(p, v, l, n),
-        Brdf::OrenNayar(ref p) => oren_nayar::get_radiance(p, v, l, n),
+        Brdf::CookTorrance(ref p) => cook_torrance::get_radiance(p, g),
+        Brdf::OrenNayar(ref p) => oren_nayar::get_radiance(p, g),
     }
 }
 

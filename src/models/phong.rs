@@ -13,7 +13,7 @@ pub struct Phong {
 }
 
 pub fn radiance(m: &Phong, light_color: DVec3, light_ambient: DVec3, g: &Geometry) -> DVec3 {
-    let ln = g.l.dot(g.n);
+    let ln = g.nl;
     let mut out = m.ambient * light_ambient;
     if ln > 0.0 {
         let r = 2.0 * ln * g.n - g.l;

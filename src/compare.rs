@@ -1,0 +1,260 @@
+//! Error metrics of a result against the f64 reference, and the per-pixel heatmap.
+use crate::gbuffer::{save_as, GBuffer};
+use crate::output::{Quantize, Radiance};
+use crate::Result;
+use glam::DVec3;
+use image::{Rgb, RgbImage};
+use serde::Serialize;
+use std::path::Path;
+
+/// References smaller than this count as this large in relative errors.
+pub const REL_FLOOR: f64 = 1e-3;
+
+/// Metrics of one channel (or of all channels together).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct ChannelStats {
+    pub max_abs: f64,
+    /// max |err| / max(|ref|, REL_FLOOR).
+    pub max_rel: f64,
+    /// max |err| / |ref| over values with |ref| >= REL_FLOOR only.
+    pub max_rel_significant: f64,
+    pub rmse: f64,
+    /// 99.9th percentile of |err|.
+    pub p999_abs: f64,
+    /// Largest distance in f32 units in the last place between the f32-rounded values.
+    pub max_ulp_f32: u64,
+    pub nan: usize,
+    pub inf: usize,
+}
+
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Metrics {
+    pub pixels: usize,
+    pub r: ChannelStats,
+    pub g: ChannelStats,
+    pub b: ChannelStats,
+    pub overall: ChannelStats,
+    /// Pixels whose 8-bit encoding differs, and the largest level difference.
+    pub mismatches_8bit: usize,
+    pub max_diff_8bit: u8,
+}
+
+/// Distance between two f32 values in representable steps (0 for equal, incl. +0/-0).
+pub fn ulp_distance(a: f32, b: f32) -> u64 {
+    if a.is_nan() || b.is_nan() {
+        return u64::MAX;
+    }
+    let key = |x: f32| {
+        let i = x.to_bits() as i32;
+        if i < 0 {
+            i64::from(i32::MIN) - i64::from(i)
+        } else {
+            i64::from(i)
+        }
+    };
+    key(a).abs_diff(key(b))
+}
+
+fn stats(pairs: &mut [(f64, f64)]) -> ChannelStats {
+    let mut s = ChannelStats::default();
+    let mut sq = 0.0;
+    let mut errs = Vec::with_capacity(pairs.len());
+    for &(got, want) in pairs.iter() {
+        if got.is_nan() {
+            s.nan += 1;
+            continue;
+        }
+        if got.is_infinite() {
+            s.inf += 1;
+            continue;
+        }
+        let e = (got - want).abs();
+        errs.push(e);
+        sq += e * e;
+        s.max_abs = s.max_abs.max(e);
+        s.max_rel = s.max_rel.max(e / want.abs().max(REL_FLOOR));
+        if want.abs() >= REL_FLOOR {
+            s.max_rel_significant = s.max_rel_significant.max(e / want.abs());
+        }
+        s.max_ulp_f32 = s.max_ulp_f32.max(ulp_distance(got as f32, want as f32));
+    }
+    if !errs.is_empty() {
+        s.rmse = (sq / errs.len() as f64).sqrt();
+        let k = ((errs.len() as f64 * 0.999).ceil() as usize).clamp(1, errs.len()) - 1;
+        errs.select_nth_unstable_by(k, f64::total_cmp);
+        s.p999_abs = errs[k];
+    }
+    s
+}
+
+/// Compares `got` with `reference` over the covered pixels of `gb`.
+pub fn compare(got: &Radiance, reference: &Radiance, gb: &GBuffer, q: Quantize) -> Metrics {
+    let covered: Vec<usize> = (0..gb.texels.len()).filter(|&i| gb.texels[i].covered()).collect();
+    let channel = |c: usize| -> Vec<(f64, f64)> {
+        covered.iter().map(|&i| (got.pixels[i][c], reference.pixels[i][c])).collect()
+    };
+    let (mut r, mut g, mut b) = (channel(0), channel(1), channel(2));
+    let mut all: Vec<(f64, f64)> = r.iter().chain(&g).chain(&b).copied().collect();
+    let mut m = Metrics {
+        pixels: covered.len(),
+        r: stats(&mut r),
+        g: stats(&mut g),
+        b: stats(&mut b),
+        overall: stats(&mut all),
+        ..Metrics::default()
+    };
+    for &i in &covered {
+        let d = (0..3)
+            .map(|c| q.apply(got.pixels[i][c]).abs_diff(q.apply(reference.pixels[i][c])))
+            .max()
+            .unwrap_or(0);
+        m.mismatches_8bit += (d > 0) as usize;
+        m.max_diff_8bit = m.max_diff_8bit.max(d);
+    }
+    m
+}
+
+/// Per-pixel relative error (largest channel), the quantity the heatmap shows.
+pub fn pixel_error(got: DVec3, want: DVec3) -> f64 {
+    (0..3)
+        .map(|c| {
+            let e = (got[c] - want[c]).abs();
+            if e.is_nan() {
+                f64::INFINITY
+            } else {
+                e / want[c].abs().max(REL_FLOOR)
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Heatmap range: log10 of the relative error from LOG_MIN to LOG_MAX.
+const LOG_MIN: f64 = -9.0;
+const LOG_MAX: f64 = 0.0;
+
+/// A perceptually ordered colour ramp (viridis, sampled at 5 stops).
+fn ramp(t: f64) -> [u8; 3] {
+    const STOPS: [[f64; 3]; 5] = [
+        [68.0, 1.0, 84.0],
+        [59.0, 82.0, 139.0],
+        [33.0, 145.0, 140.0],
+        [94.0, 201.0, 98.0],
+        [253.0, 231.0, 37.0],
+    ];
+    let t = t.clamp(0.0, 1.0) * 4.0;
+    let i = (t.floor() as usize).min(3);
+    let f = t - i as f64;
+    let mut c = [0u8; 3];
+    for k in 0..3 {
+        c[k] = (STOPS[i][k] + (STOPS[i + 1][k] - STOPS[i][k]) * f).round() as u8;
+    }
+    c
+}
+
+/// Writes the heatmap: log10 relative error per covered pixel (exact zero at the bottom of
+/// the scale, background black, NaN/Inf red), a colour bar with its decades below.
+pub fn write_heatmap(path: &Path, got: &Radiance, reference: &Radiance, gb: &GBuffer) -> Result<()> {
+    let (w, h) = (gb.width, gb.height);
+    let bar_h = 40u32;
+    let mut img = RgbImage::new(w.max(200), h + bar_h);
+    for y in 0..h {
+        for x in 0..w {
+            let i = (y * w + x) as usize;
+            if !gb.texels[i].covered() {
+                continue;
+            }
+            let e = pixel_error(got.pixels[i], reference.pixels[i]);
+            let c = if !e.is_finite() || !got.pixels[i].is_finite() {
+                [255, 0, 0]
+            } else {
+                let l = if e > 0.0 { e.log10() } else { LOG_MIN };
+                ramp((l - LOG_MIN) / (LOG_MAX - LOG_MIN))
+            };
+            img.put_pixel(x, y, Rgb(c));
+        }
+    }
+    // Colour bar: the ramp across the width, a tick and its exponent at each decade.
+    let bw = img.width();
+    let (x0, x1) = (10u32, bw - 10);
+    for x in x0..x1 {
+        let c = ramp((x - x0) as f64 / (x1 - x0 - 1) as f64);
+        for y in h + 4..h + 16 {
+            img.put_pixel(x, y, Rgb(c));
+        }
+    }
+    let decades = (LOG_MAX - LOG_MIN) as u32;
+    for d in 0..=decades {
+        let x = x0 + (x1 - x0 - 1) * d / decades;
+        for y in h + 16..h + 20 {
+            img.put_pixel(x, y, Rgb([255, 255, 255]));
+        }
+        let label = format!("{}", LOG_MIN as i32 + d as i32);
+        let lx = x.saturating_sub(label.len() as u32 * 2);
+        draw_text(&mut img, lx, h + 23, &format!("{label}"));
+    }
+    draw_text(&mut img, x0, h + 32, "log10 rel err");
+    save_as(path, &img)
+}
+
+/// A 3x5 pixel font for the colour bar's labels: digits, '-', and lower-case letters used.
+fn glyph(c: char) -> [u8; 5] {
+    match c {
+        '0' => [7, 5, 5, 5, 7],
+        '1' => [2, 6, 2, 2, 7],
+        '2' => [7, 1, 7, 4, 7],
+        '3' => [7, 1, 7, 1, 7],
+        '4' => [5, 5, 7, 1, 1],
+        '5' => [7, 4, 7, 1, 7],
+        '6' => [7, 4, 7, 5, 7],
+        '7' => [7, 1, 1, 1, 1],
+        '8' => [7, 5, 7, 5, 7],
+        '9' => [7, 5, 7, 1, 7],
+        '-' => [0, 0, 7, 0, 0],
+        'l' => [4, 4, 4, 4, 6],
+        'o' => [0, 7, 5, 5, 7],
+        'g' => [7, 5, 7, 1, 7],
+        'r' => [0, 6, 4, 4, 4],
+        'e' => [7, 5, 7, 4, 7],
+        ' ' => [0; 5],
+        _ => [7, 7, 7, 7, 7],
+    }
+}
+
+fn draw_text(img: &mut RgbImage, x: u32, y: u32, text: &str) {
+    for (k, c) in text.chars().enumerate() {
+        for (row, bits) in glyph(c).iter().enumerate() {
+            for col in 0..3 {
+                if bits & (4 >> col) != 0 {
+                    let (px, py) = (x + k as u32 * 4 + col, y + row as u32);
+                    if px < img.width() && py < img.height() {
+                        img.put_pixel(px, py, Rgb([255, 255, 255]));
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ulp_distance_counts_representable_steps() {
+        assert_eq!(ulp_distance(1.0, 1.0), 0);
+        assert_eq!(ulp_distance(0.0, -0.0), 0);
+        assert_eq!(ulp_distance(1.0, f32::from_bits(1.0f32.to_bits() + 3)), 3);
+        assert_eq!(ulp_distance(-f32::MIN_POSITIVE, f32::MIN_POSITIVE), 2 * f32::MIN_POSITIVE.to_bits() as u64);
+    }
+
+    #[test]
+    fn stats_of_known_errors() {
+        let mut v = vec![(1.0 + 1e-6, 1.0), (2e-4, 1e-4), (f64::NAN, 0.0)];
+        let s = stats(&mut v);
+        assert_eq!(s.nan, 1);
+        assert!((s.max_abs - 1e-4).abs() < 1e-12);
+        // 1e-4 / max(1e-4, 1e-3) = 0.1
+        assert!((s.max_rel - 0.1).abs() < 1e-9);
+        assert!((s.max_rel_significant - 1e-6).abs() < 1e-9);
+    }
+}
