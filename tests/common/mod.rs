@@ -74,3 +74,37 @@ pub fn shadelab(args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
+
+/// A lavapipe context with the Khronos validation layer on where it is installed; the test
+/// fails on any validation message (the shading pass checks after every dispatch; `finish`
+/// checks what is left).
+pub fn lavapipe() -> shadelab::gpu::GpuShader {
+    use shadelab::gpu::{ContextOptions, GpuShader, Validation};
+    let cache = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("spirv-cache");
+    let s = GpuShader::with_cache(&ContextOptions { validation: Validation::IfAvailable, ..Default::default() }, Some(cache))
+        .expect("lavapipe (install mesa-vulkan-drivers)");
+    assert!(s.ctx.info().is_cpu, "tests run on lavapipe, got {}", s.ctx.info().name);
+    let layer_installed = std::path::Path::new("/usr/share/vulkan/explicit_layer.d/VkLayer_khronos_validation.json").exists();
+    if layer_installed {
+        assert!(s.ctx.validation_enabled(), "the validation layer is installed but not enabled");
+    }
+    s
+}
+
+pub fn finish(s: &shadelab::gpu::GpuShader) {
+    let left = s.ctx.take_validation_messages();
+    assert!(left.is_empty(), "validation messages: {left:#?}");
+}
+
+/// The seed scenes and the project's demo scenes (paths), for accuracy sweeps.
+pub fn all_scenes() -> Vec<PathBuf> {
+    let mut v = Vec::new();
+    if let Some(dir) = seed_dir() {
+        v.extend(SEED_TESTS.iter().map(|(_, s, _)| dir.join("scenes").join(s)));
+    }
+    let demo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
+    let mut d: Vec<PathBuf> = std::fs::read_dir(demo).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
+    d.sort();
+    v.extend(d);
+    v
+}

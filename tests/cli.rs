@@ -1,0 +1,96 @@
+//! The command line as a user meets it: render on both devices, gbuffer, diff, eval, and the
+//! messages when no Vulkan driver or no such device exists.
+mod common;
+use common::*;
+use std::process::Command;
+
+fn scene(name: &str) -> String {
+    format!("{}/assets/scenes/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn render_on_gpu_and_cpu_agree_in_8_bit() {
+    let dir = scratch_dir("cli-render");
+    let (g, c) = (dir.join("gpu.png"), dir.join("cpu.png"));
+    let exr = dir.join("gpu.exr");
+    let (code, _, err) = shadelab(&["render", &scene("demo.toml"), "-o", g.to_str().unwrap(), "--exr", exr.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = shadelab(&["render", &scene("demo.toml"), "--device", "cpu", "-o", c.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (a, b) = (image::open(&g).unwrap().to_rgba8(), image::open(&c).unwrap().to_rgba8());
+    let (max, _) = image_diff(&a, &b);
+    assert!(max <= 1, "{max}");
+    let e = image::open(&exr).unwrap().to_rgba32f();
+    assert_eq!(e.dimensions(), (1280, 540));
+    assert!(e.pixels().any(|p| p.0[3] == 1.0) && e.pixels().any(|p| p.0[3] == 0.0), "alpha is coverage");
+}
+
+#[test]
+fn gbuffer_command_writes_the_dump() {
+    let dir = scratch_dir("cli-gbuffer");
+    let (code, out, err) = shadelab(&["gbuffer", &scene("two-lights.toml"), "-o", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("pixels covered"), "{out}");
+    for f in ["position.exr", "normal.exr", "depth.exr", "normal.png", "depth.png", "coverage.png"] {
+        assert!(dir.join(f).is_file(), "{f}");
+    }
+}
+
+#[test]
+fn diff_reports_metrics_json_heatmap_and_tolerance() {
+    let dir = scratch_dir("cli-diff");
+    let heat = dir.join("heat.png");
+    let (code, out, err) = shadelab(&["diff", &scene("cook-torrance.toml"), "--json", "--heatmap", heat.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).expect("one JSON object");
+    let rel = v["metrics"]["overall"]["max_rel_significant"].as_f64().unwrap();
+    assert!(rel > 0.0 && rel <= 1e-5, "{rel}");
+    assert_eq!(v["metrics"]["overall"]["nan"], 0);
+    let h = image::open(&heat).unwrap();
+    assert!(h.height() > 480, "heatmap has a colour bar below the image");
+    // f16 misses a 1e-6 tolerance: exit status 1 and a message.
+    let (code, _, err) = shadelab(&["diff", &scene("cook-torrance.toml"), "--precision", "f16", "--tolerance", "1e-6"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("exceeds the tolerance"), "{err}");
+    let (code, out, _) = shadelab(&["diff", &scene("cook-torrance.toml"), "--precision", "f64", "--tolerance", "1e-12"]);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("max rel") && out.contains("8-bit"), "{out}");
+}
+
+#[test]
+fn eval_prints_cpu_and_gpu_columns() {
+    let dir = scratch_dir("cli-eval");
+    let f = dir.join("ct.toml");
+    std::fs::write(&f, "[brdf]\nmodel = \"cook-torrance\"\nalbedo = [1, 0, 0]\nroughness = 1\nr0 = 1\n").unwrap();
+    // The framework's fact: black for V = N = x, L = y.
+    let (code, out, err) = shadelab(&["eval", f.to_str().unwrap(), "--l=0,1,0", "--v=1,0,0", "--n=1,0,0", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    for k in ["cpu-f64", "gpu-f32", "gpu-f64", "gpu-f16"] {
+        assert_eq!(v[k], serde_json::json!([0.0, 0.0, 0.0]), "{k}: {out}");
+    }
+    let (code, out, _) = shadelab(&["eval", f.to_str().unwrap(), "--l=0.3,-0.2,1", "--v=-0.4,0.1,1", "--n=0,0,1"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("cpu-f64") && out.contains("gpu-f32") && out.contains("gpu-f64"), "{out}");
+}
+
+#[test]
+fn no_vulkan_driver_gives_a_clear_message() {
+    let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(["render", &scene("lambert.toml"), "-o", "/dev/null"])
+        .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    eprintln!("{err}");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!err.contains("panicked"));
+    assert!(err.contains("no Vulkan driver") && err.contains("mesa-vulkan-drivers") && err.contains("--device cpu"), "{err}");
+}
+
+#[test]
+fn an_unknown_device_lists_the_available_ones() {
+    let (code, _, err) = shadelab(&["render", &scene("lambert.toml"), "-o", "/dev/null", "--gpu", "no-such-gpu"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no-such-gpu") && err.contains("llvmpipe"), "{err}");
+}

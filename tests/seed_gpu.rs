@@ -1,0 +1,44 @@
+//! The six seed tests on the GPU path (lavapipe, f32): the same bar as the CPU reference.
+mod common;
+use common::*;
+use shadelab::output::Quantize;
+use shadelab::pipeline::prepare;
+use shadelab::shadergen::Precision;
+
+fn run(index: usize) {
+    let Some(dir) = seed_dir() else { return };
+    let (name, scene, gold) = SEED_TESTS[index];
+    let p = prepare(&dir.join("scenes").join(scene)).unwrap();
+    let gpu = lavapipe();
+    let (radiance, timing) = gpu.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
+    assert_eq!(timing.invocations, p.gbuffer.covered_count(), "one invocation per covered pixel");
+    let img = radiance.to_rgba8(Quantize::Floor);
+    let gold = image::open(dir.join("gold").join(gold)).unwrap().to_rgba8();
+    assert_meets_seed_bar(name, &img, &gold);
+    finish(&gpu);
+}
+
+#[test]
+fn lambert_renderer() {
+    run(0);
+}
+#[test]
+fn phong_reflectance_model() {
+    run(1);
+}
+#[test]
+fn reflectance_renderer_lambert() {
+    run(2);
+}
+#[test]
+fn reflectance_renderer_lambert_with_multiple_light_sources() {
+    run(3);
+}
+#[test]
+fn cook_torrance_lambert_plus_cook_torrance() {
+    run(4);
+}
+#[test]
+fn oren_nayar() {
+    run(5);
+}
