@@ -3,6 +3,7 @@ use crate::gbuffer::{save_as, GBuffer};
 use crate::output::{Quantize, Radiance};
 use crate::Result;
 use glam::DVec3;
+use crate::font::draw_text;
 use image::{Rgb, RgbImage};
 use serde::Serialize;
 use std::path::Path;
@@ -190,49 +191,10 @@ pub fn write_heatmap(path: &Path, got: &Radiance, reference: &Radiance, gb: &GBu
         }
         let label = format!("{}", LOG_MIN as i32 + d as i32);
         let lx = x.saturating_sub(label.len() as u32 * 2);
-        draw_text(&mut img, lx, h + 23, &format!("{label}"));
+        draw_text(&mut img, lx, h + 23, &label, 1, [255, 255, 255]);
     }
-    draw_text(&mut img, x0, h + 32, "log10 rel err");
+    draw_text(&mut img, x0, h + 32, "log10 rel err", 1, [255, 255, 255]);
     save_as(path, &img)
-}
-
-/// A 3x5 pixel font for the colour bar's labels: digits, '-', and lower-case letters used.
-fn glyph(c: char) -> [u8; 5] {
-    match c {
-        '0' => [7, 5, 5, 5, 7],
-        '1' => [2, 6, 2, 2, 7],
-        '2' => [7, 1, 7, 4, 7],
-        '3' => [7, 1, 7, 1, 7],
-        '4' => [5, 5, 7, 1, 1],
-        '5' => [7, 4, 7, 1, 7],
-        '6' => [7, 4, 7, 5, 7],
-        '7' => [7, 1, 1, 1, 1],
-        '8' => [7, 5, 7, 5, 7],
-        '9' => [7, 5, 7, 1, 7],
-        '-' => [0, 0, 7, 0, 0],
-        'l' => [4, 4, 4, 4, 6],
-        'o' => [0, 7, 5, 5, 7],
-        'g' => [7, 5, 7, 1, 7],
-        'r' => [0, 6, 4, 4, 4],
-        'e' => [7, 5, 7, 4, 7],
-        ' ' => [0; 5],
-        _ => [7, 7, 7, 7, 7],
-    }
-}
-
-fn draw_text(img: &mut RgbImage, x: u32, y: u32, text: &str) {
-    for (k, c) in text.chars().enumerate() {
-        for (row, bits) in glyph(c).iter().enumerate() {
-            for col in 0..3 {
-                if bits & (4 >> col) != 0 {
-                    let (px, py) = (x + k as u32 * 4 + col, y + row as u32);
-                    if px < img.width() && py < img.height() {
-                        img.put_pixel(px, py, Rgb([255, 255, 255]));
-                    }
-                }
-            }
-        }
-    }
 }
 
 #[cfg(test)]

@@ -1,14 +1,17 @@
 //! shadelab: a headless shading laboratory. A CPU rasterizer fills a G-buffer, lighting models
 //! run as Vulkan compute shaders, and an f64 CPU evaluation of the same formulas checks them.
+pub mod bench;
 pub mod compare;
 pub mod cpu;
 pub mod error;
+pub mod font;
 pub mod gbuffer;
 pub mod gpu;
 pub mod mesh;
 pub mod models;
 pub mod output;
 pub mod pipeline;
+pub mod plot;
 pub mod raster;
 pub mod scene;
 pub mod shadergen;

@@ -85,6 +85,27 @@ enum Command {
         #[command(flatten)]
         gpu: GpuArgs,
     },
+    /// Run time against error: scenes x resolutions x precisions, GPU and CPU.
+    Bench {
+        /// Scene files (default: assets/scenes/*.toml).
+        scenes: Vec<PathBuf>,
+        #[command(flatten)]
+        gpu: GpuArgs,
+        /// Resolutions as WxH, comma separated.
+        #[arg(long, default_value = "500x480,1920x1080,3840x2160", value_delimiter = ',', value_parser = parse_size)]
+        sizes: Vec<(u32, u32)>,
+        #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
+        precision: Vec<Precision>,
+        /// Timed runs per measurement (medians are reported).
+        #[arg(long, default_value_t = 7)]
+        runs: usize,
+        /// Write the whole report as JSON here.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Write report.md, report.json and runtime-vs-error.png into this directory.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
     /// Write the project's Utah teapot (Newell's Bezier patches, tessellated) as OBJ.
     Teapot {
         #[arg(long, default_value_t = 12)]
@@ -114,6 +135,16 @@ impl GpuArgs {
         };
         Ok(GpuShader::with_cache(&opts, cache)?)
     }
+}
+
+fn parse_size(s: &str) -> Result<(u32, u32), String> {
+    let (w, h) = s.trim().split_once('x').ok_or_else(|| format!("expected WxH, got \"{s}\""))?;
+    let w: u32 = w.parse().map_err(|_| format!("bad width in \"{s}\""))?;
+    let h: u32 = h.parse().map_err(|_| format!("bad height in \"{s}\""))?;
+    if w == 0 || h == 0 || w > shadelab::scene::MAX_IMAGE_SIDE || h > shadelab::scene::MAX_IMAGE_SIDE {
+        return Err(format!("{s}: sides must be 1..={}", shadelab::scene::MAX_IMAGE_SIDE));
+    }
+    Ok((w, h))
 }
 
 fn parse_vec3(s: &str) -> Result<DVec3, String> {
@@ -148,6 +179,13 @@ fn print_metrics(title: &str, m: &shadelab::compare::Metrics) {
         );
     }
     println!("8-bit: {} pixels differ, largest difference {} levels", m.mismatches_8bit, m.max_diff_8bit);
+}
+
+/// Writes a whole file or nothing: a temporary name first, then a rename.
+fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
+    let tmp = path.with_extension("partial");
+    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
 }
 
 fn main() {
@@ -237,7 +275,7 @@ fn run(cli: Cli) -> Result<()> {
                 print_metrics(&format!("{} ({}) vs cpu-f64", precision.name(), shader.ctx.info().name), &m);
             }
             if let Some(tol) = tolerance {
-                if !(m.overall.max_rel <= tol) || m.overall.nan + m.overall.inf > 0 {
+                if m.overall.max_rel.is_nan() || m.overall.max_rel > tol || m.overall.nan + m.overall.inf > 0 {
                     bail!("largest relative error {:.3e} exceeds the tolerance {tol:e}", m.overall.max_rel);
                 }
             }
@@ -269,6 +307,41 @@ fn run(cli: Cli) -> Result<()> {
                 }
             }
         }
+        Command::Bench { scenes, gpu, sizes, precision, runs, json, report } => {
+            let scenes = if scenes.is_empty() {
+                let mut v: Vec<PathBuf> = std::fs::read_dir("assets/scenes")
+                    .context("no scenes given and no assets/scenes here")?
+                    .filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+                    .collect();
+                v.sort();
+                v
+            } else {
+                scenes
+            };
+            let shader = gpu.open()?;
+            let cfg = shadelab::bench::BenchConfig { scenes, resolutions: sizes, precisions: precision, runs };
+            let bar = indicatif::ProgressBar::new((cfg.scenes.len() * cfg.resolutions.len() * cfg.precisions.len()) as u64);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cells, {elapsed} {msg}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            let r = shadelab::bench::run(&shader, &cfg, &bar)?;
+            bar.finish_and_clear();
+            let md = shadelab::bench::markdown(&r);
+            println!("{md}");
+            let text = serde_json::to_string_pretty(&r)?;
+            if let Some(j) = &json {
+                write_atomic(j, text.as_bytes())?;
+            }
+            if let Some(dir) = &report {
+                std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+                write_atomic(&dir.join("report.md"), md.as_bytes())?;
+                write_atomic(&dir.join("report.json"), text.as_bytes())?;
+                shadelab::bench::plot(&r, &dir.join("runtime-vs-error.png"))?;
+                println!("report in {}", dir.display());
+            }
+        }
         Command::Teapot { segments, output } => {
             if segments == 0 {
                 bail!("--segments must be at least 1");
@@ -276,9 +349,7 @@ fn run(cli: Cli) -> Result<()> {
             let mesh = shadelab::teapot::tessellate(segments);
             let header = shadelab::teapot::obj_header(segments);
             let text = shadelab::teapot::to_obj(&mesh, &header);
-            let tmp = output.with_extension("partial.obj");
-            std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
-            std::fs::rename(&tmp, &output).with_context(|| format!("writing {}", output.display()))?;
+            write_atomic(&output, text.as_bytes())?;
             println!("{}: {} vertices, {} triangles", output.display(), mesh.positions.len(), mesh.triangles.len());
         }
     }

@@ -129,6 +129,46 @@ impl Scene {
     }
 }
 
+impl Scene {
+    /// The same view at another resolution: focal lengths and principal point scale with
+    /// the image (pixels may change aspect; benchmarks care about the pixel count).
+    pub fn resized(&self, width: u32, height: u32) -> Scene {
+        let (kx, ky) = (width as f64 / self.width as f64, height as f64 / self.height as f64);
+        let mut s = self.clone();
+        s.camera.focal = [self.camera.focal[0] * kx, self.camera.focal[1] * ky];
+        s.camera.principal = [self.camera.principal[0] * kx, self.camera.principal[1] * ky];
+        s.width = width;
+        s.height = height;
+        s
+    }
+
+    /// The models a scene's objects use, for labels ("lambert", "phong", "cook-torrance", ...).
+    pub fn model_names(&self) -> Vec<&'static str> {
+        let mut v = Vec::new();
+        for o in &self.objects {
+            let names: Vec<&'static str> = match &self.materials[o.material].shading {
+                Shading::Lambert { .. } => vec!["lambert"],
+                Shading::Phong(_) => vec!["phong"],
+                Shading::Brdf { brdfs } => brdfs
+                    .iter()
+                    .map(|b| match b {
+                        Brdf::Lambert { .. } => "lambert-brdf",
+                        Brdf::CookTorrance(_) => "cook-torrance",
+                        Brdf::OrenNayar(p) if p.phi == Phi::Azimuth => "oren-nayar-azimuth",
+                        Brdf::OrenNayar(_) => "oren-nayar",
+                    })
+                    .collect(),
+            };
+            for n in names {
+                if !v.contains(&n) {
+                    v.push(n);
+                }
+            }
+        }
+        v
+    }
+}
+
 /// A number that accepts TOML integers too (`roughness = 1` is what people write).
 #[derive(Clone, Copy, Debug)]
 struct Num(f64);

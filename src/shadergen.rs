@@ -52,6 +52,7 @@ pub const GLSL_SOURCES: &[(&str, &str)] = &[
     ("oren_nayar.glsl", include_str!("../glsl/oren_nayar.glsl")),
     ("main.glsl", include_str!("../glsl/main.glsl")),
     ("eval_main.glsl", include_str!("../glsl/eval_main.glsl")),
+    ("stream_copy.comp", include_str!("../glsl/stream_copy.comp")),
 ];
 
 /// A generated entry point and the parameter block it reads.
@@ -62,6 +63,8 @@ pub struct ShaderPlan {
     pub params: Vec<f64>,
     /// The model files compiled in, for reports.
     pub models: Vec<&'static str>,
+    /// Materials with code (values of the MATERIAL specialisation constant).
+    pub materials: Vec<usize>,
 }
 
 struct Gen {
@@ -185,14 +188,18 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
 
     let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false);
     includes(&mut src, &g.used);
-    src.push_str("\nVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
+    src.push_str("\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
+    src.push_str("\nVEC3 shade_pixel(GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
     src.push_str("    VEC3 acc = VEC3(0);\n    GEOM_VEC3 eye = eye_position();\n");
     src.push_str("    for (int i = 0; i < LIGHT_COUNT; ++i) {\n");
     src.push_str("        Geometry g = make_geometry(p, raw_n, eye, light_position(i));\n");
     if cases.len() == 1 {
         let _ = writeln!(src, "        {}", cases[0].1);
     } else {
-        src.push_str("        switch (material) {\n");
+        // MATERIAL is a specialisation constant: each material's pixels run in a pipeline of
+        // their own, the driver folds the switch away, and SIMD lanes never execute the
+        // other materials' code (lavapipe runs every case of a divergent switch).
+        src.push_str("        switch (MATERIAL) {\n");
         for (m, code) in &cases {
             let _ = writeln!(src, "        case {m}u:\n            {code}\n            break;");
         }
@@ -203,6 +210,7 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
         source: src,
         params: g.params,
         models: g.used.into_iter().collect(),
+        materials: used.into_iter().collect(),
     }
 }
 
@@ -223,5 +231,6 @@ pub fn generate_brdf_eval(brdf: &Brdf, precision: Precision) -> ShaderPlan {
         source: src,
         params: g.params,
         models: g.used.into_iter().collect(),
+        materials: vec![0],
     }
 }

@@ -4,7 +4,7 @@ use common::*;
 use glam::DVec3;
 use shadelab::mesh::Mesh;
 use shadelab::raster::{rasterize, Frame};
-use shadelab::scene::{Convention, Scene};
+use shadelab::scene::Scene;
 use std::path::Path;
 
 fn scene(convention: &str, objects: usize) -> Scene {
@@ -69,7 +69,7 @@ fn seed_projection_mirrors_x_and_samples_integer_pixels() {
     // A small triangle right of the eye (+x) lands left of the image centre in "seed".
     let s = scene("seed", 1);
     let m = tri([DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.6, 0.0, 0.0), DVec3::new(1.3, 0.5, 0.0)]);
-    let g = rasterize(&s, &[m.clone()]);
+    let g = rasterize(&s, std::slice::from_ref(&m));
     let xs: Vec<usize> = (0..g.texels.len()).filter(|&i| g.texels[i].covered()).map(|i| i % 97).collect();
     assert!(!xs.is_empty() && xs.iter().all(|&x| x < 48), "{xs:?}");
     let g = rasterize(&scene("exact", 1), &[m]);

@@ -37,12 +37,20 @@ fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
-/// A pass ready to dispatch: pipeline, uploaded inputs, output buffers.
+/// One pipeline and the chunks of items it shades.
+struct Group {
+    pipeline: ComputePipeline,
+    /// (input, output, item count) per dispatch.
+    chunks: Vec<(Buffer, Buffer, u32)>,
+}
+
+/// A pass ready to dispatch: pipelines, uploaded inputs, output buffers.
 pub struct PreparedPass<'s> {
     shader: &'s GpuShader,
-    pipeline: ComputePipeline,
     params: Buffer,
-    chunks: Vec<(Buffer, Buffer, u32)>,
+    groups: Vec<Group>,
+    /// Pixel index of each output, in output order (groups, then chunks, concatenated).
+    order: Vec<u32>,
     precision: Precision,
     pub timing: GpuTiming,
 }
@@ -91,14 +99,19 @@ impl GpuShader {
         }
     }
 
-    fn pipeline(&self, name: &str, plan: &ShaderPlan, timing: &mut GpuTiming) -> Result<ComputePipeline, GpuError> {
+    /// One SPIR-V module, one pipeline per material (specialisation constant 1).
+    fn pipelines(&self, name: &str, plan: &ShaderPlan, timing: &mut GpuTiming) -> Result<Vec<ComputePipeline>, GpuError> {
         let compiled = self.compiler.compile_source(name, &plan.source, &[])?;
         timing.compile_ms = compiled.compile_ms;
         timing.spirv_from_cache = compiled.from_cache;
         let t = Instant::now();
-        let pipeline = ComputePipeline::new(&self.ctx, &compiled.spirv, 3, 4, &[(0, LOCAL_SIZE)])?;
+        let pipelines = plan
+            .materials
+            .iter()
+            .map(|&m| ComputePipeline::new(&self.ctx, &compiled.spirv, 3, 4, &[(0, LOCAL_SIZE), (1, m as u32)]))
+            .collect::<Result<Vec<_>, _>>()?;
         timing.pipeline_ms = ms(t);
-        Ok(pipeline)
+        Ok(pipelines)
     }
 
     fn params_buffer(&self, plan: &ShaderPlan, precision: Precision) -> Result<Buffer, GpuError> {
@@ -128,7 +141,7 @@ impl GpuShader {
         let mut chunks = Vec::new();
         for part in items.chunks(step * per_item) {
             let count = part.len() / per_item;
-            let mut input = Buffer::new(&self.ctx, (part.len() * std::mem::size_of::<T>()) as u64, "input")?;
+            let mut input = Buffer::new(&self.ctx, std::mem::size_of_val(part) as u64, "input")?;
             input.write(part)?;
             let output = Buffer::new(&self.ctx, (count * precision.output_bytes()) as u64, "radiance")?;
             chunks.push((input, output, count as u32));
@@ -141,16 +154,31 @@ impl GpuShader {
         self.require(precision)?;
         let mut timing = GpuTiming::default();
         let plan = shadergen::generate(scene, precision);
-        let pipeline = self.pipeline("shade.comp", &plan, &mut timing)?;
+        let pipelines = self.pipelines("shade.comp", &plan, &mut timing)?;
         let t = Instant::now();
         let params = self.params_buffer(&plan, precision)?;
-        // Compaction: only covered pixels travel and get an invocation.
-        let covered: Vec<Texel> = gb.texels.iter().filter(|t| t.covered()).copied().collect();
-        let chunks = self.upload(&covered, 1, precision)?;
+        // Compaction: only covered pixels travel and get an invocation, binned by material.
+        let mut bins: Vec<Vec<u32>> = vec![Vec::new(); scene.materials.len()];
+        for (i, t) in gb.texels.iter().enumerate() {
+            if t.covered() {
+                bins[t.material as usize].push(i as u32);
+            }
+        }
+        let mut groups = Vec::new();
+        let mut order = Vec::new();
+        for (pipeline, &m) in pipelines.into_iter().zip(&plan.materials) {
+            if bins[m].is_empty() {
+                continue;
+            }
+            let texels: Vec<Texel> = bins[m].iter().map(|&i| gb.texels[i as usize]).collect();
+            let chunks = self.upload(&texels, 1, precision)?;
+            timing.chunks += chunks.len();
+            order.extend_from_slice(&bins[m]);
+            groups.push(Group { pipeline, chunks });
+        }
         timing.upload_ms = ms(t);
-        timing.chunks = chunks.len();
-        timing.invocations = covered.len();
-        Ok(PreparedPass { shader: self, pipeline, params, chunks, precision, timing })
+        timing.invocations = order.len();
+        Ok(PreparedPass { shader: self, params, groups, order, precision, timing })
     }
 
     /// Shades `gb` on the device: prepare, one dispatch, read back.
@@ -159,6 +187,35 @@ impl GpuShader {
         pass.dispatch()?;
         let radiance = pass.readback(gb)?;
         Ok((radiance, pass.timing))
+    }
+
+    /// Device bandwidth of a streaming copy (bytes read + written per second, in GB/s):
+    /// 48 MiB in, 48 MiB out (within one storage range and one dispatch's workgroup count),
+    /// median of `runs` timed dispatches after a warm-up.
+    pub fn stream_bandwidth_gbps(&self, runs: usize) -> Result<f64, GpuError> {
+        let compiled = self.compiler.compile("stream_copy.comp", &[])?;
+        let pipeline = ComputePipeline::new(&self.ctx, &compiled.spirv, 2, 4, &[(0, LOCAL_SIZE)])?;
+        let i = self.ctx.info();
+        let max_groups = i.max_compute_workgroup_count[0] as u64 * LOCAL_SIZE as u64 * 16;
+        let bytes = (48u64 << 20).min(i.max_storage_buffer_range).min(max_groups);
+        let count = (bytes / 16) as u32;
+        let mut src = Buffer::new(&self.ctx, bytes, "stream-src")?;
+        src.write(&vec![1.0f32; (bytes / 4) as usize])?;
+        let dst = Buffer::new(&self.ctx, bytes, "stream-dst")?;
+        let d = [Dispatch {
+            bindings: vec![BufferRange::whole(&src).read_only(), BufferRange::whole(&dst)],
+            push: count.to_le_bytes().to_vec(),
+            groups: [count.div_ceil(LOCAL_SIZE), 1, 1],
+        }];
+        run(&self.ctx, &pipeline, &d)?;
+        let mut ns = Vec::new();
+        for _ in 0..runs.max(1) {
+            let t = run(&self.ctx, &pipeline, &d)?;
+            ns.push(t.gpu_ns.unwrap_or(t.submit_wait_ns));
+        }
+        self.check_validation()?;
+        ns.sort_by(f64::total_cmp);
+        Ok(2.0 * bytes as f64 / ns[ns.len() / 2])
     }
 
     /// getRadiance of `brdf` at each (V, L, N), on the device. The directions are rounded to
@@ -171,51 +228,56 @@ impl GpuShader {
         }
         let mut timing = GpuTiming::default();
         let plan = shadergen::generate_brdf_eval(brdf, precision);
-        let pipeline = self.pipeline("eval.comp", &plan, &mut timing)?;
+        let pipeline = self.pipelines("eval.comp", &plan, &mut timing)?.remove(0);
         let params = self.params_buffer(&plan, precision)?;
         let packed: Vec<[f32; 4]> = samples
             .iter()
             .flat_map(|s| s.map(|d| [d.x as f32, d.y as f32, d.z as f32, 0.0]))
             .collect();
         let chunks = self.upload(&packed, 3, precision)?;
-        let mut pass = PreparedPass { shader: self, pipeline, params, chunks, precision, timing };
+        timing.invocations = samples.len();
+        let groups = vec![Group { pipeline, chunks }];
+        let mut pass = PreparedPass { shader: self, params, groups, order: Vec::new(), precision, timing };
         pass.dispatch()?;
         pass.read_all()
     }
 }
 
 impl PreparedPass<'_> {
-    /// One dispatch per chunk in one submission; returns the timestamp time in ms.
+    /// One submission per pipeline (material), one dispatch per chunk; returns the summed
+    /// timestamp time in ms.
     pub fn dispatch(&mut self) -> Result<Option<f64>, GpuError> {
-        let dispatches: Vec<Dispatch> = self
-            .chunks
-            .iter()
-            .map(|(input, output, count)| Dispatch {
-                bindings: vec![
-                    BufferRange::whole(input).read_only(),
-                    BufferRange::whole(&self.params).read_only(),
-                    BufferRange::whole(output),
-                ],
-                push: count.to_le_bytes().to_vec(),
-                groups: [count.div_ceil(LOCAL_SIZE), 1, 1],
-            })
-            .collect();
-        if dispatches.is_empty() {
-            self.timing.gpu_ms = Some(0.0);
-            return Ok(Some(0.0));
+        let mut gpu_ms = Some(0.0);
+        let mut wall_ms = 0.0;
+        for g in &self.groups {
+            let dispatches: Vec<Dispatch> = g
+                .chunks
+                .iter()
+                .map(|(input, output, count)| Dispatch {
+                    bindings: vec![
+                        BufferRange::whole(input).read_only(),
+                        BufferRange::whole(&self.params).read_only(),
+                        BufferRange::whole(output),
+                    ],
+                    push: count.to_le_bytes().to_vec(),
+                    groups: [count.div_ceil(LOCAL_SIZE), 1, 1],
+                })
+                .collect();
+            let t = run(&self.shader.ctx, &g.pipeline, &dispatches)?;
+            gpu_ms = gpu_ms.zip(t.gpu_ns).map(|(a, ns)| a + ns * 1e-6);
+            wall_ms += t.submit_wait_ns * 1e-6;
         }
-        let t = run(&self.shader.ctx, &self.pipeline, &dispatches)?;
-        self.timing.gpu_ms = t.gpu_ns.map(|ns| ns * 1e-6);
-        self.timing.dispatch_wall_ms = t.submit_wait_ns * 1e-6;
+        self.timing.gpu_ms = gpu_ms;
+        self.timing.dispatch_wall_ms = wall_ms;
         self.shader.check_validation()?;
-        Ok(self.timing.gpu_ms)
+        Ok(gpu_ms)
     }
 
     /// All outputs in item order, as f64.
     fn read_all(&mut self) -> Result<Vec<DVec3>, GpuError> {
         let t = Instant::now();
         let mut out = Vec::with_capacity(self.timing.invocations);
-        for (_, output, count) in &self.chunks {
+        for (_, output, count) in self.groups.iter().flat_map(|g| &g.chunks) {
             let n = *count as usize;
             if self.precision == Precision::F64 {
                 out.extend(output.read::<[f64; 4]>(n)?.into_iter().map(|v| DVec3::new(v[0], v[1], v[2])));
@@ -232,9 +294,8 @@ impl PreparedPass<'_> {
         let values = self.read_all()?;
         let t = Instant::now();
         let mut img = Radiance::zero(gb.width, gb.height);
-        let covered = gb.texels.iter().enumerate().filter(|(_, t)| t.covered()).map(|(i, _)| i);
-        for (i, v) in covered.zip(values) {
-            img.pixels[i] = v;
+        for (&i, v) in self.order.iter().zip(values) {
+            img.pixels[i as usize] = v;
         }
         self.timing.readback_ms += ms(t);
         Ok(img)

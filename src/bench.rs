@@ -1,0 +1,225 @@
+//! Run time against error: every (scene, resolution, precision) cell timed on the device (GPU
+//! pass from timestamps, upload, readback, end to end) and on the CPU (raster, f64 reference),
+//! with the `diff` metrics of the result and the bandwidth bound of the pass.
+use crate::compare::{compare, Metrics};
+use crate::gpu::GpuShader;
+use crate::output::Quantize;
+use crate::pipeline::load_meshes;
+use crate::raster::rasterize;
+use crate::scene::Scene;
+use crate::shadergen::Precision;
+use crate::Result;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Median and spread of repeated timings, in ms.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Timing {
+    pub median: f64,
+    pub min: f64,
+    pub max: f64,
+    pub runs: usize,
+}
+
+impl Timing {
+    pub fn of(mut v: Vec<f64>) -> Timing {
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        if n == 0 {
+            return Timing::default();
+        }
+        let median = if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) };
+        Timing { median, min: v[0], max: v[n - 1], runs: n }
+    }
+}
+
+/// Times `f` `runs` times (after one untimed warm-up when `warm`), in ms.
+pub fn time<T>(runs: usize, warm: bool, mut f: impl FnMut() -> Result<T>) -> Result<(Timing, T)> {
+    let mut last = if warm { Some(f()?) } else { None };
+    let mut v = Vec::with_capacity(runs);
+    for _ in 0..runs.max(1) {
+        let t = Instant::now();
+        last = Some(f()?);
+        v.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    Ok((Timing::of(v), last.expect("at least one run")))
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct GpuCell {
+    pub precision: &'static str,
+    /// Timestamps around the dispatches.
+    pub gpu_ms: Timing,
+    pub upload_ms: Timing,
+    pub readback_ms: Timing,
+    /// GpuShader::render: SPIR-V (cached) + pipeline + upload + dispatch + readback.
+    pub end_to_end_ms: Timing,
+    /// Covered pixels x bytes moved per pixel / measured streaming bandwidth.
+    pub roofline_ms: f64,
+    pub bytes_per_pixel: usize,
+    pub metrics: Metrics,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SceneCell {
+    pub scene: String,
+    pub models: Vec<&'static str>,
+    pub width: u32,
+    pub height: u32,
+    pub covered: usize,
+    pub raster_ms: Timing,
+    /// The parallel f64 CPU reference (all cores).
+    pub cpu_f64_ms: Timing,
+    pub gpu: Vec<GpuCell>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Report {
+    pub date: String,
+    pub machine: String,
+    pub device: crate::gpu::DeviceInfo,
+    /// Streaming copy on the device, GB/s (read + write bytes over time).
+    pub stream_gbps: f64,
+    pub cells: Vec<SceneCell>,
+}
+
+pub struct BenchConfig {
+    pub scenes: Vec<PathBuf>,
+    pub resolutions: Vec<(u32, u32)>,
+    pub precisions: Vec<Precision>,
+    pub runs: usize,
+}
+
+/// Bytes the shading pass moves per covered pixel: the texel in, the radiance out.
+pub fn bytes_per_pixel(p: Precision) -> usize {
+    std::mem::size_of::<crate::gbuffer::Texel>() + p.output_bytes()
+}
+
+pub fn machine_description() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .unwrap_or_else(|| "unknown CPU".into());
+    format!("{cpu}, {} threads", std::thread::available_parallelism().map_or(0, |n| n.get()))
+}
+
+pub fn today() -> String {
+    std::process::Command::new("date")
+        .arg("+%Y-%m-%d")
+        .output()
+        .ok()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_default()
+}
+
+pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar) -> Result<Report> {
+    let stream_gbps = gpu.stream_bandwidth_gbps(cfg.runs)?;
+    let mut cells = Vec::new();
+    for path in &cfg.scenes {
+        let base = Scene::load(path)?;
+        let meshes = load_meshes(&base)?;
+        for &(w, h) in &cfg.resolutions {
+            let scene = base.resized(w, h);
+            progress.set_message(format!("{} {w}x{h}", path.file_name().unwrap_or_default().to_string_lossy()));
+            let (raster_ms, gb) = time(cfg.runs, false, || Ok(rasterize(&scene, &meshes)))?;
+            let (cpu_f64_ms, reference) = time(cfg.runs, false, || Ok(crate::cpu::render(&scene, &gb)))?;
+            let covered = gb.covered_count();
+            let q = Quantize::for_convention(scene.convention, false);
+            let mut gcells = Vec::new();
+            for &p in &cfg.precisions {
+                if !gpu.supports(p) {
+                    progress.inc(1);
+                    continue;
+                }
+                let mut uploads = Vec::new();
+                let mut readbacks = Vec::new();
+                let (end_to_end_ms, got) = time(cfg.runs, true, || {
+                    let (img, t) = gpu.render(&scene, &gb, p)?;
+                    uploads.push(t.upload_ms);
+                    readbacks.push(t.readback_ms);
+                    Ok(img)
+                })?;
+                let mut pass = gpu.prepare(&scene, &gb, p)?;
+                pass.dispatch()?; // warm-up: lavapipe finishes compiling on first use
+                let mut passes = Vec::new();
+                for _ in 0..cfg.runs.max(1) {
+                    passes.push(pass.dispatch()?.unwrap_or(f64::NAN));
+                }
+                let bpp = bytes_per_pixel(p);
+                gcells.push(GpuCell {
+                    precision: p.name(),
+                    gpu_ms: Timing::of(passes),
+                    upload_ms: Timing::of(uploads),
+                    readback_ms: Timing::of(readbacks),
+                    end_to_end_ms,
+                    roofline_ms: covered as f64 * bpp as f64 / (stream_gbps * 1e9) * 1e3,
+                    bytes_per_pixel: bpp,
+                    metrics: compare(&got, &reference, &gb, q),
+                });
+                progress.inc(1);
+            }
+            cells.push(SceneCell {
+                scene: path.file_name().unwrap_or_default().to_string_lossy().into_owned(),
+                models: scene.model_names(),
+                width: w,
+                height: h,
+                covered,
+                raster_ms,
+                cpu_f64_ms,
+                gpu: gcells,
+            });
+        }
+    }
+    Ok(Report {
+        date: today(),
+        machine: machine_description(),
+        device: gpu.ctx.info().clone(),
+        stream_gbps,
+        cells,
+    })
+}
+
+/// The report as markdown tables.
+pub fn markdown(r: &Report) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let d = &r.device;
+    let _ = writeln!(s, "Measured {} on {}; device {} ({}, driver {}), streaming copy {:.1} GB/s. Times are medians in ms.\n", r.date, r.machine, d.name, d.device_type, d.driver, r.stream_gbps);
+    let _ = writeln!(s, "| scene | size | covered | raster | cpu f64 | precision | gpu pass | min..max | roofline | pass/roof | upload | readback | end to end | cpu/gpu | max rel err | max abs err |");
+    let _ = writeln!(s, "|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for c in &r.cells {
+        for g in &c.gpu {
+            let _ = writeln!(
+                s,
+                "| {} | {}x{} | {} | {:.2} | {:.2} | {} | {:.2} | {:.2}..{:.2} | {:.2} | {:.1} | {:.2} | {:.2} | {:.1} | {:.1} | {:.2e} | {:.2e} |",
+                c.scene, c.width, c.height, c.covered, c.raster_ms.median, c.cpu_f64_ms.median, g.precision,
+                g.gpu_ms.median, g.gpu_ms.min, g.gpu_ms.max, g.roofline_ms, g.gpu_ms.median / g.roofline_ms,
+                g.upload_ms.median, g.readback_ms.median, g.end_to_end_ms.median, c.cpu_f64_ms.median / g.gpu_ms.median,
+                g.metrics.overall.max_rel_significant, g.metrics.overall.max_abs
+            );
+        }
+    }
+    s
+}
+
+/// The run-time-against-error plot: one point per GPU cell (pass time per covered pixel, so
+/// that scenes and sizes compare; max relative error), coloured by precision, the Pareto front
+/// marked.
+pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
+    use crate::plot::{scatter, series_color, Point};
+    let points: Vec<Point> = r
+        .cells
+        .iter()
+        .flat_map(|c| c.gpu.iter().map(move |g| (c.covered, g)))
+        .map(|(covered, g)| Point {
+            // f64 results are often exact: draw them at the floor of the error axis.
+            x: g.metrics.overall.max_rel_significant.max(1e-17),
+            y: g.gpu_ms.median * 1e6 / covered.max(1) as f64,
+            color: series_color(g.precision),
+        })
+        .collect();
+    let title = format!("gpu pass time vs max rel error - {} - {}", r.device.name, r.date);
+    let legend: Vec<(&str, [u8; 3])> = ["f16", "f32", "f64"].iter().map(|&p| (p, series_color(p))).collect();
+    scatter(path, &title, "max relative error (ref >= 1e-3)", "gpu pass ns per pixel", &points, &legend)
+}

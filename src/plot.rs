@@ -1,0 +1,146 @@
+//! Log-log scatter plots as PNG (run time against error), with the Pareto front marked.
+use crate::font::{draw_text, text_width};
+use crate::gbuffer::save_as;
+use crate::Result;
+use image::{Rgb, RgbImage};
+use std::path::Path;
+
+#[derive(Clone, Debug)]
+pub struct Point {
+    pub x: f64,
+    pub y: f64,
+    pub color: [u8; 3],
+}
+
+/// Colour per series name, stable across plots.
+pub fn series_color(name: &str) -> [u8; 3] {
+    match name {
+        "f16" => [230, 120, 30],
+        "f32" => [40, 110, 220],
+        "f64" => [30, 160, 70],
+        _ => [120, 120, 120],
+    }
+}
+
+/// Indices of the points no other point beats in both x and y (smaller is better).
+pub fn pareto_front(points: &[Point]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..points.len()).collect();
+    idx.sort_by(|&a, &b| points[a].x.total_cmp(&points[b].x).then(points[a].y.total_cmp(&points[b].y)));
+    let mut front = Vec::new();
+    let mut best_y = f64::INFINITY;
+    for i in idx {
+        if points[i].y < best_y {
+            best_y = points[i].y;
+            front.push(i);
+        }
+    }
+    front
+}
+
+const W: u32 = 900;
+const H: u32 = 600;
+const L: u32 = 90;
+const R: u32 = 30;
+const T: u32 = 50;
+const B: u32 = 70;
+
+fn line(img: &mut RgbImage, (x0, y0): (f64, f64), (x1, y1): (f64, f64), c: [u8; 3]) {
+    let n = ((x1 - x0).abs().max((y1 - y0).abs()) as usize).max(1);
+    for k in 0..=n {
+        let t = k as f64 / n as f64;
+        let (x, y) = (x0 + (x1 - x0) * t, y0 + (y1 - y0) * t);
+        if x >= 0.0 && y >= 0.0 && (x as u32) < img.width() && (y as u32) < img.height() {
+            img.put_pixel(x as u32, y as u32, Rgb(c));
+        }
+    }
+}
+
+fn disc(img: &mut RgbImage, cx: f64, cy: f64, r: f64, c: [u8; 3]) {
+    for dy in -(r as i64)..=(r as i64) {
+        for dx in -(r as i64)..=(r as i64) {
+            if (dx * dx + dy * dy) as f64 <= r * r {
+                let (x, y) = (cx as i64 + dx, cy as i64 + dy);
+                if x >= 0 && y >= 0 && (x as u32) < img.width() && (y as u32) < img.height() {
+                    img.put_pixel(x as u32, y as u32, Rgb(c));
+                }
+            }
+        }
+    }
+}
+
+/// Writes a log-log scatter plot; values <= 0 are drawn at the axis minimum. `legend` pairs
+/// a colour with its name.
+pub fn scatter(path: &Path, title: &str, x_label: &str, y_label: &str, points: &[Point], legend: &[(&str, [u8; 3])]) -> Result<()> {
+    let mut img = RgbImage::from_pixel(W, H, Rgb([255, 255, 255]));
+    let lg = |v: f64| if v > 0.0 { v.log10() } else { f64::NAN };
+    let xs: Vec<f64> = points.iter().map(|p| lg(p.x)).filter(|v| v.is_finite()).collect();
+    let ys: Vec<f64> = points.iter().map(|p| lg(p.y)).filter(|v| v.is_finite()).collect();
+    let range = |v: &[f64]| {
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if lo.is_finite() { (lo.floor(), hi.ceil().max(lo.floor() + 1.0)) } else { (0.0, 1.0) }
+    };
+    let ((x0, x1), (y0, y1)) = (range(&xs), range(&ys));
+    let px = |lx: f64| L as f64 + (lx.clamp(x0, x1) - x0) / (x1 - x0) * (W - L - R) as f64;
+    let py = |ly: f64| (H - B) as f64 - (ly.clamp(y0, y1) - y0) / (y1 - y0) * (H - T - B) as f64;
+    let black = [0, 0, 0];
+    let grid = [225, 225, 225];
+    for d in x0 as i32..=x1 as i32 {
+        let x = px(d as f64);
+        line(&mut img, (x, T as f64), (x, (H - B) as f64), grid);
+        let s = format!("1e{d}");
+        draw_text(&mut img, (x as u32).saturating_sub(text_width(&s, 2) / 2), H - B + 8, &s, 2, black);
+    }
+    for d in y0 as i32..=y1 as i32 {
+        let y = py(d as f64);
+        line(&mut img, (L as f64, y), ((W - R) as f64, y), grid);
+        let s = format!("1e{d}");
+        draw_text(&mut img, L.saturating_sub(text_width(&s, 2) + 8), (y as u32).saturating_sub(5), &s, 2, black);
+    }
+    line(&mut img, (L as f64, (H - B) as f64), ((W - R) as f64, (H - B) as f64), black);
+    line(&mut img, (L as f64, T as f64), (L as f64, (H - B) as f64), black);
+    draw_text(&mut img, L, 15, title, 2, black);
+    draw_text(&mut img, (W - text_width(x_label, 2)) / 2, H - 30, x_label, 2, black);
+    draw_text(&mut img, 8, T - 18, y_label, 2, black);
+
+    let at = |p: &Point| (px(if p.x > 0.0 { p.x.log10() } else { x0 }), py(if p.y > 0.0 { p.y.log10() } else { y0 }));
+    let front = pareto_front(points);
+    for w in front.windows(2) {
+        line(&mut img, at(&points[w[0]]), at(&points[w[1]]), [200, 30, 30]);
+    }
+    for p in points {
+        let (x, y) = at(p);
+        disc(&mut img, x, y, 4.0, p.color);
+    }
+    for &i in &front {
+        let (x, y) = at(&points[i]);
+        for r in [7.0f64, 7.5] {
+            for k in 0..64 {
+                let a = k as f64 / 64.0 * std::f64::consts::TAU;
+                let (qx, qy) = (x + r * a.cos(), y + r * a.sin());
+                if qx >= 0.0 && qy >= 0.0 && (qx as u32) < W && (qy as u32) < H {
+                    img.put_pixel(qx as u32, qy as u32, Rgb([200, 30, 30]));
+                }
+            }
+        }
+    }
+    let mut ly = T + 10;
+    for (name, c) in legend.iter().chain(std::iter::once(&("pareto front", [200u8, 30, 30]))) {
+        disc(&mut img, (W - R - 150) as f64, ly as f64 + 4.0, 4.0, *c);
+        draw_text(&mut img, W - R - 140, ly, name, 2, black);
+        ly += 18;
+    }
+    save_as(path, &img)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pareto_front_keeps_only_undominated_points() {
+        let p = |x, y| Point { x, y, color: [0; 3] };
+        let pts = [p(1.0, 5.0), p(2.0, 3.0), p(3.0, 4.0), p(0.5, 9.0), p(4.0, 1.0)];
+        assert_eq!(pareto_front(&pts), vec![3, 0, 1, 4]);
+    }
+}
