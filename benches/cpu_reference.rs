@@ -1,7 +1,9 @@
 //! The f64 CPU reference (`cpu::render`) over the six seed scenes and the project's four
 //! per-model scenes, at 500x480 and 1920x1080. Each G-buffer is rasterized once, outside the
 //! timed loop; throughput counts covered (shaded) pixels, so criterion's elem/s is pixels/s.
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{
+    criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
+};
 use shadelab::cpu::render;
 use shadelab::pipeline::prepare_scene;
 use shadelab::scene::Scene;
@@ -56,6 +58,13 @@ fn cpu_reference(c: &mut Criterion) {
                 .unwrap_or_else(|e| panic!("preparing {} at {w}x{h}: {e}", path.display()));
             let covered = prepared.gbuffer.covered_count() as u64;
             group.throughput(Throughput::Elements(covered));
+            // Full-HD passes take tens of ms: equal-sized samples fit the 3 s budget, where
+            // linear sampling's 1..=10 ramp would not.
+            group.sampling_mode(if w * h > 500 * 480 {
+                SamplingMode::Flat
+            } else {
+                SamplingMode::Auto
+            });
             group.bench_with_input(
                 BenchmarkId::from_parameter(format!("{w}x{h}")),
                 &prepared,

@@ -1,6 +1,8 @@
 //! CPU rasterizer throughput: the seed teapot scene and the project's demo scene, each at its
 //! own size and at 3840x2160. Meshes are loaded once, outside the timed loop.
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{
+    criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
+};
 use shadelab::pipeline::load_meshes;
 use shadelab::raster::rasterize;
 use shadelab::scene::Scene;
@@ -45,6 +47,12 @@ fn bench_scene(c: &mut Criterion, name: &str, base: &Scene, sizes: &[(u32, u32)]
     for &(w, h) in sizes {
         let scene = base.resized(w, h);
         group.throughput(Throughput::Elements(u64::from(w) * u64::from(h)));
+        // 4K frames take 100+ ms: equal-sized samples instead of linear sampling's ramp.
+        group.sampling_mode(if w >= 3840 {
+            SamplingMode::Flat
+        } else {
+            SamplingMode::Auto
+        });
         group.bench_with_input(
             BenchmarkId::from_parameter(format!("{w}x{h}")),
             &scene,

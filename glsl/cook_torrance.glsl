@@ -5,7 +5,10 @@
 REAL beckmann(REAL nh, REAL m) {
     REAL c2 = nh * nh;
     REAL t = (REAL(1) - c2) / (c2 * m * m);
-    if (!(t <= REAL(CT_EXPONENT_MAX))) return REAL(0);
+    if (!(t <= REAL(CT_EXPONENT_MAX))) {
+        guards_fired |= FIRED_CT_EXPONENT_MAX;
+        return REAL(0);
+    }
     return exp_r(-t) / (REAL(4) * m * m * c2 * c2);
 }
 
@@ -24,7 +27,11 @@ REAL fresnel(REAL vh, REAL r0) {
 VEC3 cook_torrance(VEC3 albedo, REAL m, REAL r0, REAL denominator, Geometry g) {
     VEC3 h = VEC3(safe_normalize(GEOM_VEC3(g.l + g.v)));
     REAL nh = dot(g.n, h), nv = g.nv, nl = g.nl, vh = dot(g.v, h);
-    REAL vn = abs(nv) >= REAL(CT_VN_MIN) ? nv : (nv < REAL(0) ? -REAL(CT_VN_MIN) : REAL(CT_VN_MIN));
+    REAL vn = nv;
+    if (!(abs(nv) >= REAL(CT_VN_MIN))) {
+        guards_fired |= FIRED_CT_VN_MIN;
+        vn = nv < REAL(0) ? -REAL(CT_VN_MIN) : REAL(CT_VN_MIN);
+    }
     REAL s = fresnel(vh, r0) * beckmann(nh, m) * ct_geometry(nh, nv, nl, vh);
     return albedo * (s / (denominator * vn));
 }

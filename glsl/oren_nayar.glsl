@@ -27,7 +27,12 @@ VEC3 oren_nayar(VEC3 albedo, REAL s2, int azimuth, Geometry g) {
         VEC3 lp = g.l - ci * g.n;
         VEC3 vp = g.v - g.nv * g.n;
         REAL ll = length(lp), lv = length(vp);
-        cos_phi = (ll < REAL(ON_PROJ_MIN) || lv < REAL(ON_PROJ_MIN)) ? REAL(0) : dot(lp, vp) / (ll * lv);
+        if (ll < REAL(ON_PROJ_MIN) || lv < REAL(ON_PROJ_MIN)) {
+            guards_fired |= FIRED_ON_PROJ_MIN;
+            cos_phi = REAL(0);
+        } else {
+            cos_phi = dot(lp, vp) / (ll * lv);
+        }
     }
     return albedo * (a + b * max(cos_phi, REAL(0)) * sin_alpha * tan_beta);
 }

@@ -214,19 +214,34 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
     }
 }
 
-/// Generates the point-evaluation shader of one BRDF: getRadiance(V, L, N) per sample.
-pub fn generate_brdf_eval(brdf: &Brdf, precision: Precision) -> ShaderPlan {
+/// What a point evaluation computes at each (V, L, N).
+#[derive(Clone, Debug)]
+pub enum EvalTarget {
+    /// getRadiance of one BRDF (no cosine, no light colour).
+    Brdf(Brdf),
+    /// One material lit by one light of this colour and ambient (the renderers' output).
+    Material { shading: Shading, color: glam::DVec3, ambient: glam::DVec3 },
+}
+
+/// Generates the point-evaluation shader of `target`: one result per (V, L, N) sample.
+pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
     let mut g = Gen {
         params: Vec::new(),
         used: BTreeSet::new(),
     };
-    let term = g.brdf_term(brdf);
-    let mut src = header(precision, false, 0, true);
+    let body = match target {
+        EvalTarget::Brdf(b) => format!("    return {};", g.brdf_term(b)),
+        EvalTarget::Material { shading, color, ambient } => {
+            // The layout of a scene with one light: eye, position (unused here), colour, ambient.
+            g.push(&[0.0; 6]);
+            g.push3(*color);
+            g.push3(*ambient);
+            format!("    VEC3 acc = VEC3(0);\n    int i = 0;\n    {}\n    return acc;", g.material(shading))
+        }
+    };
+    let mut src = header(precision, false, 1, true);
     includes(&mut src, &g.used);
-    let _ = write!(
-        src,
-        "\nVEC3 eval_brdf(Geometry g) {{\n    return {term};\n}}\n\n#include \"eval_main.glsl\"\n"
-    );
+    let _ = write!(src, "\nVEC3 eval_target(Geometry g) {{\n{body}\n}}\n\n#include \"eval_main.glsl\"\n");
     ShaderPlan {
         source: src,
         params: g.params,

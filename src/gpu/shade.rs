@@ -4,7 +4,7 @@ use super::{run, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch,
 use crate::gbuffer::{GBuffer, Texel};
 use crate::output::Radiance;
 use crate::scene::{Brdf, Scene};
-use crate::shadergen::{self, Precision, ShaderPlan, GLSL_SOURCES};
+use crate::shadergen::{self, EvalTarget, Precision, ShaderPlan, GLSL_SOURCES};
 use glam::DVec3;
 use std::time::Instant;
 
@@ -218,16 +218,21 @@ impl GpuShader {
         Ok(2.0 * bytes as f64 / ns[ns.len() / 2])
     }
 
-    /// getRadiance of `brdf` at each (V, L, N), on the device. The directions are rounded to
-    /// f32 on the way; the values actually used are returned beside the results so that a
-    /// reference can be computed from exactly the same inputs.
+    /// getRadiance of `brdf` at each (V, L, N), on the device. The directions travel as f32:
+    /// a reference should be computed from the f32-rounded values.
     pub fn eval_brdf(&self, brdf: &Brdf, samples: &[[DVec3; 3]], precision: Precision) -> Result<Vec<DVec3>, GpuError> {
+        let r = self.eval_points(&EvalTarget::Brdf(brdf.clone()), samples, precision)?;
+        Ok(r.into_iter().map(|(v, _)| v).collect())
+    }
+
+    /// `target` at each (V, L, N) sample, with the FIRED_* bits of the guards that fired.
+    pub fn eval_points(&self, target: &EvalTarget, samples: &[[DVec3; 3]], precision: Precision) -> Result<Vec<(DVec3, u32)>, GpuError> {
         self.require(precision)?;
         if samples.is_empty() {
             return Ok(Vec::new());
         }
         let mut timing = GpuTiming::default();
-        let plan = shadergen::generate_brdf_eval(brdf, precision);
+        let plan = shadergen::generate_eval(target, precision);
         let pipeline = self.pipelines("eval.comp", &plan, &mut timing)?.remove(0);
         let params = self.params_buffer(&plan, precision)?;
         let packed: Vec<[f32; 4]> = samples
@@ -273,16 +278,17 @@ impl PreparedPass<'_> {
         Ok(gpu_ms)
     }
 
-    /// All outputs in item order, as f64.
-    fn read_all(&mut self) -> Result<Vec<DVec3>, GpuError> {
+    /// All outputs in item order, as f64, with the w component (guard bits of point
+    /// evaluations, 0 in the shading pass).
+    fn read_all(&mut self) -> Result<Vec<(DVec3, u32)>, GpuError> {
         let t = Instant::now();
         let mut out = Vec::with_capacity(self.timing.invocations);
         for (_, output, count) in self.groups.iter().flat_map(|g| &g.chunks) {
             let n = *count as usize;
             if self.precision == Precision::F64 {
-                out.extend(output.read::<[f64; 4]>(n)?.into_iter().map(|v| DVec3::new(v[0], v[1], v[2])));
+                out.extend(output.read::<[f64; 4]>(n)?.into_iter().map(|v| (DVec3::new(v[0], v[1], v[2]), v[3] as u32)));
             } else {
-                out.extend(output.read::<[f32; 4]>(n)?.into_iter().map(|v| DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64)));
+                out.extend(output.read::<[f32; 4]>(n)?.into_iter().map(|v| (DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64), v[3] as u32)));
             }
         }
         self.timing.readback_ms = ms(t);
@@ -294,7 +300,7 @@ impl PreparedPass<'_> {
         let values = self.read_all()?;
         let t = Instant::now();
         let mut img = Radiance::zero(gb.width, gb.height);
-        for (&i, v) in self.order.iter().zip(values) {
+        for (&i, (v, _)) in self.order.iter().zip(values) {
             img.pixels[i as usize] = v;
         }
         self.timing.readback_ms += ms(t);

@@ -1,7 +1,7 @@
 //! Cook-Torrance (sheet task 4): getRadiance = albedo * F*D*G / (denominator * <V,N>) with
 //! H = (L+V)/|L+V|, D = Beckmann, G = min(1, 2|NH||NV|/|VH|, 2|NH||NL|/|VH|),
 //! F = r0 + (1-r0)(1-|<H,V>|)^5.
-use super::guards::{safe_normalize, CT_EXPONENT_MAX, CT_VN_MIN};
+use super::guards::{fired, safe_normalize, CT_EXPONENT_MAX, CT_VN_MIN, FIRED_CT_EXPONENT, FIRED_CT_VN};
 use super::Geometry;
 use glam::DVec3;
 
@@ -19,6 +19,7 @@ pub fn beckmann(nh: f64, m: f64) -> f64 {
     let t = (1.0 - c2) / (c2 * m * m);
     // Also catches t = NaN, as the GLSL twin's `!(t <= max)` does.
     if t.is_nan() || t > CT_EXPONENT_MAX {
+        fired(FIRED_CT_EXPONENT);
         return 0.0;
     }
     (-t).exp() / (4.0 * m * m * c2 * c2)
@@ -44,7 +45,16 @@ pub fn get_radiance(p: &CookTorrance, g: &Geometry) -> DVec3 {
     let h = safe_normalize(g.l + g.v);
     let (nh, nv, nl, vh) = (g.n.dot(h), g.nv, g.nl, g.v.dot(h));
     // The sign test (not copysign) treats -0 as positive, as the GLSL twin does.
-    let vn = if nv.abs() >= CT_VN_MIN { nv } else if nv < 0.0 { -CT_VN_MIN } else { CT_VN_MIN };
+    let vn = if nv.abs() >= CT_VN_MIN {
+        nv
+    } else {
+        fired(FIRED_CT_VN);
+        if nv < 0.0 {
+            -CT_VN_MIN
+        } else {
+            CT_VN_MIN
+        }
+    };
     let s = fresnel(vh, p.r0) * beckmann(nh, p.m) * geometry(nh, nv, nl, vh);
     p.albedo * (s / (p.denominator * vn))
 }

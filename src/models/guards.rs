@@ -24,6 +24,33 @@ pub const ON_TAN_EPS: f64 = 1e-4;
 /// the cosine term is 0 there.
 pub const ON_PROJ_MIN: f64 = 1e-4;
 
+/// Bits recording which guard fired (stress tests compare them with the GPU's).
+pub const FIRED_NORMALIZE: u32 = 1;
+pub const FIRED_CT_VN: u32 = 2;
+pub const FIRED_CT_EXPONENT: u32 = 4;
+pub const FIRED_ON_PROJ: u32 = 8;
+pub const GUARD_NAMES: [(u32, &str); 4] = [
+    (FIRED_NORMALIZE, "NORMALIZE_MIN_LEN"),
+    (FIRED_CT_VN, "CT_VN_MIN"),
+    (FIRED_CT_EXPONENT, "CT_EXPONENT_MAX"),
+    (FIRED_ON_PROJ, "ON_PROJ_MIN"),
+];
+
+thread_local! {
+    static FIRED: std::cell::Cell<u32> = const { std::cell::Cell::new(0) };
+}
+
+/// Records that a guard fired on this thread. Only the (rare) guarded branch pays for it.
+#[cold]
+pub fn fired(bit: u32) {
+    FIRED.with(|f| f.set(f.get() | bit));
+}
+
+/// The guards that fired on this thread since the last call, and a reset.
+pub fn take_fired() -> u32 {
+    FIRED.with(|f| f.replace(0))
+}
+
 /// normalize(v), or zero where |v| < NORMALIZE_MIN_LEN.
 pub fn safe_normalize(v: DVec3) -> DVec3 {
     let len = v.length();
@@ -31,6 +58,7 @@ pub fn safe_normalize(v: DVec3) -> DVec3 {
     if len >= NORMALIZE_MIN_LEN {
         v / len
     } else {
+        fired(FIRED_NORMALIZE);
         DVec3::ZERO
     }
 }
@@ -46,5 +74,6 @@ pub fn glsl_defines() -> Vec<(String, String)> {
     ]
     .into_iter()
     .map(|(k, v)| (k.to_string(), format!("{v:e}")))
+    .chain(GUARD_NAMES.iter().map(|(bit, name)| (format!("FIRED_{name}"), format!("{bit}u"))))
     .collect()
 }

@@ -85,17 +85,19 @@ pub fn brdf_radiance_at(b: &Brdf, g: &Geometry) -> DVec3 {
     }
 }
 
+/// One light's contribution through one material, for a prepared geometry.
+pub fn shade_light(shading: &Shading, color: DVec3, ambient: DVec3, g: &Geometry) -> DVec3 {
+    match shading {
+        Shading::Lambert { albedo } => lambert::radiance(*albedo, color, g),
+        Shading::Phong(m) => phong::radiance(m, color, ambient, g),
+        Shading::Brdf { brdfs } => reflectance::radiance(brdfs, color, g),
+    }
+}
+
 /// Outgoing radiance of one surface point, summed over all lights.
 pub fn shade(shading: &Shading, lights: &[Light], convention: Convention, eye: DVec3, s: &Surface) -> DVec3 {
     lights
         .iter()
-        .map(|light| {
-            let g = s.geometry(convention, eye, light.position);
-            match shading {
-                Shading::Lambert { albedo } => lambert::radiance(*albedo, light.color, &g),
-                Shading::Phong(m) => phong::radiance(m, light.color, light.ambient, &g),
-                Shading::Brdf { brdfs } => reflectance::radiance(brdfs, light.color, &g),
-            }
-        })
+        .map(|light| shade_light(shading, light.color, light.ambient, &s.geometry(convention, eye, light.position)))
         .sum()
 }

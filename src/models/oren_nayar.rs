@@ -2,7 +2,7 @@
 //! getRadiance = albedo * (A + B * max(0, cos(phi_i - phi_o)) * sin(alpha) * tan(beta)),
 //! alpha = max(theta_i, theta_o), beta = min(...). No angle is computed: sines are cross-product
 //! lengths, the cosine of a difference comes from the product formula.
-use super::guards::{ON_PROJ_MIN, ON_TAN_EPS};
+use super::guards::{fired, FIRED_ON_PROJ, ON_PROJ_MIN, ON_TAN_EPS};
 use super::Geometry;
 use crate::scene::Phi;
 use glam::DVec3;
@@ -35,6 +35,7 @@ pub fn get_radiance(p: &OrenNayar, g: &Geometry) -> DVec3 {
             let vp = v - g.nv * n;
             let (ll, lv) = (lp.length(), vp.length());
             if ll < ON_PROJ_MIN || lv < ON_PROJ_MIN {
+                fired(FIRED_ON_PROJ);
                 0.0
             } else {
                 lp.dot(vp) / (ll * lv)
