@@ -8,7 +8,7 @@ LVP_ICD := /usr/share/vulkan/icd.d/lvp_icd.x86_64.json
 TEST_ENV := SHADELAB_VALIDATION=1 MESA_SHADER_CACHE_DISABLE=true \
             SHADELAB_CACHE_DIR=$(CURDIR)/target/spirv-cache-test
 
-.PHONY: all deps build demo test bench clippy clean
+.PHONY: all deps build demo test bench accuracy clippy clean
 
 all: build
 
@@ -33,6 +33,16 @@ demo: build
 
 test: deps
 	$(TEST_ENV) $(CARGO) test --release
+
+# Run time against error on the seed and demo scenes (not part of `make test`).
+bench: build
+	./target/release/shadelab bench $(wildcard ../shared/seed-framework/scenes/*.toml) assets/scenes/*.toml \
+	  --sizes 500x480,1920x1080,3840x2160 --runs 7 --report docs/bench
+	$(CARGO) bench --bench raster --bench cpu_reference
+
+# The stress suite over 10^6 random direction pairs per case: regenerates docs/accuracy.md.
+accuracy: build
+	./target/release/shadelab stress --samples 1000000 --report docs
 
 clippy:
 	$(CARGO) clippy --release --all-targets -- -D warnings

@@ -1,15 +1,18 @@
 // Cook-Torrance (sheet task 4), twin of src/models/cook_torrance.rs:
 // getRadiance = albedo * F*D*G / (denominator * <V,N>), H = (L+V)/|L+V|.
 
-// Beckmann D; 0 where its exponent passes CT_EXPONENT_MAX (also <N,H> = 0).
-REAL beckmann(REAL nh, REAL m) {
-    REAL c2 = nh * nh;
-    REAL t = (REAL(1) - c2) / (c2 * m * m);
-    if (!(t <= REAL(CT_EXPONENT_MAX))) {
+// Beckmann D; 0 where its exponent passes CT_EXPONENT_MAX (also <N,H> = 0). The exponent's
+// numerator 1 - <N,H>^2 is |N x H|^2, which keeps its accuracy as <N,H> -> 1 (for small m
+// the f32 cancellation in 1 - c^2 cost 2e-3 relative at m = 0.01). A range quantity:
+// 1/(4 m^2) alone passes f16's 65504 for m < 0.002.
+CREAL beckmann(CREAL nh, CREAL s2, CREAL m) {
+    CREAL c2 = nh * nh;
+    CREAL t = s2 / (c2 * m * m);
+    if (!(t <= CREAL(CT_EXPONENT_MAX))) {
         guards_fired |= FIRED_CT_EXPONENT_MAX;
-        return REAL(0);
+        return CREAL(0);
     }
-    return exp_r(-t) / (REAL(4) * m * m * c2 * c2);
+    return exp_c(-t) / (CREAL(4) * m * m * c2 * c2);
 }
 
 // G written as a comparison so that |VH| = 0 gives 1 instead of 0/0.
@@ -24,14 +27,16 @@ REAL fresnel(REAL vh, REAL r0) {
     return r0 + (REAL(1) - r0) * (b * b * b * b * b);
 }
 
-VEC3 cook_torrance(VEC3 albedo, REAL m, REAL r0, REAL denominator, Geometry g) {
+CVEC3 cook_torrance(CVEC3 albedo, CREAL m, REAL r0, CREAL denominator, Geometry g) {
     VEC3 h = VEC3(safe_normalize(GEOM_VEC3(g.l + g.v)));
     REAL nh = dot(g.n, h), nv = g.nv, nl = g.nl, vh = dot(g.v, h);
+    VEC3 nxh = cross(g.n, h);
     REAL vn = nv;
     if (!(abs(nv) >= REAL(CT_VN_MIN))) {
         guards_fired |= FIRED_CT_VN_MIN;
         vn = nv < REAL(0) ? -REAL(CT_VN_MIN) : REAL(CT_VN_MIN);
     }
-    REAL s = fresnel(vh, r0) * beckmann(nh, m) * ct_geometry(nh, nv, nl, vh);
-    return albedo * (s / (denominator * vn));
+    CREAL d = beckmann(CREAL(nh), CREAL(dot(nxh, nxh)), m);
+    CREAL s = CREAL(fresnel(vh, r0) * ct_geometry(nh, nv, nl, vh)) * d;
+    return albedo * (s / (denominator * CREAL(vn)));
 }

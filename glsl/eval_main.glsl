@@ -7,7 +7,7 @@ void main() {
     VEC3 v = VEC3(samples[3u * i].xyz);
     VEC3 l = VEC3(samples[3u * i + 1u].xyz);
     VEC3 n = VEC3(samples[3u * i + 2u].xyz);
-    VEC3 r = eval_target(directions_geometry(v, l, n));
+    CVEC3 r = eval_target(directions_geometry(v, l, n));
     // w carries the guards that fired (exact as a float for these few bits).
     radiance[i] = OVEC4(r, float(guards_fired));
 }

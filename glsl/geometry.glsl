@@ -3,7 +3,7 @@ struct Geometry {
     VEC3 n;   // normalized normal, zero where the interpolated normal has no length
     VEC3 l;   // to the light, normalized
     VEC3 v;   // to the eye, normalized
-    REAL ln;  // <L,N> weight: raw normal in the seed convention, normalized in exact
+    CREAL ln; // <L,N> weight: raw normal in the seed convention (any length), normalized in exact
     REAL nl;  // <L,N> and <V,N> with the normalized normal, accurate near 0
     REAL nv;
 };
@@ -16,7 +16,7 @@ Geometry directions_geometry(VEC3 v, VEC3 l, VEC3 n) {
     g.v = v;
     g.nl = dot(l, n);
     g.nv = dot(v, n);
-    g.ln = g.nl;
+    g.ln = CREAL(g.nl);
     return g;
 }
 
@@ -88,7 +88,7 @@ Geometry make_geometry(GEOM_VEC3 p, GEOM_VEC3 raw_n, GEOM_VEC3 eye, GEOM_VEC3 li
     g.n = VEC3(n);
     g.l = VEC3(l);
     g.v = VEC3(v);
-    g.ln = REAL(ln);
+    g.ln = CREAL(ln);
     g.nl = REAL(nl);
     g.nv = REAL(nv);
     return g;

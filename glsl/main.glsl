@@ -5,6 +5,6 @@ void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= pc.count) return;
     Texel t = texels[i];
-    VEC3 c = shade_pixel(GEOM_VEC3(t.pd.xyz), GEOM_VEC3(t.nm.xyz));
+    CVEC3 c = shade_pixel(GEOM_VEC3(t.pd.xyz), GEOM_VEC3(t.nm.xyz));
     radiance[i] = OVEC4(c, 0);
 }

@@ -28,3 +28,9 @@ double pow_r(double x, double y) { return x > 0.0 ? exp_r(y * log_r(x)) : 0.0; }
 REAL exp_r(REAL x) { return exp(x); }
 REAL pow_r(REAL x, REAL y) { return x > REAL(0) ? pow(x, y) : REAL(0); }
 #endif
+// exp of a range quantity (CREAL).
+#if PRECISION_F64
+double exp_c(double x) { return exp_r(x); }
+#else
+float exp_c(float x) { return exp(x); }
+#endif

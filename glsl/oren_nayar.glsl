@@ -5,7 +5,7 @@
 // from the product formula.
 
 // azimuth: 0 = the sheet's polar reading, 1 = Oren & Nayar's azimuth difference.
-VEC3 oren_nayar(VEC3 albedo, REAL s2, int azimuth, Geometry g) {
+CVEC3 oren_nayar(CVEC3 albedo, REAL s2, int azimuth, Geometry g) {
     REAL a = REAL(1) - REAL(0.5) * s2 / (s2 + REAL(0.33));
     REAL b = REAL(0.45) * s2 / (s2 + REAL(0.09));
     REAL ci = g.nl;
@@ -34,5 +34,5 @@ VEC3 oren_nayar(VEC3 albedo, REAL s2, int azimuth, Geometry g) {
             cos_phi = dot(lp, vp) / (ll * lv);
         }
     }
-    return albedo * (a + b * max(cos_phi, REAL(0)) * sin_alpha * tan_beta);
+    return albedo * CREAL(a + b * max(cos_phi, REAL(0)) * sin_alpha * tan_beta);
 }

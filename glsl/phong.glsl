@@ -1,15 +1,15 @@
 // Phong (sheet task 2), twin of src/models/phong.rs, per light:
 // I = rA*IA + rD*IC*max(0,<L,N>) + rS*IC*max(0,<R,V>)^m, R = 2<L,N>N - L,
 // specular only where <L,N> > 0, x^0 = 1 (lavapipe's pow(0,0) is 0).
-VEC3 phong_radiance(VEC3 ambient, VEC3 diffuse, VEC3 specular, REAL shininess,
-                    VEC3 light_color, VEC3 light_ambient, Geometry g) {
+CVEC3 phong_radiance(CVEC3 ambient, CVEC3 diffuse, CVEC3 specular, REAL shininess,
+                     CVEC3 light_color, CVEC3 light_ambient, Geometry g) {
     REAL ln = g.nl;
-    VEC3 result = ambient * light_ambient;
+    CVEC3 result = ambient * light_ambient;
     if (ln > REAL(0)) {
         VEC3 r = REAL(2) * ln * g.n - g.l;
         REAL rv = max(dot(r, g.v), REAL(0));
         REAL spec = shininess == REAL(0) ? REAL(1) : pow_r(rv, shininess);
-        result += diffuse * light_color * ln + specular * light_color * spec;
+        result += diffuse * light_color * CREAL(ln) + specular * light_color * CREAL(spec);
     }
     return result;
 }

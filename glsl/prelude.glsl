@@ -1,9 +1,15 @@
 // Types, bindings and parameter access shared by every generated shading entry point.
 // The entry defines PRECISION_F16, PRECISION_F32 or PRECISION_F64, SEED (0/1), LIGHT_COUNT
 // and EVAL_ENTRY (1 for point evaluations of one BRDF, 0 for shading a G-buffer).
+// REAL/VEC3: the arithmetic of directions, cosines and BRDF shape terms.
+// CREAL/CVEC3: colours, albedos and other range quantities (the <L,N> weight of raw normals,
+// Beckmann D, the 1/<V,N> of Cook-Torrance). The same type except in f16 mode, where they
+// stay f32 because they exceed f16's range (65504) in ordinary scenes.
 #if PRECISION_F64
 #define REAL double
 #define VEC3 dvec3
+#define CREAL double
+#define CVEC3 dvec3
 #define PREAL double
 #define OVEC4 dvec4
 #define GEOM_REAL double
@@ -11,6 +17,8 @@
 #elif PRECISION_F16
 #define REAL float16_t
 #define VEC3 f16vec3
+#define CREAL float
+#define CVEC3 vec3
 #define PREAL float
 #define OVEC4 vec4
 // Directions are formed in f32 (distances overflow f16); the formulas then run in f16.
@@ -19,6 +27,8 @@
 #else
 #define REAL float
 #define VEC3 vec3
+#define CREAL float
+#define CVEC3 vec3
 #define PREAL float
 #define OVEC4 vec4
 #define GEOM_REAL float
@@ -49,10 +59,11 @@ layout(push_constant) uniform Push {
 } pc;
 
 REAL P(uint i) { return REAL(prm[i]); }
-VEC3 P3(uint i) { return VEC3(prm[i], prm[i + 1u], prm[i + 2u]); }
+CREAL C(uint i) { return CREAL(prm[i]); }
+CVEC3 C3(uint i) { return CVEC3(prm[i], prm[i + 1u], prm[i + 2u]); }
 GEOM_VEC3 G3(uint i) { return GEOM_VEC3(prm[i], prm[i + 1u], prm[i + 2u]); }
 
 GEOM_VEC3 eye_position() { return G3(0u); }
 GEOM_VEC3 light_position(int i) { return G3(3u + 9u * uint(i)); }
-VEC3 light_color(int i) { return P3(6u + 9u * uint(i)); }
-VEC3 light_ambient(int i) { return P3(9u + 9u * uint(i)); }
+CVEC3 light_color(int i) { return C3(6u + 9u * uint(i)); }
+CVEC3 light_ambient(int i) { return C3(9u + 9u * uint(i)); }

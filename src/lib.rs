@@ -15,6 +15,7 @@ pub mod plot;
 pub mod raster;
 pub mod scene;
 pub mod shadergen;
+pub mod stress;
 pub mod teapot;
 
 pub use error::{Error, Result};

@@ -106,6 +106,28 @@ enum Command {
         #[arg(long)]
         report: Option<PathBuf>,
     },
+    /// Stress every model at every precision: sweeps, singular inputs, extremes, random.
+    Stress {
+        /// One model (default: all): lambert, phong, lambert-brdf, cook-torrance, oren-nayar,
+        /// oren-nayar-azimuth.
+        #[arg(long)]
+        model: Option<String>,
+        #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
+        precision: Vec<Precision>,
+        /// Seeded random direction pairs per case.
+        #[arg(long, default_value_t = 1_000_000)]
+        samples: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        #[command(flatten)]
+        gpu: GpuArgs,
+        /// Print the report as one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Write accuracy.md and its plots into this directory.
+        #[arg(long)]
+        report: Option<PathBuf>,
+    },
     /// Write the project's Utah teapot (Newell's Bezier patches, tessellated) as OBJ.
     Teapot {
         #[arg(long, default_value_t = 12)]
@@ -340,6 +362,46 @@ fn run(cli: Cli) -> Result<()> {
                 write_atomic(&dir.join("report.json"), text.as_bytes())?;
                 shadelab::bench::plot(&r, &dir.join("runtime-vs-error.png"))?;
                 println!("report in {}", dir.display());
+            }
+        }
+        Command::Stress { model, precision, samples, seed, gpu, json, report } => {
+            let models: Vec<&str> = match &model {
+                Some(m) if shadelab::stress::MODELS.contains(&m.as_str()) => vec![m.as_str()],
+                Some(m) => bail!("unknown model \"{m}\" (expected one of {})", shadelab::stress::MODELS.join(", ")),
+                None => shadelab::stress::MODELS.to_vec(),
+            };
+            let shader = gpu.open()?;
+            let bar = indicatif::ProgressBar::new(0);
+            bar.set_style(
+                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
+                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+            );
+            let r = shadelab::stress::run_suite(&shader, &models, &precision, samples, seed, &bar)?;
+            bar.finish_and_clear();
+            if json {
+                println!("{}", serde_json::to_string(&r)?);
+            }
+            if let Some(dir) = &report {
+                std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+                let plots = shadelab::stress::write_plots(&r, dir)?;
+                write_atomic(&dir.join("accuracy.md"), shadelab::stress::markdown(&r, &plots).as_bytes())?;
+                eprintln!("report in {}", dir.join("accuracy.md").display());
+            }
+            if !json {
+                println!("{:<20} {:<16} {:<5} {:>9} {:>5} {:>5} {:>11} {:>11} {:>9}", "model", "params", "prec", "samples", "nan", "inf", "max rel", "wc max rel", "guard mm");
+                for row in &r.rows {
+                    println!(
+                        "{:<20} {:<16} {:<5} {:>9} {:>5} {:>5} {:>11.3e} {:>11.3e} {:>9}",
+                        row.model, row.params, row.precision, row.samples, row.nan, row.inf, row.max_rel, row.wc_max_rel, row.guard_mismatches
+                    );
+                }
+                for h in &r.hazards {
+                    println!("hazard {:<34} {:<5} {:<4} nan {} inf {} max rel {:.3e}", h.hazard, h.convention, h.precision, h.nan, h.inf, h.max_rel);
+                }
+            }
+            let bad: usize = r.rows.iter().map(|x| x.nan + x.inf).sum::<usize>() + r.hazards.iter().map(|h| h.nan + h.inf).sum::<usize>();
+            if bad > 0 {
+                bail!("{bad} outputs were NaN or Inf");
             }
         }
         Command::Teapot { segments, output } => {

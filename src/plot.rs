@@ -133,6 +133,67 @@ pub fn scatter(path: &Path, title: &str, x_label: &str, y_label: &str, points: &
     save_as(path, &img)
 }
 
+/// A named, coloured polyline.
+pub type Series = (String, [u8; 3], Vec<(f64, f64)>);
+
+/// A line plot of several series, log y, linear or log x.
+pub fn lines(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series], log_x: bool) -> Result<()> {
+    let mut img = RgbImage::from_pixel(W, H, Rgb([255, 255, 255]));
+    let fx = |v: f64| if log_x { if v > 0.0 { v.log10() } else { f64::NAN } } else { v };
+    let fy = |v: f64| if v > 0.0 { v.log10() } else { f64::NAN };
+    let all: Vec<(f64, f64)> = series.iter().flat_map(|s| s.2.iter().map(|&(x, y)| (fx(x), fy(y)))).collect();
+    let fin = |v: f64| v.is_finite();
+    let xs: Vec<f64> = all.iter().map(|p| p.0).filter(|v| fin(*v)).collect();
+    let ys: Vec<f64> = all.iter().map(|p| p.1).filter(|v| fin(*v)).collect();
+    let lo = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = |v: &[f64]| v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let (mut x0, mut x1) = (lo(&xs), hi(&xs));
+    if !x0.is_finite() {
+        (x0, x1) = (0.0, 1.0);
+    }
+    if log_x {
+        (x0, x1) = (x0.floor(), x1.ceil().max(x0.floor() + 1.0));
+    } else if x1 <= x0 {
+        x1 = x0 + 1.0;
+    }
+    let (y0, y1) = if ys.is_empty() { (-1.0, 0.0) } else { (lo(&ys).floor(), hi(&ys).ceil().max(lo(&ys).floor() + 1.0)) };
+    let px = |x: f64| L as f64 + (x.clamp(x0, x1) - x0) / (x1 - x0) * (W - L - R) as f64;
+    let py = |y: f64| (H - B) as f64 - (y.clamp(y0, y1) - y0) / (y1 - y0) * (H - T - B) as f64;
+    let (black, grid) = ([0, 0, 0], [225, 225, 225]);
+    let xticks: Vec<f64> = if log_x { (x0 as i32..=x1 as i32).map(|d| d as f64).collect() } else { (0..=6).map(|k| x0 + (x1 - x0) * k as f64 / 6.0).collect() };
+    for t in xticks {
+        let x = px(t);
+        line(&mut img, (x, T as f64), (x, (H - B) as f64), grid);
+        let s = if log_x { format!("1e{}", t as i32) } else { format!("{}", (t * 10.0).round() / 10.0) };
+        draw_text(&mut img, (x as u32).saturating_sub(text_width(&s, 2) / 2), H - B + 8, &s, 2, black);
+    }
+    for d in y0 as i32..=y1 as i32 {
+        let y = py(d as f64);
+        line(&mut img, (L as f64, y), ((W - R) as f64, y), grid);
+        let s = format!("1e{d}");
+        draw_text(&mut img, L.saturating_sub(text_width(&s, 2) + 8), (y as u32).saturating_sub(5), &s, 2, black);
+    }
+    line(&mut img, (L as f64, (H - B) as f64), ((W - R) as f64, (H - B) as f64), black);
+    line(&mut img, (L as f64, T as f64), (L as f64, (H - B) as f64), black);
+    draw_text(&mut img, L, 15, title, 2, black);
+    draw_text(&mut img, (W - text_width(x_label, 2)) / 2, H - 30, x_label, 2, black);
+    draw_text(&mut img, 8, T - 18, y_label, 2, black);
+    let mut ly = T + 10;
+    for (name, c, pts) in series {
+        let mapped: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| (fx(x), fy(y))).filter(|p| fin(p.0) && fin(p.1)).collect();
+        for w in mapped.windows(2) {
+            line(&mut img, (px(w[0].0), py(w[0].1)), (px(w[1].0), py(w[1].1)), *c);
+        }
+        for &(x, y) in &mapped {
+            disc(&mut img, px(x), py(y), 3.0, *c);
+        }
+        disc(&mut img, (W - R - 260) as f64, ly as f64 + 4.0, 4.0, *c);
+        draw_text(&mut img, W - R - 250, ly, name, 2, black);
+        ly += 18;
+    }
+    save_as(path, &img)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

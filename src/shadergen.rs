@@ -87,20 +87,20 @@ impl Gen {
         match b {
             Brdf::Lambert { albedo } => {
                 self.used.insert("lambert_brdf.glsl");
-                format!("lambert_brdf(P3({}u))", self.push3(*albedo))
+                format!("lambert_brdf(C3({}u))", self.push3(*albedo))
             }
             Brdf::CookTorrance(p) => {
                 self.used.insert("cook_torrance.glsl");
                 let o = self.push3(p.albedo);
                 self.push(&[p.m, p.r0, p.denominator]);
-                format!("cook_torrance(P3({o}u), P({}u), P({}u), P({}u), g)", o + 3, o + 4, o + 5)
+                format!("cook_torrance(C3({o}u), C({}u), P({}u), C({}u), g)", o + 3, o + 4, o + 5)
             }
             Brdf::OrenNayar(p) => {
                 self.used.insert("oren_nayar.glsl");
                 let o = self.push3(p.albedo);
                 self.push(&[p.sigma2]);
                 let az = (p.phi == Phi::Azimuth) as i32;
-                format!("oren_nayar(P3({o}u), P({}u), {az}, g)", o + 3)
+                format!("oren_nayar(C3({o}u), P({}u), {az}, g)", o + 3)
             }
         }
     }
@@ -110,7 +110,7 @@ impl Gen {
         match s {
             Shading::Lambert { albedo } => {
                 self.used.insert("lambert.glsl");
-                format!("acc += lambert_radiance(P({}u), light_color(i), g);", self.push(&[*albedo]))
+                format!("acc += lambert_radiance(C({}u), light_color(i), g);", self.push(&[*albedo]))
             }
             Shading::Phong(m) => {
                 self.used.insert("phong.glsl");
@@ -119,7 +119,7 @@ impl Gen {
                 self.push3(m.specular);
                 self.push(&[m.shininess]);
                 format!(
-                    "acc += phong_radiance(P3({o}u), P3({}u), P3({}u), P({}u), light_color(i), light_ambient(i), g);",
+                    "acc += phong_radiance(C3({o}u), C3({}u), C3({}u), P({}u), light_color(i), light_ambient(i), g);",
                     o + 3,
                     o + 6,
                     o + 9
@@ -129,7 +129,7 @@ impl Gen {
                 self.used.insert("reflectance.glsl");
                 let terms: Vec<String> = brdfs.iter().map(|b| self.brdf_term(b)).collect();
                 format!(
-                    "if (g.ln > REAL(0)) acc += reflectance_radiance({}, light_color(i), g);",
+                    "if (g.ln > CREAL(0)) acc += reflectance_radiance({}, light_color(i), g);",
                     terms.join("\n                + ")
                 )
             }
@@ -189,8 +189,8 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
     let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false);
     includes(&mut src, &g.used);
     src.push_str("\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
-    src.push_str("\nVEC3 shade_pixel(GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
-    src.push_str("    VEC3 acc = VEC3(0);\n    GEOM_VEC3 eye = eye_position();\n");
+    src.push_str("\nCVEC3 shade_pixel(GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
+    src.push_str("    CVEC3 acc = CVEC3(0);\n    GEOM_VEC3 eye = eye_position();\n");
     src.push_str("    for (int i = 0; i < LIGHT_COUNT; ++i) {\n");
     src.push_str("        Geometry g = make_geometry(p, raw_n, eye, light_position(i));\n");
     if cases.len() == 1 {
@@ -236,12 +236,12 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
             g.push(&[0.0; 6]);
             g.push3(*color);
             g.push3(*ambient);
-            format!("    VEC3 acc = VEC3(0);\n    int i = 0;\n    {}\n    return acc;", g.material(shading))
+            format!("    CVEC3 acc = CVEC3(0);\n    int i = 0;\n    {}\n    return acc;", g.material(shading))
         }
     };
     let mut src = header(precision, false, 1, true);
     includes(&mut src, &g.used);
-    let _ = write!(src, "\nVEC3 eval_target(Geometry g) {{\n{body}\n}}\n\n#include \"eval_main.glsl\"\n");
+    let _ = write!(src, "\nCVEC3 eval_target(Geometry g) {{\n{body}\n}}\n\n#include \"eval_main.glsl\"\n");
     ShaderPlan {
         source: src,
         params: g.params,

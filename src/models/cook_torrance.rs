@@ -14,9 +14,10 @@ pub struct CookTorrance {
 }
 
 /// Beckmann distribution; 0 where its exponent passes CT_EXPONENT_MAX (also <N,H> = 0).
-pub fn beckmann(nh: f64, m: f64) -> f64 {
+/// `s2` = 1 - <N,H>^2, passed as |N x H|^2, which stays accurate as <N,H> -> 1.
+pub fn beckmann(nh: f64, s2: f64, m: f64) -> f64 {
     let c2 = nh * nh;
-    let t = (1.0 - c2) / (c2 * m * m);
+    let t = s2 / (c2 * m * m);
     // Also catches t = NaN, as the GLSL twin's `!(t <= max)` does.
     if t.is_nan() || t > CT_EXPONENT_MAX {
         fired(FIRED_CT_EXPONENT);
@@ -55,6 +56,6 @@ pub fn get_radiance(p: &CookTorrance, g: &Geometry) -> DVec3 {
             CT_VN_MIN
         }
     };
-    let s = fresnel(vh, p.r0) * beckmann(nh, p.m) * geometry(nh, nv, nl, vh);
+    let s = fresnel(vh, p.r0) * beckmann(nh, g.n.cross(h).length_squared(), p.m) * geometry(nh, nv, nl, vh);
     p.albedo * (s / (p.denominator * vn))
 }

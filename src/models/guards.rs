@@ -1,16 +1,18 @@
 //! Every numerical guard of the shading formulas, defined once. The GLSL side receives these
 //! values as `#define`s (see `glsl_defines`), so both sides cut at the same thresholds.
 //! Each guard changes results only within its threshold of the singularity it names.
+//! Thresholds that are compared against are powers of two: exact in f64, f32 and f16 alike,
+//! so that CPU and GPU cut at exactly the same value.
 use glam::DVec3;
 
 /// Vectors shorter than this normalize to zero instead of 0/0: zero-length interpolated
 /// normals, a light at the surface point, L = -V in the half vector. A zero direction makes
 /// every cosine 0, so the light contributes nothing there.
-pub const NORMALIZE_MIN_LEN: f64 = 1e-10;
+pub const NORMALIZE_MIN_LEN: f64 = 1.0 / (1u64 << 33) as f64; // 1.16e-10
 
 /// Cook-Torrance: |<V,N>| below this divides by +-this instead (silhouettes, where the
 /// interpolated normal turns away from the eye).
-pub const CT_VN_MIN: f64 = 1e-6;
+pub const CT_VN_MIN: f64 = 1.0 / (1u64 << 20) as f64; // 9.54e-7
 
 /// Beckmann D: where the exponent t = (1-<N,H>^2)/(<N,H>^2 m^2) exceeds this, D = 0. This is
 /// where exp(-t) underflows while 1/<N,H>^4 overflows (0 * inf); the D it drops is below
@@ -22,7 +24,7 @@ pub const ON_TAN_EPS: f64 = 1e-4;
 
 /// Oren-Nayar azimuth: tangent-plane projections of L or V shorter than this have no azimuth;
 /// the cosine term is 0 there.
-pub const ON_PROJ_MIN: f64 = 1e-4;
+pub const ON_PROJ_MIN: f64 = 1.0 / (1u64 << 13) as f64; // 1.22e-4
 
 /// Bits recording which guard fired (stress tests compare them with the GPU's).
 pub const FIRED_NORMALIZE: u32 = 1;

@@ -1,0 +1,663 @@
+//! The stress suite: every model at every precision over hemisphere sweeps, the singular
+//! configurations, parameter extremes and seeded random directions, against the f64 CPU
+//! reference; the geometric hazards through the real pixel path; guard masks compared between
+//! CPU and GPU; reciprocity and directional albedo of the BRDFs.
+use crate::gbuffer::{GBuffer, Texel};
+use crate::gpu::GpuShader;
+use crate::models::cook_torrance::CookTorrance;
+use crate::models::guards::{take_fired, GUARD_NAMES};
+use crate::models::oren_nayar::OrenNayar;
+use crate::models::phong::Phong;
+use crate::models::{brdf_radiance_at, shade_light, Geometry};
+use crate::scene::{Brdf, Camera, Convention, Light, Material, Object, Phi, Scene, Shading, Transform};
+use crate::shadergen::{EvalTarget, Precision};
+use crate::Result;
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// The models of the suite, by the names `--model` takes.
+pub const MODELS: [&str; 6] = ["lambert", "phong", "lambert-brdf", "cook-torrance", "oren-nayar", "oren-nayar-azimuth"];
+
+/// Error bounds (max relative error in the well-conditioned region, see `well_conditioned`)
+/// per model: (f32, f16). Stated in docs/accuracy.md; `tests/stress.rs` holds every model to
+/// them on a fixed seeded sample set.
+pub fn bound(model: &str, p: Precision) -> f64 {
+    // About twice the largest error seen over 10^6 random pairs plus the sweeps (seed 1).
+    let (f32_bound, f16_bound) = match model {
+        "lambert" => (2e-7, 1e-3),
+        // The albedo is a colour: f32 in f16 mode too (see glsl/prelude.glsl).
+        "lambert-brdf" => (1e-7, 1e-7),
+        "phong" => (1e-6, 5e-3),
+        "cook-torrance" => (1e-5, 0.15),
+        "oren-nayar" => (1e-6, 6e-3),
+        "oren-nayar-azimuth" => (1e-6, 4e-3),
+        _ => (0.0, 0.0),
+    };
+    match p {
+        Precision::F64 => 1e-12,
+        Precision::F32 => f32_bound,
+        Precision::F16 => f16_bound,
+    }
+}
+
+/// One model with one parameter set.
+#[derive(Clone, Debug)]
+pub struct Case {
+    pub model: &'static str,
+    pub label: String,
+    pub target: EvalTarget,
+    /// Magnitude of the parameters (albedo x light colour): relative errors use
+    /// max(|ref|, 1e-3 * scale) as denominator.
+    pub scale: f64,
+}
+
+const GREY: DVec3 = DVec3::splat(0.7);
+
+fn brdf_case(model: &'static str, label: &str, b: Brdf, scale: f64) -> Case {
+    Case { model, label: label.into(), target: EvalTarget::Brdf(b), scale }
+}
+
+fn material_case(model: &'static str, label: &str, shading: Shading, color: f64, scale: f64) -> Case {
+    Case {
+        model,
+        label: label.into(),
+        target: EvalTarget::Material { shading, color: DVec3::splat(color), ambient: DVec3::new(0.2, 0.2, 0.4) * color },
+        scale: scale * color.max(f64::MIN_POSITIVE),
+    }
+}
+
+fn ct(m: f64, r0: f64, denominator: f64, albedo: DVec3) -> Brdf {
+    Brdf::CookTorrance(CookTorrance { albedo, m, r0, denominator })
+}
+
+fn on(sigma2: f64, phi: Phi, albedo: DVec3) -> Brdf {
+    Brdf::OrenNayar(OrenNayar { albedo, sigma2, phi })
+}
+
+/// The default parameters of each model first ("default"), then the extremes.
+pub fn cases(model: &str) -> Vec<Case> {
+    let phong = |m: f64| Shading::Phong(Phong { ambient: DVec3::splat(0.4), diffuse: DVec3::new(0.6, 0.2, 0.2), specular: DVec3::splat(0.7), shininess: m });
+    match model {
+        "lambert" => vec![
+            material_case("lambert", "default", Shading::Lambert { albedo: 0.7 }, 1.0, 0.7),
+            material_case("lambert", "albedo=0", Shading::Lambert { albedo: 0.0 }, 1.0, 0.0),
+            material_case("lambert", "albedo=1e6", Shading::Lambert { albedo: 1e6 }, 1.0, 1e6),
+            material_case("lambert", "light=0", Shading::Lambert { albedo: 0.7 }, 0.0, 0.7),
+            material_case("lambert", "light=1e6", Shading::Lambert { albedo: 0.7 }, 1e6, 0.7),
+        ],
+        "phong" => {
+            let mut v = vec![material_case("phong", "default", phong(2.0), 1.0, 1.0)];
+            for m in [0.0, 1.0, 100.0, 1e4] {
+                v.push(material_case("phong", &format!("shininess={m}"), phong(m), 1.0, 1.0));
+            }
+            v.push(material_case("phong", "light=0", phong(2.0), 0.0, 1.0));
+            v.push(material_case("phong", "light=1e6", phong(2.0), 1e6, 1.0));
+            v
+        }
+        "lambert-brdf" => vec![
+            brdf_case("lambert-brdf", "default", Brdf::Lambert { albedo: GREY }, 0.7),
+            brdf_case("lambert-brdf", "albedo=0", Brdf::Lambert { albedo: DVec3::ZERO }, 0.0),
+            brdf_case("lambert-brdf", "albedo=1e6", Brdf::Lambert { albedo: DVec3::splat(1e6) }, 1e6),
+        ],
+        "cook-torrance" => {
+            let mut v = vec![brdf_case("cook-torrance", "default", ct(0.4, 0.2, 1.0, GREY), 0.7)];
+            for m in [1e-4, 1e-2, 1.0, 10.0] {
+                v.push(brdf_case("cook-torrance", &format!("m={m}"), ct(m, 0.2, 1.0, GREY), 0.7));
+            }
+            for r0 in [0.0, 1.0] {
+                v.push(brdf_case("cook-torrance", &format!("r0={r0}"), ct(0.4, r0, 1.0, GREY), 0.7));
+            }
+            v.push(brdf_case("cook-torrance", "denominator=4", ct(0.4, 0.2, 4.0, GREY), 0.7));
+            v.push(brdf_case("cook-torrance", "albedo=0", ct(0.4, 0.2, 1.0, DVec3::ZERO), 0.0));
+            v.push(brdf_case("cook-torrance", "albedo=1e6", ct(0.4, 0.2, 1.0, DVec3::splat(1e6)), 1e6));
+            v
+        }
+        "oren-nayar" | "oren-nayar-azimuth" => {
+            let (name, phi) = if model == "oren-nayar" { ("oren-nayar", Phi::Polar) } else { ("oren-nayar-azimuth", Phi::Azimuth) };
+            let mut v = vec![brdf_case(name, "default", on(0.1, phi, GREY), 0.7)];
+            for s2 in [0.0, 1.0, 100.0] {
+                v.push(brdf_case(name, &format!("sigma2={s2}"), on(s2, phi, GREY), 0.7));
+            }
+            v.push(brdf_case(name, "albedo=0", on(0.1, phi, DVec3::ZERO), 0.0));
+            v.push(brdf_case(name, "albedo=1e6", on(0.1, phi, DVec3::splat(1e6)), 1e6));
+            v
+        }
+        _ => Vec::new(),
+    }
+}
+
+/// Which family of inputs a sample belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Family {
+    Sweep,
+    Singular,
+    Random,
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct Sample {
+    pub v: DVec3,
+    pub l: DVec3,
+    pub n: DVec3,
+    pub family: Family,
+}
+
+/// Rounds to what the GPU reads (f32), so both sides evaluate the same inputs.
+fn f32_exact(d: DVec3) -> DVec3 {
+    d.as_vec3().as_dvec3()
+}
+
+fn dir(theta_cos: f64, phi: f64) -> DVec3 {
+    let s = (1.0 - theta_cos * theta_cos).max(0.0).sqrt();
+    DVec3::new(s * phi.cos(), s * phi.sin(), theta_cos)
+}
+
+/// Polar-angle cosines of the sweeps: 0..90 degrees every 2 degrees plus cosines 1e-8..1e-1.
+pub fn sweep_cosines() -> Vec<f64> {
+    let mut c: Vec<f64> = (0..=45).map(|k| (k as f64 * 2.0).to_radians().cos()).collect();
+    c.extend((1..=7).map(|e| 10f64.powi(-(9 - e))));
+    c
+}
+
+/// A deterministic generator (SplitMix64): the suite must be reproducible and seedable.
+pub struct Rng(u64);
+impl Rng {
+    pub fn new(seed: u64) -> Rng {
+        Rng(seed)
+    }
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    pub fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn sphere(&mut self) -> DVec3 {
+        let z = 2.0 * self.uniform() - 1.0;
+        dir(z, std::f64::consts::TAU * self.uniform())
+    }
+}
+
+/// Sweeps (theta_l, theta_v, phi difference 0..180), the singular configurations and
+/// `random` seeded random pairs over the whole sphere (below-horizon included), N = +z.
+pub fn samples(random: usize, seed: u64) -> Vec<Sample> {
+    let n = DVec3::Z;
+    let mut s = Vec::new();
+    let mut push = |v: DVec3, l: DVec3, family: Family| s.push(Sample { v: f32_exact(v), l: f32_exact(l), n, family });
+    let cosines = sweep_cosines();
+    for &cl in &cosines {
+        for &cv in &cosines {
+            for k in 0..=12 {
+                let phi = (k as f64 * 15.0).to_radians();
+                push(dir(cv, 0.0), dir(cl, phi), Family::Sweep);
+            }
+        }
+    }
+    let mut rng = Rng::new(seed ^ 0x5EED);
+    for _ in 0..200 {
+        let a = rng.sphere();
+        let a = DVec3::new(a.x, a.y, a.z.abs().max(1e-3)).normalize();
+        push(a, a, Family::Singular); // L = V
+        push(a, -a, Family::Singular); // L = -V
+        push(a, n, Family::Singular); // L = N
+        push(n, a, Family::Singular); // V = N
+    }
+    for e in 1..=8 {
+        let eps = 10f64.powi(-e);
+        for k in 0..16 {
+            let az = k as f64 / 16.0 * std::f64::consts::PI;
+            // <N,H> -> 0: L and V near the horizon, mirrored across the azimuth plane.
+            push(dir(eps, az), dir(eps, -az), Family::Singular);
+            // |L+V| -> 0: V = -L + a small perturbation.
+            let l = dir(0.5, az);
+            push((-l + DVec3::new(eps, -eps, 0.5 * eps)).normalize(), l, Family::Singular);
+            // <V,N> <= 0 with <L,N> > 0.
+            push(dir(-eps, az), dir(0.7, az + 1.0), Family::Singular);
+            push(dir(0.0, az), dir(0.7, az + 1.0), Family::Singular);
+            // Grazing L and V together.
+            push(dir(eps, az), dir(eps, az + 0.5), Family::Singular);
+        }
+    }
+    for _ in 0..random {
+        let (v, l) = (rng.sphere(), rng.sphere());
+        push(v, l, Family::Random);
+    }
+    s
+}
+
+/// Where errors are a property of the formula and its precision, not of a singularity:
+/// both directions at least 0.01 above the horizon, <N,H> at least 0.01, and L and V at
+/// least 0.1 from opposite (|L+V| >= 0.1; closer, the half vector is a cancellation that
+/// costs f16 directions 1 % and more).
+pub fn well_conditioned(s: &Sample) -> bool {
+    let (nl, nv) = (s.l.dot(s.n), s.v.dot(s.n));
+    let h = s.l + s.v;
+    nl >= 0.01 && nv >= 0.01 && h.length() >= 0.1 && h.normalize().dot(s.n) >= 0.01
+}
+
+/// The CPU f64 value of `target` at a sample, with the guards that fired.
+pub fn cpu_eval(target: &EvalTarget, s: &Sample) -> (DVec3, u32) {
+    take_fired();
+    let g = Geometry::from_directions(s.v, s.l, s.n);
+    let r = match target {
+        EvalTarget::Brdf(b) => brdf_radiance_at(b, &g),
+        EvalTarget::Material { shading, color, ambient } => shade_light(shading, *color, *ambient, &g),
+    };
+    (r, take_fired())
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Worst {
+    pub v: [f64; 3],
+    pub l: [f64; 3],
+    pub got: [f64; 3],
+    pub want: [f64; 3],
+    pub rel: f64,
+    pub family: Family,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Row {
+    pub model: &'static str,
+    pub params: String,
+    pub precision: &'static str,
+    pub samples: usize,
+    pub nan: usize,
+    pub inf: usize,
+    /// Over the well-conditioned samples (see `well_conditioned`).
+    pub wc_samples: usize,
+    pub wc_max_abs: f64,
+    pub wc_max_rel: f64,
+    /// Over all samples.
+    pub max_rel: f64,
+    pub worst: Vec<Worst>,
+    /// How often each guard fired on the CPU, by FIRED_* name.
+    pub guards_fired: Vec<(String, usize)>,
+    /// Samples whose CPU and GPU guard bits differ.
+    pub guard_mismatches: usize,
+    /// Largest relative error of the sweep samples per light angle (degrees, 2-degree bins).
+    pub by_theta_l: Vec<(f64, f64)>,
+}
+
+fn rel_err(got: DVec3, want: DVec3, scale: f64) -> f64 {
+    let floor = if scale > 0.0 { 1e-3 * scale } else { 1e-3 };
+    (0..3).map(|c| (got[c] - want[c]).abs() / want[c].abs().max(floor)).fold(0.0, f64::max)
+}
+
+/// The CPU f64 reference of a case over `samples` (computed once, shared by the precisions).
+pub fn reference(case: &Case, samples: &[Sample]) -> Vec<(DVec3, u32)> {
+    samples.par_iter().with_min_len(4096).map(|s| cpu_eval(&case.target, s)).collect()
+}
+
+/// One case at one precision over `samples`, against `want` = `reference(case, samples)`.
+pub fn run_case(gpu: &GpuShader, case: &Case, p: Precision, samples: &[Sample], want: &[(DVec3, u32)]) -> Result<Row> {
+    let triples: Vec<[DVec3; 3]> = samples.iter().map(|s| [s.v, s.l, s.n]).collect();
+    let got = gpu.eval_points(&case.target, &triples, p)?;
+    let mut row = Row {
+        model: case.model,
+        params: case.label.clone(),
+        precision: p.name(),
+        samples: samples.len(),
+        nan: 0,
+        inf: 0,
+        wc_samples: 0,
+        wc_max_abs: 0.0,
+        wc_max_rel: 0.0,
+        max_rel: 0.0,
+        worst: Vec::new(),
+        guards_fired: GUARD_NAMES.iter().map(|(_, n)| (n.to_string(), 0)).collect(),
+        guard_mismatches: 0,
+        by_theta_l: Vec::new(),
+    };
+    let mut worst: Vec<(f64, usize)> = Vec::new();
+    let mut by_theta = [0.0f64; 46];
+    for (i, ((g, gbits), (w, wbits))) in got.iter().zip(want).enumerate() {
+        row.nan += (g.is_nan() || w.is_nan()) as usize;
+        row.inf += (inf3(*g) || inf3(*w)) as usize;
+        for (k, (bit, _)) in GUARD_NAMES.iter().enumerate() {
+            row.guards_fired[k].1 += (wbits & bit != 0) as usize;
+        }
+        row.guard_mismatches += (gbits != wbits) as usize;
+        let e = rel_err(*g, *w, case.scale);
+        let e = if e.is_nan() { f64::INFINITY } else { e };
+        row.max_rel = row.max_rel.max(e);
+        if samples[i].family == Family::Sweep {
+            let deg = samples[i].l.z.clamp(-1.0, 1.0).acos().to_degrees();
+            let k = ((deg / 2.0).round() as usize).min(45);
+            by_theta[k] = by_theta[k].max(e);
+        }
+        if well_conditioned(&samples[i]) {
+            row.wc_samples += 1;
+            row.wc_max_rel = row.wc_max_rel.max(e);
+            row.wc_max_abs = row.wc_max_abs.max((*g - *w).abs().max_element());
+        }
+        if worst.len() < 3 || e > worst[worst.len() - 1].0 {
+            worst.push((e, i));
+            worst.sort_by(|a, b| b.0.total_cmp(&a.0));
+            worst.truncate(3);
+        }
+    }
+    row.by_theta_l = by_theta.iter().enumerate().map(|(k, &e)| (k as f64 * 2.0, e)).collect();
+    row.worst = worst
+        .into_iter()
+        .map(|(e, i)| Worst {
+            v: samples[i].v.to_array(),
+            l: samples[i].l.to_array(),
+            got: got[i].0.to_array(),
+            want: want[i].0.to_array(),
+            rel: e,
+            family: samples[i].family,
+        })
+        .collect();
+    Ok(row)
+}
+
+/// A geometric hazard checked through the shading pass itself.
+#[derive(Clone, Debug, Serialize)]
+pub struct HazardRow {
+    pub hazard: &'static str,
+    pub precision: &'static str,
+    pub convention: &'static str,
+    pub pixels: usize,
+    pub nan: usize,
+    pub inf: usize,
+    pub max_rel: f64,
+}
+
+/// One material per model, for the pixel-path hazards.
+fn hazard_materials() -> Vec<Material> {
+    ["lambert", "phong", "lambert-brdf", "cook-torrance", "oren-nayar", "oren-nayar-azimuth"]
+        .iter()
+        .map(|m| {
+            let case = cases(m).remove(0);
+            let shading = match case.target {
+                EvalTarget::Material { shading, .. } => shading,
+                EvalTarget::Brdf(b) => Shading::Brdf { brdfs: vec![b] },
+            };
+            Material { name: m.to_string(), shading }
+        })
+        .collect()
+}
+
+/// Makes the (position, raw normal) of the i-th texel of a hazard.
+type TexelMaker<'a> = dyn Fn(&mut Rng, usize) -> (DVec3, DVec3) + 'a;
+
+/// Zero-length and unnormalized normals, a light at the surface point and one at 1e6,
+/// through the real shading pass (G-buffer -> GPU, and the CPU reference).
+pub fn hazards(gpu: &GpuShader, precisions: &[Precision], seed: u64) -> Result<Vec<HazardRow>> {
+    let materials = hazard_materials();
+    let light_near = DVec3::new(1.0, 2.0, 3.0);
+    let mut rng = Rng::new(seed);
+    let mut rows = Vec::new();
+    let hazards: [(&'static str, DVec3, &TexelMaker); 4] = [
+        ("zero-length normal", light_near, &|r: &mut Rng, _| (r.sphere() * 2.0, DVec3::ZERO)),
+        ("unnormalized normal (1e-6..1e6)", light_near, &|r: &mut Rng, i| (r.sphere() * 2.0, r.sphere() * 10f64.powi((i % 13) as i32 - 6))),
+        ("light at the surface point", light_near, &|r: &mut Rng, _| (light_near, r.sphere())),
+        ("light at distance 1e6", DVec3::new(1e6, 2e6, -1e6) / 3f64.sqrt(), &|r: &mut Rng, _| (r.sphere() * 2.0, r.sphere())),
+    ];
+    for (name, light, make) in hazards.iter() {
+        for convention in [Convention::Seed, Convention::Exact] {
+            let per = 512;
+            let mut texels = Vec::new();
+            for m in 0..materials.len() {
+                for i in 0..per {
+                    let (p, n) = make(&mut rng, i);
+                    texels.push(Texel { position: p.as_vec3().to_array(), depth: 1.0, normal: n.as_vec3().to_array(), material: m as u32 });
+                }
+            }
+            let gb = GBuffer { width: texels.len() as u32, height: 1, texels };
+            let scene = Scene {
+                path: "stress".into(),
+                convention,
+                width: gb.width,
+                height: 1,
+                camera: Camera { eye: DVec3::new(0.0, 0.0, 9.0), target: DVec3::ZERO, up: DVec3::Y, focal: [1.0, 1.0], principal: [0.0, 0.0] },
+                lights: vec![Light { position: *light, color: DVec3::splat(0.8), ambient: DVec3::splat(0.1) }],
+                objects: (0..materials.len()).map(|m| Object { mesh: "stress".into(), material: m, transform: Transform::IDENTITY }).collect(),
+                materials: materials.clone(),
+            };
+            let reference = crate::cpu::render(&scene, &gb);
+            for &p in precisions {
+                if !gpu.supports(p) {
+                    continue;
+                }
+                let (got, _) = gpu.render(&scene, &gb, p)?;
+                let mut row = HazardRow {
+                    hazard: name,
+                    precision: p.name(),
+                    convention: if convention == Convention::Seed { "seed" } else { "exact" },
+                    pixels: gb.texels.len(),
+                    nan: 0,
+                    inf: 0,
+                    max_rel: 0.0,
+                };
+                for (g, w) in got.pixels.iter().zip(&reference.pixels) {
+                    row.nan += (g.is_nan() || w.is_nan()) as usize;
+                    row.inf += (inf3(*g) || inf3(*w)) as usize;
+                    row.max_rel = row.max_rel.max(rel_err(*g, *w, 1.0));
+                }
+                rows.push(row);
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// max |f(V,L) - f(L,V)| / max(|f|, 1e-3) over upper-hemisphere samples (CPU f64).
+pub fn reciprocity(b: &Brdf, samples: &[Sample]) -> f64 {
+    samples
+        .iter()
+        .filter(|s| s.l.dot(s.n) > 0.0 && s.v.dot(s.n) > 0.0)
+        .map(|s| {
+            let a = brdf_radiance_at(b, &Geometry::from_directions(s.v, s.l, s.n));
+            let r = brdf_radiance_at(b, &Geometry::from_directions(s.l, s.v, s.n));
+            (a - r).abs().max_element() / a.abs().max_element().max(r.abs().max_element()).max(1e-3)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Directional albedo: the integral over the view hemisphere of getRadiance * cos(theta_v),
+/// midpoint rule on a (theta, phi) grid, for light incident at `theta_l_deg` (CPU f64,
+/// green channel of an albedo-1 BRDF is what the caller passes).
+pub fn directional_albedo(b: &Brdf, theta_l_deg: f64) -> f64 {
+    let (nt, np) = (180, 360);
+    let l = dir(theta_l_deg.to_radians().cos(), 0.0);
+    let (dt, dp) = (std::f64::consts::FRAC_PI_2 / nt as f64, std::f64::consts::TAU / np as f64);
+    (0..nt)
+        .into_par_iter()
+        .map(|i| {
+            let t = (i as f64 + 0.5) * dt;
+            let mut sum = 0.0;
+            for j in 0..np {
+                let v = dir(t.cos(), (j as f64 + 0.5) * dp);
+                let f = brdf_radiance_at(b, &Geometry::from_directions(v, l, DVec3::Z)).y;
+                sum += f * t.cos() * t.sin() * dt * dp;
+            }
+            sum
+        })
+        .sum()
+}
+
+fn inf3(v: DVec3) -> bool {
+    v.to_array().iter().any(|c| c.is_infinite())
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct StressReport {
+    pub date: String,
+    pub machine: String,
+    pub device: crate::gpu::DeviceInfo,
+    pub random_samples: usize,
+    pub seed: u64,
+    pub rows: Vec<Row>,
+    pub hazards: Vec<HazardRow>,
+    /// (brdf, max relative asymmetry) over upper-hemisphere samples, CPU f64.
+    pub reciprocity: Vec<(String, f64)>,
+    /// (brdf, [(theta_l degrees, directional albedo)]), CPU f64, albedo 1.
+    pub directional_albedo: Vec<(String, Vec<(f64, f64)>)>,
+    /// (precision, [(m, max rel error over well-conditioned sweep samples)]), Cook-Torrance.
+    pub error_vs_roughness: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+/// The whole suite: every case of every model at every precision, hazards, reciprocity,
+/// directional albedo, error against roughness.
+pub fn run_suite(gpu: &GpuShader, models: &[&str], precisions: &[Precision], random: usize, seed: u64, bar: &indicatif::ProgressBar) -> Result<StressReport> {
+    let samples = samples(random, seed);
+    let cases: Vec<Case> = models.iter().flat_map(|m| cases(m)).collect();
+    let precisions: Vec<Precision> = precisions.iter().copied().filter(|&p| gpu.supports(p)).collect();
+    bar.set_length((cases.len() * precisions.len() + 16 * 2 + 1) as u64);
+    let mut rows = Vec::new();
+    for c in &cases {
+        let want = reference(c, &samples);
+        for &p in &precisions {
+            bar.set_message(format!("{} {} {}", c.model, c.label, p.name()));
+            rows.push(run_case(gpu, c, p, &samples, &want)?);
+            bar.inc(1);
+        }
+    }
+    bar.set_message("geometric hazards");
+    let hazards = hazards(gpu, &precisions, seed)?;
+    bar.inc(1);
+    let one = DVec3::ONE;
+    let brdfs = [
+        ("lambert-brdf", Brdf::Lambert { albedo: one }),
+        ("cook-torrance m=0.4 r0=0.2 denominator=4", ct(0.4, 0.2, 4.0, one)),
+        ("cook-torrance m=0.4 r0=0.2 denominator=1", ct(0.4, 0.2, 1.0, one)),
+        ("oren-nayar sigma2=0.1", on(0.1, Phi::Polar, one)),
+        ("oren-nayar-azimuth sigma2=0.1", on(0.1, Phi::Azimuth, one)),
+        ("oren-nayar-azimuth sigma2=1", on(1.0, Phi::Azimuth, one)),
+    ];
+    let upper: Vec<Sample> = samples.iter().filter(|s| s.family == Family::Random).take(200_000).copied().collect();
+    let reciprocity = brdfs.iter().map(|(n, b)| (n.to_string(), self::reciprocity(b, &upper))).collect();
+    let angles = [0.0, 15.0, 30.0, 45.0, 60.0, 70.0, 80.0, 85.0, 89.0];
+    let directional_albedo = brdfs
+        .iter()
+        .map(|(n, b)| (n.to_string(), angles.iter().map(|&a| (a, directional_albedo(b, a))).collect()))
+        .collect();
+    let sweep: Vec<Sample> = samples.iter().filter(|s| s.family == Family::Sweep).copied().collect();
+    let mut error_vs_roughness = Vec::new();
+    for &p in precisions.iter().filter(|&&p| p != Precision::F64) {
+        let mut pts = Vec::new();
+        for k in 0..16 {
+            let m = 10f64.powf(-4.0 + 5.0 * k as f64 / 15.0);
+            bar.set_message(format!("cook-torrance m={m:.1e} {}", p.name()));
+            let c = brdf_case("cook-torrance", "m", ct(m, 0.2, 1.0, GREY), 0.7);
+            let r = run_case(gpu, &c, p, &sweep, &reference(&c, &sweep))?;
+            pts.push((m, r.wc_max_rel));
+            bar.inc(1);
+        }
+        error_vs_roughness.push((p.name().to_string(), pts));
+    }
+    Ok(StressReport {
+        date: crate::bench::today(),
+        machine: crate::bench::machine_description(),
+        device: gpu.ctx.info().clone(),
+        random_samples: random,
+        seed,
+        rows,
+        hazards,
+        reciprocity,
+        directional_albedo,
+        error_vs_roughness,
+    })
+}
+
+fn e(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+/// docs/accuracy.md: the summary, every case, the hazards, the guards, reciprocity, albedo.
+pub fn markdown(r: &StressReport, plots: &[(&str, &str)]) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let d = &r.device;
+    let _ = writeln!(s, "# Accuracy and numerical stability\n");
+    let _ = writeln!(s, "Generated by `make accuracy` (`shadelab stress --samples {} --report docs`) on {}, {}; device {} (driver {}). Seed {}.\n", r.random_samples, r.date, r.machine, d.name, d.driver, r.seed);
+    let total: usize = r.rows.iter().map(|x| x.samples).sum();
+    let nan: usize = r.rows.iter().map(|x| x.nan).sum::<usize>() + r.hazards.iter().map(|h| h.nan).sum::<usize>();
+    let inf: usize = r.rows.iter().map(|x| x.inf).sum::<usize>() + r.hazards.iter().map(|h| h.inf).sum::<usize>();
+    let _ = writeln!(s, "**{total} point evaluations and {} shaded pixels: {nan} NaN, {inf} Inf** (GPU and CPU outputs, all precisions, counted).\n", r.hazards.iter().map(|h| h.pixels).sum::<usize>());
+    let _ = writeln!(s, "Inputs: sweeps of theta_l and theta_v over 0..90 degrees (every 2 degrees, plus cosines 1e-8..1e-1) and of the azimuth difference 0..180 (every 15); the singular configurations (L = V, L = -V, L = N, V = N, <N,H> -> 0, |L+V| -> 0, <V,N> <= 0 with <L,N> > 0, grazing L and V together); {} seeded random direction pairs over the whole sphere; parameter extremes per model. Directions are rounded to f32 before both evaluations. Relative error = |gpu - cpu| / max(|cpu|, 1e-3 x parameter scale). *Well-conditioned*: <L,N>, <V,N> and <N,H> >= 0.01 and |L+V| >= 0.1.\n", r.random_samples);
+    let _ = writeln!(s, "## Summary: error bounds (default parameters, well-conditioned region)\n");
+    let _ = writeln!(s, "| model | precision | samples | max abs | max rel | bound (tested) | worst overall (any input) |");
+    let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|");
+    for row in r.rows.iter().filter(|x| x.params == "default") {
+        let p = match row.precision { "f16" => Precision::F16, "f32" => Precision::F32, _ => Precision::F64 };
+        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {} | {} |", row.model, row.precision, row.wc_samples, e(row.wc_max_abs), e(row.wc_max_rel), e(bound(row.model, p)), e(row.max_rel));
+    }
+    for (title, file) in plots {
+        let _ = writeln!(s, "\n![{title}]({file})");
+    }
+    let _ = writeln!(s, "\n## Every case\n");
+    let _ = writeln!(s, "| model | parameters | precision | samples | NaN | Inf | max rel (all) | max rel (well-cond.) | worst input (V; L) -> gpu vs cpu | guards fired (CPU) | CPU/GPU guard mismatches |");
+    let _ = writeln!(s, "|---|---|---|---:|---:|---:|---:|---:|---|---|---:|");
+    for row in &r.rows {
+        let worst = row.worst.first().map_or(String::new(), |w| {
+            format!("({:.3e},{:.3e},{:.3e}; {:.3e},{:.3e},{:.3e}) {:?} -> {:.4e} vs {:.4e}", w.v[0], w.v[1], w.v[2], w.l[0], w.l[1], w.l[2], w.family, w.got[1], w.want[1])
+        });
+        let fired: Vec<String> = row.guards_fired.iter().filter(|(_, n)| *n > 0).map(|(g, n)| format!("{g}: {n}")).collect();
+        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |", row.model, row.params, row.precision, row.samples, row.nan, row.inf, e(row.max_rel), e(row.wc_max_rel), worst, fired.join(", "), row.guard_mismatches);
+    }
+    let _ = writeln!(s, "\n## Geometric hazards through the shading pass\n");
+    let _ = writeln!(s, "One light, every model (default parameters), both conventions; G-buffer texels made to order.\n");
+    let _ = writeln!(s, "| hazard | convention | precision | pixels | NaN | Inf | max rel |");
+    let _ = writeln!(s, "|---|---|---|---:|---:|---:|---:|");
+    for h in &r.hazards {
+        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {} | {} |", h.hazard, h.convention, h.precision, h.pixels, h.nan, h.inf, e(h.max_rel));
+    }
+    let _ = writeln!(s, "\n## Helmholtz reciprocity (CPU f64, max |f(V,L) - f(L,V)| / max(|f|, 1e-3), upper hemisphere)\n");
+    let _ = writeln!(s, "| BRDF | max asymmetry |");
+    let _ = writeln!(s, "|---|---:|");
+    for (n, v) in &r.reciprocity {
+        let _ = writeln!(s, "| {n} | {} |", e(*v));
+    }
+    let _ = writeln!(s, "\nLambert and both Oren-Nayar forms are reciprocal to rounding. The sheet's Cook-Torrance divides by <V,N> alone (the microfacet form divides by <L,N><V,N>), so f(V,L)/f(L,V) = <L,N>/<V,N>: it is not reciprocal, and the table shows by how much.\n");
+    let _ = writeln!(s, "## Directional albedo (integral of getRadiance cos(theta_v) over the view hemisphere, albedo 1)\n");
+    let _ = write!(s, "| BRDF |");
+    let angles: Vec<f64> = r.directional_albedo.first().map(|(_, v)| v.iter().map(|p| p.0).collect()).unwrap_or_default();
+    for a in &angles {
+        let _ = write!(s, " {a} deg |");
+    }
+    let _ = writeln!(s, "\n|---|{}", "---:|".repeat(angles.len()));
+    for (n, v) in &r.directional_albedo {
+        let cells: Vec<String> = v.iter().map(|&(_, x)| if x > 1.0 { format!("**{x:.3}**") } else { format!("{x:.3}") }).collect();
+        let _ = writeln!(s, "| {n} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(s, "\nBold: the BRDF reflects more than it receives. The sheet's BRDFs are not divided by pi: a Lambert BRDF with albedo a reflects pi a, so any albedo above 1/pi = 0.318 breaks energy conservation; Cook-Torrance with the framework's denominator 1 reflects up to 4 times the sheet's form.\n");
+    let _ = writeln!(s, "## Guards\n");
+    let _ = writeln!(s, "Where each guard fires is recorded on both sides (FIRED_* bits) and compared per sample: the mismatch column above. The thresholds and reasons are listed in the README; `tests/stress.rs` requires zero mismatches at f64 and checks f32.\n");
+    s
+}
+
+/// The report's plots: error against light angle (Cook-Torrance and Oren-Nayar, default
+/// parameters), error against roughness, directional albedo against incidence.
+pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'static str, &'static str)>> {
+    use crate::plot::{lines, series_color};
+    let mut series = Vec::new();
+    for row in r.rows.iter().filter(|x| x.params == "default" && x.precision != "f64" && (x.model == "cook-torrance" || x.model == "oren-nayar")) {
+        let mut c = series_color(row.precision);
+        if row.model == "oren-nayar" {
+            c = [c[0] / 2, c[1] / 2, c[2] / 2];
+        }
+        series.push((format!("{} {}", row.model, row.precision), c, row.by_theta_l.clone()));
+    }
+    lines(&dir.join("accuracy-vs-angle.png"), "max rel error vs light angle (sweeps, all view angles)", "theta_l degrees", "max rel err", &series, false)?;
+    let series: Vec<_> = r.error_vs_roughness.iter().map(|(p, pts)| (format!("cook-torrance {p}"), series_color(p), pts.clone())).collect();
+    lines(&dir.join("accuracy-vs-roughness.png"), "cook-torrance max rel error (well-conditioned) vs roughness m", "m", "max rel err", &series, true)?;
+    let palette = [[40, 110, 220], [230, 120, 30], [200, 30, 30], [30, 160, 70], [120, 60, 160], [90, 90, 90]];
+    let series: Vec<_> = r.directional_albedo.iter().zip(palette.iter().cycle()).map(|((n, pts), c)| (n.clone(), *c, pts.clone())).collect();
+    lines(&dir.join("directional-albedo.png"), "directional albedo vs incidence (albedo 1; >1 reflects more than it receives)", "theta_l degrees", "albedo", &series, false)?;
+    Ok(vec![
+        ("error against light angle", "accuracy-vs-angle.png"),
+        ("error against roughness", "accuracy-vs-roughness.png"),
+        ("directional albedo", "directional-albedo.png"),
+    ])
+}

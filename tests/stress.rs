@@ -1,0 +1,97 @@
+//! The stress suite in small: no NaN or Inf anywhere, every model within its stated error
+//! bound on a fixed seeded sample set, CPU and GPU agreeing on where each guard fires,
+//! reciprocity where the model is reciprocal, and the directional-albedo integrator checked
+//! against the Lambert BRDF's closed form.
+mod common;
+use common::*;
+use glam::DVec3;
+use shadelab::scene::{Brdf, Phi};
+use shadelab::shadergen::Precision;
+use shadelab::stress::*;
+
+/// 20 000 random pairs plus the sweeps and singular sets (seed 1, as docs/accuracy.md).
+fn sample_set() -> Vec<Sample> {
+    samples(20_000, 1)
+}
+
+#[test]
+fn no_nan_or_inf_and_every_model_within_its_bound() {
+    let gpu = lavapipe();
+    let s = sample_set();
+    for model in MODELS {
+        for case in cases(model) {
+            let want = reference(&case, &s);
+            for p in Precision::ALL {
+                let row = run_case(&gpu, &case, p, &s, &want).unwrap();
+                assert_eq!(row.nan + row.inf, 0, "{model} {} {}: {} NaN, {} Inf", case.label, p.name(), row.nan, row.inf);
+                if case.label == "default" {
+                    eprintln!("{model} {}: well-conditioned max rel {:.3e} (bound {:.1e})", p.name(), row.wc_max_rel, bound(model, p));
+                    assert!(row.wc_max_rel <= bound(model, p), "{model} {}: {:.3e} > bound {:e}", p.name(), row.wc_max_rel, bound(model, p));
+                }
+                if p != Precision::F16 {
+                    // f64 and f32 compare at the same power-of-two thresholds: identical masks.
+                    assert_eq!(row.guard_mismatches, 0, "{model} {} {}: guard masks differ", case.label, p.name());
+                }
+            }
+        }
+    }
+    finish(&gpu);
+}
+
+#[test]
+fn guards_fire_where_the_singularities_are() {
+    // The suite's singular inputs must actually reach each guard, or the mask test is empty.
+    let gpu = lavapipe();
+    let s = sample_set();
+    let mut fired = std::collections::BTreeMap::new();
+    for model in ["cook-torrance", "oren-nayar-azimuth"] {
+        let case = cases(model).remove(0);
+        let row = run_case(&gpu, &case, Precision::F64, &s, &reference(&case, &s)).unwrap();
+        for (g, n) in row.guards_fired {
+            *fired.entry(g).or_insert(0) += n;
+        }
+    }
+    for (g, n) in &fired {
+        assert!(*n > 0, "guard {g} never fired");
+    }
+    finish(&gpu);
+}
+
+#[test]
+fn geometric_hazards_through_the_shading_pass() {
+    let gpu = lavapipe();
+    for h in hazards(&gpu, &Precision::ALL, 7).unwrap() {
+        assert_eq!(h.nan + h.inf, 0, "{} {} {}", h.hazard, h.convention, h.precision);
+        let limit = match h.precision {
+            "f64" => 1e-12,
+            "f32" => 1e-5,
+            _ => 5e-2,
+        };
+        assert!(h.max_rel <= limit, "{} {} {}: {:.3e}", h.hazard, h.convention, h.precision, h.max_rel);
+    }
+    finish(&gpu);
+}
+
+#[test]
+fn reciprocal_models_are_reciprocal_and_cook_torrance_is_not() {
+    let s = sample_set();
+    let albedo = DVec3::new(0.3, 0.6, 0.9);
+    for b in [
+        Brdf::Lambert { albedo },
+        Brdf::OrenNayar(shadelab::models::oren_nayar::OrenNayar { albedo, sigma2: 0.4, phi: Phi::Azimuth }),
+        Brdf::OrenNayar(shadelab::models::oren_nayar::OrenNayar { albedo, sigma2: 0.4, phi: Phi::Polar }),
+    ] {
+        assert!(reciprocity(&b, &s) <= 1e-12, "{b:?}: {}", reciprocity(&b, &s));
+    }
+    let ct = Brdf::CookTorrance(shadelab::models::cook_torrance::CookTorrance { albedo, m: 0.4, r0: 0.2, denominator: 4.0 });
+    assert!(reciprocity(&ct, &s) > 0.1, "the sheet's Cook-Torrance divides by <V,N> only");
+}
+
+#[test]
+fn directional_albedo_of_lambert_is_pi_times_albedo() {
+    let b = Brdf::Lambert { albedo: DVec3::splat(0.5) };
+    for theta in [0.0, 45.0, 89.0] {
+        let a = directional_albedo(&b, theta);
+        assert!((a - 0.5 * std::f64::consts::PI).abs() < 1e-4, "{theta}: {a}");
+    }
+}
