@@ -24,7 +24,11 @@ REAL ct_geometry(REAL nh, REAL nv, REAL nl, REAL vh) {
 // Schlick's Fresnel; the base is kept >= 0 because 1 - |VH| can round below 0.
 REAL fresnel(REAL vh, REAL r0) {
     REAL b = max(REAL(1) - abs(vh), REAL(0));
+#if POW5_LIBRARY
+    return r0 + (REAL(1) - r0) * pow(b, REAL(5));
+#else
     return r0 + (REAL(1) - r0) * (b * b * b * b * b);
+#endif
 }
 
 CVEC3 cook_torrance(CVEC3 albedo, CREAL m, REAL r0, CREAL denominator, Geometry g) {

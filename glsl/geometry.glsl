@@ -20,7 +20,11 @@ Geometry directions_geometry(VEC3 v, VEC3 l, VEC3 n) {
     return g;
 }
 
-#if PRECISION_F32 || PRECISION_F16
+#if (PRECISION_F32 || PRECISION_F16) && !ACCURATE_COSINES
+float dot_of_difference(vec3 a, vec3 p, vec3 n) {
+    return dot(a - p, n);
+}
+#elif PRECISION_F32 || PRECISION_F16
 // <a - p, n> as if in twice the precision (error-free transformations, Ogita-Rump-Oishi):
 // near the terminator <L,N> is a small difference of O(1) products, and the plain f32 dot
 // of normalized vectors loses ~1e-7 absolute there, i.e. ~1e-7/<L,N> relative.

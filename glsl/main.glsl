@@ -1,10 +1,32 @@
-// The entry point's body: one invocation per covered pixel of the compacted list. The
-// generated code above defines VEC3 shade_pixel(GEOM_VEC3 p, GEOM_VEC3 raw_n) for the material
-// this pipeline is specialised for (all pixels of one dispatch share it).
+// The entry point's body: one invocation per pixel of the list (the compacted covered pixels,
+// or the whole G-buffer when COMPACT is 0). The generated code above defines
+// CVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n); with MATERIAL_PIPELINES
+// the material is this pipeline's specialisation constant and the argument is unused.
+#if PACKED
+vec3 octahedral_decode(uint bits) {
+    vec2 e = unpackUnorm2x16(bits) * 2.0 - 1.0;
+    vec3 n = vec3(e, 1.0 - abs(e.x) - abs(e.y));
+    if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+    return normalize(n);
+}
+#endif
+
 void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= pc.count) return;
+#if PACKED
+    vec4 t = packed_texels[i];
+    CVEC3 c = shade_pixel(0u, GEOM_VEC3(t.xyz), GEOM_VEC3(octahedral_decode(floatBitsToUint(t.w))));
+#else
     Texel t = texels[i];
-    CVEC3 c = shade_pixel(GEOM_VEC3(t.pd.xyz), GEOM_VEC3(t.nm.xyz));
+    uint material = floatBitsToUint(t.nm.w);
+#if !COMPACT
+    if (material == 0xFFFFFFFFu) {
+        radiance[i] = OVEC4(0);
+        return;
+    }
+#endif
+    CVEC3 c = shade_pixel(material, GEOM_VEC3(t.pd.xyz), GEOM_VEC3(t.nm.xyz));
+#endif
     radiance[i] = OVEC4(c, 0);
 }

@@ -4,12 +4,21 @@
 CVEC3 phong_radiance(CVEC3 ambient, CVEC3 diffuse, CVEC3 specular, REAL shininess,
                      CVEC3 light_color, CVEC3 light_ambient, Geometry g) {
     REAL ln = g.nl;
+#if PHONG_AMBIENT
     CVEC3 result = ambient * light_ambient;
+#else
+    CVEC3 result = CVEC3(0);
+#endif
+#if EARLY_EXIT
     if (ln > REAL(0)) {
+#else
+    {
+#endif
         VEC3 r = REAL(2) * ln * g.n - g.l;
         REAL rv = max(dot(r, g.v), REAL(0));
         REAL spec = shininess == REAL(0) ? REAL(1) : pow_r(rv, shininess);
-        result += diffuse * light_color * CREAL(ln) + specular * light_color * CREAL(spec);
+        CVEC3 lit = diffuse * light_color * CREAL(ln) + specular * light_color * CREAL(spec);
+        result += ln > REAL(0) ? lit : CVEC3(0);
     }
     return result;
 }

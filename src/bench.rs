@@ -223,3 +223,128 @@ pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
     let legend: Vec<(&str, [u8; 3])> = ["f16", "f32", "f64"].iter().map(|&p| (p, series_color(p))).collect();
     scatter(path, &title, "max relative error (ref >= 1e-3)", "gpu pass ns per pixel", &points, &legend)
 }
+
+/// One skip switch (or variant) on one scene: what the pass costs and what it computes.
+#[derive(Clone, Debug, Serialize)]
+pub struct SwitchRow {
+    pub scene: String,
+    pub variant: String,
+    pub gpu_ms: Timing,
+    pub end_to_end_ms: Timing,
+    /// Relative to the all-on baseline of the same scene, same run.
+    pub gpu_ratio: f64,
+    pub end_to_end_ratio: f64,
+    pub max_rel: f64,
+    pub max_abs: f64,
+}
+
+/// The variants of the pass, each with one saving off (or, for `packed` and the math
+/// variants, one alternative on), at `size` and `precision`.
+pub fn switch_variants() -> Vec<(&'static str, crate::shadergen::PassOptions)> {
+    use crate::shadergen::{MathVariant, PassOptions};
+    let base = PassOptions::default();
+    vec![
+        ("baseline (all savings on)", base),
+        ("compaction off (background invocations)", PassOptions { compact: false, ..base }),
+        ("per-material pipelines off (dynamic switch)", PassOptions { material_pipelines: false, ..base }),
+        ("specialisation off (generic shader, all models)", PassOptions { specialize: false, ..base }),
+        ("early exit off (lights behind evaluated)", PassOptions { early_exit: false, ..base }),
+        ("packed G-buffer on (16 B texels, octahedral normals)", PassOptions { packed: true, ..base }),
+        ("math: fast (plain f32 cosines)", PassOptions { math: MathVariant::Fast, ..base }),
+        ("math: library pow(x, 5)", PassOptions { math: MathVariant::Library, ..base }),
+    ]
+}
+
+pub fn switches(gpu: &GpuShader, scenes: &[PathBuf], size: (u32, u32), p: Precision, runs: usize, progress: &indicatif::ProgressBar) -> Result<Vec<SwitchRow>> {
+    let mut rows = Vec::new();
+    for path in scenes {
+        let base = Scene::load(path)?;
+        let scene = base.resized(size.0, size.1);
+        let name = path.file_name().unwrap_or_default().to_string_lossy().into_owned();
+        let gb = rasterize(&scene, &load_meshes(&scene)?);
+        let reference = crate::cpu::render(&scene, &gb);
+        let q = Quantize::for_convention(scene.convention, false);
+        let mut measured: Vec<(String, Timing, Timing, Metrics)> = Vec::new();
+        for (label, o) in switch_variants() {
+            progress.set_message(format!("{name}: {label}"));
+            let (e2e, got) = time(runs, true, || Ok(gpu.render_with(&scene, &gb, p, &o)?.0))?;
+            let mut pass = gpu.prepare_with(&scene, &gb, p, &o)?;
+            pass.dispatch()?;
+            let mut v = Vec::new();
+            for _ in 0..runs.max(1) {
+                v.push(pass.dispatch()?.unwrap_or(f64::NAN));
+            }
+            measured.push((label.to_string(), Timing::of(v), e2e, compare(&got, &reference, &gb, q)));
+            progress.inc(1);
+        }
+        // The caches: end to end from a fresh context, with and without each cache.
+        let dir = std::env::temp_dir().join(format!("shadelab-bench-cache-{}", std::process::id()));
+        let spirv_dir = dir.join("spirv");
+        let pcache = dir.join("pipeline-cache.bin");
+        let fresh = |spirv: Option<PathBuf>, pipeline: Option<PathBuf>| -> Result<f64> {
+            let opts = crate::gpu::ContextOptions { pipeline_cache: pipeline, ..Default::default() };
+            let s = GpuShader::with_cache(&opts, spirv)?;
+            let t = Instant::now();
+            s.render(&scene, &gb, p)?;
+            let ms = t.elapsed().as_secs_f64() * 1e3;
+            s.ctx.save_pipeline_cache()?;
+            Ok(ms)
+        };
+        fresh(Some(spirv_dir.clone()), Some(pcache.clone()))?; // fill both caches
+        let mut cache_rows = Vec::new();
+        for (label, spirv, pipeline) in [
+            ("caches: SPIR-V + pipeline cache (fresh process)", Some(spirv_dir.clone()), Some(pcache.clone())),
+            ("caches: SPIR-V disk cache off", None, Some(pcache.clone())),
+            ("caches: VkPipelineCache off", Some(spirv_dir.clone()), None),
+        ] {
+            progress.set_message(format!("{name}: {label}"));
+            let mut v = Vec::new();
+            for _ in 0..runs.max(1) {
+                v.push(fresh(spirv.clone(), pipeline.clone())?);
+            }
+            cache_rows.push((label, Timing::of(v)));
+            progress.inc(1);
+        }
+        let _ = std::fs::remove_dir_all(&dir);
+        let (b_gpu, b_e2e) = (measured[0].1.median, measured[0].2.median);
+        for (label, g, e, m) in measured {
+            rows.push(SwitchRow {
+                scene: name.clone(),
+                variant: label,
+                gpu_ratio: g.median / b_gpu,
+                end_to_end_ratio: e.median / b_e2e,
+                gpu_ms: g,
+                end_to_end_ms: e,
+                max_rel: m.overall.max_rel_significant,
+                max_abs: m.overall.max_abs,
+            });
+        }
+        let c0 = cache_rows[0].1.median;
+        for (label, t) in cache_rows {
+            rows.push(SwitchRow {
+                scene: name.clone(),
+                variant: label.to_string(),
+                gpu_ms: Timing::default(),
+                end_to_end_ratio: t.median / c0,
+                end_to_end_ms: t,
+                gpu_ratio: f64::NAN,
+                max_rel: f64::NAN,
+                max_abs: f64::NAN,
+            });
+        }
+    }
+    Ok(rows)
+}
+
+pub fn switches_markdown(rows: &[SwitchRow], size: (u32, u32), p: Precision) -> String {
+    use std::fmt::Write;
+    let mut s = format!("Skip switches at {}x{}, {}; medians in ms, ratios against the all-on baseline of the same scene in the same run. Cache rows time a fresh context: device, shader, pipelines, upload, pass, readback.\n\n", size.0, size.1, p.name());
+    s.push_str("| scene | variant | gpu pass | x baseline | end to end | x baseline | max rel err | max abs err |\n|---|---|---:|---:|---:|---:|---:|---:|\n");
+    for r in rows {
+        let g = if r.gpu_ms.runs > 0 { format!("{:.2}", r.gpu_ms.median) } else { "-".into() };
+        let gr = if r.gpu_ratio.is_finite() { format!("{:.2}", r.gpu_ratio) } else { "-".into() };
+        let err = |x: f64| if x.is_finite() { format!("{x:.2e}") } else { "-".into() };
+        let _ = writeln!(s, "| {} | {} | {g} | {gr} | {:.2} | {:.2} | {} | {} |", r.scene, r.variant, r.end_to_end_ms.median, r.end_to_end_ratio, err(r.max_rel), err(r.max_abs));
+    }
+    s
+}

@@ -105,6 +105,10 @@ enum Command {
         /// Write report.md, report.json and runtime-vs-error.png into this directory.
         #[arg(long)]
         report: Option<PathBuf>,
+        /// Measure each skip switch instead (first size, first precision): report.md gets
+        /// switches.md beside it.
+        #[arg(long)]
+        switches: bool,
     },
     /// Stress every model at every precision: sweeps, singular inputs, extremes, random.
     Stress {
@@ -329,7 +333,7 @@ fn run(cli: Cli) -> Result<()> {
                 }
             }
         }
-        Command::Bench { scenes, gpu, sizes, precision, runs, json, report } => {
+        Command::Bench { scenes, gpu, sizes, precision, runs, json, report, switches } => {
             let scenes = if scenes.is_empty() {
                 let mut v: Vec<PathBuf> = std::fs::read_dir("assets/scenes")
                     .context("no scenes given and no assets/scenes here")?
@@ -342,6 +346,23 @@ fn run(cli: Cli) -> Result<()> {
                 scenes
             };
             let shader = gpu.open()?;
+            if switches {
+                let (size, p) = (sizes[0], precision[0]);
+                let n = scenes.len() * (shadelab::bench::switch_variants().len() + 3);
+                let bar = indicatif::ProgressBar::new(n as u64);
+                let rows = shadelab::bench::switches(&shader, &scenes, size, p, runs, &bar)?;
+                bar.finish_and_clear();
+                let md = shadelab::bench::switches_markdown(&rows, size, p);
+                println!("{md}");
+                if let Some(j) = &json {
+                    write_atomic(j, serde_json::to_string_pretty(&rows)?.as_bytes())?;
+                }
+                if let Some(dir) = &report {
+                    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+                    write_atomic(&dir.join("switches.md"), md.as_bytes())?;
+                }
+                return Ok(());
+            }
             let cfg = shadelab::bench::BenchConfig { scenes, resolutions: sizes, precisions: precision, runs };
             let bar = indicatif::ProgressBar::new((cfg.scenes.len() * cfg.resolutions.len() * cfg.precisions.len()) as u64);
             bar.set_style(

@@ -38,6 +38,58 @@ impl Precision {
     }
 }
 
+/// How the arithmetic is written: the accuracy techniques can be traded for speed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
+pub enum MathVariant {
+    /// Cosines in double-f32 from unnormalized vectors, pow5 by multiplication (default).
+    Accurate,
+    /// Plain dot products of normalized vectors, pow5 by multiplication.
+    Fast,
+    /// Plain dot products, pow(x, 5.0) as a library call.
+    Library,
+}
+
+/// The savings a pass can switch off, each to measure what it buys (`shadelab bench
+/// --switches`). `PassOptions::default()` has everything on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct PassOptions {
+    /// Only covered pixels are uploaded and get an invocation (off: the whole G-buffer,
+    /// background invocations return 0).
+    pub compact: bool,
+    /// One pipeline per material, pixels binned by material (off: one pipeline, a dynamic
+    /// switch on the texel's material id).
+    pub material_pipelines: bool,
+    /// Per-scene code: only used models and BRDF terms, the light count as a constant,
+    /// zero ambient dropped (off: one generic shader that interprets a material table).
+    pub specialize: bool,
+    /// Skip the BRDF terms of lights behind the surface (off: evaluate, then select 0).
+    pub early_exit: bool,
+    /// 16-byte texels: f32x3 position + octahedral 2x16-bit normal (the normal's length,
+    /// which the seed convention's <L,N> weight uses, is lost: its error is measured).
+    pub packed: bool,
+    pub math: MathVariant,
+}
+
+impl Default for PassOptions {
+    fn default() -> Self {
+        PassOptions { compact: true, material_pipelines: true, specialize: true, early_exit: true, packed: false, math: MathVariant::Accurate }
+    }
+}
+
+impl PassOptions {
+    /// Per-material pipelines need the compacted, binned list; packed texels carry no
+    /// material id and need per-material pipelines.
+    pub fn normalized(mut self) -> PassOptions {
+        if !self.compact {
+            self.material_pipelines = false;
+        }
+        if !self.material_pipelines {
+            self.packed = false;
+        }
+        self
+    }
+}
+
 /// The GLSL files, embedded so that the binary needs no source tree at run time.
 pub const GLSL_SOURCES: &[(&str, &str)] = &[
     ("prelude.glsl", include_str!("../glsl/prelude.glsl")),
@@ -49,6 +101,7 @@ pub const GLSL_SOURCES: &[(&str, &str)] = &[
     ("reflectance.glsl", include_str!("../glsl/reflectance.glsl")),
     ("lambert_brdf.glsl", include_str!("../glsl/lambert_brdf.glsl")),
     ("cook_torrance.glsl", include_str!("../glsl/cook_torrance.glsl")),
+    ("generic.glsl", include_str!("../glsl/generic.glsl")),
     ("oren_nayar.glsl", include_str!("../glsl/oren_nayar.glsl")),
     ("main.glsl", include_str!("../glsl/main.glsl")),
     ("eval_main.glsl", include_str!("../glsl/eval_main.glsl")),
@@ -70,6 +123,7 @@ pub struct ShaderPlan {
 struct Gen {
     params: Vec<f64>,
     used: BTreeSet<&'static str>,
+    early_exit: bool,
 }
 
 impl Gen {
@@ -128,17 +182,20 @@ impl Gen {
             Shading::Brdf { brdfs } => {
                 self.used.insert("reflectance.glsl");
                 let terms: Vec<String> = brdfs.iter().map(|b| self.brdf_term(b)).collect();
-                format!(
-                    "if (g.ln > CREAL(0)) acc += reflectance_radiance({}, light_color(i), g);",
-                    terms.join("\n                + ")
-                )
+                let sum = terms.join("\n                + ");
+                if self.early_exit {
+                    format!("if (g.ln > CREAL(0)) acc += reflectance_radiance({sum}, light_color(i), g);")
+                } else {
+                    format!("acc += g.ln > CREAL(0) ? reflectance_radiance({sum}, light_color(i), g) : CVEC3(0);")
+                }
             }
         }
     }
 }
 
-/// Version, precision, convention, light count and guard defines, the common includes.
-fn header(precision: Precision, seed: bool, lights: usize, eval: bool) -> String {
+/// Version, precision, convention, light count, pass options and guard defines, the common
+/// includes.
+fn header(precision: Precision, seed: bool, lights: usize, eval: bool, o: &PassOptions) -> String {
     let mut src = String::from("#version 450\n");
     if precision == Precision::F16 {
         src.push_str("#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n");
@@ -149,6 +206,14 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool) -> String
     let _ = writeln!(src, "#define SEED {}", seed as i32);
     let _ = writeln!(src, "#define LIGHT_COUNT {lights}");
     let _ = writeln!(src, "#define EVAL_ENTRY {}", eval as i32);
+    let _ = writeln!(src, "#define COMPACT {}", o.compact as i32);
+    let _ = writeln!(src, "#define MATERIAL_PIPELINES {}", o.material_pipelines as i32);
+    let _ = writeln!(src, "#define EARLY_EXIT {}", o.early_exit as i32);
+    let _ = writeln!(src, "#define PACKED {}", o.packed as i32);
+    let _ = writeln!(src, "#define ACCURATE_COSINES {}", (o.math == MathVariant::Accurate) as i32);
+    let _ = writeln!(src, "#define POW5_LIBRARY {}", (o.math == MathVariant::Library) as i32);
+    // The generic shader reads the light count from the params block (offset 3).
+    let _ = writeln!(src, "#define LIGHT_BASE {}u", if o.specialize { 3 } else { 4 });
     for (k, v) in guards::glsl_defines() {
         let _ = writeln!(src, "#define {k} {v}");
     }
@@ -169,9 +234,18 @@ fn includes(src: &mut String, used: &BTreeSet<&'static str>) {
 
 /// Generates the compute shader that shades `scene`'s G-buffer at `precision`.
 pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
+    generate_with(scene, precision, &PassOptions::default())
+}
+
+pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> ShaderPlan {
+    let o = o.normalized();
+    if !o.specialize {
+        return generate_generic(scene, precision, &o);
+    }
     let mut g = Gen {
         params: Vec::new(),
         used: BTreeSet::new(),
+        early_exit: o.early_exit,
     };
     g.push3(scene.camera.eye);
     for l in &scene.lights {
@@ -186,10 +260,13 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
         .map(|&m| (m, g.material(&scene.materials[m].shading)))
         .collect();
 
-    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false);
+    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, &o);
+    // Zero ambient dropped: Phong's ambient term is compiled out when no light has one.
+    let ambient = scene.lights.iter().any(|l| l.ambient != glam::DVec3::ZERO);
+    let _ = writeln!(src, "#define PHONG_AMBIENT {}", ambient as i32);
     includes(&mut src, &g.used);
     src.push_str("\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
-    src.push_str("\nCVEC3 shade_pixel(GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
+    src.push_str("\nCVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
     src.push_str("    CVEC3 acc = CVEC3(0);\n    GEOM_VEC3 eye = eye_position();\n");
     src.push_str("    for (int i = 0; i < LIGHT_COUNT; ++i) {\n");
     src.push_str("        Geometry g = make_geometry(p, raw_n, eye, light_position(i));\n");
@@ -199,7 +276,7 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
         // MATERIAL is a specialisation constant: each material's pixels run in a pipeline of
         // their own, the driver folds the switch away, and SIMD lanes never execute the
         // other materials' code (lavapipe runs every case of a divergent switch).
-        src.push_str("        switch (MATERIAL) {\n");
+        src.push_str(if o.material_pipelines { "        switch (MATERIAL) {\n" } else { "        switch (material) {\n" });
         for (m, code) in &cases {
             let _ = writeln!(src, "        case {m}u:\n            {code}\n            break;");
         }
@@ -210,8 +287,59 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
         source: src,
         params: g.params,
         models: g.used.into_iter().collect(),
-        materials: used.into_iter().collect(),
+        materials: if o.material_pipelines { used.into_iter().collect() } else { vec![0] },
     }
+}
+
+/// The shader without per-scene specialisation: every model compiled in, the light count and
+/// the materials read from the params block (kind, then parameters; BRDF lists with a type
+/// code per entry), interpreted at run time.
+fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> ShaderPlan {
+    let mut p: Vec<f64> = scene.camera.eye.to_array().to_vec();
+    p.push(scene.lights.len() as f64);
+    for l in &scene.lights {
+        p.extend(l.position.to_array());
+        p.extend(l.color.to_array());
+        p.extend(l.ambient.to_array());
+    }
+    let table = p.len();
+    p.extend(std::iter::repeat_n(0.0, scene.materials.len()));
+    for (m, mat) in scene.materials.iter().enumerate() {
+        p[table + m] = p.len() as f64;
+        match &mat.shading {
+            Shading::Lambert { albedo } => p.extend([0.0, *albedo]),
+            Shading::Phong(ph) => {
+                p.push(1.0);
+                p.extend(ph.ambient.to_array());
+                p.extend(ph.diffuse.to_array());
+                p.extend(ph.specular.to_array());
+                p.push(ph.shininess);
+            }
+            Shading::Brdf { brdfs } => {
+                p.extend([2.0, brdfs.len() as f64]);
+                for b in brdfs {
+                    let rec: [f64; 7] = match b {
+                        Brdf::Lambert { albedo } => [0.0, albedo.x, albedo.y, albedo.z, 0.0, 0.0, 0.0],
+                        Brdf::CookTorrance(c) => [1.0, c.albedo.x, c.albedo.y, c.albedo.z, c.m, c.r0, c.denominator],
+                        Brdf::OrenNayar(n) => {
+                            let t = if n.phi == Phi::Azimuth { 3.0 } else { 2.0 };
+                            [t, n.albedo.x, n.albedo.y, n.albedo.z, n.sigma2, 0.0, 0.0]
+                        }
+                    };
+                    p.extend(rec);
+                }
+            }
+        }
+    }
+    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, o);
+    src.push_str("#define PHONG_AMBIENT 1\n");
+    let all: BTreeSet<&'static str> = ["lambert.glsl", "phong.glsl", "reflectance.glsl", "lambert_brdf.glsl", "cook_torrance.glsl", "oren_nayar.glsl"].into_iter().collect();
+    includes(&mut src, &all);
+    let _ = writeln!(src, "#define MATERIAL_TABLE {table}u");
+    src.push_str("#include \"generic.glsl\"\n#include \"main.glsl\"\n");
+    let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
+    let materials = if o.material_pipelines { used.into_iter().collect() } else { vec![0] };
+    ShaderPlan { source: src, params: p, models: all.into_iter().collect(), materials }
 }
 
 /// What a point evaluation computes at each (V, L, N).
@@ -228,6 +356,7 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
     let mut g = Gen {
         params: Vec::new(),
         used: BTreeSet::new(),
+        early_exit: true,
     };
     let body = match target {
         EvalTarget::Brdf(b) => format!("    return {};", g.brdf_term(b)),
@@ -239,7 +368,8 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
             format!("    CVEC3 acc = CVEC3(0);\n    int i = 0;\n    {}\n    return acc;", g.material(shading))
         }
     };
-    let mut src = header(precision, false, 1, true);
+    let mut src = header(precision, false, 1, true, &PassOptions::default());
+    src.push_str("#define PHONG_AMBIENT 1\n");
     includes(&mut src, &g.used);
     let _ = write!(src, "\nCVEC3 eval_target(Geometry g) {{\n{body}\n}}\n\n#include \"eval_main.glsl\"\n");
     ShaderPlan {

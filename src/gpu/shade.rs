@@ -4,7 +4,7 @@ use super::{run, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch,
 use crate::gbuffer::{GBuffer, Texel};
 use crate::output::Radiance;
 use crate::scene::{Brdf, Scene};
-use crate::shadergen::{self, EvalTarget, Precision, ShaderPlan, GLSL_SOURCES};
+use crate::shadergen::{self, EvalTarget, PassOptions, Precision, ShaderPlan, GLSL_SOURCES};
 use glam::DVec3;
 use std::time::Instant;
 
@@ -151,29 +151,48 @@ impl GpuShader {
 
     /// Compiles (or loads) the scene's shader and uploads the covered pixels of `gb`.
     pub fn prepare(&self, scene: &Scene, gb: &GBuffer, precision: Precision) -> Result<PreparedPass<'_>, GpuError> {
+        self.prepare_with(scene, gb, precision, &PassOptions::default())
+    }
+
+    /// `prepare` with some of the savings switched off (benchmarks measure each).
+    pub fn prepare_with(&self, scene: &Scene, gb: &GBuffer, precision: Precision, options: &PassOptions) -> Result<PreparedPass<'_>, GpuError> {
         self.require(precision)?;
+        let o = options.normalized();
         let mut timing = GpuTiming::default();
-        let plan = shadergen::generate(scene, precision);
+        let plan = shadergen::generate_with(scene, precision, &o);
         let pipelines = self.pipelines("shade.comp", &plan, &mut timing)?;
         let t = Instant::now();
         let params = self.params_buffer(&plan, precision)?;
-        // Compaction: only covered pixels travel and get an invocation, binned by material.
-        let mut bins: Vec<Vec<u32>> = vec![Vec::new(); scene.materials.len()];
-        for (i, t) in gb.texels.iter().enumerate() {
-            if t.covered() {
-                bins[t.material as usize].push(i as u32);
+        // Compaction: only covered pixels travel and get an invocation, binned by material
+        // when each material has its pipeline.
+        let bins: Vec<Vec<u32>> = if !o.compact {
+            vec![(0..gb.texels.len() as u32).collect()]
+        } else if !o.material_pipelines {
+            vec![gb.covered_indices()]
+        } else {
+            let mut bins = vec![Vec::new(); scene.materials.len()];
+            for (i, t) in gb.texels.iter().enumerate() {
+                if t.covered() {
+                    bins[t.material as usize].push(i as u32);
+                }
             }
-        }
+            plan.materials.iter().map(|&m| std::mem::take(&mut bins[m])).collect()
+        };
         let mut groups = Vec::new();
         let mut order = Vec::new();
-        for (pipeline, &m) in pipelines.into_iter().zip(&plan.materials) {
-            if bins[m].is_empty() {
+        for (pipeline, bin) in pipelines.into_iter().zip(bins) {
+            if bin.is_empty() {
                 continue;
             }
-            let texels: Vec<Texel> = bins[m].iter().map(|&i| gb.texels[i as usize]).collect();
-            let chunks = self.upload(&texels, 1, precision)?;
+            let chunks = if o.packed {
+                let texels: Vec<[u32; 4]> = bin.iter().map(|&i| pack_texel(&gb.texels[i as usize])).collect();
+                self.upload(&texels, 1, precision)?
+            } else {
+                let texels: Vec<Texel> = bin.iter().map(|&i| gb.texels[i as usize]).collect();
+                self.upload(&texels, 1, precision)?
+            };
             timing.chunks += chunks.len();
-            order.extend_from_slice(&bins[m]);
+            order.extend_from_slice(&bin);
             groups.push(Group { pipeline, chunks });
         }
         timing.upload_ms = ms(t);
@@ -183,7 +202,11 @@ impl GpuShader {
 
     /// Shades `gb` on the device: prepare, one dispatch, read back.
     pub fn render(&self, scene: &Scene, gb: &GBuffer, precision: Precision) -> Result<(Radiance, GpuTiming), GpuError> {
-        let mut pass = self.prepare(scene, gb, precision)?;
+        self.render_with(scene, gb, precision, &PassOptions::default())
+    }
+
+    pub fn render_with(&self, scene: &Scene, gb: &GBuffer, precision: Precision, options: &PassOptions) -> Result<(Radiance, GpuTiming), GpuError> {
+        let mut pass = self.prepare_with(scene, gb, precision, options)?;
         pass.dispatch()?;
         let radiance = pass.readback(gb)?;
         Ok((radiance, pass.timing))
@@ -306,4 +329,17 @@ impl PreparedPass<'_> {
         self.timing.readback_ms += ms(t);
         Ok(img)
     }
+}
+
+/// Octahedral encoding of a direction in 2 x 16-bit unorm (Cigolle et al. 2014), with the
+/// position as three f32: a 16-byte texel. A zero normal has no direction: it becomes +z.
+/// Returned as bits: the normal word must not pass through an f32 value (NaN patterns).
+pub fn pack_texel(t: &Texel) -> [u32; 4] {
+    let n = glam::Vec3::from(t.normal);
+    let l1 = n.x.abs() + n.y.abs() + n.z.abs();
+    let n = if l1 > 0.0 { n / l1 } else { glam::Vec3::Z };
+    let sign = |v: f32| if v >= 0.0 { 1.0 } else { -1.0 };
+    let (x, y) = if n.z < 0.0 { ((1.0 - n.y.abs()) * sign(n.x), (1.0 - n.x.abs()) * sign(n.y)) } else { (n.x, n.y) };
+    let q = |v: f32| ((v * 0.5 + 0.5).clamp(0.0, 1.0) * 65535.0).round() as u32;
+    [t.position[0].to_bits(), t.position[1].to_bits(), t.position[2].to_bits(), q(x) | (q(y) << 16)]
 }
