@@ -78,7 +78,8 @@ impl Radiance {
         Radiance {
             width,
             height,
-            pixels: vec![DVec3::ZERO; width as usize * height as usize],
+            // Zeroed allocation: the OS hands out zero pages, nothing is written up front.
+            pixels: bytemuck::zeroed_vec(width as usize * height as usize),
         }
     }
 }

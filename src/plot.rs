@@ -44,6 +44,51 @@ const R: u32 = 30;
 const T: u32 = 50;
 const B: u32 = 70;
 
+/// The plot area: data ranges (log10 units where logarithmic) and their pixel mapping.
+struct Axes {
+    x0: f64,
+    x1: f64,
+    y0: f64,
+    y1: f64,
+    log_x: bool,
+}
+
+impl Axes {
+    fn px(&self, x: f64) -> f64 {
+        L as f64 + (x.clamp(self.x0, self.x1) - self.x0) / (self.x1 - self.x0) * (W - L - R) as f64
+    }
+    fn py(&self, y: f64) -> f64 {
+        (H - B) as f64 - (y.clamp(self.y0, self.y1) - self.y0) / (self.y1 - self.y0) * (H - T - B) as f64
+    }
+
+    /// Grid, tick labels (decades on log axes, sixths on a linear x), axes, title, labels.
+    fn draw(&self, img: &mut RgbImage, title: &str, x_label: &str, y_label: &str) {
+        let (black, grid) = ([0, 0, 0], [225, 225, 225]);
+        let xticks: Vec<f64> = if self.log_x {
+            (self.x0 as i32..=self.x1 as i32).map(|d| d as f64).collect()
+        } else {
+            (0..=6).map(|k| self.x0 + (self.x1 - self.x0) * k as f64 / 6.0).collect()
+        };
+        for t in xticks {
+            let x = self.px(t);
+            line(img, (x, T as f64), (x, (H - B) as f64), grid);
+            let s = if self.log_x { format!("1e{}", t as i32) } else { format!("{}", (t * 10.0).round() / 10.0) };
+            draw_text(img, (x as u32).saturating_sub(text_width(&s, 2) / 2), H - B + 8, &s, 2, black);
+        }
+        for d in self.y0 as i32..=self.y1 as i32 {
+            let y = self.py(d as f64);
+            line(img, (L as f64, y), ((W - R) as f64, y), grid);
+            let s = format!("1e{d}");
+            draw_text(img, L.saturating_sub(text_width(&s, 2) + 8), (y as u32).saturating_sub(5), &s, 2, black);
+        }
+        line(img, (L as f64, (H - B) as f64), ((W - R) as f64, (H - B) as f64), black);
+        line(img, (L as f64, T as f64), (L as f64, (H - B) as f64), black);
+        draw_text(img, L, 15, title, 2, black);
+        draw_text(img, (W - text_width(x_label, 2)) / 2, H - 30, x_label, 2, black);
+        draw_text(img, 8, T - 18, y_label, 2, black);
+    }
+}
+
 fn line(img: &mut RgbImage, (x0, y0): (f64, f64), (x1, y1): (f64, f64), c: [u8; 3]) {
     let n = ((x1 - x0).abs().max((y1 - y0).abs()) as usize).max(1);
     for k in 0..=n {
@@ -81,28 +126,9 @@ pub fn scatter(path: &Path, title: &str, x_label: &str, y_label: &str, points: &
         if lo.is_finite() { (lo.floor(), hi.ceil().max(lo.floor() + 1.0)) } else { (0.0, 1.0) }
     };
     let ((x0, x1), (y0, y1)) = (range(&xs), range(&ys));
-    let px = |lx: f64| L as f64 + (lx.clamp(x0, x1) - x0) / (x1 - x0) * (W - L - R) as f64;
-    let py = |ly: f64| (H - B) as f64 - (ly.clamp(y0, y1) - y0) / (y1 - y0) * (H - T - B) as f64;
-    let black = [0, 0, 0];
-    let grid = [225, 225, 225];
-    for d in x0 as i32..=x1 as i32 {
-        let x = px(d as f64);
-        line(&mut img, (x, T as f64), (x, (H - B) as f64), grid);
-        let s = format!("1e{d}");
-        draw_text(&mut img, (x as u32).saturating_sub(text_width(&s, 2) / 2), H - B + 8, &s, 2, black);
-    }
-    for d in y0 as i32..=y1 as i32 {
-        let y = py(d as f64);
-        line(&mut img, (L as f64, y), ((W - R) as f64, y), grid);
-        let s = format!("1e{d}");
-        draw_text(&mut img, L.saturating_sub(text_width(&s, 2) + 8), (y as u32).saturating_sub(5), &s, 2, black);
-    }
-    line(&mut img, (L as f64, (H - B) as f64), ((W - R) as f64, (H - B) as f64), black);
-    line(&mut img, (L as f64, T as f64), (L as f64, (H - B) as f64), black);
-    draw_text(&mut img, L, 15, title, 2, black);
-    draw_text(&mut img, (W - text_width(x_label, 2)) / 2, H - 30, x_label, 2, black);
-    draw_text(&mut img, 8, T - 18, y_label, 2, black);
-
+    let ax = Axes { x0, x1, y0, y1, log_x: true };
+    ax.draw(&mut img, title, x_label, y_label);
+    let (px, py) = (|x: f64| ax.px(x), |y: f64| ax.py(y));
     let at = |p: &Point| (px(if p.x > 0.0 { p.x.log10() } else { x0 }), py(if p.y > 0.0 { p.y.log10() } else { y0 }));
     let front = pareto_front(points);
     for w in front.windows(2) {
@@ -127,7 +153,7 @@ pub fn scatter(path: &Path, title: &str, x_label: &str, y_label: &str, points: &
     let mut ly = T + 10;
     for (name, c) in legend.iter().chain(std::iter::once(&("pareto front", [200u8, 30, 30]))) {
         disc(&mut img, (W - R - 150) as f64, ly as f64 + 4.0, 4.0, *c);
-        draw_text(&mut img, W - R - 140, ly, name, 2, black);
+        draw_text(&mut img, W - R - 140, ly, name, 2, [0, 0, 0]);
         ly += 18;
     }
     save_as(path, &img)
@@ -157,27 +183,10 @@ pub fn lines(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[S
         x1 = x0 + 1.0;
     }
     let (y0, y1) = if ys.is_empty() { (-1.0, 0.0) } else { (lo(&ys).floor(), hi(&ys).ceil().max(lo(&ys).floor() + 1.0)) };
-    let px = |x: f64| L as f64 + (x.clamp(x0, x1) - x0) / (x1 - x0) * (W - L - R) as f64;
-    let py = |y: f64| (H - B) as f64 - (y.clamp(y0, y1) - y0) / (y1 - y0) * (H - T - B) as f64;
-    let (black, grid) = ([0, 0, 0], [225, 225, 225]);
-    let xticks: Vec<f64> = if log_x { (x0 as i32..=x1 as i32).map(|d| d as f64).collect() } else { (0..=6).map(|k| x0 + (x1 - x0) * k as f64 / 6.0).collect() };
-    for t in xticks {
-        let x = px(t);
-        line(&mut img, (x, T as f64), (x, (H - B) as f64), grid);
-        let s = if log_x { format!("1e{}", t as i32) } else { format!("{}", (t * 10.0).round() / 10.0) };
-        draw_text(&mut img, (x as u32).saturating_sub(text_width(&s, 2) / 2), H - B + 8, &s, 2, black);
-    }
-    for d in y0 as i32..=y1 as i32 {
-        let y = py(d as f64);
-        line(&mut img, (L as f64, y), ((W - R) as f64, y), grid);
-        let s = format!("1e{d}");
-        draw_text(&mut img, L.saturating_sub(text_width(&s, 2) + 8), (y as u32).saturating_sub(5), &s, 2, black);
-    }
-    line(&mut img, (L as f64, (H - B) as f64), ((W - R) as f64, (H - B) as f64), black);
-    line(&mut img, (L as f64, T as f64), (L as f64, (H - B) as f64), black);
-    draw_text(&mut img, L, 15, title, 2, black);
-    draw_text(&mut img, (W - text_width(x_label, 2)) / 2, H - 30, x_label, 2, black);
-    draw_text(&mut img, 8, T - 18, y_label, 2, black);
+    let ax = Axes { x0, x1, y0, y1, log_x };
+    ax.draw(&mut img, title, x_label, y_label);
+    let (px, py) = (|x: f64| ax.px(x), |y: f64| ax.py(y));
+    let black = [0, 0, 0];
     let mut ly = T + 10;
     for (name, c, pts) in series {
         let mapped: Vec<(f64, f64)> = pts.iter().map(|&(x, y)| (fx(x), fy(y))).filter(|p| fin(p.0) && fin(p.1)).collect();

@@ -1,4 +1,5 @@
 //! The six seed tests on the CPU path: the f64 reference reproduces the framework's images.
+#[macro_use]
 mod common;
 use common::*;
 use shadelab::output::Quantize;
@@ -13,27 +14,4 @@ fn run(index: usize) {
     assert_meets_seed_bar(name, &img, &gold);
 }
 
-#[test]
-fn lambert_renderer() {
-    run(0);
-}
-#[test]
-fn phong_reflectance_model() {
-    run(1);
-}
-#[test]
-fn reflectance_renderer_lambert() {
-    run(2);
-}
-#[test]
-fn reflectance_renderer_lambert_with_multiple_light_sources() {
-    run(3);
-}
-#[test]
-fn cook_torrance_lambert_plus_cook_torrance() {
-    run(4);
-}
-#[test]
-fn oren_nayar() {
-    run(5);
-}
+seed_tests!(run);

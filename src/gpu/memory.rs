@@ -211,6 +211,27 @@ impl Buffer {
         self.sync_range(offset, bytes.len() as u64, true)
     }
 
+    /// Fills the whole buffer in place as `[T]` (its size a multiple of `T`'s): no staging
+    /// copy, the producer writes straight into the mapping.
+    pub fn fill_with<T: Pod>(&mut self, fill: impl FnOnce(&mut [T])) -> Result<(), GpuError> {
+        // SAFETY: the mapping is valid for `size` bytes and not aliased (&mut self).
+        let bytes = unsafe { std::slice::from_raw_parts_mut(self.mapped, self.size as usize) };
+        let items: &mut [T] = bytemuck::try_cast_slice_mut(bytes)
+            .map_err(|e| usage(format!("buffer '{}' cannot be viewed as items: {e:?}", self.label)))?;
+        fill(items);
+        self.sync_range(0, self.size, true)
+    }
+
+    /// Reads the whole buffer in place as `[T]`.
+    pub fn with_contents<T: Pod, R>(&self, f: impl FnOnce(&[T]) -> R) -> Result<R, GpuError> {
+        self.sync_range(0, self.size, false)?;
+        // SAFETY: the mapping is valid for `size` bytes; the GPU is idle on this buffer.
+        let bytes = unsafe { std::slice::from_raw_parts(self.mapped as *const u8, self.size as usize) };
+        let items: &[T] = bytemuck::try_cast_slice(bytes)
+            .map_err(|e| usage(format!("buffer '{}' cannot be viewed as items: {e:?}", self.label)))?;
+        Ok(f(items))
+    }
+
     /// Writes `data` at byte 0.
     pub fn write<T: Pod>(&mut self, data: &[T]) -> Result<(), GpuError> {
         self.write_bytes(0, bytemuck::cast_slice(data))

@@ -6,6 +6,7 @@ use crate::output::Radiance;
 use crate::scene::{Brdf, Scene};
 use crate::shadergen::{self, EvalTarget, PassOptions, Precision, ShaderPlan, GLSL_SOURCES};
 use glam::DVec3;
+use rayon::prelude::*;
 use std::time::Instant;
 
 /// Invocations per workgroup (specialisation constant 0).
@@ -136,15 +137,23 @@ impl GpuShader {
 
     /// Uploads items (one `in_bytes` record each) in chunks, with an output buffer per chunk.
     fn upload<T: bytemuck::Pod>(&self, items: &[T], per_item: usize, precision: Precision) -> Result<Vec<(Buffer, Buffer, u32)>, GpuError> {
+        self.upload_with(items.len() / per_item, per_item, precision, |k, dst: &mut [T]| dst.copy_from_slice(&items[k * per_item..k * per_item + dst.len()]))
+    }
+
+    /// Uploads `count` items of `per_item` records each, chunked; `fill(first, dst)` writes
+    /// the records of items `first..` straight into a chunk's mapped memory.
+    fn upload_with<T: bytemuck::Pod>(&self, count: usize, per_item: usize, precision: Precision, fill: impl Fn(usize, &mut [T])) -> Result<Vec<(Buffer, Buffer, u32)>, GpuError> {
         let in_bytes = std::mem::size_of::<T>() * per_item;
         let step = self.chunk_items(in_bytes, precision.output_bytes());
         let mut chunks = Vec::new();
-        for part in items.chunks(step * per_item) {
-            let count = part.len() / per_item;
-            let mut input = Buffer::new(&self.ctx, std::mem::size_of_val(part) as u64, "input")?;
-            input.write(part)?;
-            let output = Buffer::new(&self.ctx, (count * precision.output_bytes()) as u64, "radiance")?;
-            chunks.push((input, output, count as u32));
+        let mut first = 0;
+        while first < count {
+            let n = step.min(count - first);
+            let mut input = Buffer::new(&self.ctx, (n * in_bytes) as u64, "input")?;
+            input.fill_with(|dst: &mut [T]| fill(first, dst))?;
+            let output = Buffer::new(&self.ctx, (n * precision.output_bytes()) as u64, "radiance")?;
+            chunks.push((input, output, n as u32));
+            first += n;
         }
         Ok(chunks)
     }
@@ -184,12 +193,15 @@ impl GpuShader {
             if bin.is_empty() {
                 continue;
             }
+            // Gathered straight into the mapped input buffers, in parallel.
             let chunks = if o.packed {
-                let texels: Vec<[u32; 4]> = bin.iter().map(|&i| pack_texel(&gb.texels[i as usize])).collect();
-                self.upload(&texels, 1, precision)?
+                self.upload_with(bin.len(), 1, precision, |first, dst: &mut [[u32; 4]]| {
+                    dst.par_iter_mut().zip(&bin[first..]).for_each(|(d, &i)| *d = pack_texel(&gb.texels[i as usize]));
+                })?
             } else {
-                let texels: Vec<Texel> = bin.iter().map(|&i| gb.texels[i as usize]).collect();
-                self.upload(&texels, 1, precision)?
+                self.upload_with(bin.len(), 1, precision, |first, dst: &mut [Texel]| {
+                    dst.par_iter_mut().zip(&bin[first..]).for_each(|(d, &i)| *d = gb.texels[i as usize]);
+                })?
             };
             timing.chunks += chunks.len();
             order.extend_from_slice(&bin);
@@ -318,15 +330,28 @@ impl PreparedPass<'_> {
         Ok(out)
     }
 
-    /// The radiance image: outputs scattered back to their pixels, background zero.
+    /// The radiance image: outputs scattered from the mapped buffers straight to their
+    /// pixels, background zero.
     pub fn readback(&mut self, gb: &GBuffer) -> Result<Radiance, GpuError> {
-        let values = self.read_all()?;
         let t = Instant::now();
         let mut img = Radiance::zero(gb.width, gb.height);
-        for (&i, (v, _)) in self.order.iter().zip(values) {
-            img.pixels[i as usize] = v;
+        let mut order = self.order.iter();
+        for (_, output, _) in self.groups.iter().flat_map(|g| &g.chunks) {
+            if self.precision == Precision::F64 {
+                output.with_contents(|src: &[[f64; 4]]| {
+                    for (v, &i) in src.iter().zip(order.by_ref()) {
+                        img.pixels[i as usize] = DVec3::new(v[0], v[1], v[2]);
+                    }
+                })?;
+            } else {
+                output.with_contents(|src: &[[f32; 4]]| {
+                    for (v, &i) in src.iter().zip(order.by_ref()) {
+                        img.pixels[i as usize] = DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64);
+                    }
+                })?;
+            }
         }
-        self.timing.readback_ms += ms(t);
+        self.timing.readback_ms = ms(t);
         Ok(img)
     }
 }

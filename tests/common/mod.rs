@@ -32,6 +32,37 @@ pub const SEED_TESTS: [(&str, &str, &str); 6] = [
     ("OrenNayar", "oren-nayar.toml", "OrenNayar.png"),
 ];
 
+/// The six seed tests as test functions calling `$run(index)`, named after the seed tests.
+#[macro_export]
+macro_rules! seed_tests {
+    ($run:ident) => {
+        #[test]
+        fn lambert_renderer() {
+            $run(0);
+        }
+        #[test]
+        fn phong_reflectance_model() {
+            $run(1);
+        }
+        #[test]
+        fn reflectance_renderer_lambert() {
+            $run(2);
+        }
+        #[test]
+        fn reflectance_renderer_lambert_with_multiple_light_sources() {
+            $run(3);
+        }
+        #[test]
+        fn cook_torrance_lambert_plus_cook_torrance() {
+            $run(4);
+        }
+        #[test]
+        fn oren_nayar() {
+            $run(5);
+        }
+    };
+}
+
 /// Largest per-channel difference and the number of pixels that differ at all.
 pub fn image_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> (u8, usize) {
     assert_eq!(a.dimensions(), b.dimensions(), "image sizes differ");
