@@ -1,6 +1,7 @@
 //! The f64 CPU reference (`cpu::render`) over the six seed scenes and the project's four
 //! per-model scenes, at 500x480 and 1920x1080. Each G-buffer is rasterized once, outside the
 //! timed loop; throughput counts covered (shaded) pixels, so criterion's elem/s is pixels/s.
+mod common;
 use criterion::{
     criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
 };
@@ -9,7 +10,6 @@ use shadelab::pipeline::prepare_scene;
 use shadelab::scene::Scene;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 const SEED_DIR: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -75,17 +75,9 @@ fn cpu_reference(c: &mut Criterion) {
     }
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .sample_size(10)
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-        .without_plots()
-}
-
 criterion_group! {
     name = benches;
-    config = config();
+    config = common::config();
     targets = cpu_reference
 }
 criterion_main!(benches);

@@ -1,5 +1,6 @@
 //! CPU rasterizer throughput: the seed teapot scene and the project's demo scene, each at its
 //! own size and at 3840x2160. Meshes are loaded once, outside the timed loop.
+mod common;
 use criterion::{
     criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
 };
@@ -8,7 +9,6 @@ use shadelab::raster::rasterize;
 use shadelab::scene::Scene;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
 
 const SEED_TEAPOT: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -70,17 +70,9 @@ fn raster(c: &mut Criterion) {
     bench_scene(c, "raster-demo", &demo, &[native, (3840, 2160)]);
 }
 
-fn config() -> Criterion {
-    Criterion::default()
-        .sample_size(10)
-        .warm_up_time(Duration::from_secs(1))
-        .measurement_time(Duration::from_secs(3))
-        .without_plots()
-}
-
 criterion_group! {
     name = benches;
-    config = config();
+    config = common::config();
     targets = raster
 }
 criterion_main!(benches);
