@@ -84,7 +84,8 @@ pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
         }
     }
 
-    let mut gb = GBuffer::new(scene.width, scene.height);
+    // Zeroed (lazily mapped) memory; each band writes its own background below, in parallel.
+    let mut gb = GBuffer { width: scene.width, height: scene.height, texels: bytemuck::zeroed_vec(w as usize * h as usize) };
     // Bands of a few rows: enough of them to balance the two cores, few enough that the
     // per-band walk over the triangle list stays cheap.
     let band = ((h as usize).div_ceil(64)).max(1);
@@ -95,6 +96,7 @@ pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
         .for_each(|(b, texels)| {
             let y_start = (b * band) as i64;
             let y_end = y_start + (texels.len() as i64 / w) - 1;
+            texels.fill(Texel::EMPTY);
             // The depth test runs in f64; the G-buffer keeps an f32 copy of the winner's depth.
             let mut zbuf = vec![f64::INFINITY; texels.len()];
             for tri in &tris {
