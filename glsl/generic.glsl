@@ -34,10 +34,10 @@ CVEC3 shade_pixel(uint texel_material, GEOM_VEC3 p, GEOM_VEC3 raw_n) {
     uint material = texel_material;
 #endif
     CVEC3 acc = CVEC3(0);
-    GEOM_VEC3 eye = eye_position();
+    View w = make_view(p, raw_n, eye_position());
     int lights = int(prm[3]);
     for (int i = 0; i < lights; ++i) {
-        Geometry g = make_geometry(p, raw_n, eye, light_position(i));
+        Geometry g = make_geometry(w, light_position(i));
         acc += shade_material(material, g, i);
     }
     return acc;

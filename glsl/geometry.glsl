@@ -70,18 +70,37 @@ double dot_of_difference(dvec3 a, dvec3 p, dvec3 n) {
 }
 #endif
 
-Geometry make_geometry(GEOM_VEC3 p, GEOM_VEC3 raw_n, GEOM_VEC3 eye, GEOM_VEC3 light) {
-    GEOM_VEC3 n = safe_normalize(raw_n);
-    GEOM_VEC3 d = light - p;
+// What a surface point sees independently of the lights: computed once per pixel.
+struct View {
+    GEOM_VEC3 p;
+    GEOM_VEC3 raw_n;
+    GEOM_VEC3 n;
+    GEOM_VEC3 v;
+    GEOM_REAL nlen;
+    GEOM_REAL nv;
+};
+
+View make_view(GEOM_VEC3 p, GEOM_VEC3 raw_n, GEOM_VEC3 eye) {
+    View w;
+    w.p = p;
+    w.raw_n = raw_n;
+    w.n = safe_normalize(raw_n);
     GEOM_VEC3 e = eye - p;
+    w.v = safe_normalize(e);
+    w.nlen = length(raw_n);
+    // Cosines from the unnormalized vectors: <eye - p, raw_n> / (|eye - p| |raw_n|).
+    w.nv = (w.n != GEOM_VEC3(0) && w.v != GEOM_VEC3(0)) ? dot_of_difference(eye, p, raw_n) / (length(e) * w.nlen) : GEOM_REAL(0);
+    return w;
+}
+
+Geometry make_geometry(View w, GEOM_VEC3 light) {
+    GEOM_VEC3 p = w.p, raw_n = w.raw_n, n = w.n, v = w.v;
+    GEOM_REAL nlen = w.nlen, nv = w.nv;
+    GEOM_VEC3 d = light - p;
     GEOM_VEC3 l = safe_normalize(d);
-    GEOM_VEC3 v = safe_normalize(e);
-    // Cosines from the unnormalized vectors: <light - p, raw_n> / (|light - p| |raw_n|).
-    GEOM_REAL nlen = length(raw_n);
     bool lit = n != GEOM_VEC3(0) && l != GEOM_VEC3(0);
     GEOM_REAL dn = dot_of_difference(light, p, raw_n);
     GEOM_REAL nl = lit ? dn / (length(d) * nlen) : GEOM_REAL(0);
-    GEOM_REAL nv = (n != GEOM_VEC3(0) && v != GEOM_VEC3(0)) ? dot_of_difference(eye, p, raw_n) / (length(e) * nlen) : GEOM_REAL(0);
 #if SEED
     // The seed convention weights with the raw normal.
     GEOM_REAL ln = lit ? dn / length(d) : GEOM_REAL(0);

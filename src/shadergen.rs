@@ -267,9 +267,9 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
     includes(&mut src, &g.used);
     src.push_str("\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
     src.push_str("\nCVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
-    src.push_str("    CVEC3 acc = CVEC3(0);\n    GEOM_VEC3 eye = eye_position();\n");
+    src.push_str("    CVEC3 acc = CVEC3(0);\n    View w = make_view(p, raw_n, eye_position());\n");
     src.push_str("    for (int i = 0; i < LIGHT_COUNT; ++i) {\n");
-    src.push_str("        Geometry g = make_geometry(p, raw_n, eye, light_position(i));\n");
+    src.push_str("        Geometry g = make_geometry(w, light_position(i));\n");
     if cases.len() == 1 {
         let _ = writeln!(src, "        {}", cases[0].1);
     } else {
