@@ -5,7 +5,7 @@ CVEC3 shade_material(uint material, Geometry g, int i) {
     uint o = uint(prm[MATERIAL_TABLE + material]);
     int kind = int(prm[o]);
     if (kind == 0) return lambert_radiance(C(o + 1u), light_color(i), g);
-    if (kind == 1) return phong_radiance(C3(o + 1u), C3(o + 4u), C3(o + 7u), P(o + 10u), light_color(i), light_ambient(i), g);
+    if (kind == 1) return phong_radiance(C3(o + 1u), C3(o + 4u), C3(o + 7u), P(o + 10u), -1, light_color(i), light_ambient(i), g);
 #if EARLY_EXIT
     if (!(g.ln > CREAL(0))) return CVEC3(0);
 #endif

@@ -172,8 +172,12 @@ impl Gen {
                 self.push3(m.diffuse);
                 self.push3(m.specular);
                 self.push(&[m.shininess]);
+                // Specialisation by value: an integer shininess up to 16 becomes repeated
+                // multiplication (the seed's m = 2 is rv * rv); other values keep pow.
+                let s = m.shininess;
+                let int_exp = if s.fract() == 0.0 && (0.0..=16.0).contains(&s) { s as i32 } else { -1 };
                 format!(
-                    "acc += phong_radiance(C3({o}u), C3({}u), C3({}u), P({}u), light_color(i), light_ambient(i), g);",
+                    "acc += phong_radiance(C3({o}u), C3({}u), C3({}u), P({}u), {int_exp}, light_color(i), light_ambient(i), g);",
                     o + 3,
                     o + 6,
                     o + 9
