@@ -264,19 +264,35 @@ pub fn switches(gpu: &GpuShader, scenes: &[PathBuf], size: (u32, u32), p: Precis
         let gb = rasterize(&scene, &load_meshes(&scene)?);
         let reference = crate::cpu::render(&scene, &gb);
         let q = Quantize::for_convention(scene.convention, false);
-        let mut measured: Vec<(String, Timing, Timing, Metrics)> = Vec::new();
-        for (label, o) in switch_variants() {
+        // Variants are measured interleaved, one run of each in turn: whatever drifts on a
+        // shared machine (another tenant, worker threads waking) then hits all of them alike.
+        let variants = switch_variants();
+        let mut passes = Vec::new();
+        let mut metrics = Vec::new();
+        for (label, o) in &variants {
             progress.set_message(format!("{name}: {label}"));
-            let (e2e, got) = time(runs, true, || Ok(gpu.render_with(&scene, &gb, p, &o)?.0))?;
-            let mut pass = gpu.prepare_with(&scene, &gb, p, &o)?;
+            let (img, _) = gpu.render_with(&scene, &gb, p, o)?;
+            metrics.push(compare(&img, &reference, &gb, q));
+            let mut pass = gpu.prepare_with(&scene, &gb, p, o)?;
             pass.dispatch()?;
-            let mut v = Vec::new();
-            for _ in 0..runs.max(1) {
-                v.push(pass.dispatch()?.unwrap_or(f64::NAN));
-            }
-            measured.push((label.to_string(), Timing::of(v), e2e, compare(&got, &reference, &gb, q)));
+            passes.push(pass);
             progress.inc(1);
         }
+        let (mut gpu_runs, mut e2e_runs) = (vec![Vec::new(); variants.len()], vec![Vec::new(); variants.len()]);
+        for _ in 0..runs.max(1) {
+            for (k, (_, o)) in variants.iter().enumerate() {
+                gpu_runs[k].push(passes[k].dispatch()?.unwrap_or(f64::NAN));
+                let t = Instant::now();
+                gpu.render_with(&scene, &gb, p, o)?;
+                e2e_runs[k].push(t.elapsed().as_secs_f64() * 1e3);
+            }
+        }
+        drop(passes);
+        let measured: Vec<(String, Timing, Timing, Metrics)> = variants
+            .iter()
+            .zip(gpu_runs.into_iter().zip(e2e_runs).zip(metrics))
+            .map(|((label, _), ((g, e), m))| (label.to_string(), Timing::of(g), Timing::of(e), m))
+            .collect();
         // The caches: end to end from a fresh context, with and without each cache.
         let dir = std::env::temp_dir().join(format!("shadelab-bench-cache-{}", std::process::id()));
         let spirv_dir = dir.join("spirv");

@@ -23,8 +23,6 @@ pub enum Error {
     Image { path: PathBuf, message: String },
     #[error(transparent)]
     Gpu(#[from] crate::gpu::GpuError),
-    #[error("{0}")]
-    Invalid(String),
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

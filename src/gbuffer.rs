@@ -41,11 +41,13 @@ pub struct GBuffer {
 }
 
 impl GBuffer {
-    pub fn new(width: u32, height: u32) -> GBuffer {
+    /// All texels zero (lazily mapped pages): the caller writes the background itself, in
+    /// parallel where it can (the rasterizer does, band by band).
+    pub fn zeroed(width: u32, height: u32) -> GBuffer {
         GBuffer {
             width,
             height,
-            texels: vec![Texel::EMPTY; width as usize * height as usize],
+            texels: bytemuck::zeroed_vec(width as usize * height as usize),
         }
     }
 

@@ -242,8 +242,9 @@ fn run(cli: Cli) -> Result<()> {
                     let (r, t) = s.render(&prepared.scene, &prepared.gbuffer, precision)?;
                     let _ = s.ctx.save_pipeline_cache();
                     gpu_report = format!(
-                        " [{}: compile {:.1} ms{}, pipeline {:.1} ms, upload {:.1} ms, pass {} ms, readback {:.1} ms]",
+                        " [{} ({}): compile {:.1} ms{}, pipeline {:.1} ms, upload {:.1} ms, pass {} ms, readback {:.1} ms]",
                         s.ctx.info().name,
+                        t.models.join(" "),
                         t.compile_ms,
                         if t.spirv_from_cache { " (cached)" } else { "" },
                         t.pipeline_ms,

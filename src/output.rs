@@ -70,10 +70,6 @@ impl Radiance {
         save_as(path, &img)
     }
 
-    pub fn max_component(&self) -> f64 {
-        self.pixels.iter().map(|p| p.max_element()).fold(0.0, f64::max)
-    }
-
     pub fn zero(width: u32, height: u32) -> Radiance {
         Radiance {
             width,

@@ -84,8 +84,8 @@ pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
         }
     }
 
-    // Zeroed (lazily mapped) memory; each band writes its own background below, in parallel.
-    let mut gb = GBuffer { width: scene.width, height: scene.height, texels: bytemuck::zeroed_vec(w as usize * h as usize) };
+    // Each band writes its own background below, in parallel.
+    let mut gb = GBuffer::zeroed(scene.width, scene.height);
     // Bands of a few rows: enough of them to balance the two cores, few enough that the
     // per-band walk over the triangle list stays cheap.
     let band = ((h as usize).div_ceil(64)).max(1);

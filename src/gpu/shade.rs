@@ -26,6 +26,8 @@ pub struct GpuTiming {
     pub readback_ms: f64,
     pub chunks: usize,
     pub invocations: usize,
+    /// The model files the specialised shader compiled in.
+    pub models: Vec<&'static str>,
 }
 
 /// A Vulkan device with its shader compiler: create once, render many.
@@ -169,6 +171,7 @@ impl GpuShader {
         let o = options.normalized();
         let mut timing = GpuTiming::default();
         let plan = shadergen::generate_with(scene, precision, &o);
+        timing.models = plan.models.clone();
         let pipelines = self.pipelines("shade.comp", &plan, &mut timing)?;
         let t = Instant::now();
         let params = self.params_buffer(&plan, precision)?;
