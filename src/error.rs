@@ -13,12 +13,10 @@ pub enum Error {
     },
     #[error("{}: {message}", file.display())]
     Mesh { file: PathBuf, message: String },
-    #[error("{}: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
+    /// (The cause is part of the message, not an error source: anyhow's chain would print it
+    /// twice. thiserror takes a field named `source` as one, hence `cause`.)
+    #[error("{}: {cause}", path.display())]
+    Io { path: PathBuf, cause: std::io::Error },
     #[error("{}: {message}", path.display())]
     Image { path: PathBuf, message: String },
     #[error(transparent)]
@@ -28,10 +26,10 @@ pub enum Error {
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
-    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+    pub fn io(path: impl Into<PathBuf>, cause: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
-            source,
+            cause,
         }
     }
 }

@@ -225,6 +225,16 @@ fn main() {
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Render { scene, device, gpu, precision, output, exr, srgb, timings } => {
+            // Refuse unwritable formats before any work is done.
+            let ext = |p: &std::path::Path| p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+            if ext(&output).as_deref() != Some("png") {
+                bail!("{}: the 8-bit output is written as PNG; name it *.png", output.display());
+            }
+            if let Some(e) = &exr {
+                if ext(e).as_deref() != Some("exr") {
+                    bail!("{}: --exr needs a *.exr file name", e.display());
+                }
+            }
             let t0 = Instant::now();
             // Device start-up overlaps with loading and rasterizing the scene.
             let (shader, prepared) = match device {

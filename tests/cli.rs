@@ -75,9 +75,21 @@ fn eval_prints_cpu_and_gpu_columns() {
 }
 
 #[test]
+fn unwritable_output_formats_are_refused_before_any_work() {
+    let (code, _, err) = shadelab(&["render", &scene("lambert.toml"), "--device", "cpu", "-o", "out.jpg"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("out.jpg") && err.contains("PNG"), "{err}");
+    let (code, _, err) = shadelab(&["render", "no-such-scene.toml", "--device", "cpu", "-o", "x.png"]);
+    assert_eq!(code, 1);
+    // The cause appears once, not repeated by the error chain.
+    assert_eq!(err.matches("No such file").count(), 1, "{err}");
+}
+
+#[test]
 fn no_vulkan_driver_gives_a_clear_message() {
+    let png = scratch_dir("cli-no-driver").join("out.png");
     let out = Command::new(env!("CARGO_BIN_EXE_shadelab"))
-        .args(["render", &scene("lambert.toml"), "-o", "/dev/null"])
+        .args(["render", &scene("lambert.toml"), "-o", png.to_str().unwrap()])
         .env("VK_DRIVER_FILES", "/nonexistent/icd.json")
         .output()
         .unwrap();
@@ -90,7 +102,8 @@ fn no_vulkan_driver_gives_a_clear_message() {
 
 #[test]
 fn an_unknown_device_lists_the_available_ones() {
-    let (code, _, err) = shadelab(&["render", &scene("lambert.toml"), "-o", "/dev/null", "--gpu", "no-such-gpu"]);
+    let png = scratch_dir("cli-no-device").join("out.png");
+    let (code, _, err) = shadelab(&["render", &scene("lambert.toml"), "-o", png.to_str().unwrap(), "--gpu", "no-such-gpu"]);
     assert_eq!(code, 1);
     assert!(err.contains("no-such-gpu") && err.contains("llvmpipe"), "{err}");
 }

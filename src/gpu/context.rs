@@ -198,10 +198,10 @@ impl GpuContext {
                 .get_pipeline_cache_data(self.pipeline_cache)
         }
         .vk("vkGetPipelineCacheData")?;
-        write_atomic(path, &data).map_err(|source| GpuError::Io {
+        write_atomic(path, &data).map_err(|cause| GpuError::Io {
             what: "cannot write the pipeline cache",
             path: path.clone(),
-            source,
+            cause,
         })
     }
 

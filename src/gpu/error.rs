@@ -44,11 +44,11 @@ pub enum GpuError {
         message: String,
     },
 
-    #[error("{what} {}: {source}", path.display())]
+    #[error("{what} {}: {cause}", path.display())]
     Io {
         what: &'static str,
         path: PathBuf,
-        source: std::io::Error,
+        cause: std::io::Error,
     },
 
     /// A size over a device limit; the caller is expected to chunk the work.
