@@ -108,7 +108,7 @@ impl GBuffer {
     }
 }
 
-/// Saves an image atomically: encode to `name.partial.ext`, then rename.
+/// Saves an image atomically into `dir` (see `save_as`).
 pub fn save<P, C>(dir: &Path, name: &str, img: &ImageBuffer<P, C>) -> Result<()>
 where
     P: image::Pixel + image::PixelWithColorType,
@@ -118,30 +118,39 @@ where
     save_as(&dir.join(name), img)
 }
 
+/// The image format a file name asks for: PNG or OpenEXR, by extension.
+pub fn image_format(path: &Path) -> Result<image::ImageFormat> {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("png") => Ok(image::ImageFormat::Png),
+        Some("exr") => Ok(image::ImageFormat::OpenExr),
+        _ => Err(Error::Image {
+            path: path.to_path_buf(),
+            message: "unsupported image extension (use .png or .exr)".into(),
+        }),
+    }
+}
+
+/// Encodes `img` in the format of `path`'s extension, streamed to a temporary file that is
+/// renamed into place (`fsutil::write_atomic_with`).
 pub fn save_as<P, C>(path: &Path, img: &ImageBuffer<P, C>) -> Result<()>
 where
     P: image::Pixel + image::PixelWithColorType,
     [P::Subpixel]: image::EncodableLayout,
     C: std::ops::Deref<Target = [P::Subpixel]>,
 {
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    let format = match ext.as_str() {
-        "png" => image::ImageFormat::Png,
-        "exr" => image::ImageFormat::OpenExr,
-        _ => {
-            return Err(Error::Image {
-                path: path.to_path_buf(),
-                message: "unsupported image extension (use .png or .exr)".into(),
-            })
-        }
-    };
-    let tmp = path.with_extension(format!("partial.{ext}"));
-    img.save_with_format(&tmp, format).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::Image {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        }
-    })?;
-    std::fs::rename(&tmp, path).map_err(|e| Error::io(path, e))
+    let format = image_format(path)?;
+    let mut encode_error = None;
+    crate::fsutil::write_atomic_with(path, |f| {
+        let mut w = std::io::BufWriter::new(f);
+        img.write_to(&mut w, format).map_err(|e| {
+            let io = std::io::Error::other(e.to_string());
+            encode_error = Some(e.to_string());
+            io
+        })?;
+        std::io::Write::flush(&mut w)
+    })
+    .map_err(|e| match encode_error {
+        Some(message) => Error::Image { path: path.to_path_buf(), message },
+        None => Error::io(path, e),
+    })
 }

@@ -5,6 +5,7 @@ pub mod compare;
 pub mod cpu;
 pub mod error;
 pub mod font;
+pub mod fsutil;
 pub mod gbuffer;
 pub mod gpu;
 pub mod mesh;

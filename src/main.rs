@@ -207,11 +207,9 @@ fn print_metrics(title: &str, m: &shadelab::compare::Metrics) {
     println!("8-bit: {} pixels differ, largest difference {} levels", m.mismatches_8bit, m.max_diff_8bit);
 }
 
-/// Writes a whole file or nothing: a temporary name first, then a rename.
+/// Writes a whole file or nothing (`fsutil::write_atomic`).
 fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension("partial");
-    std::fs::write(&tmp, bytes).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
+    shadelab::fsutil::write_atomic(path, bytes).map_err(|e| shadelab::Error::io(path, e).into())
 }
 
 fn main() {
@@ -226,12 +224,12 @@ fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Render { scene, device, gpu, precision, output, exr, srgb, timings } => {
             // Refuse unwritable formats before any work is done.
-            let ext = |p: &std::path::Path| p.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-            if ext(&output).as_deref() != Some("png") {
+            use shadelab::gbuffer::image_format;
+            if !matches!(image_format(&output), Ok(image::ImageFormat::Png)) {
                 bail!("{}: the 8-bit output is written as PNG; name it *.png", output.display());
             }
             if let Some(e) = &exr {
-                if ext(e).as_deref() != Some("exr") {
+                if !matches!(image_format(e), Ok(image::ImageFormat::OpenExr)) {
                     bail!("{}: --exr needs a *.exr file name", e.display());
                 }
             }

@@ -14,19 +14,17 @@ pub struct Prepared {
 /// Loads every mesh of the scene once (objects sharing a file share the load) and places it
 /// in world space with the object's transform.
 pub fn load_meshes(scene: &Scene) -> Result<Vec<Mesh>> {
-    let mut cache: Vec<(std::path::PathBuf, Mesh)> = Vec::new();
+    let mut loaded: Vec<(&Path, Mesh)> = Vec::new();
+    for o in &scene.objects {
+        if !loaded.iter().any(|(p, _)| *p == o.mesh.as_path()) {
+            loaded.push((&o.mesh, Mesh::load(&o.mesh)?));
+        }
+    }
     scene
         .objects
         .iter()
         .map(|o| {
-            let mut m = match cache.iter().find(|(p, _)| *p == o.mesh) {
-                Some((_, m)) => m.clone(),
-                None => {
-                    let m = Mesh::load(&o.mesh)?;
-                    cache.push((o.mesh.clone(), m.clone()));
-                    m
-                }
-            };
+            let mut m = loaded.iter().find(|(p, _)| *p == o.mesh.as_path()).map(|(_, m)| m.clone()).expect("loaded above");
             let t = o.transform;
             if !t.is_identity() {
                 m.positions.iter_mut().for_each(|p| *p = t.point(*p));

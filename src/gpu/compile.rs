@@ -4,7 +4,7 @@
 //! the binary needs no shader files at run time and `#include "x.glsl"` resolves inside the
 //! table. A compile costs 100+ ms; a cache hit costs well under 1 ms.
 
-use super::atomic_write::write_atomic;
+use crate::fsutil::write_atomic_in_new_dirs;
 use super::error::GpuError;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -272,7 +272,7 @@ impl ShaderCompiler {
         let spirv = artifact.as_binary().to_vec();
         if let Some(p) = &cache_file {
             // Best effort: a read-only cache must not fail the compile.
-            let _ = write_atomic(p, artifact.as_binary_u8());
+            let _ = write_atomic_in_new_dirs(p, artifact.as_binary_u8());
         }
         Ok(Compiled {
             spirv,

@@ -1,7 +1,7 @@
 //! `GpuContext`: the device plus its queue, command pool and pipeline cache, and the options
 //! that choose them. Creation steps live in instance.rs and device.rs.
 
-use super::atomic_write::write_atomic;
+use crate::fsutil::write_atomic_in_new_dirs;
 use super::device::{choose_device, create_device, DeviceInfo, DeviceInner};
 use super::error::{GpuError, VkCall};
 use super::instance::{create_instance, env_flag, pin_driver, vulkan_env_lock, Messages};
@@ -198,7 +198,7 @@ impl GpuContext {
                 .get_pipeline_cache_data(self.pipeline_cache)
         }
         .vk("vkGetPipelineCacheData")?;
-        write_atomic(path, &data).map_err(|cause| GpuError::Io {
+        write_atomic_in_new_dirs(path, &data).map_err(|cause| GpuError::Io {
             what: "cannot write the pipeline cache",
             path: path.clone(),
             cause,

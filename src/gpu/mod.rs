@@ -11,7 +11,6 @@
 //! let timing = run(&ctx, &pipe, &[Dispatch { bindings, push, groups: [n / 64, 1, 1] }])?;
 //! ```
 
-mod atomic_write;
 pub mod compile;
 pub mod context;
 pub mod device;

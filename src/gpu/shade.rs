@@ -316,19 +316,25 @@ impl PreparedPass<'_> {
         Ok(gpu_ms)
     }
 
-    /// All outputs in item order, as f64, with the w component (guard bits of point
-    /// evaluations, 0 in the shading pass).
+    /// Every output in item order, read in place from the mapped buffers, as f64 with the w
+    /// component (guard bits of point evaluations, 0 in the shading pass).
+    fn for_each_output(&self, mut f: impl FnMut(DVec3, u32)) -> Result<(), GpuError> {
+        for (_, output, _) in self.groups.iter().flat_map(|g| &g.chunks) {
+            if self.precision == Precision::F64 {
+                output.with_contents(|src: &[[f64; 4]]| src.iter().for_each(|v| f(DVec3::new(v[0], v[1], v[2]), v[3] as u32)))?;
+            } else {
+                output.with_contents(|src: &[[f32; 4]]| {
+                    src.iter().for_each(|v| f(DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64), v[3] as u32))
+                })?;
+            }
+        }
+        Ok(())
+    }
+
     fn read_all(&mut self) -> Result<Vec<(DVec3, u32)>, GpuError> {
         let t = Instant::now();
         let mut out = Vec::with_capacity(self.timing.invocations);
-        for (_, output, count) in self.groups.iter().flat_map(|g| &g.chunks) {
-            let n = *count as usize;
-            if self.precision == Precision::F64 {
-                out.extend(output.read::<[f64; 4]>(n)?.into_iter().map(|v| (DVec3::new(v[0], v[1], v[2]), v[3] as u32)));
-            } else {
-                out.extend(output.read::<[f32; 4]>(n)?.into_iter().map(|v| (DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64), v[3] as u32)));
-            }
-        }
+        self.for_each_output(|v, bits| out.push((v, bits)))?;
         self.timing.readback_ms = ms(t);
         Ok(out)
     }
@@ -339,21 +345,11 @@ impl PreparedPass<'_> {
         let t = Instant::now();
         let mut img = Radiance::zero(gb.width, gb.height);
         let mut order = self.order.iter();
-        for (_, output, _) in self.groups.iter().flat_map(|g| &g.chunks) {
-            if self.precision == Precision::F64 {
-                output.with_contents(|src: &[[f64; 4]]| {
-                    for (v, &i) in src.iter().zip(order.by_ref()) {
-                        img.pixels[i as usize] = DVec3::new(v[0], v[1], v[2]);
-                    }
-                })?;
-            } else {
-                output.with_contents(|src: &[[f32; 4]]| {
-                    for (v, &i) in src.iter().zip(order.by_ref()) {
-                        img.pixels[i as usize] = DVec3::new(v[0] as f64, v[1] as f64, v[2] as f64);
-                    }
-                })?;
+        self.for_each_output(|v, _| {
+            if let Some(&i) = order.next() {
+                img.pixels[i as usize] = v;
             }
-        }
+        })?;
         self.timing.readback_ms = ms(t);
         Ok(img)
     }

@@ -46,28 +46,47 @@ pub struct Surface {
     pub raw_normal: DVec3,
 }
 
+/// What a surface point sees independently of the lights, computed once per pixel (twin of
+/// `View` in glsl/geometry.glsl).
+#[derive(Clone, Copy, Debug)]
+pub struct View {
+    s: Surface,
+    convention: Convention,
+    n: DVec3,
+    v: DVec3,
+    nlen: f64,
+    nv: f64,
+}
+
 impl Surface {
-    pub fn geometry(&self, convention: Convention, eye: DVec3, light: DVec3) -> Geometry {
+    pub fn view(&self, convention: Convention, eye: DVec3) -> View {
         let n = safe_normalize(self.raw_normal);
-        let l = safe_normalize(light - self.position);
-        let v = safe_normalize(eye - self.position);
-        // <L, N_w> = <light - p, raw_n> / (|light - p| |raw_n|), without |raw_n| in the seed
-        // convention (its weight normal is the raw one). Written from the unnormalized vectors
-        // because the f32 GPU twin evaluates that dot product in double-f32 (accuracy at the
-        // terminator); in f64 it is simply the same value. A normal too short to normalize
-        // or a light at the point lights nothing.
-        let d = light - self.position;
         let e = eye - self.position;
+        let v = safe_normalize(e);
         let nlen = self.raw_normal.length();
-        let lit = n != DVec3::ZERO && l != DVec3::ZERO;
-        let nl = if lit { d.dot(self.raw_normal) / (d.length() * nlen) } else { 0.0 };
+        // Cosines are written from the unnormalized vectors, <eye - p, raw_n> / (|eye - p|
+        // |raw_n|), because the f32 GPU twin evaluates that dot product in double-f32
+        // (accuracy near 0); in f64 it is simply the same value.
         let nv = if n != DVec3::ZERO && v != DVec3::ZERO { e.dot(self.raw_normal) / (e.length() * nlen) } else { 0.0 };
-        let ln = match convention {
-            Convention::Seed if lit => d.dot(self.raw_normal) / d.length(),
+        View { s: *self, convention, n, v, nlen, nv }
+    }
+}
+
+impl View {
+    /// The geometry of one light. <L, N_w> = <light - p, raw_n> / (|light - p| |raw_n|),
+    /// without |raw_n| in the seed convention (its weight normal is the raw one). A normal
+    /// too short to normalize or a light at the point lights nothing.
+    pub fn light(&self, light: DVec3) -> Geometry {
+        let d = light - self.s.position;
+        let l = safe_normalize(d);
+        let lit = self.n != DVec3::ZERO && l != DVec3::ZERO;
+        let nl = if lit { d.dot(self.s.raw_normal) / (d.length() * self.nlen) } else { 0.0 };
+        let ln = match self.convention {
+            Convention::Seed if lit => d.dot(self.s.raw_normal) / d.length(),
             Convention::Seed => 0.0,
             Convention::Exact => nl,
         };
-        Geometry { n, l, v, ln, nl, nv }
+        Geometry { n: self.n, l, v: self.v, ln, nl, nv: self.nv }
     }
 }
 
@@ -96,8 +115,9 @@ pub fn shade_light(shading: &Shading, color: DVec3, ambient: DVec3, g: &Geometry
 
 /// Outgoing radiance of one surface point, summed over all lights.
 pub fn shade(shading: &Shading, lights: &[Light], convention: Convention, eye: DVec3, s: &Surface) -> DVec3 {
+    let view = s.view(convention, eye);
     lights
         .iter()
-        .map(|light| shade_light(shading, light.color, light.ambient, &s.geometry(convention, eye, light.position)))
+        .map(|light| shade_light(shading, light.color, light.ambient, &view.light(light.position)))
         .sum()
 }
