@@ -3,12 +3,18 @@
 DEBS := mesa-vulkan-drivers libvulkan1 libvulkan-dev vulkan-validationlayers \
         libshaderc-dev glslang-dev spirv-tools pkg-config
 CARGO ?= cargo
-# lavapipe, pinned; the validation layer on for the tests (the suite fails on any message).
-LVP_ICD := /usr/share/vulkan/icd.d/lvp_icd.x86_64.json
+# Mesa 25's lavapipe, project-local (target/mesa25, from bookworm-backports) when the system's
+# Mesa is older; the system's Mesa is not touched. `make SHADELAB_SYSTEM_MESA=1 test` uses the
+# system's Mesa. MESA_ENV expands, when the recipe runs, to VK_DRIVER_FILES=<local ICD> (or to
+# nothing: system Mesa); see tools/mesa-local.sh.
+MESA_DIR := $(CURDIR)/target/mesa25
+MESA_ENV = $$(sh tools/mesa-local.sh env $(MESA_DIR))
+export SHADELAB_SYSTEM_MESA
+# The validation layer on for the tests (the suite fails on any message).
 TEST_ENV := SHADELAB_VALIDATION=1 MESA_SHADER_CACHE_DISABLE=true \
             SHADELAB_CACHE_DIR=$(CURDIR)/target/spirv-cache-test
 
-.PHONY: all deps build demo test bench accuracy clippy clean
+.PHONY: all deps mesa build demo test bench accuracy clippy clean
 
 all: build
 
@@ -24,25 +30,29 @@ deps:
 	fi
 	@command -v $(CARGO) >/dev/null || { echo "cargo not found: install Rust (https://rustup.rs)"; exit 1; }
 
+# Idempotent: quick no-op once target/mesa25/lvp_icd.json exists; never fails the build.
+mesa: deps
+	@sh tools/mesa-local.sh setup $(MESA_DIR)
+
 build: deps
 	$(CARGO) build --release
 
-demo: build
-	./target/release/shadelab render assets/scenes/demo.toml -o demo.png --exr demo.exr --timings
+demo: build mesa
+	env $(MESA_ENV) ./target/release/shadelab render assets/scenes/demo.toml -o demo.png --exr demo.exr --timings
 	@echo "wrote demo.png and demo.exr"
 
-test: deps
-	$(TEST_ENV) $(CARGO) test --release
+test: deps mesa
+	env $(MESA_ENV) $(TEST_ENV) $(CARGO) test --release
 
 # Run time against error on the seed and demo scenes (not part of `make test`).
-bench: build
-	./target/release/shadelab bench $(wildcard ../shared/seed-framework/scenes/*.toml) assets/scenes/*.toml \
+bench: build mesa
+	env $(MESA_ENV) ./target/release/shadelab bench $(wildcard ../shared/seed-framework/scenes/*.toml) assets/scenes/*.toml \
 	  --sizes 500x480,1920x1080,3840x2160 --runs 7 --report docs/bench
-	$(CARGO) bench --bench raster --bench cpu_reference
+	env $(MESA_ENV) $(CARGO) bench --bench raster --bench cpu_reference
 
 # The stress suite over 10^6 random direction pairs per case: regenerates docs/accuracy.md.
-accuracy: build
-	./target/release/shadelab stress --samples 1000000 --report docs
+accuracy: build mesa
+	env $(MESA_ENV) ./target/release/shadelab stress --samples 1000000 --report docs
 
 clippy:
 	$(CARGO) clippy --release --all-targets -- -D warnings

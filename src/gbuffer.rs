@@ -141,8 +141,18 @@ where
     let format = image_format(path)?;
     let mut encode_error = None;
     crate::fsutil::write_atomic_with(path, |f| {
-        let mut w = std::io::BufWriter::new(f);
-        img.write_to(&mut w, format).map_err(|e| {
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
+        let encoded = if format == image::ImageFormat::Png {
+            // Fast deflate with adaptive filters: a 1080p render in a few ms instead of ~40
+            // (the default level), at a file about 20 % larger.
+            use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+            let (w_px, h_px) = img.dimensions();
+            let enc = PngEncoder::new_with_quality(&mut w, CompressionType::Fast, FilterType::Adaptive);
+            image::ImageEncoder::write_image(enc, image::EncodableLayout::as_bytes(&**img), w_px, h_px, P::COLOR_TYPE.into())
+        } else {
+            img.write_to(&mut w, format)
+        };
+        encoded.map_err(|e| {
             let io = std::io::Error::other(e.to_string());
             encode_error = Some(e.to_string());
             io

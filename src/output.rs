@@ -4,6 +4,7 @@ use crate::gbuffer::{save_as, GBuffer};
 use crate::scene::Convention;
 use glam::DVec3;
 use image::{ImageBuffer, Rgba, RgbaImage};
+use rayon::prelude::*;
 use std::path::Path;
 
 /// Linear radiance per pixel, row-major, background zero.
@@ -50,10 +51,17 @@ impl Quantize {
 
 impl Radiance {
     pub fn to_rgba8(&self, q: Quantize) -> RgbaImage {
-        ImageBuffer::from_fn(self.width, self.height, |x, y| {
-            let p = self.pixels[(y * self.width + x) as usize];
-            Rgba([q.apply(p.x), q.apply(p.y), q.apply(p.z), 255])
-        })
+        let w = self.width.max(1) as usize;
+        let mut bytes = vec![255u8; self.pixels.len() * 4];
+        // Rows in parallel: quantizing 2 M pixels is otherwise a visible part of a render.
+        bytes.par_chunks_mut(4 * w).zip(self.pixels.par_chunks(w)).for_each(|(row, px)| {
+            for (d, p) in row.chunks_exact_mut(4).zip(px) {
+                d[0] = q.apply(p.x);
+                d[1] = q.apply(p.y);
+                d[2] = q.apply(p.z);
+            }
+        });
+        ImageBuffer::from_raw(self.width, self.height, bytes).expect("4 bytes per pixel")
     }
 
     pub fn write_png(&self, path: &Path, q: Quantize) -> Result<()> {

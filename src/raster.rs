@@ -46,8 +46,15 @@ struct Vertex {
 
 #[derive(Clone, Copy, Debug)]
 struct Tri {
+    /// Exact convention: ordered so that the interior is on the positive side of every edge
+    /// function (both windings are drawn).
     v: [Vertex; 3],
     material: u32,
+    /// Seed: the barycentric determinant; exact: the (positive) doubled screen area.
+    area: f64,
+    /// Exact: which edges own the pixels exactly on them (fill rule), and 1 / depth per vertex.
+    own: [bool; 3],
+    inv: [f64; 3],
     /// Pixel bounding box, inclusive, already clipped to the image.
     x0: i64,
     x1: i64,
@@ -55,8 +62,70 @@ struct Tri {
     y1: i64,
 }
 
+/// No triangle in a pixel of the visibility buffer.
+const NO_TRI: u32 = u32::MAX;
+
 /// Rasterizes all objects of `scene`; `meshes[i]` belongs to `scene.objects[i]`.
+///
+/// Two passes per band of rows. The visibility pass walks the triangles in file order and keeps,
+/// per pixel, the nearest depth (f64) and the index of its triangle; within each row it tests
+/// only a conservative span around the triangle (`row_span`), not the whole bounding box. The
+/// resolve pass then evaluates the winner's barycentrics once per covered pixel, with the very
+/// expressions of the depth test, and writes the texel. The result is bit for bit the texel a
+/// write-on-every-depth-pass rasterizer leaves, without interpolating the attributes of hidden
+/// surfaces.
 pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
+    let tris = setup(scene, meshes);
+    let mut gb = GBuffer::zeroed(scene.width, scene.height);
+    let w = scene.width as i64;
+    let h = scene.height as i64;
+    // Bands of a few rows: enough of them to balance the two cores, few enough that the
+    // per-band walk over the triangle list stays cheap.
+    let band = ((h as usize).div_ceil(64)).max(1);
+    let convention = scene.convention;
+    gb.texels
+        .par_chunks_mut(band * w as usize)
+        .enumerate()
+        .for_each(|(b, texels)| {
+            let y_start = (b * band) as i64;
+            let y_end = y_start + (texels.len() as i64 / w) - 1;
+            let mut zbuf = vec![f64::INFINITY; texels.len()];
+            let mut ids = vec![NO_TRI; texels.len()];
+            for (id, tri) in tris.iter().enumerate() {
+                let (ya, yb) = (tri.y0.max(y_start), tri.y1.min(y_end));
+                if ya > yb {
+                    continue;
+                }
+                for y in ya..=yb {
+                    let row = ((y - y_start) * w) as usize;
+                    let Some((xa, xb)) = tri.row_span(convention, y) else { continue };
+                    for x in xa..=xb {
+                        if let Some((z, _)) = tri.sample(convention, x, y) {
+                            let k = row + x as usize;
+                            if z < zbuf[k] {
+                                zbuf[k] = z;
+                                ids[k] = id as u32;
+                            }
+                        }
+                    }
+                }
+            }
+            for (k, (texel, &id)) in texels.iter_mut().zip(&ids).enumerate() {
+                *texel = match tris.get(id as usize) {
+                    None => Texel::EMPTY,
+                    Some(tri) => {
+                        let (x, y) = (k as i64 % w, y_start + k as i64 / w);
+                        let (z, wt) = tri.sample(convention, x, y).expect("the visibility pass found this pixel inside");
+                        tri.texel(z, wt)
+                    }
+                };
+            }
+        });
+    gb
+}
+
+/// Every object's triangles, projected, set up for the scan and clipped (exact convention).
+fn setup(scene: &Scene, meshes: &[Mesh]) -> Vec<Tri> {
     let frame = Frame::new(&scene.camera);
     let (w, h) = (scene.width as i64, scene.height as i64);
     let mut tris = Vec::new();
@@ -68,49 +137,79 @@ pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
             };
             let c = t.map(corner);
             match scene.convention {
-                Convention::Seed => {
-                    if let Some(tri) = setup_seed(&scene.camera, c, obj.material as u32, w, h) {
-                        tris.push(tri);
-                    }
-                }
+                Convention::Seed => tris.extend(setup_seed(&scene.camera, c, obj.material as u32, w, h)),
                 Convention::Exact => {
                     for poly in clip_near(c) {
-                        if let Some(tri) = setup_exact(&scene.camera, poly, obj.material as u32, w, h) {
-                            tris.push(tri);
-                        }
+                        tris.extend(setup_exact(&scene.camera, poly, obj.material as u32, w, h));
                     }
                 }
             }
         }
     }
+    tris
+}
 
-    // Each band writes its own background below, in parallel.
-    let mut gb = GBuffer::zeroed(scene.width, scene.height);
-    // Bands of a few rows: enough of them to balance the two cores, few enough that the
-    // per-band walk over the triangle list stays cheap.
-    let band = ((h as usize).div_ceil(64)).max(1);
-    let convention = scene.convention;
-    gb.texels
-        .par_chunks_mut(band * w as usize)
-        .enumerate()
-        .for_each(|(b, texels)| {
-            let y_start = (b * band) as i64;
-            let y_end = y_start + (texels.len() as i64 / w) - 1;
-            texels.fill(Texel::EMPTY);
-            // The depth test runs in f64; the G-buffer keeps an f32 copy of the winner's depth.
-            let mut zbuf = vec![f64::INFINITY; texels.len()];
-            for tri in &tris {
-                let (ya, yb) = (tri.y0.max(y_start), tri.y1.min(y_end));
-                if ya > yb {
-                    continue;
-                }
-                match convention {
-                    Convention::Seed => scan_seed(tri, ya, yb, y_start, w, texels, &mut zbuf),
-                    Convention::Exact => scan_exact(tri, ya, yb, y_start, w, texels, &mut zbuf),
-                }
+impl Tri {
+    /// Depth and interpolation weights at pixel (x, y), None where the pixel is outside.
+    fn sample(&self, c: Convention, x: i64, y: i64) -> Option<(f64, [f64; 3])> {
+        match c {
+            Convention::Seed => sample_seed(self, x, y),
+            Convention::Exact => sample_exact(self, x, y),
+        }
+    }
+
+    fn texel(&self, depth: f64, [w0, w1, w2]: [f64; 3]) -> Texel {
+        let [a, b, c] = &self.v;
+        let p = w0 * a.position + w1 * b.position + w2 * c.position;
+        let n = w0 * a.normal + w1 * b.normal + w2 * c.normal;
+        Texel {
+            position: p.as_vec3().to_array(),
+            depth: depth as f32,
+            normal: n.as_vec3().to_array(),
+            material: self.material,
+        }
+    }
+
+    /// The pixels of row `y` that can be inside, clipped to the bounding box: for each edge
+    /// function (linear in x along the row) the crossing, widened by a pixel on each side, so
+    /// that rounding in the exact inside test below can never fall outside the span.
+    fn row_span(&self, c: Convention, y: i64) -> Option<(i64, i64)> {
+        let (mut lo, mut hi) = (self.x0 as f64, self.x1 as f64);
+        let x0 = self.x0 as f64;
+        for (value, slope) in self.edge_lines(c, y) {
+            let cross = x0 - value / slope;
+            if !cross.is_finite() {
+                continue; // the edge runs along the row: no bound from it
             }
-        });
-    gb
+            if slope > 0.0 {
+                lo = lo.max(cross.floor() - 1.0);
+            } else {
+                hi = hi.min(cross.ceil() + 1.0);
+            }
+        }
+        (lo <= hi).then_some((lo as i64, hi as i64))
+    }
+
+    /// The three inside functions along row `y`: (value at x0, slope per pixel); a pixel is
+    /// inside where all are >= 0 (up to the fill rule).
+    fn edge_lines(&self, c: Convention, y: i64) -> [(f64, f64); 3] {
+        let [a, b, cc] = &self.v;
+        match c {
+            Convention::Seed => {
+                let (px, py) = (self.x0 as f64, y as f64);
+                let det = self.area;
+                let l0 = ((b.sy - cc.sy) * (px - cc.sx) + (cc.sx - b.sx) * (py - cc.sy)) / det;
+                let l1 = ((cc.sy - a.sy) * (px - cc.sx) + (a.sx - cc.sx) * (py - cc.sy)) / det;
+                let (s0, s1) = ((b.sy - cc.sy) / det, (cc.sy - a.sy) / det);
+                [(l0, s0), (l1, s1), (1.0 - l0 - l1, -(s0 + s1))]
+            }
+            Convention::Exact => {
+                let (px, py) = (self.x0 as f64 + 0.5, y as f64 + 0.5);
+                let line = |p: &Vertex, q: &Vertex| (edge(p, q, px, py), -(q.sy - p.sy));
+                [line(b, cc), line(cc, a), line(a, b)]
+            }
+        }
+    }
 }
 
 fn bbox(v: &[Vertex; 3], w: i64, h: i64) -> Option<(i64, i64, i64, i64)> {
@@ -145,43 +244,23 @@ fn setup_seed(cam: &Camera, c: [(DVec3, DVec3, DVec3); 3], material: u32, w: i64
         normal: n,
     });
     let (x0, x1, y0, y1) = bbox(&v, w, h)?;
-    Some(Tri { v, material, x0, x1, y0, y1 })
-}
-
-fn scan_seed(t: &Tri, ya: i64, yb: i64, y_start: i64, w: i64, texels: &mut [Texel], zbuf: &mut [f64]) {
-    let [a, b, c] = t.v;
+    let [a, b, c] = v;
     let det = (b.sy - c.sy) * (a.sx - c.sx) + (c.sx - b.sx) * (a.sy - c.sy);
-    if det == 0.0 {
-        return;
-    }
-    for y in ya..=yb {
-        let py = y as f64;
-        for x in t.x0..=t.x1 {
-            let px = x as f64;
-            let l0 = ((b.sy - c.sy) * (px - c.sx) + (c.sx - b.sx) * (py - c.sy)) / det;
-            let l1 = ((c.sy - a.sy) * (px - c.sx) + (a.sx - c.sx) * (py - c.sy)) / det;
-            let l2 = 1.0 - l0 - l1;
-            if l0 < 0.0 || l1 < 0.0 || l2 < 0.0 {
-                continue;
-            }
-            let z = l0 * a.depth + l1 * b.depth + l2 * c.depth;
-            let k = ((y - y_start) * w + x) as usize;
-            if z < zbuf[k] {
-                zbuf[k] = z;
-                let texel = &mut texels[k];
-                write(texel, z, l0 * a.position + l1 * b.position + l2 * c.position, l0 * a.normal + l1 * b.normal + l2 * c.normal, t.material);
-            }
-        }
-    }
+    (det != 0.0).then_some(Tri { v, material, area: det, own: [true; 3], inv: [0.0; 3], x0, x1, y0, y1 })
 }
 
-fn write(t: &mut Texel, depth: f64, p: DVec3, n: DVec3, material: u32) {
-    *t = Texel {
-        position: p.as_vec3().to_array(),
-        depth: depth as f32,
-        normal: n.as_vec3().to_array(),
-        material,
-    };
+/// The framework's test at integer pixel coordinates: screen-space barycentrics, all >= 0.
+fn sample_seed(t: &Tri, x: i64, y: i64) -> Option<(f64, [f64; 3])> {
+    let [a, b, c] = t.v;
+    let det = t.area;
+    let (px, py) = (x as f64, y as f64);
+    let l0 = ((b.sy - c.sy) * (px - c.sx) + (c.sx - b.sx) * (py - c.sy)) / det;
+    let l1 = ((c.sy - a.sy) * (px - c.sx) + (a.sx - c.sx) * (py - c.sy)) / det;
+    let l2 = 1.0 - l0 - l1;
+    if l0 < 0.0 || l1 < 0.0 || l2 < 0.0 {
+        return None;
+    }
+    Some((l0 * a.depth + l1 * b.depth + l2 * c.depth, [l0, l1, l2]))
 }
 
 // ---- exact: pinhole, pixel centres, perspective-correct, top-left fill rule ----
@@ -221,7 +300,19 @@ fn setup_exact(cam: &Camera, c: [(DVec3, DVec3, DVec3); 3], material: u32, w: i6
         }
     });
     let (x0, x1, y0, y1) = bbox(&v, w, h)?;
-    Some(Tri { v, material, x0, x1, y0, y1 })
+    let [mut a, mut b, c] = v;
+    let mut area = edge(&a, &b, c.sx, c.sy);
+    if area == 0.0 {
+        return None;
+    }
+    if area < 0.0 {
+        // Both windings are drawn: orient so that the interior is on the positive side.
+        std::mem::swap(&mut a, &mut b);
+        area = -area;
+    }
+    let own = [owns(&b, &c), owns(&c, &a), owns(&a, &b)];
+    let inv = [1.0 / a.depth, 1.0 / b.depth, 1.0 / c.depth];
+    Some(Tri { v: [a, b, c], material, area, own, inv, x0, x1, y0, y1 })
 }
 
 fn edge(a: &Vertex, b: &Vertex, px: f64, py: f64) -> f64 {
@@ -235,38 +326,18 @@ fn owns(a: &Vertex, b: &Vertex) -> bool {
     dy < 0.0 || (dy == 0.0 && dx > 0.0)
 }
 
-fn scan_exact(t: &Tri, ya: i64, yb: i64, y_start: i64, w: i64, texels: &mut [Texel], zbuf: &mut [f64]) {
-    let [mut a, mut b, c] = t.v;
-    let mut area = edge(&a, &b, c.sx, c.sy);
-    if area == 0.0 {
-        return;
+/// Pixel centres, the top-left fill rule, perspective-correct weights.
+fn sample_exact(t: &Tri, x: i64, y: i64) -> Option<(f64, [f64; 3])> {
+    let [a, b, c] = &t.v;
+    let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+    let e = [edge(b, c, px, py), edge(c, a, px, py), edge(a, b, px, py)];
+    if (0..3).any(|i| e[i] < 0.0 || (e[i] == 0.0 && !t.own[i])) {
+        return None;
     }
-    if area < 0.0 {
-        // Both windings are drawn: orient so that the interior is on the positive side.
-        std::mem::swap(&mut a, &mut b);
-        area = -area;
-    }
-    let own = [owns(&b, &c), owns(&c, &a), owns(&a, &b)];
-    let inv = [1.0 / a.depth, 1.0 / b.depth, 1.0 / c.depth];
-    for y in ya..=yb {
-        let py = y as f64 + 0.5;
-        for x in t.x0..=t.x1 {
-            let px = x as f64 + 0.5;
-            let e = [edge(&b, &c, px, py), edge(&c, &a, px, py), edge(&a, &b, px, py)];
-            if (0..3).any(|i| e[i] < 0.0 || (e[i] == 0.0 && !own[i])) {
-                continue;
-            }
-            // Screen barycentrics, then perspective-correct weights (divide by depth).
-            let wgt = [e[0] / area * inv[0], e[1] / area * inv[1], e[2] / area * inv[2]];
-            let sum = wgt[0] + wgt[1] + wgt[2];
-            let z = 1.0 / sum;
-            let k = ((y - y_start) * w + x) as usize;
-            if z < zbuf[k] {
-                zbuf[k] = z;
-                let texel = &mut texels[k];
-                let (w0, w1, w2) = (wgt[0] * z, wgt[1] * z, wgt[2] * z);
-                write(texel, z, w0 * a.position + w1 * b.position + w2 * c.position, w0 * a.normal + w1 * b.normal + w2 * c.normal, t.material);
-            }
-        }
-    }
+    // Screen barycentrics, then perspective-correct weights (divide by depth).
+    let (area, inv) = (t.area, t.inv);
+    let wgt = [e[0] / area * inv[0], e[1] / area * inv[1], e[2] / area * inv[2]];
+    let sum = wgt[0] + wgt[1] + wgt[2];
+    let z = 1.0 / sum;
+    Some((z, [wgt[0] * z, wgt[1] * z, wgt[2] * z]))
 }

@@ -68,11 +68,13 @@ pub struct PassOptions {
     /// which the seed convention's <L,N> weight uses, is lost: its error is measured).
     pub packed: bool,
     pub math: MathVariant,
+    /// How the scene's values reach the specialised shader.
+    pub constants: Constants,
 }
 
 impl Default for PassOptions {
     fn default() -> Self {
-        PassOptions { compact: true, material_pipelines: true, specialize: true, early_exit: true, packed: false, math: MathVariant::Accurate }
+        PassOptions { compact: true, material_pipelines: true, specialize: true, early_exit: true, packed: false, math: MathVariant::Accurate, constants: Constants::Spec }
     }
 }
 
@@ -108,12 +110,37 @@ pub const GLSL_SOURCES: &[(&str, &str)] = &[
     ("stream_copy.comp", include_str!("../glsl/stream_copy.comp")),
 ];
 
+/// How the scene's constants (eye, lights, material parameters) reach the specialised shader.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
+pub enum Constants {
+    /// Specialization constants (default): the SPIR-V depends only on the scene's structure,
+    /// a changed colour or roughness rebuilds a pipeline without recompiling GLSL, and the
+    /// driver folds the values into the code as if they were literals.
+    Spec,
+    /// Literals written into the GLSL source: every value change recompiles.
+    Literal,
+    /// Read from the params storage buffer by every invocation (the old default).
+    Buffer,
+}
+
+/// Lights up to this count are unrolled with their values as constants; more lights are
+/// read from the params buffer in a loop (a constant array indexed by the loop counter would
+/// land in scratch memory on lavapipe, and unrolled code grows with the light count).
+pub const MAX_CONSTANT_LIGHTS: usize = 32;
+
+/// The first specialization constant_id of the scene constants: K{i} is constant_id
+/// SPEC_PARAM_BASE + i (0 is the workgroup size, 1 the material).
+pub const SPEC_PARAM_BASE: u32 = 16;
+
 /// A generated entry point and the parameter block it reads.
 #[derive(Clone, Debug)]
 pub struct ShaderPlan {
     pub source: String,
     /// eye, lights, then material parameters; uploaded in the working precision (f32 for f16).
     pub params: Vec<f64>,
+    /// Indices into `params` passed as specialization constants (constant_id
+    /// SPEC_PARAM_BASE + index), in the working precision's PREAL type.
+    pub spec_params: Vec<usize>,
     /// The model files compiled in, for reports.
     pub models: Vec<&'static str>,
     /// Materials with code (values of the MATERIAL specialisation constant).
@@ -124,6 +151,17 @@ struct Gen {
     params: Vec<f64>,
     used: BTreeSet<&'static str>,
     early_exit: bool,
+}
+
+/// `K{i}`, the name of scene constant i in the generated code.
+fn k(i: usize) -> String {
+    format!("K{i}")
+}
+fn c3(o: usize) -> String {
+    format!("CVEC3(K{o}, K{}, K{})", o + 1, o + 2)
+}
+fn g3(o: usize) -> String {
+    format!("GEOM_VEC3(K{o}, K{}, K{})", o + 1, o + 2)
 }
 
 impl Gen {
@@ -141,30 +179,31 @@ impl Gen {
         match b {
             Brdf::Lambert { albedo } => {
                 self.used.insert("lambert_brdf.glsl");
-                format!("lambert_brdf(C3({}u))", self.push3(*albedo))
+                format!("lambert_brdf({})", c3(self.push3(*albedo)))
             }
             Brdf::CookTorrance(p) => {
                 self.used.insert("cook_torrance.glsl");
                 let o = self.push3(p.albedo);
                 self.push(&[p.m, p.r0, p.denominator]);
-                format!("cook_torrance(C3({o}u), C({}u), P({}u), C({}u), g)", o + 3, o + 4, o + 5)
+                format!("cook_torrance({}, CREAL({}), REAL({}), CREAL({}), g)", c3(o), k(o + 3), k(o + 4), k(o + 5))
             }
             Brdf::OrenNayar(p) => {
                 self.used.insert("oren_nayar.glsl");
                 let o = self.push3(p.albedo);
                 self.push(&[p.sigma2]);
                 let az = (p.phi == Phi::Azimuth) as i32;
-                format!("oren_nayar(C3({o}u), P({}u), {az}, g)", o + 3)
+                format!("oren_nayar({}, REAL({}), {az}, g)", c3(o), k(o + 3))
             }
         }
     }
 
-    /// The statement that adds one light's contribution of one material to `acc`.
+    /// The statement that adds one light's contribution of one material to `acc`; the light's
+    /// colour and ambient are `lc` and `la`.
     fn material(&mut self, s: &Shading) -> String {
         match s {
             Shading::Lambert { albedo } => {
                 self.used.insert("lambert.glsl");
-                format!("acc += lambert_radiance(C({}u), light_color(i), g);", self.push(&[*albedo]))
+                format!("acc += lambert_radiance(CREAL({}), lc, g);", k(self.push(&[*albedo])))
             }
             Shading::Phong(m) => {
                 self.used.insert("phong.glsl");
@@ -176,25 +215,47 @@ impl Gen {
                 // multiplication (the seed's m = 2 is rv * rv); other values keep pow.
                 let s = m.shininess;
                 let int_exp = if s.fract() == 0.0 && (0.0..=16.0).contains(&s) { s as i32 } else { -1 };
-                format!(
-                    "acc += phong_radiance(C3({o}u), C3({}u), C3({}u), P({}u), {int_exp}, light_color(i), light_ambient(i), g);",
-                    o + 3,
-                    o + 6,
-                    o + 9
-                )
+                format!("acc += phong_radiance({}, {}, {}, REAL({}), {int_exp}, lc, la, g);", c3(o), c3(o + 3), c3(o + 6), k(o + 9))
             }
             Shading::Brdf { brdfs } => {
                 self.used.insert("reflectance.glsl");
                 let terms: Vec<String> = brdfs.iter().map(|b| self.brdf_term(b)).collect();
                 let sum = terms.join("\n                + ");
                 if self.early_exit {
-                    format!("if (g.ln > CREAL(0)) acc += reflectance_radiance({sum}, light_color(i), g);")
+                    format!("if (g.ln > CREAL(0)) acc += reflectance_radiance({sum}, lc, g);")
                 } else {
-                    format!("acc += g.ln > CREAL(0) ? reflectance_radiance({sum}, light_color(i), g) : CVEC3(0);")
+                    format!("acc += g.ln > CREAL(0) ? reflectance_radiance({sum}, lc, g) : CVEC3(0);")
                 }
             }
         }
     }
+}
+
+/// A scene constant as a GLSL literal of the working precision (exact: the shortest decimal
+/// that rounds back to the same f32 or f64).
+fn literal(v: f64, precision: Precision) -> String {
+    if precision == Precision::F64 {
+        if v.is_finite() { format!("{v:e}lf") } else { format!("({}1.0lf / 0.0lf)", if v < 0.0 { "-" } else { "" }) }
+    } else {
+        let f = v as f32;
+        if f.is_finite() { format!("{f:e}") } else { format!("uintBitsToFloat({:#x}u)", f.to_bits()) }
+    }
+}
+
+/// Declares K{i} for the indices in `names` the way `mode` hands them over; returns the
+/// indices that become specialization constants.
+fn declare_constants(src: &mut String, params: &[f64], names: &[usize], mode: Constants, precision: Precision) -> Vec<usize> {
+    let ty = if precision == Precision::F64 { "double" } else { "float" };
+    let zero = if precision == Precision::F64 { "0.0lf" } else { "0.0" };
+    src.push_str("\n// Scene constants (shadergen::Constants).\n");
+    for &i in names {
+        let _ = match mode {
+            Constants::Spec => writeln!(src, "layout(constant_id = {}) const {ty} K{i} = {zero};", SPEC_PARAM_BASE as usize + i),
+            Constants::Literal => writeln!(src, "const {ty} K{i} = {};", literal(params[i], precision)),
+            Constants::Buffer => writeln!(src, "#define K{i} prm[{i}u]"),
+        };
+    }
+    if mode == Constants::Spec { names.to_vec() } else { Vec::new() }
 }
 
 /// Version, precision, convention, light count, pass options and guard defines, the common
@@ -257,42 +318,67 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
         g.push3(l.color);
         g.push3(l.ambient);
     }
+    let lights_end = g.params.len();
     // Only materials that some object uses get code.
     let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
     let cases: Vec<(usize, String)> = used
         .iter()
         .map(|&m| (m, g.material(&scene.materials[m].shading)))
         .collect();
+    // Unrolled lights take their values as constants; many lights stay a loop over the buffer
+    // (the old way, also what Constants::Buffer measures).
+    let unroll = o.constants != Constants::Buffer && scene.lights.len() <= MAX_CONSTANT_LIGHTS;
+    let names: Vec<usize> = (0..g.params.len()).filter(|&i| unroll || !(3..lights_end).contains(&i)).collect();
 
     let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, &o);
     // Zero ambient dropped: Phong's ambient term is compiled out when no light has one.
     let ambient = scene.lights.iter().any(|l| l.ambient != glam::DVec3::ZERO);
     let _ = writeln!(src, "#define PHONG_AMBIENT {}", ambient as i32);
     includes(&mut src, &g.used);
+    let spec_params = declare_constants(&mut src, &g.params, &names, o.constants, precision);
     src.push_str("\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
     src.push_str("\nCVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
-    src.push_str("    CVEC3 acc = CVEC3(0);\n    View w = make_view(p, raw_n, eye_position());\n");
-    src.push_str("    for (int i = 0; i < LIGHT_COUNT; ++i) {\n");
-    src.push_str("        Geometry g = make_geometry(w, light_position(i));\n");
-    if cases.len() == 1 {
-        let _ = writeln!(src, "        {}", cases[0].1);
-    } else {
-        // MATERIAL is a specialisation constant: each material's pixels run in a pipeline of
-        // their own, the driver folds the switch away, and SIMD lanes never execute the
-        // other materials' code (lavapipe runs every case of a divergent switch).
-        src.push_str(if o.material_pipelines { "        switch (MATERIAL) {\n" } else { "        switch (material) {\n" });
-        for (m, code) in &cases {
-            let _ = writeln!(src, "        case {m}u:\n            {code}\n            break;");
+    let _ = writeln!(src, "    CVEC3 acc = CVEC3(0);\n    View w = make_view(p, raw_n, {});", g3(0));
+    let body = material_switch(&cases, o.material_pipelines);
+    if unroll {
+        for i in 0..scene.lights.len() {
+            let b = 3 + 9 * i;
+            let _ = writeln!(src, "    {{ // light {i}\n        Geometry g = make_geometry(w, {});", g3(b));
+            let _ = writeln!(src, "        CVEC3 lc = {};\n        CVEC3 la = {};", c3(b + 3), c3(b + 6));
+            let _ = writeln!(src, "{body}    }}");
         }
-        src.push_str("        default:\n            break;\n        }\n");
+    } else {
+        src.push_str("    for (int i = 0; i < LIGHT_COUNT; ++i) {\n");
+        src.push_str("        Geometry g = make_geometry(w, light_position(i));\n");
+        src.push_str("        CVEC3 lc = light_color(i);\n        CVEC3 la = light_ambient(i);\n");
+        let _ = writeln!(src, "{body}    }}");
     }
-    src.push_str("    }\n    return acc;\n}\n\n#include \"main.glsl\"\n");
+    src.push_str("    return acc;\n}\n\n#include \"main.glsl\"\n");
     ShaderPlan {
         source: src,
         params: g.params,
+        spec_params,
         models: g.used.into_iter().collect(),
         materials: if o.material_pipelines { used.into_iter().collect() } else { vec![0] },
     }
+}
+
+/// The code of one light for every material: one statement, or a switch on the material.
+fn material_switch(cases: &[(usize, String)], material_pipelines: bool) -> String {
+    let mut s = String::new();
+    if cases.len() == 1 {
+        let _ = writeln!(s, "        {}", cases[0].1);
+        return s;
+    }
+    // MATERIAL is a specialisation constant: each material's pixels run in a pipeline of
+    // their own, the driver folds the switch away, and SIMD lanes never execute the
+    // other materials' code (lavapipe runs every case of a divergent switch).
+    s.push_str(if material_pipelines { "        switch (MATERIAL) {\n" } else { "        switch (material) {\n" });
+    for (m, code) in cases {
+        let _ = writeln!(s, "        case {m}u:\n            {code}\n            break;");
+    }
+    s.push_str("        default:\n            break;\n        }\n");
+    s
 }
 
 /// The shader without per-scene specialisation: every model compiled in, the light count and
@@ -343,7 +429,7 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
     src.push_str("#include \"generic.glsl\"\n#include \"main.glsl\"\n");
     let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
     let materials = if o.material_pipelines { used.into_iter().collect() } else { vec![0] };
-    ShaderPlan { source: src, params: p, models: all.into_iter().collect(), materials }
+    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models: all.into_iter().collect(), materials }
 }
 
 /// What a point evaluation computes at each (V, L, N).
@@ -369,16 +455,21 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
             g.push(&[0.0; 6]);
             g.push3(*color);
             g.push3(*ambient);
-            format!("    CVEC3 acc = CVEC3(0);\n    int i = 0;\n    {}\n    return acc;", g.material(shading))
+            let code = g.material(shading);
+            format!("    CVEC3 acc = CVEC3(0);\n    CVEC3 lc = {};\n    CVEC3 la = {};\n    {code}\n    return acc;", c3(6), c3(9))
         }
     };
-    let mut src = header(precision, false, 1, true, &PassOptions::default());
+    let o = PassOptions::default();
+    let mut src = header(precision, false, 1, true, &o);
     src.push_str("#define PHONG_AMBIENT 1\n");
     includes(&mut src, &g.used);
+    let names: Vec<usize> = (0..g.params.len()).collect();
+    let spec_params = declare_constants(&mut src, &g.params, &names, o.constants, precision);
     let _ = write!(src, "\nCVEC3 eval_target(Geometry g) {{\n{body}\n}}\n\n#include \"eval_main.glsl\"\n");
     ShaderPlan {
         source: src,
         params: g.params,
+        spec_params,
         models: g.used.into_iter().collect(),
         materials: vec![0],
     }

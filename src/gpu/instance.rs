@@ -10,9 +10,29 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
-/// Mesa's CPU driver; pinned by default so that instance creation does not probe other ICDs
-/// (Intel/Radeon ICDs on machines without those GPUs cost time and print noise).
-pub const LAVAPIPE_ICD: &str = "/usr/share/vulkan/icd.d/lvp_icd.x86_64.json";
+/// Mesa's CPU driver as the system installs it: Mesa 22 names its manifest
+/// lvp_icd.x86_64.json, Mesa 25 lvp_icd.json.
+pub const SYSTEM_LAVAPIPE_ICDS: [&str; 2] = ["/usr/share/vulkan/icd.d/lvp_icd.x86_64.json", "/usr/share/vulkan/icd.d/lvp_icd.json"];
+
+/// The lavapipe pinned by default, so that instance creation does not probe other ICDs
+/// (Intel/Radeon ICDs on machines without those GPUs cost time and print noise): the
+/// project-local Mesa 25 copy that `make` puts in target/mesa25 (tools/mesa-local.sh) when it
+/// lies beside this executable (target/release/shadelab, or target/release/deps/* for tests),
+/// unless SHADELAB_SYSTEM_MESA=1; else the system's.
+pub fn lavapipe_icd() -> Option<std::path::PathBuf> {
+    let local = (!env_flag("SHADELAB_SYSTEM_MESA"))
+        .then(|| std::env::current_exe().ok())
+        .flatten()
+        .into_iter()
+        .flat_map(|exe| {
+            let dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
+            [dir.join("../mesa25/lvp_icd.json"), dir.join("../../mesa25/lvp_icd.json")]
+        });
+    local
+        .filter_map(|p| p.canonicalize().ok())
+        .chain(SYSTEM_LAVAPIPE_ICDS.iter().map(std::path::PathBuf::from))
+        .find(|p| p.is_file())
+}
 pub const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 /// Upper bound on stored validation messages, so a message storm cannot exhaust memory.
 const MAX_MESSAGES: usize = 10_000;
@@ -115,15 +135,24 @@ pub(crate) fn driver_env() -> String {
 pub(crate) fn pin_driver(gpu: Option<&str>) {
     let configured = std::env::var_os("VK_DRIVER_FILES").is_some()
         || std::env::var_os("VK_ICD_FILENAMES").is_some();
+    static PIN: Mutex<Option<std::ffi::OsString>> = Mutex::new(None);
+    let mut pin = PIN.lock().unwrap_or_else(|p| p.into_inner());
     match gpu {
-        None if !configured && Path::new(LAVAPIPE_ICD).exists() => {
-            std::env::set_var("VK_DRIVER_FILES", LAVAPIPE_ICD);
-            PINNED_BY_US.store(true, Ordering::SeqCst);
+        None if !configured => {
+            if let Some(icd) = lavapipe_icd() {
+                std::env::set_var("VK_DRIVER_FILES", &icd);
+                // The system Mesa's implicit device-select layer has no business with a
+                // pinned CPU driver (and may not match a newer local Mesa).
+                std::env::set_var("NODEVICE_SELECT", "1");
+                *pin = Some(icd.into_os_string());
+                PINNED_BY_US.store(true, Ordering::SeqCst);
+            }
         }
         Some(_) if PINNED_BY_US.load(Ordering::SeqCst) => {
             // An explicit choice must see every driver, not the pin an earlier context set.
-            if std::env::var("VK_DRIVER_FILES").as_deref() == Ok(LAVAPIPE_ICD) {
+            if std::env::var_os("VK_DRIVER_FILES") == *pin {
                 std::env::remove_var("VK_DRIVER_FILES");
+                std::env::remove_var("NODEVICE_SELECT");
             }
             PINNED_BY_US.store(false, Ordering::SeqCst);
         }

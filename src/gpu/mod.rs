@@ -27,7 +27,7 @@ pub use context::{ContextOptions, GpuContext, Validation};
 pub use device::DeviceInfo;
 pub use dispatch::{run, BufferRange, Dispatch, DispatchTiming};
 pub use error::GpuError;
-pub use instance::{vulkan_env_lock, LAVAPIPE_ICD};
+pub use instance::{lavapipe_icd, vulkan_env_lock, SYSTEM_LAVAPIPE_ICDS};
 pub use memory::Buffer;
 pub use pipeline::ComputePipeline;
 pub use shade::{GpuShader, GpuTiming};

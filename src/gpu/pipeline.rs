@@ -11,6 +11,59 @@ use super::error::{usage, GpuError, VkCall};
 use ash::vk;
 use std::sync::Arc;
 
+/// Specialization constants: (constant_id, value) entries, each 4 or 8 bytes (32-bit integers
+/// and floats, doubles).
+#[derive(Clone, Debug, Default)]
+pub struct Specialization {
+    entries: Vec<vk::SpecializationMapEntry>,
+    data: Vec<u8>,
+}
+
+impl Specialization {
+    pub fn new() -> Specialization {
+        Specialization::default()
+    }
+    fn push(mut self, id: u32, bytes: &[u8]) -> Specialization {
+        self.entries.push(vk::SpecializationMapEntry { constant_id: id, offset: self.data.len() as u32, size: bytes.len() });
+        self.data.extend_from_slice(bytes);
+        self
+    }
+    pub fn u32(self, id: u32, v: u32) -> Specialization {
+        self.push(id, &v.to_ne_bytes())
+    }
+    pub fn f32(self, id: u32, v: f32) -> Specialization {
+        self.push(id, &v.to_ne_bytes())
+    }
+    pub fn f64(self, id: u32, v: f64) -> Specialization {
+        self.push(id, &v.to_ne_bytes())
+    }
+    /// These entries followed by `other`'s.
+    pub fn extend(mut self, other: &Specialization) -> Specialization {
+        let base = self.data.len() as u32;
+        self.entries.extend(other.entries.iter().map(|e| vk::SpecializationMapEntry { offset: e.offset + base, ..*e }));
+        self.data.extend_from_slice(&other.data);
+        self
+    }
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+}
+
+impl From<&[(u32, u32)]> for Specialization {
+    fn from(pairs: &[(u32, u32)]) -> Specialization {
+        pairs.iter().fold(Specialization::new(), |s, &(id, v)| s.u32(id, v))
+    }
+}
+
+impl<const N: usize> From<&[(u32, u32); N]> for Specialization {
+    fn from(pairs: &[(u32, u32); N]) -> Specialization {
+        Specialization::from(&pairs[..])
+    }
+}
+
 pub struct ComputePipeline {
     pub(crate) shared: Arc<DeviceInner>,
     pub(crate) set_layout: vk::DescriptorSetLayout,
@@ -45,14 +98,16 @@ fn destroy_parts(
 }
 
 impl ComputePipeline {
-    /// `spec`: (constant_id, 32-bit value) pairs; pass floats as `f32::to_bits`.
+    /// `spec`: the specialization constants, as a [`Specialization`] or (constant_id,
+    /// 32-bit value) pairs.
     pub fn new(
         ctx: &GpuContext,
         spirv: &[u32],
         n_storage_buffers: u32,
         push_constant_bytes: u32,
-        spec: &[(u32, u32)],
+        spec: impl Into<Specialization>,
     ) -> Result<ComputePipeline, GpuError> {
+        let spec: Specialization = spec.into();
         let info = ctx.info();
         if spirv.len() < 5 || spirv[0] != SPIRV_MAGIC {
             return Err(usage(
@@ -78,8 +133,9 @@ impl ComputePipeline {
                 limit: info.max_storage_buffers_per_stage as u64,
             });
         }
-        for (i, (id, _)) in spec.iter().enumerate() {
-            if spec[..i].iter().any(|(other, _)| other == id) {
+        for (i, e) in spec.entries.iter().enumerate() {
+            let id = e.constant_id;
+            if spec.entries[..i].iter().any(|o| o.constant_id == id) {
                 return Err(usage(format!(
                     "specialization constant_id {id} given twice"
                 )));
@@ -138,19 +194,9 @@ impl ComputePipeline {
                 });
             }
         };
-        let data: Vec<u32> = spec.iter().map(|s| s.1).collect();
-        let entries: Vec<_> = spec
-            .iter()
-            .enumerate()
-            .map(|(i, (id, _))| vk::SpecializationMapEntry {
-                constant_id: *id,
-                offset: (i * 4) as u32,
-                size: 4,
-            })
-            .collect();
         let spec_info = vk::SpecializationInfo::default()
-            .map_entries(&entries)
-            .data(bytemuck::cast_slice(&data));
+            .map_entries(&spec.entries)
+            .data(&spec.data);
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(module)

@@ -1,5 +1,6 @@
 //! The shading pass on the device: upload the covered pixels of a G-buffer, run the scene's
 //! specialised compute shader, read the radiance back. Also the point evaluations of one BRDF.
+use super::pipeline::Specialization;
 use super::{run, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch, GpuContext, GpuError, ShaderCompiler};
 use crate::gbuffer::{GBuffer, Texel};
 use crate::output::Radiance;
@@ -102,16 +103,27 @@ impl GpuShader {
         }
     }
 
-    /// One SPIR-V module, one pipeline per material (specialisation constant 1).
-    fn pipelines(&self, name: &str, plan: &ShaderPlan, timing: &mut GpuTiming) -> Result<Vec<ComputePipeline>, GpuError> {
+    /// One SPIR-V module, one pipeline per material (specialisation constant 1), the scene's
+    /// constants as specialisation constants from SPEC_PARAM_BASE on.
+    fn pipelines(&self, name: &str, plan: &ShaderPlan, precision: Precision, timing: &mut GpuTiming) -> Result<Vec<ComputePipeline>, GpuError> {
         let compiled = self.compiler.compile_source(name, &plan.source, &[])?;
         timing.compile_ms = compiled.compile_ms;
         timing.spirv_from_cache = compiled.from_cache;
         let t = Instant::now();
+        let constants = plan.spec_params.iter().fold(Specialization::new(), |s, &i| {
+            let id = shadergen::SPEC_PARAM_BASE + i as u32;
+            match precision {
+                Precision::F64 => s.f64(id, plan.params[i]),
+                _ => s.f32(id, plan.params[i] as f32),
+            }
+        });
         let pipelines = plan
             .materials
             .iter()
-            .map(|&m| ComputePipeline::new(&self.ctx, &compiled.spirv, 3, 4, &[(0, LOCAL_SIZE), (1, m as u32)]))
+            .map(|&m| {
+                let spec = Specialization::new().u32(0, LOCAL_SIZE).u32(1, m as u32).extend(&constants);
+                ComputePipeline::new(&self.ctx, &compiled.spirv, 3, 4, spec)
+            })
             .collect::<Result<Vec<_>, _>>()?;
         timing.pipeline_ms = ms(t);
         Ok(pipelines)
@@ -172,7 +184,7 @@ impl GpuShader {
         let mut timing = GpuTiming::default();
         let plan = shadergen::generate_with(scene, precision, &o);
         timing.models = plan.models.clone();
-        let pipelines = self.pipelines("shade.comp", &plan, &mut timing)?;
+        let pipelines = self.pipelines("shade.comp", &plan, precision, &mut timing)?;
         let t = Instant::now();
         let params = self.params_buffer(&plan, precision)?;
         // Compaction: only covered pixels travel and get an invocation, binned by material
@@ -271,7 +283,7 @@ impl GpuShader {
         }
         let mut timing = GpuTiming::default();
         let plan = shadergen::generate_eval(target, precision);
-        let pipeline = self.pipelines("eval.comp", &plan, &mut timing)?.remove(0);
+        let pipeline = self.pipelines("eval.comp", &plan, precision, &mut timing)?.remove(0);
         let params = self.params_buffer(&plan, precision)?;
         let packed: Vec<[f32; 4]> = samples
             .iter()
