@@ -7,7 +7,7 @@ use crate::output::Quantize;
 use crate::pipeline::load_meshes;
 use crate::raster::rasterize;
 use crate::scene::Scene;
-use crate::shadergen::Precision;
+use crate::shadergen::{PassOptions, Precision};
 use crate::Result;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -57,6 +57,12 @@ pub struct GpuCell {
     pub end_to_end_ms: Timing,
     /// Covered pixels x bytes moved per pixel / measured streaming bandwidth.
     pub roofline_ms: f64,
+    /// The copy-only shader over the same texels (same loads and stores, no shading).
+    pub copy_floor_ms: Timing,
+    /// A host memcpy of the same bytes (texels in + radiance out) on all cores.
+    pub memcpy_ms: Timing,
+    /// A warm frame with compiled pipelines: raster + upload + pass + readback.
+    pub frame_ms: Timing,
     pub bytes_per_pixel: usize,
     pub metrics: Metrics,
 }
@@ -140,13 +146,18 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
                     readbacks.push(t.readback_ms);
                     Ok(img)
                 })?;
-                let mut pass = gpu.prepare(&scene, &gb, p)?;
-                pass.dispatch()?; // warm-up: lavapipe finishes compiling on first use
-                let mut passes = Vec::new();
-                for _ in 0..cfg.runs.max(1) {
-                    passes.push(pass.dispatch()?.unwrap_or(f64::NAN));
-                }
+                let sp = gpu.compile_scene(&scene, p, &PassOptions::default())?;
+                let passes = pass_times(gpu, &sp, &scene, &gb, cfg.runs)?;
+                let copy = gpu.compile_plan(crate::shadergen::generate_copy(p), p)?;
+                let copy_floor_ms = Timing::of(pass_times(gpu, &copy, &scene, &gb, cfg.runs)?);
                 let bpp = bytes_per_pixel(p);
+                let memcpy_ms = host_memcpy(covered * bpp, cfg.runs);
+                let (frame_ms, _) = time(cfg.runs, true, || {
+                    let gb = rasterize(&scene, &meshes);
+                    let mut pass = gpu.upload(&sp, &scene, &gb)?;
+                    pass.dispatch()?;
+                    Ok(pass.readback(&gb)?)
+                })?;
                 gcells.push(GpuCell {
                     precision: p.name(),
                     gpu_ms: Timing::of(passes),
@@ -154,6 +165,9 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
                     readback_ms: Timing::of(readbacks),
                     end_to_end_ms,
                     roofline_ms: covered as f64 * bpp as f64 / (stream_gbps * 1e9) * 1e3,
+                    copy_floor_ms,
+                    memcpy_ms,
+                    frame_ms,
                     bytes_per_pixel: bpp,
                     metrics: compare(&got, &reference, &gb, q),
                 });
@@ -180,26 +194,58 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
     })
 }
 
+/// Timestamp times of `runs` dispatches of a pass after one warm-up (lavapipe finishes
+/// compiling on first use).
+fn pass_times(gpu: &GpuShader, sp: &crate::gpu::ScenePipelines, scene: &Scene, gb: &crate::gbuffer::GBuffer, runs: usize) -> Result<Vec<f64>> {
+    let mut pass = gpu.upload(sp, scene, gb)?;
+    pass.dispatch()?;
+    let mut v = Vec::new();
+    for _ in 0..runs.max(1) {
+        v.push(pass.dispatch()?.unwrap_or(f64::NAN));
+    }
+    Ok(v)
+}
+
+/// A memcpy of `bytes` between two touched buffers, split over all cores, `runs` times.
+fn host_memcpy(bytes: usize, runs: usize) -> Timing {
+    use rayon::prelude::*;
+    let src = vec![1u8; bytes.max(1)];
+    let mut dst = vec![0u8; bytes.max(1)];
+    let chunk = bytes.div_ceil(rayon::current_num_threads()).max(4096);
+    let mut copy = || dst.par_chunks_mut(chunk).zip(src.par_chunks(chunk)).for_each(|(d, s)| d.copy_from_slice(s));
+    copy();
+    let v = (0..runs.max(1))
+        .map(|_| {
+            let t = Instant::now();
+            copy();
+            t.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    Timing::of(v)
+}
+
 /// The report as markdown tables.
 pub fn markdown(r: &Report) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let d = &r.device;
     let _ = writeln!(s, "Measured {} on {}; device {} ({}, driver {}), streaming copy {:.1} GB/s. Times are medians in ms.\n", r.date, r.machine, d.name, d.device_type, d.driver, r.stream_gbps);
-    let _ = writeln!(s, "| scene | size | covered | raster | cpu f64 | precision | gpu pass | min..max | roofline | pass/roof | upload | readback | end to end | cpu/gpu | max rel err | max abs err |");
-    let _ = writeln!(s, "|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    let _ = writeln!(s, "| scene | size | covered | raster | cpu f64 | precision | gpu pass | min..max | copy floor | pass/copy | memcpy | pass/memcpy | upload | readback | warm frame | end to end | cpu/gpu | max rel err | max abs err |");
+    let _ = writeln!(s, "|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for c in &r.cells {
         for g in &c.gpu {
             let _ = writeln!(
                 s,
-                "| {} | {}x{} | {} | {:.2} | {:.2} | {} | {:.2} | {:.2}..{:.2} | {:.2} | {:.1} | {:.2} | {:.2} | {:.1} | {:.1} | {:.2e} | {:.2e} |",
+                "| {} | {}x{} | {} | {:.2} | {:.2} | {} | {:.2} | {:.2}..{:.2} | {:.2} | {:.1} | {:.2} | {:.1} | {:.2} | {:.2} | {:.1} | {:.1} | {:.1} | {:.2e} | {:.2e} |",
                 c.scene, c.width, c.height, c.covered, c.raster_ms.median, c.cpu_f64_ms.median, g.precision,
-                g.gpu_ms.median, g.gpu_ms.min, g.gpu_ms.max, g.roofline_ms, g.gpu_ms.median / g.roofline_ms,
-                g.upload_ms.median, g.readback_ms.median, g.end_to_end_ms.median, c.cpu_f64_ms.median / g.gpu_ms.median,
+                g.gpu_ms.median, g.gpu_ms.min, g.gpu_ms.max, g.copy_floor_ms.median, g.gpu_ms.median / g.copy_floor_ms.median,
+                g.memcpy_ms.median, g.gpu_ms.median / g.memcpy_ms.median,
+                g.upload_ms.median, g.readback_ms.median, g.frame_ms.median, g.end_to_end_ms.median, c.cpu_f64_ms.median / g.gpu_ms.median,
                 g.metrics.overall.max_rel_significant, g.metrics.overall.max_abs
             );
         }
     }
+    let _ = writeln!(s, "\ncopy floor: the same pass with a shader that only loads each texel and stores it back; memcpy: the same bytes (texels in, radiance out) copied on the host, all cores; warm frame: raster + upload + pass + readback with compiled pipelines; end to end: shader (SPIR-V cached) + pipelines + upload + pass + readback.");
     s
 }
 
@@ -241,10 +287,14 @@ pub struct SwitchRow {
 /// The variants of the pass, each with one saving off (or, for `packed` and the math
 /// variants, one alternative on), at `size` and `precision`.
 pub fn switch_variants() -> Vec<(&'static str, crate::shadergen::PassOptions)> {
-    use crate::shadergen::{MathVariant, PassOptions};
+    use crate::shadergen::{Constants, MathVariant, PassOptions};
     let base = PassOptions::default();
     vec![
         ("baseline (all savings on)", base),
+        ("constants as GLSL literals (recompile per value)", PassOptions { constants: Constants::Literal, ..base }),
+        ("constants read from the params buffer", PassOptions { constants: Constants::Buffer, ..base }),
+        ("lights all unrolled (up to 32)", PassOptions { max_unrolled_lights: crate::shadergen::MAX_CONSTANT_LIGHTS, ..base }),
+        ("lights as a loop over constant arrays", PassOptions { max_unrolled_lights: 0, ..base }),
         ("compaction off (background invocations)", PassOptions { compact: false, ..base }),
         ("per-material pipelines off (dynamic switch)", PassOptions { material_pipelines: false, ..base }),
         ("specialisation off (generic shader, all models)", PassOptions { specialize: false, ..base }),

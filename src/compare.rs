@@ -90,9 +90,10 @@ fn stats(pairs: &mut [(f64, f64)]) -> ChannelStats {
 
 /// Compares `got` with `reference` over the covered pixels of `gb`.
 pub fn compare(got: &Radiance, reference: &Radiance, gb: &GBuffer, q: Quantize) -> Metrics {
-    let covered: Vec<usize> = (0..gb.texels.len()).filter(|&i| gb.texels[i].covered()).collect();
+    assert!(got.values.len() == gb.covered_count() && reference.values.len() == gb.covered_count(), "radiance of another G-buffer");
+    let covered = 0..gb.covered_count();
     let channel = |c: usize| -> Vec<(f64, f64)> {
-        covered.iter().map(|&i| (got.pixels[i][c], reference.pixels[i][c])).collect()
+        covered.clone().map(|i| (got.values[i][c], reference.values[i][c])).collect()
     };
     let (mut r, mut g, mut b) = (channel(0), channel(1), channel(2));
     let mut all: Vec<(f64, f64)> = r.iter().chain(&g).chain(&b).copied().collect();
@@ -104,9 +105,9 @@ pub fn compare(got: &Radiance, reference: &Radiance, gb: &GBuffer, q: Quantize) 
         overall: stats(&mut all),
         ..Metrics::default()
     };
-    for &i in &covered {
+    for i in covered {
         let d = (0..3)
-            .map(|c| q.apply(got.pixels[i][c]).abs_diff(q.apply(reference.pixels[i][c])))
+            .map(|c| q.apply(got.values[i][c]).abs_diff(q.apply(reference.values[i][c])))
             .max()
             .unwrap_or(0);
         m.mismatches_8bit += (d > 0) as usize;
@@ -158,21 +159,15 @@ pub fn write_heatmap(path: &Path, got: &Radiance, reference: &Radiance, gb: &GBu
     let (w, h) = (gb.width, gb.height);
     let bar_h = 40u32;
     let mut img = RgbImage::new(w.max(200), h + bar_h);
-    for y in 0..h {
-        for x in 0..w {
-            let i = (y * w + x) as usize;
-            if !gb.texels[i].covered() {
-                continue;
-            }
-            let e = pixel_error(got.pixels[i], reference.pixels[i]);
-            let c = if !e.is_finite() || !got.pixels[i].is_finite() {
-                [255, 0, 0]
-            } else {
-                let l = if e > 0.0 { e.log10() } else { LOG_MIN };
-                ramp((l - LOG_MIN) / (LOG_MAX - LOG_MIN))
-            };
-            img.put_pixel(x, y, Rgb(c));
-        }
+    for (k, &i) in gb.index.iter().enumerate() {
+        let e = pixel_error(got.values[k], reference.values[k]);
+        let c = if !e.is_finite() || !got.values[k].is_finite() {
+            [255, 0, 0]
+        } else {
+            let l = if e > 0.0 { e.log10() } else { LOG_MIN };
+            ramp((l - LOG_MIN) / (LOG_MAX - LOG_MIN))
+        };
+        img.put_pixel(i % w, i / w, Rgb(c));
     }
     // Colour bar: the ramp across the width, a tick and its exponent at each decade.
     let bw = img.width();

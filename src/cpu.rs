@@ -4,19 +4,16 @@ use crate::gbuffer::GBuffer;
 use crate::models::{shade, Surface};
 use crate::output::Radiance;
 use crate::scene::Scene;
-use glam::{DVec3, Vec3};
+use glam::Vec3;
 use rayon::prelude::*;
 
 pub fn render(scene: &Scene, gb: &GBuffer) -> Radiance {
     let eye = scene.camera.eye;
-    let pixels = gb
+    let values = gb
         .texels
         .par_iter()
         .with_min_len(1024)
         .map(|t| {
-            if !t.covered() {
-                return DVec3::ZERO;
-            }
             let s = Surface {
                 position: Vec3::from(t.position).as_dvec3(),
                 raw_normal: Vec3::from(t.normal).as_dvec3(),
@@ -28,6 +25,7 @@ pub fn render(scene: &Scene, gb: &GBuffer) -> Radiance {
     Radiance {
         width: gb.width,
         height: gb.height,
-        pixels,
+        index: gb.index.clone(),
+        values,
     }
 }

@@ -2,6 +2,7 @@
 use crate::error::{Error, Result};
 use image::{ImageBuffer, Luma, Rgb, Rgba};
 use std::path::Path;
+use std::sync::Arc;
 
 /// Material id of a pixel that no triangle covers.
 pub const NO_MATERIAL: u32 = u32::MAX;
@@ -32,34 +33,51 @@ impl Texel {
     }
 }
 
+/// The covered pixels of a frame: only they are stored (a 1080p teapot frame covers about a
+/// fifth of its pixels, and a dense frame costs the page faults of 66 MB before any shading).
 #[derive(Clone, Debug)]
 pub struct GBuffer {
     pub width: u32,
     pub height: u32,
-    /// Row-major, row 0 at the top.
+    /// Row-major pixel index (row 0 at the top) of each covered texel, ascending; shared with
+    /// the radiance images shaded from this G-buffer.
+    pub index: Arc<[u32]>,
+    /// The covered texels, in `index` order.
     pub texels: Vec<Texel>,
 }
 
 impl GBuffer {
-    /// All texels zero (lazily mapped pages): the caller writes the background itself, in
-    /// parallel where it can (the rasterizer does, band by band).
-    pub fn zeroed(width: u32, height: u32) -> GBuffer {
-        GBuffer {
-            width,
-            height,
-            texels: bytemuck::zeroed_vec(width as usize * height as usize),
+    /// From a dense row-major frame (uncovered texels are dropped).
+    pub fn from_dense(width: u32, height: u32, dense: &[Texel]) -> GBuffer {
+        assert_eq!(dense.len(), width as usize * height as usize, "a dense frame has width x height texels");
+        let (index, texels): (Vec<u32>, Vec<Texel>) = dense.iter().enumerate().filter(|(_, t)| t.covered()).map(|(i, t)| (i as u32, *t)).unzip();
+        GBuffer { width, height, index: index.into(), texels }
+    }
+
+    /// The whole frame, uncovered pixels as `Texel::EMPTY` (dumps, tests).
+    pub fn dense(&self) -> Vec<Texel> {
+        let mut d = vec![Texel::EMPTY; self.pixel_count()];
+        for (&i, t) in self.index.iter().zip(&self.texels) {
+            d[i as usize] = *t;
+        }
+        d
+    }
+
+    /// The texel at row-major pixel `i` (`Texel::EMPTY` where uncovered).
+    pub fn texel_at(&self, i: usize) -> Texel {
+        match self.index.binary_search(&(i as u32)) {
+            Ok(k) => self.texels[k],
+            Err(_) => Texel::EMPTY,
         }
     }
 
-    /// Indices of covered pixels, in row-major order: the compacted work list of a shading pass.
-    pub fn covered_indices(&self) -> Vec<u32> {
-        (0..self.texels.len() as u32)
-            .filter(|&i| self.texels[i as usize].covered())
-            .collect()
+    pub fn covered_count(&self) -> usize {
+        self.texels.len()
     }
 
-    pub fn covered_count(&self) -> usize {
-        self.texels.iter().filter(|t| t.covered()).count()
+    /// width x height.
+    pub fn pixel_count(&self) -> usize {
+        self.width as usize * self.height as usize
     }
 
     /// Writes position.exr, normal.exr, depth.exr and PNG previews into `dir`. Each file is
@@ -67,7 +85,8 @@ impl GBuffer {
     pub fn write_dir(&self, dir: &Path) -> Result<()> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         let (w, h) = (self.width, self.height);
-        let texel = |x: u32, y: u32| &self.texels[(y * w + x) as usize];
+        let dense = self.dense();
+        let texel = |x: u32, y: u32| &dense[(y * w + x) as usize];
         let position = ImageBuffer::<Rgba<f32>, _>::from_fn(w, h, |x, y| {
             let t = texel(x, y);
             Rgba([t.position[0], t.position[1], t.position[2], t.covered() as u32 as f32])
@@ -90,8 +109,7 @@ impl GBuffer {
             Rgb(t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8))
         });
         // Depth preview: near is white, far is dark, the covered range stretched to 32..255.
-        let covered = self.texels.iter().filter(|t| t.covered());
-        let (near, far) = covered.fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), t| (a.min(t.depth), b.max(t.depth)));
+        let (near, far) = self.texels.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), t| (a.min(t.depth), b.max(t.depth)));
         let span = (far - near).max(1e-20);
         let depth_png = ImageBuffer::<Luma<u8>, _>::from_fn(w, h, |x, y| {
             let t = texel(x, y);
@@ -148,7 +166,7 @@ where
             use image::codecs::png::{CompressionType, FilterType, PngEncoder};
             let (w_px, h_px) = img.dimensions();
             let enc = PngEncoder::new_with_quality(&mut w, CompressionType::Fast, FilterType::Adaptive);
-            image::ImageEncoder::write_image(enc, image::EncodableLayout::as_bytes(&**img), w_px, h_px, P::COLOR_TYPE.into())
+            image::ImageEncoder::write_image(enc, image::EncodableLayout::as_bytes(&**img), w_px, h_px, P::COLOR_TYPE)
         } else {
             img.write_to(&mut w, format)
         };

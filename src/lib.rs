@@ -14,6 +14,7 @@ pub mod output;
 pub mod pipeline;
 pub mod plot;
 pub mod raster;
+pub mod render;
 pub mod scene;
 pub mod shadergen;
 pub mod stress;

@@ -24,9 +24,13 @@ enum Device {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Render a scene to PNG (8-bit) and optionally EXR (f32 linear radiance, A = coverage).
+    /// Render scenes to PNG (8-bit) and optionally EXR (f32 linear radiance, A = coverage).
+    /// Several scenes render in one process on one device (start-up and caches paid once):
+    /// then -o and --exr name directories, each scene writes <stem>.png / <stem>.exr there.
     Render {
-        scene: PathBuf,
+        /// Scene files (TOML).
+        #[arg(required = true, num_args = 1..)]
+        scenes: Vec<PathBuf>,
         #[arg(long, value_enum, default_value = "gpu")]
         device: Device,
         #[command(flatten)]
@@ -34,8 +38,10 @@ enum Command {
         /// Working precision of the GPU shading (the CPU path is always f64).
         #[arg(long, value_enum, default_value = "f32")]
         precision: Precision,
-        #[arg(short, long, default_value = "out.png")]
-        output: PathBuf,
+        /// The PNG (one scene; default out.png) or the directory (several scenes).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        /// The EXR (one scene) or the directory for them (several scenes).
         #[arg(long)]
         exr: Option<PathBuf>,
         /// Exact convention only: encode the PNG with the sRGB curve instead of linear.
@@ -207,6 +213,43 @@ fn print_metrics(title: &str, m: &shadelab::compare::Metrics) {
     println!("8-bit: {} pixels differ, largest difference {} levels", m.mismatches_8bit, m.max_diff_8bit);
 }
 
+/// Output paths of `render`: one scene writes the named files, several scenes write
+/// <stem>.png (and <stem>.exr) into the named directories. Refuses unwritable formats and
+/// clashing names before any work is done.
+fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>) -> Result<Vec<shadelab::render::Job>> {
+    use shadelab::gbuffer::image_format;
+    if let [scene] = scenes {
+        let png = output.unwrap_or_else(|| PathBuf::from("out.png"));
+        if !matches!(image_format(&png), Ok(image::ImageFormat::Png)) {
+            bail!("{}: the 8-bit output is written as PNG; name it *.png", png.display());
+        }
+        if let Some(e) = &exr {
+            if !matches!(image_format(e), Ok(image::ImageFormat::OpenExr)) {
+                bail!("{}: --exr needs a *.exr file name", e.display());
+            }
+        }
+        return Ok(vec![shadelab::render::Job { scene: scene.clone(), png, exr }]);
+    }
+    let Some(dir) = output else { bail!("{} scenes: name an output directory with -o DIR", scenes.len()) };
+    for d in std::iter::once(&dir).chain(&exr) {
+        if image_format(d).is_ok() {
+            bail!("{}: with several scenes -o and --exr name directories, not image files", d.display());
+        }
+        std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
+    }
+    let mut jobs: Vec<shadelab::render::Job> = Vec::new();
+    for scene in scenes {
+        let stem = scene.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
+        let png = dir.join(format!("{stem}.png"));
+        if let Some(other) = jobs.iter().find(|j| j.png == png) {
+            bail!("{} and {} would both write {}: render them separately", other.scene.display(), scene.display(), png.display());
+        }
+        let exr = exr.as_ref().map(|d| d.join(format!("{stem}.exr")));
+        jobs.push(shadelab::render::Job { scene: scene.clone(), png, exr });
+    }
+    Ok(jobs)
+}
+
 /// Writes a whole file or nothing (`fsutil::write_atomic`).
 fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
     shadelab::fsutil::write_atomic(path, bytes).map_err(|e| shadelab::Error::io(path, e).into())
@@ -222,62 +265,40 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Render { scene, device, gpu, precision, output, exr, srgb, timings } => {
-            // Refuse unwritable formats before any work is done.
-            use shadelab::gbuffer::image_format;
-            if !matches!(image_format(&output), Ok(image::ImageFormat::Png)) {
-                bail!("{}: the 8-bit output is written as PNG; name it *.png", output.display());
-            }
-            if let Some(e) = &exr {
-                if !matches!(image_format(e), Ok(image::ImageFormat::OpenExr)) {
-                    bail!("{}: --exr needs a *.exr file name", e.display());
-                }
-            }
+        Command::Render { scenes, device, gpu, precision, output, exr, srgb, timings } => {
+            let jobs = render_jobs(&scenes, output, exr)?;
+            let out = shadelab::render::Output { srgb };
             let t0 = Instant::now();
-            // Device start-up overlaps with loading and rasterizing the scene.
-            let (shader, prepared) = match device {
-                Device::Cpu => (None, prepare(&scene)?),
+            match device {
+                Device::Cpu => {
+                    for job in &jobs {
+                        let s = shadelab::render::cpu(job, out)?;
+                        if timings {
+                            eprintln!("{}: cpu-f64: {}", job.scene.display(), s.line());
+                        }
+                    }
+                }
                 Device::Gpu => {
-                    let (s, p) = rayon::join(|| gpu.open(), || prepare(&scene));
-                    (Some(s?), p?)
+                    let shader = shadelab::render::gpu(&jobs, || gpu.open(), precision, out, |job, g, s| {
+                        if timings {
+                            let i = g.ctx.info();
+                            eprintln!("{}: {} ({}), {}: {}", job.scene.display(), i.name, i.driver, precision.name(), s.line());
+                        }
+                    })?;
+                    // Everything is written: the process is about to end and the OS reclaims the
+                    // device's memory and threads at once; an orderly Vulkan teardown (lavapipe
+                    // joins its threads, frees its JIT code) would add ~10 ms to every render.
+                    // With validation on, tear down so that the layer checks the destruction.
+                    if shader.ctx.validation_enabled() {
+                        drop(shader);
+                    } else {
+                        std::mem::forget(shader);
+                    }
                 }
-            };
-            let t_raster = t0.elapsed();
-            let mut gpu_report = String::new();
-            let radiance = match &shader {
-                None => shadelab::cpu::render(&prepared.scene, &prepared.gbuffer),
-                Some(s) => {
-                    let (r, t) = s.render(&prepared.scene, &prepared.gbuffer, precision)?;
-                    let _ = s.ctx.save_pipeline_cache();
-                    gpu_report = format!(
-                        " [{} ({}): compile {:.1} ms{}, pipeline {:.1} ms, upload {:.1} ms, pass {} ms, readback {:.1} ms]",
-                        s.ctx.info().name,
-                        t.models.join(" "),
-                        t.compile_ms,
-                        if t.spirv_from_cache { " (cached)" } else { "" },
-                        t.pipeline_ms,
-                        t.upload_ms,
-                        t.gpu_ms.map_or("?".into(), |g| format!("{g:.2}")),
-                        t.readback_ms
-                    );
-                    r
-                }
-            };
-            let t_shade = t0.elapsed();
-            let q = Quantize::for_convention(prepared.scene.convention, srgb);
-            radiance.write_png(&output, q)?;
-            if let Some(exr) = &exr {
-                radiance.write_exr(exr, &prepared.gbuffer)?;
             }
-            if timings {
-                eprintln!(
-                    "load+raster{} {:.1} ms, shade {:.1} ms{gpu_report}, write {:.1} ms, total {:.1} ms",
-                    if shader.is_some() { " (+device start)" } else { "" },
-                    t_raster.as_secs_f64() * 1e3,
-                    (t_shade - t_raster).as_secs_f64() * 1e3,
-                    (t0.elapsed() - t_shade).as_secs_f64() * 1e3,
-                    t0.elapsed().as_secs_f64() * 1e3
-                );
+            if timings && jobs.len() > 1 {
+                let total = t0.elapsed().as_secs_f64() * 1e3;
+                eprintln!("{} scenes in {total:.1} ms ({:.1} ms per scene)", jobs.len(), total / jobs.len() as f64);
             }
         }
         Command::Gbuffer { scene, output } => {
@@ -287,7 +308,7 @@ fn run(cli: Cli) -> Result<()> {
                 "{}: {} of {} pixels covered",
                 output.display(),
                 prepared.gbuffer.covered_count(),
-                prepared.gbuffer.texels.len()
+                prepared.gbuffer.pixel_count()
             );
         }
         Command::Diff { scene, gpu, precision, heatmap, json, tolerance } => {

@@ -3,16 +3,19 @@ use crate::error::Result;
 use crate::gbuffer::{save_as, GBuffer};
 use crate::scene::Convention;
 use glam::DVec3;
-use image::{ImageBuffer, Rgba, RgbaImage};
-use rayon::prelude::*;
+use image::{ImageBuffer, RgbImage, Rgba, RgbaImage};
+use std::sync::Arc;
 use std::path::Path;
 
-/// Linear radiance per pixel, row-major, background zero.
+/// Linear radiance of the covered pixels of a frame (the background is zero).
 #[derive(Clone, Debug)]
 pub struct Radiance {
     pub width: u32,
     pub height: u32,
-    pub pixels: Vec<DVec3>,
+    /// Row-major pixel index of each value, ascending: the G-buffer's `index`.
+    pub index: Arc<[u32]>,
+    /// One value per covered pixel, in `index` order.
+    pub values: Vec<DVec3>,
 }
 
 /// How 8-bit values are made from radiance.
@@ -39,51 +42,98 @@ impl Quantize {
         // NaN maps to 0 here as in clamp(NaN) on the GPU; the shading never produces one.
         let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
         match self {
-            Quantize::Floor => (v * 255.0).floor() as u8,
-            Quantize::Round => (v * 255.0).round() as u8,
+            Quantize::Floor => floor_u8(v * 255.0),
+            Quantize::Round => round_u8(v * 255.0),
             Quantize::Srgb => {
                 let s = if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };
-                (s * 255.0).round() as u8
+                round_u8(s * 255.0)
             }
         }
     }
 }
 
+/// floor(y) for y in [0, 255] (truncation is the floor of a non-negative number).
+fn floor_u8(y: f64) -> u8 {
+    y as u8
+}
+
+/// round(y), halves away from zero, for y in [0, 255], without the libm call: y - trunc(y)
+/// is exact in this range, so the comparison decides exactly as `f64::round` does.
+fn round_u8(y: f64) -> u8 {
+    let t = y as u8;
+    t + (y - t as f64 >= 0.5) as u8
+}
+
 impl Radiance {
+    /// 8-bit RGBA, background (0, 0, 0, 255).
     pub fn to_rgba8(&self, q: Quantize) -> RgbaImage {
-        let w = self.width.max(1) as usize;
-        let mut bytes = vec![255u8; self.pixels.len() * 4];
-        // Rows in parallel: quantizing 2 M pixels is otherwise a visible part of a render.
-        bytes.par_chunks_mut(4 * w).zip(self.pixels.par_chunks(w)).for_each(|(row, px)| {
-            for (d, p) in row.chunks_exact_mut(4).zip(px) {
-                d[0] = q.apply(p.x);
-                d[1] = q.apply(p.y);
-                d[2] = q.apply(p.z);
-            }
-        });
-        ImageBuffer::from_raw(self.width, self.height, bytes).expect("4 bytes per pixel")
+        let mut img = RgbaImage::from_pixel(self.width, self.height, Rgba([0, 0, 0, 255]));
+        let bytes: &mut [u8] = &mut img;
+        for (&i, p) in self.index.iter().zip(&self.values) {
+            let d = &mut bytes[4 * i as usize..4 * i as usize + 3];
+            d.copy_from_slice(&[q.apply(p.x), q.apply(p.y), q.apply(p.z)]);
+        }
+        img
+    }
+
+    /// 8-bit RGB, background black: what the PNG holds (opaque, so no alpha channel; a
+    /// zeroed frame plus the covered pixels, no pass over the whole image).
+    pub fn to_rgb8(&self, q: Quantize) -> RgbImage {
+        let mut bytes = vec![0u8; self.width as usize * self.height as usize * 3];
+        for (&i, p) in self.index.iter().zip(&self.values) {
+            bytes[3 * i as usize..3 * i as usize + 3].copy_from_slice(&[q.apply(p.x), q.apply(p.y), q.apply(p.z)]);
+        }
+        RgbImage::from_raw(self.width, self.height, bytes).expect("3 bytes per pixel")
     }
 
     pub fn write_png(&self, path: &Path, q: Quantize) -> Result<()> {
-        save_as(path, &self.to_rgba8(q))
+        save_as(path, &self.to_rgb8(q))
     }
 
     /// RGBA f32 linear radiance, A = coverage.
-    pub fn write_exr(&self, path: &Path, gb: &GBuffer) -> Result<()> {
-        let img = ImageBuffer::<Rgba<f32>, _>::from_fn(self.width, self.height, |x, y| {
-            let i = (y * self.width + x) as usize;
-            let p = self.pixels[i].as_vec3();
-            Rgba([p.x, p.y, p.z, gb.texels[i].covered() as u32 as f32])
-        });
+    pub fn write_exr(&self, path: &Path) -> Result<()> {
+        let mut img = ImageBuffer::<Rgba<f32>, Vec<f32>>::new(self.width, self.height);
+        for (&i, p) in self.index.iter().zip(&self.values) {
+            let (x, y) = (i % self.width, i / self.width);
+            let p = p.as_vec3();
+            img.put_pixel(x, y, Rgba([p.x, p.y, p.z, 1.0]));
+        }
         save_as(path, &img)
     }
 
-    pub fn zero(width: u32, height: u32) -> Radiance {
-        Radiance {
-            width,
-            height,
-            // Zeroed allocation: the OS hands out zero pages, nothing is written up front.
-            pixels: bytemuck::zeroed_vec(width as usize * height as usize),
+    /// Zero radiance over the covered pixels of `gb`.
+    pub fn zeros_like(gb: &GBuffer) -> Radiance {
+        Radiance { width: gb.width, height: gb.height, index: gb.index.clone(), values: vec![DVec3::ZERO; gb.covered_count()] }
+    }
+
+    /// The whole frame, background zero (tests, comparisons with other images).
+    pub fn dense(&self) -> Vec<DVec3> {
+        let mut d = vec![DVec3::ZERO; self.width as usize * self.height as usize];
+        for (&i, v) in self.index.iter().zip(&self.values) {
+            d[i as usize] = *v;
         }
+        d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantization_matches_floor_and_round_everywhere() {
+        let mut cases: Vec<f64> = (0..=255 * 64).map(|k| k as f64 / (255.0 * 64.0)).collect();
+        // Halves, their neighbours, the ends and beyond.
+        for k in 0..=255 {
+            let h = (k as f64 + 0.5) / 255.0;
+            cases.extend([h, f64::from_bits(h.to_bits() - 1), f64::from_bits(h.to_bits() + 1)]);
+        }
+        cases.extend([0.0, -0.0, 1.0, -1.0, 2.0, 1e-300, f64::INFINITY, f64::NEG_INFINITY]);
+        for v in cases {
+            let c = v.clamp(0.0, 1.0);
+            assert_eq!(Quantize::Floor.apply(v), (c * 255.0).floor() as u8, "{v:e}");
+            assert_eq!(Quantize::Round.apply(v), (c * 255.0).round() as u8, "{v:e}");
+        }
+        assert_eq!(Quantize::Round.apply(f64::NAN), 0);
     }
 }

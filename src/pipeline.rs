@@ -5,10 +5,15 @@ use crate::mesh::Mesh;
 use crate::raster::rasterize;
 use crate::scene::Scene;
 use std::path::Path;
+use std::time::Instant;
 
 pub struct Prepared {
     pub scene: Scene,
     pub gbuffer: GBuffer,
+    /// Scene file and meshes read, in ms.
+    pub load_ms: f64,
+    /// The rasterizer, in ms.
+    pub raster_ms: f64,
 }
 
 /// Loads every mesh of the scene once (objects sharing a file share the load) and places it
@@ -36,12 +41,19 @@ pub fn load_meshes(scene: &Scene) -> Result<Vec<Mesh>> {
 }
 
 pub fn prepare(path: &Path) -> Result<Prepared> {
+    let t = Instant::now();
     let scene = Scene::load(path)?;
-    prepare_scene(scene)
+    let mut p = prepare_scene(scene)?;
+    p.load_ms = t.elapsed().as_secs_f64() * 1e3 - p.raster_ms;
+    Ok(p)
 }
 
 pub fn prepare_scene(scene: Scene) -> Result<Prepared> {
+    let t = Instant::now();
     let meshes = load_meshes(&scene)?;
+    let load_ms = t.elapsed().as_secs_f64() * 1e3;
+    let t = Instant::now();
     let gbuffer = rasterize(&scene, &meshes);
-    Ok(Prepared { scene, gbuffer })
+    let raster_ms = t.elapsed().as_secs_f64() * 1e3;
+    Ok(Prepared { scene, gbuffer, load_ms, raster_ms })
 }

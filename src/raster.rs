@@ -76,52 +76,92 @@ const NO_TRI: u32 = u32::MAX;
 /// surfaces.
 pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
     let tris = setup(scene, meshes);
-    let mut gb = GBuffer::zeroed(scene.width, scene.height);
-    let w = scene.width as i64;
-    let h = scene.height as i64;
+    let (w, h) = (scene.width as usize, scene.height as usize);
     // Bands of a few rows: enough of them to balance the two cores, few enough that the
     // per-band walk over the triangle list stays cheap.
-    let band = ((h as usize).div_ceil(64)).max(1);
+    let band = h.div_ceil(64).max(1);
     let convention = scene.convention;
-    gb.texels
-        .par_chunks_mut(band * w as usize)
-        .enumerate()
-        .for_each(|(b, texels)| {
-            let y_start = (b * band) as i64;
-            let y_end = y_start + (texels.len() as i64 / w) - 1;
-            let mut zbuf = vec![f64::INFINITY; texels.len()];
-            let mut ids = vec![NO_TRI; texels.len()];
-            for (id, tri) in tris.iter().enumerate() {
-                let (ya, yb) = (tri.y0.max(y_start), tri.y1.min(y_end));
-                if ya > yb {
-                    continue;
-                }
-                for y in ya..=yb {
-                    let row = ((y - y_start) * w) as usize;
-                    let Some((xa, xb)) = tri.row_span(convention, y) else { continue };
-                    for x in xa..=xb {
-                        if let Some((z, _)) = tri.sample(convention, x, y) {
-                            let k = row + x as usize;
-                            if z < zbuf[k] {
-                                zbuf[k] = z;
-                                ids[k] = id as u32;
-                            }
-                        }
+    // Triangles binned by band, in file order: a band walks only its own (the whole list of
+    // set-up triangles is megabytes, streamed once per band it would dominate the pass).
+    let n_bands = h.div_ceil(band);
+    let mut binned: Vec<Vec<u32>> = vec![Vec::new(); n_bands];
+    for (id, t) in tris.iter().enumerate() {
+        for b in binned.iter_mut().take(t.y1 as usize / band + 1).skip(t.y0 as usize / band) {
+            b.push(id as u32);
+        }
+    }
+    let bands: Vec<(Vec<u32>, Vec<Texel>)> = (0..n_bands)
+        .into_par_iter()
+        .map_init(
+            // Scratch reused across the bands a thread takes: fresh buffers per band would be
+            // page-faulted in anew every time.
+            || (Vec::new(), Vec::new()),
+            |(zbuf, ids): &mut (Vec<f64>, Vec<u32>), b| {
+                let (y_start, y_end) = (b * band, ((b + 1) * band).min(h));
+                let n = (y_end - y_start) * w;
+                zbuf.clear();
+                zbuf.resize(n, f64::INFINITY);
+                ids.clear();
+                ids.resize(n, NO_TRI);
+                visibility(&tris, &binned[b], convention, y_start as i64, y_end as i64 - 1, w as i64, zbuf, ids);
+                resolve(&tris, convention, y_start, w, ids)
+            },
+        )
+        .collect();
+    // Concatenated in parallel into lazily zeroed memory: both cores take the page faults.
+    let covered = bands.iter().map(|b| b.0.len()).sum();
+    let mut index: Vec<u32> = bytemuck::zeroed_vec(covered);
+    let mut texels: Vec<Texel> = bytemuck::zeroed_vec(covered);
+    let mut parts = Vec::with_capacity(bands.len());
+    let (mut rest_i, mut rest_t) = (&mut index[..], &mut texels[..]);
+    for b in &bands {
+        let (i, ri) = rest_i.split_at_mut(b.0.len());
+        let (t, rt) = rest_t.split_at_mut(b.1.len());
+        parts.push((i, t, b));
+        (rest_i, rest_t) = (ri, rt);
+    }
+    parts.into_par_iter().for_each(|(i, t, b)| {
+        i.copy_from_slice(&b.0);
+        t.copy_from_slice(&b.1);
+    });
+    GBuffer { width: scene.width, height: scene.height, index: index.into(), texels }
+}
+
+/// Depth test of every triangle over rows `y_start..=y_end`: the nearest depth and its
+/// triangle's index per pixel (strict `<`, file order: ties keep the earlier triangle).
+#[allow(clippy::too_many_arguments)]
+fn visibility(tris: &[Tri], band: &[u32], convention: Convention, y_start: i64, y_end: i64, w: i64, zbuf: &mut [f64], ids: &mut [u32]) {
+    for &id in band {
+        let tri = &tris[id as usize];
+        for y in tri.y0.max(y_start)..=tri.y1.min(y_end) {
+            let row = ((y - y_start) * w) as usize;
+            let Some((xa, xb)) = tri.row_span(convention, y) else { continue };
+            for x in xa..=xb {
+                if let Some((z, _)) = tri.sample(convention, x, y) {
+                    let k = row + x as usize;
+                    if z < zbuf[k] {
+                        zbuf[k] = z;
+                        ids[k] = id;
                     }
                 }
             }
-            for (k, (texel, &id)) in texels.iter_mut().zip(&ids).enumerate() {
-                *texel = match tris.get(id as usize) {
-                    None => Texel::EMPTY,
-                    Some(tri) => {
-                        let (x, y) = (k as i64 % w, y_start + k as i64 / w);
-                        let (z, wt) = tri.sample(convention, x, y).expect("the visibility pass found this pixel inside");
-                        tri.texel(z, wt)
-                    }
-                };
-            }
-        });
-    gb
+        }
+    }
+}
+
+/// The texels of the covered pixels of a band, from the winners of its visibility pass.
+fn resolve(tris: &[Tri], convention: Convention, y_start: usize, w: usize, ids: &[u32]) -> (Vec<u32>, Vec<Texel>) {
+    let covered = ids.iter().filter(|&&id| id != NO_TRI).count();
+    let mut index = Vec::with_capacity(covered);
+    let mut texels = Vec::with_capacity(covered);
+    for (k, &id) in ids.iter().enumerate().filter(|(_, &id)| id != NO_TRI) {
+        let tri = &tris[id as usize];
+        let (x, y) = ((k % w) as i64, (y_start + k / w) as i64);
+        let (z, wt) = tri.sample(convention, x, y).expect("the visibility pass found this pixel inside");
+        index.push((y as usize * w + x as usize) as u32);
+        texels.push(tri.texel(z, wt));
+    }
+    (index, texels)
 }
 
 /// Every object's triangles, projected, set up for the scan and clipped (exact convention).
@@ -171,20 +211,23 @@ impl Tri {
     }
 
     /// The pixels of row `y` that can be inside, clipped to the bounding box: for each edge
-    /// function (linear in x along the row) the crossing, widened by a pixel on each side, so
-    /// that rounding in the exact inside test below can never fall outside the span.
+    /// function (linear in x along the row) its zero crossing, widened by a margin (1e-3 px
+    /// plus 1e-9 of the distance to the crossing) that is orders of magnitude above the rounding
+    /// error of the crossing, so that the exact inside test below decides every pixel.
     fn row_span(&self, c: Convention, y: i64) -> Option<(i64, i64)> {
         let (mut lo, mut hi) = (self.x0 as f64, self.x1 as f64);
         let x0 = self.x0 as f64;
         for (value, slope) in self.edge_lines(c, y) {
-            let cross = x0 - value / slope;
+            let offset = value / slope;
+            let cross = x0 - offset;
             if !cross.is_finite() {
                 continue; // the edge runs along the row: no bound from it
             }
+            let margin = 1e-3 + 1e-9 * offset.abs();
             if slope > 0.0 {
-                lo = lo.max(cross.floor() - 1.0);
+                lo = lo.max((cross - margin).ceil());
             } else {
-                hi = hi.min(cross.ceil() + 1.0);
+                hi = hi.min((cross + margin).floor());
             }
         }
         (lo <= hi).then_some((lo as i64, hi as i64))

@@ -70,11 +70,16 @@ pub struct PassOptions {
     pub math: MathVariant,
     /// How the scene's values reach the specialised shader.
     pub constants: Constants,
+    /// Up to this many lights the light loop is unrolled, each light's values folded into its
+    /// copy of the code; more lights loop over constant arrays (Constants::Buffer: over the
+    /// buffer). Unrolled code shades faster, but lavapipe builds its pipeline more slowly, in
+    /// proportion to the light count (bench --switches measures both).
+    pub max_unrolled_lights: usize,
 }
 
 impl Default for PassOptions {
     fn default() -> Self {
-        PassOptions { compact: true, material_pipelines: true, specialize: true, early_exit: true, packed: false, math: MathVariant::Accurate, constants: Constants::Spec }
+        PassOptions { compact: true, material_pipelines: true, specialize: true, early_exit: true, packed: false, math: MathVariant::Accurate, constants: Constants::Spec, max_unrolled_lights: DEFAULT_UNROLLED_LIGHTS }
     }
 }
 
@@ -123,10 +128,17 @@ pub enum Constants {
     Buffer,
 }
 
-/// Lights up to this count are unrolled with their values as constants; more lights are
-/// read from the params buffer in a loop (a constant array indexed by the loop counter would
-/// land in scratch memory on lavapipe, and unrolled code grows with the light count).
+/// Lights up to this count take their values as constants (unrolled, or in constant arrays);
+/// more lights are read from the params buffer in a loop, so that neither the code nor the
+/// specialization data grow without bound.
 pub const MAX_CONSTANT_LIGHTS: usize = 32;
+
+/// The default of `PassOptions::max_unrolled_lights`. On lavapipe 25 (Intel Xeon, heavy scene
+/// of 8 lights, 1080p) unrolling all 8 gave a 10.3 ms pass against 14.2 ms for the loop over
+/// constant arrays, but its pipeline took ~25 ms longer to build: a single render is faster
+/// with the loop, a pass repeated more than ~6 times with the unrolled code. Few lights
+/// unroll cheaply.
+pub const DEFAULT_UNROLLED_LIGHTS: usize = 4;
 
 /// The first specialization constant_id of the scene constants: K{i} is constant_id
 /// SPEC_PARAM_BASE + i (0 is the workgroup size, 1 the material).
@@ -145,6 +157,8 @@ pub struct ShaderPlan {
     pub models: Vec<&'static str>,
     /// Materials with code (values of the MATERIAL specialisation constant).
     pub materials: Vec<usize>,
+    /// The (normalized) options it was generated with.
+    pub options: PassOptions,
 }
 
 struct Gen {
@@ -327,8 +341,9 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
         .collect();
     // Unrolled lights take their values as constants; many lights stay a loop over the buffer
     // (the old way, also what Constants::Buffer measures).
-    let unroll = o.constants != Constants::Buffer && scene.lights.len() <= MAX_CONSTANT_LIGHTS;
-    let names: Vec<usize> = (0..g.params.len()).filter(|&i| unroll || !(3..lights_end).contains(&i)).collect();
+    let constant_lights = o.constants != Constants::Buffer && scene.lights.len() <= MAX_CONSTANT_LIGHTS;
+    let unroll = constant_lights && scene.lights.len() <= o.max_unrolled_lights;
+    let names: Vec<usize> = (0..g.params.len()).filter(|&i| constant_lights || !(3..lights_end).contains(&i)).collect();
 
     let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, &o);
     // Zero ambient dropped: Phong's ambient term is compiled out when no light has one.
@@ -347,6 +362,18 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
             let _ = writeln!(src, "        CVEC3 lc = {};\n        CVEC3 la = {};", c3(b + 3), c3(b + 6));
             let _ = writeln!(src, "{body}    }}");
         }
+    } else if constant_lights {
+        // Constant arrays indexed by the loop counter (Mesa 25 keeps them as constant data).
+        let n = scene.lights.len();
+        let arr = |ty: &str, name: &str, at: usize, f: fn(usize) -> String| {
+            let items: Vec<String> = (0..n).map(|i| f(at + 9 * i)).collect();
+            format!("    const {ty} {name}[{n}] = {ty}[]({});", items.join(", "))
+        };
+        let _ = writeln!(src, "{}\n{}\n{}", arr("GEOM_VEC3", "LP", 3, g3), arr("CVEC3", "LC", 6, c3), arr("CVEC3", "LA", 9, c3));
+        src.push_str("    for (int i = 0; i < LIGHT_COUNT; ++i) {\n");
+        src.push_str("        Geometry g = make_geometry(w, LP[i]);\n");
+        src.push_str("        CVEC3 lc = LC[i];\n        CVEC3 la = LA[i];\n");
+        let _ = writeln!(src, "{body}    }}");
     } else {
         src.push_str("    for (int i = 0; i < LIGHT_COUNT; ++i) {\n");
         src.push_str("        Geometry g = make_geometry(w, light_position(i));\n");
@@ -360,6 +387,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
         spec_params,
         models: g.used.into_iter().collect(),
         materials: if o.material_pipelines { used.into_iter().collect() } else { vec![0] },
+        options: o,
     }
 }
 
@@ -429,7 +457,19 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
     src.push_str("#include \"generic.glsl\"\n#include \"main.glsl\"\n");
     let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
     let materials = if o.material_pipelines { used.into_iter().collect() } else { vec![0] };
-    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models: all.into_iter().collect(), materials }
+    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models: all.into_iter().collect(), materials, options: *o }
+}
+
+/// The copy-only roof of a shading pass: the same entry point, bindings, texel loads and
+/// radiance stores as a scene's shader, and no shading (position + normal are written back).
+/// `bench` reports each pass against it.
+pub fn generate_copy(precision: Precision) -> ShaderPlan {
+    let o = PassOptions::default();
+    let mut src = header(precision, false, 0, false, &o);
+    src.push_str("#define PHONG_AMBIENT 0\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
+    src.push_str("CVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) { return CVEC3(p + raw_n); }\n");
+    src.push_str("#include \"main.glsl\"\n");
+    ShaderPlan { source: src, params: vec![0.0], spec_params: Vec::new(), models: Vec::new(), materials: vec![0], options: o }
 }
 
 /// What a point evaluation computes at each (V, L, N).
@@ -472,5 +512,6 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
         spec_params,
         models: g.used.into_iter().collect(),
         materials: vec![0],
+        options: o,
     }
 }

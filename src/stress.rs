@@ -409,7 +409,7 @@ pub fn hazards(gpu: &GpuShader, precisions: &[Precision], seed: u64) -> Result<V
                     texels.push(Texel { position: p.as_vec3().to_array(), depth: 1.0, normal: n.as_vec3().to_array(), material: m as u32 });
                 }
             }
-            let gb = GBuffer { width: texels.len() as u32, height: 1, texels };
+            let gb = GBuffer::from_dense(texels.len() as u32, 1, &texels);
             let scene = Scene {
                 path: "stress".into(),
                 convention,
@@ -430,12 +430,12 @@ pub fn hazards(gpu: &GpuShader, precisions: &[Precision], seed: u64) -> Result<V
                     hazard: name,
                     precision: p.name(),
                     convention: if convention == Convention::Seed { "seed" } else { "exact" },
-                    pixels: gb.texels.len(),
+                    pixels: gb.pixel_count(),
                     nan: 0,
                     inf: 0,
                     max_rel: 0.0,
                 };
-                for (g, w) in got.pixels.iter().zip(&reference.pixels) {
+                for (g, w) in got.values.iter().zip(&reference.values) {
                     row.nan += (g.is_nan() || w.is_nan()) as usize;
                     row.inf += (inf3(*g) || inf3(*w)) as usize;
                     row.max_rel = row.max_rel.max(rel_err(*g, *w, 1.0));

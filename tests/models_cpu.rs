@@ -198,16 +198,16 @@ fn two_lights_equal_the_sum_of_one_light_renders() {
     let p = shadelab::pipeline::prepare(&path).unwrap();
     assert_eq!(p.scene.lights.len(), 2);
     let both = shadelab::cpu::render(&p.scene, &p.gbuffer);
-    let mut sum = vec![DVec3::ZERO; both.pixels.len()];
+    let mut sum = vec![DVec3::ZERO; both.values.len()];
     for l in &p.scene.lights {
         let mut one = p.scene.clone();
         one.lights = vec![l.clone()];
-        for (s, c) in sum.iter_mut().zip(shadelab::cpu::render(&one, &p.gbuffer).pixels) {
+        for (s, c) in sum.iter_mut().zip(shadelab::cpu::render(&one, &p.gbuffer).values) {
             *s += c;
         }
     }
     let mut lit = 0;
-    for (a, b) in both.pixels.iter().zip(&sum) {
+    for (a, b) in both.values.iter().zip(&sum) {
         assert!((*a - *b).length() <= 1e-12 * b.length().max(1e-12), "{a} vs {b}");
         lit += (a.length() > 0.0) as usize;
     }

@@ -34,11 +34,12 @@ fn exact_fill_rule_covers_shared_edges_exactly_once() {
     let ga = rasterize(&s1, std::slice::from_ref(&a));
     let gb = rasterize(&s1, std::slice::from_ref(&b));
     let both = rasterize(&scene("exact", 2), &[a, b]);
+    let (ga, gb, both) = (ga.dense(), gb.dense(), both.dense());
     let mut shared_edge_pixels = 0;
-    for i in 0..both.texels.len() {
-        let (ca, cb) = (ga.texels[i].covered(), gb.texels[i].covered());
+    for i in 0..both.len() {
+        let (ca, cb) = (ga[i].covered(), gb[i].covered());
         assert!(!(ca && cb), "pixel {i} covered by both triangles");
-        assert_eq!(ca || cb, both.texels[i].covered());
+        assert_eq!(ca || cb, both[i].covered());
         shared_edge_pixels += (ca || cb) as usize;
     }
     assert!(shared_edge_pixels > 1000, "{shared_edge_pixels}");
@@ -51,7 +52,8 @@ fn exact_interpolation_is_perspective_correct() {
     let g = rasterize(&s, &[tri([q[0], q[1], q[2]]), tri([q[0], q[2], q[3]])]);
     let frame = Frame::new(&s.camera);
     let mut n = 0;
-    for (i, t) in g.texels.iter().enumerate().filter(|(_, t)| t.covered()) {
+    for (&i, t) in g.index.iter().zip(&g.texels) {
+        let i = i as usize;
         // The interpolated world position must project back onto the pixel centre.
         let pc = frame.to_camera(glam::Vec3::from(t.position).as_dvec3());
         let sx = s.camera.principal[0] + s.camera.focal[0] * pc.x / -pc.z;
@@ -70,10 +72,10 @@ fn seed_projection_mirrors_x_and_samples_integer_pixels() {
     let s = scene("seed", 1);
     let m = tri([DVec3::new(1.0, 0.0, 0.0), DVec3::new(1.6, 0.0, 0.0), DVec3::new(1.3, 0.5, 0.0)]);
     let g = rasterize(&s, std::slice::from_ref(&m));
-    let xs: Vec<usize> = (0..g.texels.len()).filter(|&i| g.texels[i].covered()).map(|i| i % 97).collect();
+    let xs: Vec<usize> = g.index.iter().map(|&i| i as usize % 97).collect();
     assert!(!xs.is_empty() && xs.iter().all(|&x| x < 48), "{xs:?}");
     let g = rasterize(&scene("exact", 1), &[m]);
-    assert!((0..g.texels.len()).filter(|&i| g.texels[i].covered()).all(|i| i % 97 > 48));
+    assert!(!g.index.is_empty() && g.index.iter().all(|&i| i % 97 > 48));
 }
 
 #[test]
@@ -96,7 +98,7 @@ fn gbuffer_dump_is_readable_exr_with_coverage_in_alpha() {
     let nrm = image::open(dir.join("normal.exr")).unwrap().to_rgb32f();
     assert_eq!(pos.dimensions(), (500, 480));
     let mut covered = 0;
-    for (i, t) in p.gbuffer.texels.iter().enumerate() {
+    for (i, t) in p.gbuffer.dense().iter().enumerate() {
         let (x, y) = (i as u32 % 500, i as u32 / 500);
         let a = pos.get_pixel(x, y).0;
         assert_eq!(a[3], t.covered() as u32 as f32);
@@ -110,4 +112,20 @@ fn gbuffer_dump_is_readable_exr_with_coverage_in_alpha() {
     for f in ["normal.png", "depth.png", "coverage.png", "depth.exr"] {
         assert!(dir.join(f).is_file(), "{f}");
     }
+}
+
+#[test]
+fn sparse_gbuffer_lists_every_covered_pixel_once_in_row_major_order() {
+    let q = quad();
+    let g = rasterize(&scene("seed", 2), &[tri([q[0], q[1], q[2]]), tri([q[0], q[2], q[3]])]);
+    assert!(g.index.windows(2).all(|w| w[0] < w[1]), "ascending, no duplicates");
+    assert_eq!(g.index.len(), g.texels.len());
+    assert!(g.texels.iter().all(|t| t.covered()));
+    let dense = g.dense();
+    assert_eq!(dense.iter().filter(|t| t.covered()).count(), g.covered_count());
+    for (&i, t) in g.index.iter().zip(&g.texels) {
+        assert_eq!(dense[i as usize], *t);
+        assert_eq!(g.texel_at(i as usize), *t);
+    }
+    assert!(!g.texel_at(0).covered(), "the corner pixel is background");
 }

@@ -32,7 +32,7 @@ fn every_variant_matches_the_reference_within_its_cost() {
             eprintln!("{} {label}: {:.3e} ({} invocations)", path.display(), m.overall.max_rel_significant, t.invocations);
             assert_eq!(m.overall.nan + m.overall.inf, 0);
             assert!(m.overall.max_rel_significant <= limit, "{label}: {:.3e} > {limit:e}", m.overall.max_rel_significant);
-            let all = p.gbuffer.texels.len();
+            let all = p.gbuffer.pixel_count();
             if o.compact {
                 assert_eq!(t.invocations, p.gbuffer.covered_count(), "{label}");
             } else {

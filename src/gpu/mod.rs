@@ -30,7 +30,7 @@ pub use error::GpuError;
 pub use instance::{lavapipe_icd, vulkan_env_lock, SYSTEM_LAVAPIPE_ICDS};
 pub use memory::Buffer;
 pub use pipeline::ComputePipeline;
-pub use shade::{GpuShader, GpuTiming};
+pub use shade::{GpuShader, GpuTiming, PreparedPass, ScenePipelines};
 
 #[cfg(test)]
 mod tests;

@@ -3,7 +3,7 @@
 use super::pipeline::Specialization;
 use super::{run, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch, GpuContext, GpuError, ShaderCompiler};
 use crate::gbuffer::{GBuffer, Texel};
-use crate::output::Radiance;
+use crate::output::{Quantize, Radiance};
 use crate::scene::{Brdf, Scene};
 use crate::shadergen::{self, EvalTarget, PassOptions, Precision, ShaderPlan, GLSL_SOURCES};
 use glam::DVec3;
@@ -41,9 +41,37 @@ fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
 
-/// One pipeline and the chunks of items it shades.
+/// A scene's compiled shader: its pipelines (one per material) and constants, everything a
+/// pass needs before it sees a G-buffer. Made once, it shades any number of G-buffers of the
+/// scene (other sizes, other frames) without compiling again.
+pub struct ScenePipelines {
+    plan: ShaderPlan,
+    pipelines: Vec<ComputePipeline>,
+    params: Buffer,
+    precision: Precision,
+    /// Compile and pipeline-creation times, the models compiled in.
+    pub timing: GpuTiming,
+}
+
+/// A pass's pipelines: its own, or a scene's shared ones.
+enum Pipelines<'s> {
+    Owned(Box<ScenePipelines>),
+    Borrowed(&'s ScenePipelines),
+}
+
+impl std::ops::Deref for Pipelines<'_> {
+    type Target = ScenePipelines;
+    fn deref(&self) -> &ScenePipelines {
+        match self {
+            Pipelines::Owned(p) => p,
+            Pipelines::Borrowed(p) => p,
+        }
+    }
+}
+
+/// One pipeline (an index into the scene's) and the chunks of items it shades.
 struct Group {
-    pipeline: ComputePipeline,
+    pipeline: usize,
     /// (input, output, item count) per dispatch.
     chunks: Vec<(Buffer, Buffer, u32)>,
 }
@@ -51,11 +79,11 @@ struct Group {
 /// A pass ready to dispatch: pipelines, uploaded inputs, output buffers.
 pub struct PreparedPass<'s> {
     shader: &'s GpuShader,
-    params: Buffer,
+    sp: Pipelines<'s>,
     groups: Vec<Group>,
-    /// Pixel index of each output, in output order (groups, then chunks, concatenated).
+    /// Index into the G-buffer's covered texels of each output, in output order (groups, then
+    /// chunks, concatenated); u32::MAX for background outputs (compaction off).
     order: Vec<u32>,
-    precision: Precision,
     pub timing: GpuTiming,
 }
 
@@ -150,7 +178,7 @@ impl GpuShader {
     }
 
     /// Uploads items (one `in_bytes` record each) in chunks, with an output buffer per chunk.
-    fn upload<T: bytemuck::Pod>(&self, items: &[T], per_item: usize, precision: Precision) -> Result<Vec<(Buffer, Buffer, u32)>, GpuError> {
+    fn upload_items<T: bytemuck::Pod>(&self, items: &[T], per_item: usize, precision: Precision) -> Result<Vec<(Buffer, Buffer, u32)>, GpuError> {
         self.upload_with(items.len() / per_item, per_item, precision, |k, dst: &mut [T]| dst.copy_from_slice(&items[k * per_item..k * per_item + dst.len()]))
     }
 
@@ -179,52 +207,102 @@ impl GpuShader {
 
     /// `prepare` with some of the savings switched off (benchmarks measure each).
     pub fn prepare_with(&self, scene: &Scene, gb: &GBuffer, precision: Precision, options: &PassOptions) -> Result<PreparedPass<'_>, GpuError> {
+        let sp = self.compile_scene(scene, precision, options)?;
+        self.upload_pass(Pipelines::Owned(Box::new(sp)), scene, gb)
+    }
+
+    /// The scene's shader (SPIR-V from the cache where it can) and its pipelines, for
+    /// `upload`.
+    pub fn compile_scene(&self, scene: &Scene, precision: Precision, options: &PassOptions) -> Result<ScenePipelines, GpuError> {
+        self.compile_plan(shadergen::generate_with(scene, precision, options), precision)
+    }
+
+    /// The pipelines of a generated plan (a scene's, or the copy-only roof of `bench`).
+    pub fn compile_plan(&self, plan: ShaderPlan, precision: Precision) -> Result<ScenePipelines, GpuError> {
         self.require(precision)?;
-        let o = options.normalized();
-        let mut timing = GpuTiming::default();
-        let plan = shadergen::generate_with(scene, precision, &o);
-        timing.models = plan.models.clone();
+        let mut timing = GpuTiming { models: plan.models.clone(), ..GpuTiming::default() };
         let pipelines = self.pipelines("shade.comp", &plan, precision, &mut timing)?;
-        let t = Instant::now();
         let params = self.params_buffer(&plan, precision)?;
+        Ok(ScenePipelines { plan, pipelines, params, precision, timing })
+    }
+
+    /// One empty dispatch per pipeline: lavapipe finishes compiling a pipeline (or loads it
+    /// from Mesa's shader cache) on first use, so a caller can pay that beside other work
+    /// (`render` does it while the rasterizer runs).
+    pub fn warm_up(&self, sp: &ScenePipelines) -> Result<(), GpuError> {
+        let input = Buffer::new(&self.ctx, 64, "warm-up input")?;
+        let output = Buffer::new(&self.ctx, 64, "warm-up output")?;
+        for pipeline in &sp.pipelines {
+            let d = [Dispatch {
+                bindings: vec![BufferRange::whole(&input).read_only(), BufferRange::whole(&sp.params).read_only(), BufferRange::whole(&output)],
+                push: 0u32.to_le_bytes().to_vec(),
+                groups: [1, 1, 1],
+            }];
+            run(&self.ctx, pipeline, &d)?;
+        }
+        self.check_validation()
+    }
+
+    /// Uploads the covered pixels of `gb` for the scene's compiled pipelines.
+    pub fn upload<'a>(&'a self, sp: &'a ScenePipelines, scene: &Scene, gb: &GBuffer) -> Result<PreparedPass<'a>, GpuError> {
+        self.upload_pass(Pipelines::Borrowed(sp), scene, gb)
+    }
+
+    fn upload_pass<'a>(&'a self, sp: Pipelines<'a>, scene: &Scene, gb: &GBuffer) -> Result<PreparedPass<'a>, GpuError> {
+        let (o, plan, precision) = (sp.plan.options, &sp.plan, sp.precision);
+        let mut timing = sp.timing.clone();
+        let t = Instant::now();
         // Compaction: only covered pixels travel and get an invocation, binned by material
-        // when each material has its pipeline.
-        let bins: Vec<Vec<u32>> = if !o.compact {
-            vec![(0..gb.texels.len() as u32).collect()]
-        } else if !o.material_pipelines {
-            vec![gb.covered_indices()]
+        // when each material has its pipeline. Bins hold indices into `source`.
+        let dense;
+        let (source, bins): (&[Texel], Vec<Vec<u32>>) = if !o.compact {
+            dense = gb.dense();
+            (&dense, vec![(0..dense.len() as u32).collect()])
+        } else if !o.material_pipelines || plan.materials.len() == 1 {
+            (&gb.texels, vec![(0..gb.covered_count() as u32).collect()])
         } else {
             let mut bins = vec![Vec::new(); scene.materials.len()];
-            for (i, t) in gb.texels.iter().enumerate() {
-                if t.covered() {
-                    bins[t.material as usize].push(i as u32);
-                }
+            for (k, t) in gb.texels.iter().enumerate() {
+                bins[t.material as usize].push(k as u32);
             }
-            plan.materials.iter().map(|&m| std::mem::take(&mut bins[m])).collect()
+            (&gb.texels, plan.materials.iter().map(|&m| std::mem::take(&mut bins[m])).collect())
         };
         let mut groups = Vec::new();
         let mut order = Vec::new();
-        for (pipeline, bin) in pipelines.into_iter().zip(bins) {
+        for (pipeline, bin) in bins.into_iter().enumerate() {
             if bin.is_empty() {
                 continue;
             }
-            // Gathered straight into the mapped input buffers, in parallel.
+            // Gathered straight into the mapped input buffers, in parallel; a bin that is the
+            // whole source in order is a plain copy.
+            let identity = bin.len() == source.len();
             let chunks = if o.packed {
                 self.upload_with(bin.len(), 1, precision, |first, dst: &mut [[u32; 4]]| {
-                    dst.par_iter_mut().zip(&bin[first..]).for_each(|(d, &i)| *d = pack_texel(&gb.texels[i as usize]));
+                    dst.par_iter_mut().zip(&bin[first..]).for_each(|(d, &i)| *d = pack_texel(&source[i as usize]));
+                })?
+            } else if identity {
+                self.upload_with(bin.len(), 1, precision, |first, dst: &mut [Texel]| {
+                    let src = &source[first..first + dst.len()];
+                    dst.par_chunks_mut(1 << 15).zip(src.par_chunks(1 << 15)).for_each(|(d, s)| d.copy_from_slice(s));
                 })?
             } else {
                 self.upload_with(bin.len(), 1, precision, |first, dst: &mut [Texel]| {
-                    dst.par_iter_mut().zip(&bin[first..]).for_each(|(d, &i)| *d = gb.texels[i as usize]);
+                    dst.par_iter_mut().zip(&bin[first..]).for_each(|(d, &i)| *d = source[i as usize]);
                 })?
             };
             timing.chunks += chunks.len();
             order.extend_from_slice(&bin);
             groups.push(Group { pipeline, chunks });
         }
+        if !o.compact {
+            // Outputs of the whole frame: map pixel indices to covered texels (MAX: background).
+            let mut k_of = vec![u32::MAX; gb.pixel_count()];
+            gb.index.iter().enumerate().for_each(|(k, &i)| k_of[i as usize] = k as u32);
+            order = k_of;
+        }
         timing.upload_ms = ms(t);
         timing.invocations = order.len();
-        Ok(PreparedPass { shader: self, params, groups, order, precision, timing })
+        Ok(PreparedPass { shader: self, sp, groups, order, timing })
     }
 
     /// Shades `gb` on the device: prepare, one dispatch, read back.
@@ -281,18 +359,15 @@ impl GpuShader {
         if samples.is_empty() {
             return Ok(Vec::new());
         }
-        let mut timing = GpuTiming::default();
-        let plan = shadergen::generate_eval(target, precision);
-        let pipeline = self.pipelines("eval.comp", &plan, precision, &mut timing)?.remove(0);
-        let params = self.params_buffer(&plan, precision)?;
+        let sp = self.compile_plan(shadergen::generate_eval(target, precision), precision)?;
         let packed: Vec<[f32; 4]> = samples
             .iter()
             .flat_map(|s| s.map(|d| [d.x as f32, d.y as f32, d.z as f32, 0.0]))
             .collect();
-        let chunks = self.upload(&packed, 3, precision)?;
-        timing.invocations = samples.len();
-        let groups = vec![Group { pipeline, chunks }];
-        let mut pass = PreparedPass { shader: self, params, groups, order: Vec::new(), precision, timing };
+        let chunks = self.upload_items(&packed, 3, precision)?;
+        let timing = GpuTiming { invocations: samples.len(), ..sp.timing.clone() };
+        let groups = vec![Group { pipeline: 0, chunks }];
+        let mut pass = PreparedPass { shader: self, sp: Pipelines::Owned(Box::new(sp)), groups, order: Vec::new(), timing };
         pass.dispatch()?;
         pass.read_all()
     }
@@ -311,14 +386,14 @@ impl PreparedPass<'_> {
                 .map(|(input, output, count)| Dispatch {
                     bindings: vec![
                         BufferRange::whole(input).read_only(),
-                        BufferRange::whole(&self.params).read_only(),
+                        BufferRange::whole(&self.sp.params).read_only(),
                         BufferRange::whole(output),
                     ],
                     push: count.to_le_bytes().to_vec(),
                     groups: [count.div_ceil(LOCAL_SIZE), 1, 1],
                 })
                 .collect();
-            let t = run(&self.shader.ctx, &g.pipeline, &dispatches)?;
+            let t = run(&self.shader.ctx, &self.sp.pipelines[g.pipeline], &dispatches)?;
             gpu_ms = gpu_ms.zip(t.gpu_ns).map(|(a, ns)| a + ns * 1e-6);
             wall_ms += t.submit_wait_ns * 1e-6;
         }
@@ -332,7 +407,7 @@ impl PreparedPass<'_> {
     /// component (guard bits of point evaluations, 0 in the shading pass).
     fn for_each_output(&self, mut f: impl FnMut(DVec3, u32)) -> Result<(), GpuError> {
         for (_, output, _) in self.groups.iter().flat_map(|g| &g.chunks) {
-            if self.precision == Precision::F64 {
+            if self.sp.precision == Precision::F64 {
                 output.with_contents(|src: &[[f64; 4]]| src.iter().for_each(|v| f(DVec3::new(v[0], v[1], v[2]), v[3] as u32)))?;
             } else {
                 output.with_contents(|src: &[[f32; 4]]| {
@@ -343,6 +418,23 @@ impl PreparedPass<'_> {
         Ok(())
     }
 
+    /// The 8-bit image straight from the mapped outputs, background black, without an f64
+    /// radiance frame in between (what `render` writes when no EXR is asked for; the same
+    /// bytes as `readback` + `Radiance::to_rgb8`).
+    pub fn readback_rgb8(&mut self, gb: &GBuffer, q: Quantize) -> Result<image::RgbImage, GpuError> {
+        let t = Instant::now();
+        let mut bytes = vec![0u8; gb.pixel_count() * 3];
+        let mut order = self.order.iter();
+        self.for_each_output(|v, _| {
+            if let Some(&k) = order.next().filter(|&&k| k != u32::MAX) {
+                let i = 3 * gb.index[k as usize] as usize;
+                bytes[i..i + 3].copy_from_slice(&[q.apply(v.x), q.apply(v.y), q.apply(v.z)]);
+            }
+        })?;
+        self.timing.readback_ms = ms(t);
+        Ok(image::RgbImage::from_raw(gb.width, gb.height, bytes).expect("3 bytes per pixel"))
+    }
+
     fn read_all(&mut self) -> Result<Vec<(DVec3, u32)>, GpuError> {
         let t = Instant::now();
         let mut out = Vec::with_capacity(self.timing.invocations);
@@ -351,15 +443,15 @@ impl PreparedPass<'_> {
         Ok(out)
     }
 
-    /// The radiance image: outputs scattered from the mapped buffers straight to their
-    /// pixels, background zero.
+    /// The radiance of the covered pixels: outputs scattered from the mapped buffers straight
+    /// to their texels' places.
     pub fn readback(&mut self, gb: &GBuffer) -> Result<Radiance, GpuError> {
         let t = Instant::now();
-        let mut img = Radiance::zero(gb.width, gb.height);
+        let mut img = Radiance::zeros_like(gb);
         let mut order = self.order.iter();
         self.for_each_output(|v, _| {
-            if let Some(&i) = order.next() {
-                img.pixels[i as usize] = v;
+            if let Some(&k) = order.next().filter(|&&k| k != u32::MAX) {
+                img.values[k as usize] = v;
             }
         })?;
         self.timing.readback_ms = ms(t);

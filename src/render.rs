@@ -1,0 +1,185 @@
+//! `shadelab render`: scene files to PNG (and EXR) on the GPU path or the CPU path, one scene or
+//! many in one process.
+//!
+//! The GPU path overlaps what does not depend on the G-buffer with what makes it: while the
+//! meshes load and the rasterizer runs, the other side opens the device (first scene only),
+//! compiles the scene's shader (or loads its SPIR-V), creates its pipelines and runs one empty
+//! dispatch per pipeline, so that lavapipe's on-first-use compile is paid beside the rasterizer
+//! too. Later scenes reuse the device, the compiler and the caches.
+use crate::error::Result;
+use crate::gpu::{GpuShader, ScenePipelines};
+use crate::output::{Quantize, Radiance};
+use crate::pipeline::{prepare_scene, Prepared};
+use crate::scene::Scene;
+use crate::shadergen::{PassOptions, Precision};
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// One scene to render and where its images go.
+#[derive(Clone, Debug)]
+pub struct Job {
+    pub scene: PathBuf,
+    pub png: PathBuf,
+    pub exr: Option<PathBuf>,
+}
+
+/// Where the time of one scene's render went, in ms (GPU stages absent on the CPU path).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Stages {
+    pub load_ms: f64,
+    pub raster_ms: f64,
+    /// Until both the G-buffer and the device side were ready (the two overlap).
+    pub ready_ms: f64,
+    /// Device start (the first GPU scene of a process only).
+    pub device_ms: Option<f64>,
+    pub compile_ms: Option<f64>,
+    pub spirv_from_cache: bool,
+    pub pipeline_ms: Option<f64>,
+    pub warm_up_ms: Option<f64>,
+    pub upload_ms: Option<f64>,
+    /// The dispatches, from timestamps.
+    pub pass_ms: Option<f64>,
+    pub readback_ms: Option<f64>,
+    /// The f64 CPU shading (CPU path).
+    pub cpu_shade_ms: Option<f64>,
+    pub write_ms: f64,
+    pub total_ms: f64,
+    pub models: Vec<&'static str>,
+}
+
+impl Stages {
+    /// One line for `--timings`.
+    pub fn line(&self) -> String {
+        let mut parts = vec![format!("load {:.1}", self.load_ms), format!("raster {:.1}", self.raster_ms), format!("ready {:.1}", self.ready_ms)];
+        let mut opt = |name: &str, v: Option<f64>| {
+            if let Some(v) = v {
+                parts.push(format!("{name} {v:.1}"));
+            }
+        };
+        opt("device", self.device_ms);
+        opt("compile", self.compile_ms);
+        opt("pipeline", self.pipeline_ms);
+        opt("warm-up", self.warm_up_ms);
+        opt("upload", self.upload_ms);
+        opt("pass", self.pass_ms);
+        opt("readback", self.readback_ms);
+        opt("shade", self.cpu_shade_ms);
+        parts.push(format!("write {:.1}", self.write_ms));
+        parts.push(format!("total {:.1}", self.total_ms));
+        let cached = if self.spirv_from_cache { ", SPIR-V cached" } else { "" };
+        let models = if self.models.is_empty() { String::new() } else { format!(" [{}{cached}]", self.models.join(" ")) };
+        format!("{} ms{models}", parts.join(" ms, "))
+    }
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// How images are written.
+#[derive(Clone, Copy, Debug)]
+pub struct Output {
+    pub srgb: bool,
+}
+
+fn write(job: &Job, p: &Prepared, radiance: &Radiance, out: Output) -> Result<f64> {
+    let t = Instant::now();
+    radiance.write_png(&job.png, Quantize::for_convention(p.scene.convention, out.srgb))?;
+    if let Some(exr) = &job.exr {
+        radiance.write_exr(exr)?;
+    }
+    Ok(ms(t))
+}
+
+/// The CPU path: rasterize, shade in f64, write.
+pub fn cpu(job: &Job, out: Output) -> Result<Stages> {
+    let t0 = Instant::now();
+    let p = crate::pipeline::prepare(&job.scene)?;
+    let mut s = Stages { load_ms: p.load_ms, raster_ms: p.raster_ms, ready_ms: ms(t0), ..Stages::default() };
+    let t = Instant::now();
+    let radiance = crate::cpu::render(&p.scene, &p.gbuffer);
+    s.cpu_shade_ms = Some(ms(t));
+    s.write_ms = write(job, &p, &radiance, out)?;
+    s.total_ms = ms(t0);
+    Ok(s)
+}
+
+/// The GPU path for a list of scenes on one device; `open` starts the device, on the first
+/// scene, beside its rasterizer. `done` hears about each finished scene.
+pub fn gpu(
+    jobs: &[Job],
+    open: impl FnOnce() -> anyhow::Result<GpuShader> + Send,
+    precision: Precision,
+    out: Output,
+    mut done: impl FnMut(&Job, &GpuShader, &Stages),
+) -> anyhow::Result<GpuShader> {
+    let mut open = Some(open);
+    let mut shader: Option<GpuShader> = None;
+    for job in jobs {
+        let t0 = Instant::now();
+        let scene = Scene::load(&job.scene)?;
+        let mut s = Stages::default();
+        let opened = shader.take();
+        // Device side (open on the first scene, compile, warm up) beside loading + raster.
+        let (device, prepared) = rayon::join(
+            || -> anyhow::Result<(GpuShader, Option<f64>, ScenePipelines, f64)> {
+                let (gpu, device_ms) = match opened {
+                    Some(g) => (g, None),
+                    None => {
+                        let t = Instant::now();
+                        let g = (open.take().expect("the device is opened once"))()?;
+                        (g, Some(ms(t)))
+                    }
+                };
+                let sp = gpu.compile_scene(&scene, precision, &PassOptions::default())?;
+                let t = Instant::now();
+                gpu.warm_up(&sp)?;
+                let warm = ms(t);
+                Ok((gpu, device_ms, sp, warm))
+            },
+            || prepare_scene(scene.clone()),
+        );
+        let (gpu, device_ms, sp, warm) = device?;
+        let p = prepared?;
+        s.load_ms = p.load_ms;
+        s.raster_ms = p.raster_ms;
+        s.ready_ms = ms(t0);
+        s.device_ms = device_ms;
+        s.warm_up_ms = Some(warm);
+        shade_and_write(&gpu, &sp, job, &p, out, &mut s)?;
+        let _ = gpu.ctx.save_pipeline_cache();
+        s.total_ms = ms(t0);
+        done(job, &gpu, &s);
+        shader = Some(gpu);
+    }
+    shader.ok_or_else(|| anyhow::anyhow!("no scene to render"))
+}
+
+/// Upload, dispatch, read back with compiled pipelines, write; records the stages. Without an
+/// EXR the PNG is quantized straight from the device's output buffers.
+fn shade_and_write(gpu: &GpuShader, sp: &ScenePipelines, job: &Job, p: &Prepared, out: Output, s: &mut Stages) -> anyhow::Result<()> {
+    let mut pass = gpu.upload(sp, &p.scene, &p.gbuffer)?;
+    pass.dispatch()?;
+    let q = Quantize::for_convention(p.scene.convention, out.srgb);
+    let image = if job.exr.is_none() { Some(pass.readback_rgb8(&p.gbuffer, q)?) } else { None };
+    let radiance = if image.is_none() { Some(pass.readback(&p.gbuffer)?) } else { None };
+    let t = &pass.timing;
+    s.compile_ms = Some(t.compile_ms);
+    s.spirv_from_cache = t.spirv_from_cache;
+    s.pipeline_ms = Some(t.pipeline_ms);
+    s.upload_ms = Some(t.upload_ms);
+    s.pass_ms = t.gpu_ms;
+    s.readback_ms = Some(t.readback_ms);
+    s.models = t.models.clone();
+    s.write_ms = match (image, radiance) {
+        (Some(img), _) => {
+            let t = Instant::now();
+            crate::gbuffer::save_as(&job.png, &img)?;
+            ms(t)
+        }
+        (None, Some(r)) => write(job, p, &r, out)?,
+        (None, None) => unreachable!("one of the two readbacks ran"),
+    };
+    Ok(())
+}
