@@ -10,7 +10,7 @@ use crate::scene::Scene;
 use crate::shadergen::{PassOptions, Precision};
 use crate::Result;
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Median and spread of repeated timings, in ms.
@@ -88,6 +88,61 @@ pub struct Report {
     /// Streaming copy on the device, GB/s (read + write bytes over time).
     pub stream_gbps: f64,
     pub cells: Vec<SceneCell>,
+    /// `render` of the scenes in one process against one process each (None: one scene).
+    pub batch: Option<BatchCost>,
+}
+
+/// Whole-process wall times of `shadelab render` (device start, caches, load, raster, shading,
+/// PNG): every scene in one process against one process per scene, at the scenes' own sizes.
+#[derive(Clone, Debug, Serialize)]
+pub struct BatchCost {
+    pub scenes: Vec<String>,
+    pub one_process_ms: Timing,
+    pub separate_processes_ms: Timing,
+}
+
+impl BatchCost {
+    pub fn per_scene_ms(&self) -> f64 {
+        self.one_process_ms.median / self.scenes.len().max(1) as f64
+    }
+    pub fn per_process_ms(&self) -> f64 {
+        self.separate_processes_ms.median / self.scenes.len().max(1) as f64
+    }
+}
+
+/// Runs this executable's `render` on `scenes` (distinct file stems; later duplicates are
+/// left out), `runs` times each way, into a temporary directory that is removed after.
+pub fn batch_cost(scenes: &[PathBuf], runs: usize) -> Result<Option<BatchCost>> {
+    let mut stems = std::collections::BTreeSet::new();
+    let scenes: Vec<&PathBuf> = scenes.iter().filter(|p| stems.insert(p.file_stem().map(|s| s.to_os_string()))).collect();
+    if scenes.len() < 2 {
+        return Ok(None);
+    }
+    let exe = std::env::current_exe().map_err(|e| crate::Error::io(Path::new("current executable"), e))?;
+    let dir = std::env::temp_dir().join(format!("shadelab-batch-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
+    let render = |args: Vec<std::ffi::OsString>| -> Result<f64> {
+        let t = Instant::now();
+        let out = std::process::Command::new(&exe).arg("render").args(&args).output().map_err(|e| crate::Error::io(&exe, e))?;
+        if !out.status.success() {
+            return Err(crate::Error::Image { path: exe.clone(), message: format!("render failed: {}", String::from_utf8_lossy(&out.stderr).trim()) });
+        }
+        Ok(t.elapsed().as_secs_f64() * 1e3)
+    };
+    let all: Vec<std::ffi::OsString> = scenes.iter().map(|p| p.as_os_str().to_owned()).chain(["-o".into(), dir.as_os_str().to_owned()]).collect();
+    let result = (|| {
+        let (one_process_ms, _) = time(runs, true, || render(all.clone()))?;
+        let (separate_processes_ms, _) = time(runs, true, || {
+            scenes.iter().map(|p| render(vec![p.as_os_str().to_owned(), "-o".into(), dir.join("one.png").into_os_string()])).sum::<Result<f64>>()
+        })?;
+        Ok(BatchCost {
+            scenes: scenes.iter().map(|p| p.display().to_string()).collect(),
+            one_process_ms,
+            separate_processes_ms,
+        })
+    })();
+    let _ = std::fs::remove_dir_all(&dir);
+    result.map(Some)
 }
 
 pub struct BenchConfig {
@@ -191,6 +246,7 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
         device: gpu.ctx.info().clone(),
         stream_gbps,
         cells,
+        batch: None,
     })
 }
 
@@ -244,6 +300,9 @@ pub fn markdown(r: &Report) -> String {
                 g.metrics.overall.max_rel_significant, g.metrics.overall.max_abs
             );
         }
+    }
+    if let Some(b) = &r.batch {
+        let _ = writeln!(s, "\n`shadelab render` of {} scenes at their own sizes, whole-process wall time, medians: one process {:.1} ms ({:.1} ms per scene), one process per scene {:.1} ms ({:.1} ms per scene, x{:.2}).", b.scenes.len(), b.one_process_ms.median, b.per_scene_ms(), b.separate_processes_ms.median, b.per_process_ms(), b.per_process_ms() / b.per_scene_ms());
     }
     let _ = writeln!(s, "\ncopy floor: the same pass with a shader that only loads each texel and stores it back; memcpy: the same bytes (texels in, radiance out) copied on the host, all cores; warm frame: raster + upload + pass + readback with compiled pipelines; end to end: shader (SPIR-V cached) + pipelines + upload + pass + readback.");
     s

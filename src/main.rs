@@ -399,7 +399,9 @@ fn run(cli: Cli) -> Result<()> {
                 indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cells, {elapsed} {msg}")
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
-            let r = shadelab::bench::run(&shader, &cfg, &bar)?;
+            let mut r = shadelab::bench::run(&shader, &cfg, &bar)?;
+            bar.set_message("render in one process against one process per scene");
+            r.batch = shadelab::bench::batch_cost(&cfg.scenes, runs)?;
             bar.finish_and_clear();
             let md = shadelab::bench::markdown(&r);
             println!("{md}");
