@@ -90,6 +90,17 @@ pub struct Report {
     pub cells: Vec<SceneCell>,
     /// `render` of the scenes in one process against one process each (None: one scene).
     pub batch: Option<BatchCost>,
+    /// Each scene's fresh-process `render`, GPU path against `--device cpu`.
+    pub processes: Vec<ProcessCost>,
+}
+
+/// Whole-process wall times of one scene's `shadelab render` at its own size (warm SPIR-V
+/// and Mesa shader caches), GPU path and `--device cpu`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ProcessCost {
+    pub scene: String,
+    pub gpu_ms: Timing,
+    pub cpu_ms: Timing,
 }
 
 /// Whole-process wall times of `shadelab render` (device start, caches, load, raster, shading,
@@ -108,41 +119,6 @@ impl BatchCost {
     pub fn per_process_ms(&self) -> f64 {
         self.separate_processes_ms.median / self.scenes.len().max(1) as f64
     }
-}
-
-/// Runs this executable's `render` on `scenes` (distinct file stems; later duplicates are
-/// left out), `runs` times each way, into a temporary directory that is removed after.
-pub fn batch_cost(scenes: &[PathBuf], runs: usize) -> Result<Option<BatchCost>> {
-    let mut stems = std::collections::BTreeSet::new();
-    let scenes: Vec<&PathBuf> = scenes.iter().filter(|p| stems.insert(p.file_stem().map(|s| s.to_os_string()))).collect();
-    if scenes.len() < 2 {
-        return Ok(None);
-    }
-    let exe = std::env::current_exe().map_err(|e| crate::Error::io(Path::new("current executable"), e))?;
-    let dir = std::env::temp_dir().join(format!("shadelab-batch-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
-    let render = |args: Vec<std::ffi::OsString>| -> Result<f64> {
-        let t = Instant::now();
-        let out = std::process::Command::new(&exe).arg("render").args(&args).output().map_err(|e| crate::Error::io(&exe, e))?;
-        if !out.status.success() {
-            return Err(crate::Error::Image { path: exe.clone(), message: format!("render failed: {}", String::from_utf8_lossy(&out.stderr).trim()) });
-        }
-        Ok(t.elapsed().as_secs_f64() * 1e3)
-    };
-    let all: Vec<std::ffi::OsString> = scenes.iter().map(|p| p.as_os_str().to_owned()).chain(["-o".into(), dir.as_os_str().to_owned()]).collect();
-    let result = (|| {
-        let (one_process_ms, _) = time(runs, true, || render(all.clone()))?;
-        let (separate_processes_ms, _) = time(runs, true, || {
-            scenes.iter().map(|p| render(vec![p.as_os_str().to_owned(), "-o".into(), dir.join("one.png").into_os_string()])).sum::<Result<f64>>()
-        })?;
-        Ok(BatchCost {
-            scenes: scenes.iter().map(|p| p.display().to_string()).collect(),
-            one_process_ms,
-            separate_processes_ms,
-        })
-    })();
-    let _ = std::fs::remove_dir_all(&dir);
-    result.map(Some)
 }
 
 pub struct BenchConfig {
@@ -247,7 +223,54 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
         stream_gbps,
         cells,
         batch: None,
+        processes: Vec::new(),
     })
+}
+
+/// Runs this executable's `render` with `args`, into a scratch directory; returns the wall time.
+fn render_process(exe: &Path, args: &[std::ffi::OsString]) -> Result<f64> {
+    let t = Instant::now();
+    let out = std::process::Command::new(exe).arg("render").args(args).output().map_err(|e| crate::Error::io(exe, e))?;
+    if !out.status.success() {
+        return Err(crate::Error::Image { path: exe.to_path_buf(), message: format!("render failed: {}", String::from_utf8_lossy(&out.stderr).trim()) });
+    }
+    Ok(t.elapsed().as_secs_f64() * 1e3)
+}
+
+/// Fresh-process renders of each scene (GPU and CPU path, `runs` times each, interleaved)
+/// and of all scenes in one process against one process each (distinct file stems; later
+/// duplicates left out), into a temporary directory that is removed after.
+pub fn process_costs(scenes: &[PathBuf], runs: usize) -> Result<(Vec<ProcessCost>, Option<BatchCost>)> {
+    let exe = std::env::current_exe().map_err(|e| crate::Error::io(Path::new("current executable"), e))?;
+    let dir = std::env::temp_dir().join(format!("shadelab-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
+    let png = dir.join("one.png").into_os_string();
+    let result = (|| {
+        let mut costs = Vec::new();
+        for p in scenes {
+            let args = |device: &str| -> Vec<std::ffi::OsString> { vec![p.into(), "-o".into(), png.clone(), "--device".into(), device.into()] };
+            let (gpu, cpu) = (args("gpu"), args("cpu"));
+            render_process(&exe, &gpu)?; // warm: SPIR-V and Mesa shader caches
+            let (mut g, mut c) = (Vec::new(), Vec::new());
+            for _ in 0..runs.max(1) {
+                g.push(render_process(&exe, &gpu)?);
+                c.push(render_process(&exe, &cpu)?);
+            }
+            costs.push(ProcessCost { scene: p.display().to_string(), gpu_ms: Timing::of(g), cpu_ms: Timing::of(c) });
+        }
+        let mut stems = std::collections::BTreeSet::new();
+        let distinct: Vec<&PathBuf> = scenes.iter().filter(|p| stems.insert(p.file_stem().map(|s| s.to_os_string()))).collect();
+        if distinct.len() < 2 {
+            return Ok((costs, None));
+        }
+        let all: Vec<std::ffi::OsString> = distinct.iter().map(|p| p.as_os_str().to_owned()).chain(["-o".into(), dir.as_os_str().to_owned()]).collect();
+        let (one_process_ms, _) = time(runs, true, || render_process(&exe, &all))?;
+        let (separate_processes_ms, _) = time(runs, true, || distinct.iter().map(|p| render_process(&exe, &[p.into(), "-o".into(), png.clone()])).sum::<Result<f64>>())?;
+        let batch = BatchCost { scenes: distinct.iter().map(|p| p.display().to_string()).collect(), one_process_ms, separate_processes_ms };
+        Ok((costs, Some(batch)))
+    })();
+    let _ = std::fs::remove_dir_all(&dir);
+    result
 }
 
 /// Timestamp times of `runs` dispatches of a pass after one warm-up (lavapipe finishes
@@ -299,6 +322,14 @@ pub fn markdown(r: &Report) -> String {
                 g.upload_ms.median, g.readback_ms.median, g.frame_ms.median, g.end_to_end_ms.median, c.cpu_f64_ms.median / g.gpu_ms.median,
                 g.metrics.overall.max_rel_significant, g.metrics.overall.max_abs
             );
+        }
+    }
+    if !r.processes.is_empty() {
+        let _ = writeln!(s, "\nFresh-process `shadelab render` at each scene's own size (whole-process wall time, warm SPIR-V and Mesa shader caches, medians of {} runs):\n", r.processes[0].gpu_ms.runs);
+        let _ = writeln!(s, "| scene | gpu render | min..max | --device cpu | min..max | cpu/gpu |");
+        let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
+        for p in &r.processes {
+            let _ = writeln!(s, "| {} | {:.1} | {:.1}..{:.1} | {:.1} | {:.1}..{:.1} | {:.2} |", p.scene, p.gpu_ms.median, p.gpu_ms.min, p.gpu_ms.max, p.cpu_ms.median, p.cpu_ms.min, p.cpu_ms.max, p.cpu_ms.median / p.gpu_ms.median);
         }
     }
     if let Some(b) = &r.batch {

@@ -400,8 +400,8 @@ fn run(cli: Cli) -> Result<()> {
                     .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
             );
             let mut r = shadelab::bench::run(&shader, &cfg, &bar)?;
-            bar.set_message("render in one process against one process per scene");
-            r.batch = shadelab::bench::batch_cost(&cfg.scenes, runs)?;
+            bar.set_message("fresh-process renders, one process against one per scene");
+            (r.processes, r.batch) = shadelab::bench::process_costs(&cfg.scenes, runs.max(11))?;
             bar.finish_and_clear();
             let md = shadelab::bench::markdown(&r);
             println!("{md}");
