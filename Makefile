@@ -44,10 +44,17 @@ demo: build mesa
 test: deps mesa
 	env $(MESA_ENV) $(TEST_ENV) $(CARGO) test --release
 
-# Run time against error on the seed and demo scenes (not part of `make test`).
+# Run time against error on the seed and asset scenes (not part of `make test`): every size and
+# precision on the project's lavapipe (Mesa 25), the skip switches at 1080p f32, the 1080p f32
+# table again on the system's Mesa (docs/bench/mesa22), then the criterion benches.
+BENCH_SCENES = $(wildcard ../shared/seed-framework/scenes/*.toml) assets/scenes/*.toml
 bench: build mesa
-	env $(MESA_ENV) ./target/release/shadelab bench $(wildcard ../shared/seed-framework/scenes/*.toml) assets/scenes/*.toml \
+	env $(MESA_ENV) ./target/release/shadelab bench $(BENCH_SCENES) \
 	  --sizes 500x480,1920x1080,3840x2160 --runs 7 --report docs/bench
+	env $(MESA_ENV) ./target/release/shadelab bench $(BENCH_SCENES) --switches \
+	  --sizes 1920x1080 --precision f32 --runs 5 --report docs/bench
+	SHADELAB_SYSTEM_MESA=1 ./target/release/shadelab bench $(BENCH_SCENES) \
+	  --sizes 1920x1080 --precision f32 --runs 7 --report docs/bench/mesa22
 	env $(MESA_ENV) $(CARGO) bench --bench raster --bench cpu_reference
 
 # The stress suite over 10^6 random direction pairs per case: regenerates docs/accuracy.md.

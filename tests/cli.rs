@@ -107,3 +107,42 @@ fn an_unknown_device_lists_the_available_ones() {
     assert_eq!(code, 1);
     assert!(err.contains("no-such-gpu") && err.contains("llvmpipe"), "{err}");
 }
+
+#[test]
+fn render_of_several_scenes_in_one_process_matches_single_renders() {
+    let dir = scratch_dir("cli-render-many");
+    let out = dir.join("out");
+    let exr = dir.join("exr");
+    let scenes = [scene("cook-torrance.toml"), scene("two-lights.toml"), scene("phong.toml")];
+    let mut args = vec!["render"];
+    args.extend(scenes.iter().map(String::as_str));
+    args.extend(["-o", out.to_str().unwrap(), "--exr", exr.to_str().unwrap(), "--timings"]);
+    let (code, _, err) = shadelab(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("3 scenes in"), "a summary line: {err}");
+    for name in ["cook-torrance", "two-lights", "phong"] {
+        let single = dir.join(format!("{name}.png"));
+        let (code, _, err) = shadelab(&["render", &scene(&format!("{name}.toml")), "-o", single.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        let (a, b) = (image::open(out.join(format!("{name}.png"))).unwrap().to_rgba8(), image::open(&single).unwrap().to_rgba8());
+        assert_eq!(image_diff(&a, &b), (0, 0), "{name}: one process renders what separate processes do");
+        assert!(exr.join(format!("{name}.exr")).is_file(), "{name}.exr");
+    }
+}
+
+#[test]
+fn render_of_several_scenes_refuses_file_outputs_and_clashing_names() {
+    let dir = scratch_dir("cli-render-many-bad");
+    let two = [scene("cook-torrance.toml"), scene("phong.toml")];
+    let (code, _, err) = shadelab(&["render", &two[0], &two[1]]);
+    assert_eq!(code, 1);
+    assert!(err.contains("-o DIR"), "{err}");
+    let png = dir.join("x.png");
+    let (code, _, err) = shadelab(&["render", &two[0], &two[1], "-o", png.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("name directories"), "{err}");
+    assert!(!png.exists(), "nothing written");
+    let (code, _, err) = shadelab(&["render", &two[0], &two[0], "-o", dir.join("o").to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("would both write"), "{err}");
+}

@@ -99,3 +99,27 @@ fn an_8k_render_is_split_over_dispatches_and_matches_the_cpu() {
     assert_eq!(m.max_diff_8bit.min(1), m.max_diff_8bit, "8-bit differences of at most 1 level");
     finish(&gpu);
 }
+
+/// Pipelines compiled once for a scene (after a warm-up dispatch) shade G-buffers of other
+/// sizes exactly as a pass prepared from scratch does.
+#[test]
+fn compiled_scene_pipelines_serve_several_gbuffers() {
+    let gpu = lavapipe();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/heavy.toml");
+    let base = shadelab::scene::Scene::load(&path).unwrap();
+    let sp = gpu.compile_scene(&base, Precision::F32, &Default::default()).unwrap();
+    gpu.warm_up(&sp).unwrap();
+    for (w, h) in [(320, 180), (640, 360)] {
+        let scene = base.resized(w, h);
+        let p = shadelab::pipeline::prepare_scene(scene).unwrap();
+        let mut pass = gpu.upload(&sp, &p.scene, &p.gbuffer).unwrap();
+        pass.dispatch().unwrap();
+        let reused = pass.readback(&p.gbuffer).unwrap();
+        let (fresh, _) = gpu.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
+        assert_eq!(reused.values, fresh.values, "{w}x{h}");
+        let reference = shadelab::cpu::render(&p.scene, &p.gbuffer);
+        let m = compare(&reused, &reference, &p.gbuffer, Quantize::Round);
+        assert!(m.overall.max_rel_significant <= bound(Precision::F32), "{w}x{h}: {:.3e}", m.overall.max_rel_significant);
+    }
+    finish(&gpu);
+}

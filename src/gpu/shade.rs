@@ -35,7 +35,14 @@ pub struct GpuTiming {
 pub struct GpuShader {
     pub ctx: GpuContext,
     compiler: ShaderCompiler,
+    /// Input and output buffers of finished passes, for the next pass of the same size (a
+    /// sweep, the frames of a benchmark): fresh device memory is paid in page faults on
+    /// lavapipe, about a third of an upload's time. Bounded by POOL_BYTES.
+    pool: std::sync::Mutex<Vec<Buffer>>,
 }
+
+/// The most bytes the buffer pool keeps.
+const POOL_BYTES: u64 = 1 << 30;
 
 fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
@@ -95,7 +102,7 @@ impl GpuShader {
     pub fn with_cache(opts: &ContextOptions, cache: Option<std::path::PathBuf>) -> Result<GpuShader, GpuError> {
         let ctx = GpuContext::new(opts)?;
         let compiler = ShaderCompiler::new(GLSL_SOURCES, cache)?;
-        Ok(GpuShader { ctx, compiler })
+        Ok(GpuShader { ctx, compiler, pool: Default::default() })
     }
 
     pub fn supports(&self, p: Precision) -> bool {
@@ -191,13 +198,31 @@ impl GpuShader {
         let mut first = 0;
         while first < count {
             let n = step.min(count - first);
-            let mut input = Buffer::new(&self.ctx, (n * in_bytes) as u64, "input")?;
+            let mut input = self.buffer((n * in_bytes) as u64, "input")?;
             input.fill_with(|dst: &mut [T]| fill(first, dst))?;
-            let output = Buffer::new(&self.ctx, (n * precision.output_bytes()) as u64, "radiance")?;
+            let output = self.buffer((n * precision.output_bytes()) as u64, "radiance")?;
             chunks.push((input, output, n as u32));
             first += n;
         }
         Ok(chunks)
+    }
+
+    /// A buffer of exactly `size` bytes: a pooled one where there is one, else a new one.
+    fn buffer(&self, size: u64, label: &str) -> Result<Buffer, GpuError> {
+        let mut pool = self.pool.lock().unwrap_or_else(|p| p.into_inner());
+        match pool.iter().position(|b| b.size() == size && b.label() == label) {
+            Some(i) => Ok(pool.swap_remove(i)),
+            None => Buffer::new(&self.ctx, size, label),
+        }
+    }
+
+    /// Keeps `buffers` for later passes, dropping the oldest beyond POOL_BYTES.
+    fn recycle(&self, buffers: impl IntoIterator<Item = Buffer>) {
+        let mut pool = self.pool.lock().unwrap_or_else(|p| p.into_inner());
+        pool.extend(buffers);
+        while pool.iter().map(Buffer::size).sum::<u64>() > POOL_BYTES {
+            pool.remove(0);
+        }
     }
 
     /// Compiles (or loads) the scene's shader and uploads the covered pixels of `gb`.
@@ -314,7 +339,7 @@ impl GpuShader {
         let mut pass = self.prepare_with(scene, gb, precision, options)?;
         pass.dispatch()?;
         let radiance = pass.readback(gb)?;
-        Ok((radiance, pass.timing))
+        Ok((radiance, std::mem::take(&mut pass.timing)))
     }
 
     /// Device bandwidth of a streaming copy (bytes read + written per second, in GB/s):
@@ -370,6 +395,14 @@ impl GpuShader {
         let mut pass = PreparedPass { shader: self, sp: Pipelines::Owned(Box::new(sp)), groups, order: Vec::new(), timing };
         pass.dispatch()?;
         pass.read_all()
+    }
+}
+
+impl Drop for PreparedPass<'_> {
+    fn drop(&mut self) {
+        // Every dispatch waited for its fence: the GPU is done with these buffers.
+        let buffers = std::mem::take(&mut self.groups).into_iter().flat_map(|g| g.chunks).flat_map(|(i, o, _)| [i, o]);
+        self.shader.recycle(buffers);
     }
 }
 
