@@ -4,6 +4,7 @@ use crate::gbuffer::{save_as, GBuffer};
 use crate::scene::Convention;
 use glam::DVec3;
 use image::{ImageBuffer, RgbImage, Rgba, RgbaImage};
+use rayon::prelude::*;
 use std::sync::Arc;
 use std::path::Path;
 
@@ -52,6 +53,21 @@ impl Quantize {
     }
 }
 
+impl Quantize {
+    /// One RGB triple.
+    pub fn apply3(self, r: f64, g: f64, b: f64) -> [u8; 3] {
+        [self.apply(r), self.apply(g), self.apply(b)]
+    }
+}
+
+/// Writes quantized triples at their row-major pixel indices of an RGB8 frame (quantizing is
+/// the part worth doing in parallel; placing them is a copy).
+pub fn place_rgb8(frame: &mut [u8], pixels: impl Iterator<Item = u32>, quantized: &[[u8; 3]]) {
+    for (i, c) in pixels.zip(quantized) {
+        frame[3 * i as usize..3 * i as usize + 3].copy_from_slice(c);
+    }
+}
+
 /// floor(y) for y in [0, 255] (truncation is the floor of a non-negative number).
 fn floor_u8(y: f64) -> u8 {
     y as u8
@@ -80,9 +96,8 @@ impl Radiance {
     /// zeroed frame plus the covered pixels, no pass over the whole image).
     pub fn to_rgb8(&self, q: Quantize) -> RgbImage {
         let mut bytes = vec![0u8; self.width as usize * self.height as usize * 3];
-        for (&i, p) in self.index.iter().zip(&self.values) {
-            bytes[3 * i as usize..3 * i as usize + 3].copy_from_slice(&[q.apply(p.x), q.apply(p.y), q.apply(p.z)]);
-        }
+        let quantized: Vec<[u8; 3]> = self.values.par_iter().with_min_len(4096).map(|p| q.apply3(p.x, p.y, p.z)).collect();
+        place_rgb8(&mut bytes, self.index.iter().copied(), &quantized);
         RgbImage::from_raw(self.width, self.height, bytes).expect("3 bytes per pixel")
     }
 

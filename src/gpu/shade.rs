@@ -457,13 +457,21 @@ impl PreparedPass<'_> {
     pub fn readback_rgb8(&mut self, gb: &GBuffer, q: Quantize) -> Result<image::RgbImage, GpuError> {
         let t = Instant::now();
         let mut bytes = vec![0u8; gb.pixel_count() * 3];
-        let mut order = self.order.iter();
-        self.for_each_output(|v, _| {
-            if let Some(&k) = order.next().filter(|&&k| k != u32::MAX) {
+        let mut at = 0;
+        for (_, output, count) in self.groups.iter().flat_map(|g| &g.chunks) {
+            let order = &self.order[at..at + *count as usize];
+            at += *count as usize;
+            // Quantized in parallel straight from the mapped outputs, then placed.
+            let quantized: Vec<[u8; 3]> = if self.sp.precision == Precision::F64 {
+                output.with_contents(|src: &[[f64; 4]]| src.par_iter().with_min_len(4096).map(|v| q.apply3(v[0], v[1], v[2])).collect())?
+            } else {
+                output.with_contents(|src: &[[f32; 4]]| src.par_iter().with_min_len(4096).map(|v| q.apply3(v[0] as f64, v[1] as f64, v[2] as f64)).collect())?
+            };
+            for (&k, c) in order.iter().zip(&quantized).filter(|(&k, _)| k != u32::MAX) {
                 let i = 3 * gb.index[k as usize] as usize;
-                bytes[i..i + 3].copy_from_slice(&[q.apply(v.x), q.apply(v.y), q.apply(v.z)]);
+                bytes[i..i + 3].copy_from_slice(c);
             }
-        })?;
+        }
         self.timing.readback_ms = ms(t);
         Ok(image::RgbImage::from_raw(gb.width, gb.height, bytes).expect("3 bytes per pixel"))
     }
