@@ -62,18 +62,20 @@ struct Tri {
     y1: i64,
 }
 
-/// No triangle in a pixel of the visibility buffer.
-const NO_TRI: u32 = u32::MAX;
+/// No triangle in a pixel of the visibility buffer (which holds triangle index + 1).
+const NO_TRI: u32 = 0;
 
 /// Rasterizes all objects of `scene`; `meshes[i]` belongs to `scene.objects[i]`.
 ///
-/// Two passes per band of rows. The visibility pass walks the triangles in file order and keeps,
-/// per pixel, the nearest depth (f64) and the index of its triangle; within each row it tests
-/// only a conservative span around the triangle (`row_span`), not the whole bounding box. The
-/// resolve pass then evaluates the winner's barycentrics once per covered pixel, with the very
-/// expressions of the depth test, and writes the texel. The result is bit for bit the texel a
-/// write-on-every-depth-pass rasterizer leaves, without interpolating the attributes of hidden
-/// surfaces.
+/// Two passes over bands of rows, each band in parallel. The visibility pass walks the band's
+/// triangles in file order and keeps, per pixel, the nearest depth (f64, in scratch) and the
+/// index of its triangle (in a frame-wide id buffer); within each row it tests only a
+/// conservative span around the triangle (`row_span`), not the whole bounding box. The resolve
+/// pass then evaluates each winner's barycentrics once, with the very expressions of the depth
+/// test, straight into the band's part of the output (sized by the counts of the first pass).
+/// The result is bit for bit the texel a write-on-every-depth-pass rasterizer leaves, without
+/// interpolating the attributes of hidden surfaces; the only fresh memory is the id frame and
+/// the output, which is what a fresh process pays page faults for (profile.md).
 pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
     let tris = setup(scene, meshes);
     let (w, h) = (scene.width as usize, scene.height as usize);
@@ -90,39 +92,41 @@ pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
             b.push(id as u32);
         }
     }
-    let bands: Vec<(Vec<u32>, Vec<Texel>)> = (0..n_bands)
-        .into_par_iter()
+    // Pass 1, per band: the visibility buffer (winner id + 1 per pixel, 0 = background, so
+    // that the frame is a lazily zeroed allocation) and the band's covered count.
+    let mut ids: Vec<u32> = bytemuck::zeroed_vec(w * h);
+    let counts: Vec<usize> = ids
+        .par_chunks_mut(band * w)
+        .enumerate()
         .map_init(
-            // Scratch reused across the bands a thread takes: fresh buffers per band would be
-            // page-faulted in anew every time.
-            || (Vec::new(), Vec::new()),
-            |(zbuf, ids): &mut (Vec<f64>, Vec<u32>), b| {
-                let (y_start, y_end) = (b * band, ((b + 1) * band).min(h));
-                let n = (y_end - y_start) * w;
+            // The depth scratch is reused across the bands a thread takes: fresh buffers per
+            // band would be page-faulted in anew every time.
+            Vec::new,
+            |zbuf: &mut Vec<f64>, (b, ids)| {
                 zbuf.clear();
-                zbuf.resize(n, f64::INFINITY);
-                ids.clear();
-                ids.resize(n, NO_TRI);
-                visibility(&tris, &binned[b], convention, y_start as i64, y_end as i64 - 1, w as i64, zbuf, ids);
-                resolve(&tris, convention, y_start, w, ids)
+                zbuf.resize(ids.len(), f64::INFINITY);
+                let y_start = (b * band) as i64;
+                let y_end = y_start + (ids.len() / w) as i64 - 1;
+                visibility(&tris, &binned[b], convention, y_start, y_end, w as i64, zbuf, ids);
+                ids.iter().filter(|&&id| id != NO_TRI).count()
             },
         )
         .collect();
-    // Concatenated in parallel into lazily zeroed memory: both cores take the page faults.
-    let covered = bands.iter().map(|b| b.0.len()).sum();
+    // Pass 2: each band resolves its winners straight into its part of the output, in
+    // parallel (both cores take the first-touch page faults of the output).
+    let covered = counts.iter().sum();
     let mut index: Vec<u32> = bytemuck::zeroed_vec(covered);
     let mut texels: Vec<Texel> = bytemuck::zeroed_vec(covered);
-    let mut parts = Vec::with_capacity(bands.len());
+    let mut parts = Vec::with_capacity(n_bands);
     let (mut rest_i, mut rest_t) = (&mut index[..], &mut texels[..]);
-    for b in &bands {
-        let (i, ri) = rest_i.split_at_mut(b.0.len());
-        let (t, rt) = rest_t.split_at_mut(b.1.len());
-        parts.push((i, t, b));
+    for (b, &n) in counts.iter().enumerate() {
+        let (i, ri) = rest_i.split_at_mut(n);
+        let (t, rt) = rest_t.split_at_mut(n);
+        parts.push((b, i, t));
         (rest_i, rest_t) = (ri, rt);
     }
-    parts.into_par_iter().for_each(|(i, t, b)| {
-        i.copy_from_slice(&b.0);
-        t.copy_from_slice(&b.1);
+    parts.into_par_iter().zip(ids.par_chunks(band * w)).for_each(|((b, index, texels), ids)| {
+        resolve(&tris, convention, b * band, w, ids, index, texels);
     });
     GBuffer { width: scene.width, height: scene.height, index: index.into(), texels }
 }
@@ -141,7 +145,7 @@ fn visibility(tris: &[Tri], band: &[u32], convention: Convention, y_start: i64, 
                     let k = row + x as usize;
                     if z < zbuf[k] {
                         zbuf[k] = z;
-                        ids[k] = id;
+                        ids[k] = id + 1;
                     }
                 }
             }
@@ -149,19 +153,17 @@ fn visibility(tris: &[Tri], band: &[u32], convention: Convention, y_start: i64, 
     }
 }
 
-/// The texels of the covered pixels of a band, from the winners of its visibility pass.
-fn resolve(tris: &[Tri], convention: Convention, y_start: usize, w: usize, ids: &[u32]) -> (Vec<u32>, Vec<Texel>) {
-    let covered = ids.iter().filter(|&&id| id != NO_TRI).count();
-    let mut index = Vec::with_capacity(covered);
-    let mut texels = Vec::with_capacity(covered);
-    for (k, &id) in ids.iter().enumerate().filter(|(_, &id)| id != NO_TRI) {
-        let tri = &tris[id as usize];
+/// The texels of the covered pixels of a band, from the winners of its visibility pass, into
+/// `index` and `texels` (exactly the band's covered count long).
+fn resolve(tris: &[Tri], convention: Convention, y_start: usize, w: usize, ids: &[u32], index: &mut [u32], texels: &mut [Texel]) {
+    let winners = ids.iter().enumerate().filter(|(_, &id)| id != NO_TRI);
+    for ((k, &id), (i, texel)) in winners.zip(index.iter_mut().zip(texels.iter_mut())) {
+        let tri = &tris[id as usize - 1];
         let (x, y) = ((k % w) as i64, (y_start + k / w) as i64);
         let (z, wt) = tri.sample(convention, x, y).expect("the visibility pass found this pixel inside");
-        index.push((y as usize * w + x as usize) as u32);
-        texels.push(tri.texel(z, wt));
+        *i = (y as usize * w + x as usize) as u32;
+        *texel = tri.texel(z, wt);
     }
-    (index, texels)
 }
 
 /// Every object's triangles, projected, set up for the scan and clipped (exact convention).
