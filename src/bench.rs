@@ -239,12 +239,15 @@ fn render_process(exe: &Path, args: &[std::ffi::OsString]) -> Result<f64> {
 
 /// Fresh-process renders of each scene (GPU and CPU path, `runs` times each, interleaved)
 /// and of all scenes in one process against one process each (distinct file stems; later
-/// duplicates left out), into a temporary directory that is removed after.
-pub fn process_costs(scenes: &[PathBuf], runs: usize) -> Result<(Vec<ProcessCost>, Option<BatchCost>)> {
+/// duplicates left out), into a temporary directory that is removed after. `gpu` is passed
+/// on as `--gpu` (the device the rest of the benchmark ran on).
+pub fn process_costs(scenes: &[PathBuf], runs: usize, gpu: Option<&str>) -> Result<(Vec<ProcessCost>, Option<BatchCost>)> {
     let exe = std::env::current_exe().map_err(|e| crate::Error::io(Path::new("current executable"), e))?;
     let dir = std::env::temp_dir().join(format!("shadelab-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
     let png = dir.join("one.png").into_os_string();
+    let device: Vec<std::ffi::OsString> = gpu.map(|g| vec!["--gpu".into(), g.into()]).unwrap_or_default();
+    let render_process = |exe: &Path, args: &[std::ffi::OsString]| render_process(exe, &[args, &device[..]].concat());
     let result = (|| {
         let mut costs = Vec::new();
         for p in scenes {

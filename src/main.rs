@@ -401,7 +401,7 @@ fn run(cli: Cli) -> Result<()> {
             );
             let mut r = shadelab::bench::run(&shader, &cfg, &bar)?;
             bar.set_message("fresh-process renders, one process against one per scene");
-            (r.processes, r.batch) = shadelab::bench::process_costs(&cfg.scenes, runs.max(11))?;
+            (r.processes, r.batch) = shadelab::bench::process_costs(&cfg.scenes, runs.max(11), gpu.name.as_deref())?;
             bar.finish_and_clear();
             let md = shadelab::bench::markdown(&r);
             println!("{md}");
