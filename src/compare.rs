@@ -24,6 +24,7 @@ pub struct ChannelStats {
     pub p999_abs: f64,
     /// Largest distance in f32 units in the last place between the f32-rounded values.
     pub max_ulp_f32: u64,
+    /// Pairs with a NaN (Inf) on either side, GPU or reference; left out of the other figures.
     pub nan: usize,
     pub inf: usize,
 }
@@ -61,11 +62,13 @@ fn stats(pairs: &mut [(f64, f64)]) -> ChannelStats {
     let mut sq = 0.0;
     let mut errs = Vec::with_capacity(pairs.len());
     for &(got, want) in pairs.iter() {
-        if got.is_nan() {
+        // A non-finite value on either side is counted and kept out of the error statistics
+        // (where f64::max would silently drop a NaN).
+        if got.is_nan() || want.is_nan() {
             s.nan += 1;
             continue;
         }
-        if got.is_infinite() {
+        if got.is_infinite() || want.is_infinite() {
             s.inf += 1;
             continue;
         }
@@ -213,5 +216,13 @@ mod tests {
         // 1e-4 / max(1e-4, 1e-3) = 0.1
         assert!((s.max_rel - 0.1).abs() < 1e-9);
         assert!((s.max_rel_significant - 1e-6).abs() < 1e-9);
+    }
+
+    #[test]
+    fn non_finite_values_on_either_side_are_counted() {
+        let mut v = vec![(1.0, f64::NAN), (f64::INFINITY, 1.0), (1.0, f64::NEG_INFINITY), (0.5, 0.5)];
+        let s = stats(&mut v);
+        assert_eq!((s.nan, s.inf), (1, 2));
+        assert_eq!(s.max_abs, 0.0, "the finite pair is exact");
     }
 }

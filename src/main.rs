@@ -70,8 +70,9 @@ enum Command {
         /// Print one JSON object instead of the table.
         #[arg(long)]
         json: bool,
-        /// Exit with status 1 when the largest relative error exceeds this.
-        #[arg(long)]
+        /// Exit with status 1 when the largest relative error exceeds this (a finite number
+        /// > 0). NaN or Inf in either result always fails.
+        #[arg(long, value_parser = parse_tolerance)]
         tolerance: Option<f64>,
     },
     /// Evaluate one BRDF ([brdf] table) at one direction triple: getRadiance, no cosine.
@@ -102,8 +103,8 @@ enum Command {
         sizes: Vec<(u32, u32)>,
         #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
         precision: Vec<Precision>,
-        /// Timed runs per measurement (medians are reported).
-        #[arg(long, default_value_t = 7)]
+        /// Timed runs per measurement (medians are reported), 1..=1000.
+        #[arg(long, default_value_t = 7, value_parser = bounded::<1, 1000>)]
         runs: usize,
         /// Write the whole report as JSON here.
         #[arg(long)]
@@ -124,8 +125,8 @@ enum Command {
         model: Option<String>,
         #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
         precision: Vec<Precision>,
-        /// Seeded random direction pairs per case.
-        #[arg(long, default_value_t = 1_000_000)]
+        /// Seeded random direction pairs per case, 1..=10000000 (about 150 bytes each).
+        #[arg(long, default_value_t = 1_000_000, value_parser = bounded::<1, 10_000_000>)]
         samples: usize,
         #[arg(long, default_value_t = 1)]
         seed: u64,
@@ -140,7 +141,8 @@ enum Command {
     },
     /// Write the project's Utah teapot (Newell's Bezier patches, tessellated) as OBJ.
     Teapot {
-        #[arg(long, default_value_t = 12)]
+        /// Subdivisions of each Bezier patch edge, 1..=256 (32 x 2 x segments^2 triangles).
+        #[arg(long, default_value_t = 12, value_parser = bounded::<1, 256>)]
         segments: usize,
         #[arg(short, long)]
         output: PathBuf,
@@ -167,6 +169,23 @@ impl GpuArgs {
         };
         Ok(GpuShader::with_cache(&opts, cache)?)
     }
+}
+
+/// A count within LO..=HI.
+fn bounded<const LO: usize, const HI: usize>(s: &str) -> Result<usize, String> {
+    let n: usize = s.trim().parse().map_err(|_| format!("\"{s}\" is not a whole number"))?;
+    if !(LO..=HI).contains(&n) {
+        return Err(format!("{n} is outside {LO}..={HI}"));
+    }
+    Ok(n)
+}
+
+fn parse_tolerance(s: &str) -> Result<f64, String> {
+    let t: f64 = s.trim().parse().map_err(|_| format!("\"{s}\" is not a number"))?;
+    if !(t.is_finite() && t > 0.0) {
+        return Err(format!("{s}: the tolerance must be a finite number > 0"));
+    }
+    Ok(t)
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -330,8 +349,12 @@ fn run(cli: Cli) -> Result<()> {
             } else {
                 print_metrics(&format!("{} ({}) vs cpu-f64", precision.name(), shader.ctx.info().name), &m);
             }
+            let (nan, inf) = (m.overall.nan, m.overall.inf);
+            if nan + inf > 0 {
+                bail!("{nan} NaN and {inf} Inf values in the {} result or the f64 reference", precision.name());
+            }
             if let Some(tol) = tolerance {
-                if m.overall.max_rel.is_nan() || m.overall.max_rel > tol || m.overall.nan + m.overall.inf > 0 {
+                if m.overall.max_rel > tol {
                     bail!("largest relative error {:.3e} exceeds the tolerance {tol:e}", m.overall.max_rel);
                 }
             }
@@ -458,9 +481,6 @@ fn run(cli: Cli) -> Result<()> {
             }
         }
         Command::Teapot { segments, output } => {
-            if segments == 0 {
-                bail!("--segments must be at least 1");
-            }
             let mesh = shadelab::teapot::tessellate(segments);
             let header = shadelab::teapot::obj_header(segments);
             let text = shadelab::teapot::to_obj(&mesh, &header);

@@ -146,3 +146,19 @@ fn render_of_several_scenes_refuses_file_outputs_and_clashing_names() {
     assert_eq!(code, 1);
     assert!(err.contains("would both write"), "{err}");
 }
+
+#[test]
+fn counts_and_tolerances_are_bounded() {
+    for (args, needle) in [
+        (vec!["bench", "--runs", "0"], "outside 1..=1000"),
+        (vec!["bench", "--runs", "18446744073709551615"], "outside 1..=1000"),
+        (vec!["stress", "--samples", "18446744073709551615"], "outside 1..=10000000"),
+        (vec!["teapot", "--segments", "4294967295", "-o", "/nonexistent/t.obj"], "outside 1..=256"),
+        (vec!["diff", "x.toml", "--tolerance=nan"], "finite number > 0"),
+        (vec!["diff", "x.toml", "--tolerance=-1"], "finite number > 0"),
+    ] {
+        let (code, _, err) = shadelab(&args);
+        assert_eq!(code, 2, "{args:?}: a usage error");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
