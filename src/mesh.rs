@@ -10,25 +10,30 @@ pub struct Mesh {
     pub triangles: Vec<[u32; 3]>,
 }
 
+/// The largest OBJ file read (1 GiB, about 20 M triangles).
+pub const MAX_MESH_BYTES: u64 = 1 << 30;
+
 impl Mesh {
     pub fn load(path: &Path) -> Result<Mesh> {
         let err = |message: String| Error::Mesh {
             file: path.to_path_buf(),
             message,
         };
-        if !path.is_file() {
-            return Err(err("mesh file not found".into()));
-        }
+        let bytes = crate::fsutil::read_input(path, MAX_MESH_BYTES).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => err("mesh file not found".into()),
+            _ => err(e.to_string()),
+        })?;
         let opts = tobj::LoadOptions {
             triangulate: true,
             single_index: true,
             ignore_points: true,
             ignore_lines: true,
         };
-        // The material library result is dropped on purpose: the seed teapot names a
-        // Teapot.mtl that does not exist, and shading never reads OBJ materials.
-        let (models, _materials) = tobj::load_obj(path, &opts).map_err(|e| {
-            let at = std::fs::read_to_string(path).ok().and_then(|t| locate_bad_face(&t));
+        // Material libraries are never opened: shading does not use OBJ materials (the seed
+        // teapot names a Teapot.mtl that does not exist, and a `mtllib` could name a FIFO).
+        let no_materials = |_: &Path| Err(tobj::LoadError::OpenFileFailed);
+        let (models, _materials) = tobj::load_obj_buf(&mut &bytes[..], &opts, no_materials).map_err(|e| {
+            let at = std::str::from_utf8(&bytes).ok().and_then(locate_bad_face);
             match at {
                 Some((line, msg)) => err(format!("line {line}: {msg}")),
                 None => err(format!("not a readable OBJ file: {e}")),

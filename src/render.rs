@@ -73,6 +73,19 @@ impl Stages {
     }
 }
 
+/// Refuses a job whose outputs would overwrite one of its inputs (the scene file or a mesh).
+pub fn check_outputs(job: &Job, scene: &Scene) -> crate::error::Result<()> {
+    let inputs = std::iter::once(job.scene.as_path()).chain(scene.objects.iter().map(|o| o.mesh.as_path()));
+    for input in inputs {
+        for out in std::iter::once(&job.png).chain(&job.exr) {
+            if crate::fsutil::is_same_file(input, out) {
+                return Err(crate::error::Error::io(out, std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("is an input of this render ({}); refusing to overwrite it", input.display()))));
+            }
+        }
+    }
+    Ok(())
+}
+
 fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
@@ -95,7 +108,9 @@ fn write(job: &Job, p: &Prepared, radiance: &Radiance, out: Output) -> Result<f6
 /// The CPU path: rasterize, shade in f64, write.
 pub fn cpu(job: &Job, out: Output) -> Result<Stages> {
     let t0 = Instant::now();
-    let p = crate::pipeline::prepare(&job.scene)?;
+    let scene = Scene::load(&job.scene)?;
+    check_outputs(job, &scene)?;
+    let p = prepare_scene(scene)?;
     let mut s = Stages { load_ms: p.load_ms, raster_ms: p.raster_ms, ready_ms: ms(t0), ..Stages::default() };
     let t = Instant::now();
     let radiance = crate::cpu::render(&p.scene, &p.gbuffer);
@@ -119,6 +134,7 @@ pub fn gpu(
     for job in jobs {
         let t0 = Instant::now();
         let scene = Scene::load(&job.scene)?;
+        check_outputs(job, &scene)?;
         let mut s = Stages::default();
         let opened = shader.take();
         // Device side (open on the first scene, compile, warm up) beside loading + raster.

@@ -117,7 +117,7 @@ pub struct Scene {
 
 impl Scene {
     pub fn load(path: &Path) -> Result<Scene> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::fsutil::read_input_text(path, MAX_SCENE_BYTES).map_err(|e| Error::io(path, e))?;
         Scene::parse(&text, path)
     }
 
@@ -602,13 +602,16 @@ impl RawBrdf {
 }
 
 /// The file of `shadelab eval`: one `[brdf]` table with the keys of a brdfs entry.
+/// The largest scene or BRDF file read (16 MiB: a scene of 100,000 lights is about 10 MB).
+pub const MAX_SCENE_BYTES: u64 = 16 << 20;
+
 pub fn load_brdf(path: &Path) -> Result<Brdf> {
     #[derive(Deserialize)]
     #[serde(deny_unknown_fields)]
     struct RawBrdfFile {
         brdf: Spanned<RawBrdf>,
     }
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::fsutil::read_input_text(path, MAX_SCENE_BYTES).map_err(|e| Error::io(path, e))?;
     let src = Source { path, text: &text };
     let raw: RawBrdfFile = toml::from_str(&text).map_err(|e| src.toml_error(&e))?;
     raw.brdf.get_ref().validate(&src, "brdf", raw.brdf.span())

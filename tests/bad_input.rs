@@ -149,3 +149,55 @@ fn eval_rejects_a_zero_direction() {
     assert_ne!(code, 0);
     assert!(err.contains("zero vector"), "{err}");
 }
+
+#[test]
+fn special_files_are_refused_by_name_not_read() {
+    // A scene that is a character device (it would never end), or a FIFO (it would block).
+    let (code, _, err) = shadelab(&["render", "/dev/zero", "--device", "cpu", "-o", scratch_dir("dev-zero").join("o.png").to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("/dev/zero: is a character device, not a regular file"), "{err}");
+    let dir = scratch_dir("fifo-scene");
+    let fifo = dir.join("scene.toml");
+    let _ = std::fs::remove_file(&fifo);
+    assert!(std::process::Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let (code, _, err) = shadelab(&["render", fifo.to_str().unwrap(), "--device", "cpu", "-o", dir.join("o.png").to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("is a FIFO, not a regular file"), "{err}");
+    // A mesh path that is a directory.
+    expect("mesh-dir", &GOOD.replace("tri.obj", "."), TRI, &["is a directory, not a regular file"]);
+}
+
+#[test]
+fn an_obj_material_library_is_never_opened() {
+    // The mtllib is a FIFO: opening it would block the render forever.
+    let dir = scratch_dir("mtllib-fifo");
+    std::fs::write(dir.join("scene.toml"), GOOD).unwrap();
+    std::fs::write(dir.join("tri.obj"), format!("mtllib lib.mtl\n{TRI}")).unwrap();
+    let _ = std::fs::remove_file(dir.join("lib.mtl"));
+    assert!(std::process::Command::new("mkfifo").arg(dir.join("lib.mtl")).status().unwrap().success());
+    let out = dir.join("out.png");
+    let (code, _, err) = shadelab(&["render", dir.join("scene.toml").to_str().unwrap(), "--device", "cpu", "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.is_file());
+}
+
+#[test]
+fn an_output_that_is_an_input_is_refused() {
+    let dir = scratch_dir("output-is-input");
+    // A scene file named like a PNG, and a mesh named like an EXR.
+    let scene = dir.join("scene.png");
+    std::fs::write(&scene, GOOD.replace("tri.obj", "tri.exr")).unwrap();
+    std::fs::write(dir.join("tri.exr"), TRI).unwrap();
+    for device in ["cpu", "gpu"] {
+        let (code, _, err) = shadelab(&["render", scene.to_str().unwrap(), "--device", device, "-o", scene.to_str().unwrap()]);
+        assert_eq!(code, 1, "{err}");
+        assert!(err.contains("is an input of this render"), "{err}");
+        let via_dots = dir.join("..").join(dir.file_name().unwrap()).join("tri.exr");
+        let out = dir.join("o.png");
+        let (code, _, err) = shadelab(&["render", scene.to_str().unwrap(), "--device", device, "-o", out.to_str().unwrap(), "--exr", via_dots.to_str().unwrap()]);
+        assert_eq!(code, 1, "{err}");
+        assert!(err.contains("is an input of this render"), "{err}");
+    }
+    assert_eq!(std::fs::read_to_string(&scene).unwrap(), GOOD.replace("tri.obj", "tri.exr"), "the scene survives");
+    assert_eq!(std::fs::read_to_string(dir.join("tri.exr")).unwrap(), TRI, "the mesh survives");
+}
