@@ -1,24 +1,109 @@
 //! Crash- and race-safe file replacement, for every file shadelab writes: images, reports,
-//! the SPIR-V and pipeline caches. Readers never see half a file, and a failure leaves none.
+//! the SPIR-V and pipeline caches. Readers never see half a file, a failure leaves none, the
+//! outputs of one command are renamed into place together, a SIGINT or SIGTERM removes the
+//! temporaries (`remove_pending`, called by the CLI's signal handler), and temporaries left by
+//! a killed process are removed the next time their file is written.
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::Mutex;
 
-/// Streams into a temporary sibling through `write`, then renames it over `path`; on any
-/// error the temporary is removed. The parent directory must exist.
-pub fn write_atomic_with(path: &Path, write: impl FnOnce(&mut File) -> std::io::Result<()>) -> std::io::Result<()> {
+/// Temporaries of this process that are neither renamed nor removed yet.
+static PENDING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn pending() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    PENDING.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// Removes every temporary this process has open (for a signal handler: the command is being
+/// interrupted; the previous outputs stay as they were).
+pub fn remove_pending() {
+    for tmp in pending().drain(..) {
+        let _ = std::fs::remove_file(tmp);
+    }
+}
+
+/// `<path>.tmp.<pid>.<n>`: the temporary of `path` in this process.
+fn temp_name(path: &Path) -> PathBuf {
     static COUNTER: AtomicU64 = AtomicU64::new(0);
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(format!(".tmp.{}.{n}", std::process::id()));
-    let tmp = PathBuf::from(tmp);
-    File::create(&tmp)
-        .and_then(|mut f| write(&mut f).and_then(|_| f.flush()))
-        .and_then(|_| std::fs::rename(&tmp, path))
-        .inspect_err(|_| {
+    PathBuf::from(tmp)
+}
+
+/// Removes temporaries of `path` left by processes that no longer run (killed before they
+/// could clean up). Only where process ids can be checked (/proc).
+fn remove_stale_temps(path: &Path) {
+    let (Some(name), Some(dir)) = (path.file_name().and_then(|n| n.to_str()), path.parent()) else { return };
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    if !Path::new("/proc/self").exists() {
+        return;
+    }
+    let prefix = format!("{name}.tmp.");
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let file = e.file_name();
+        let Some(rest) = file.to_str().and_then(|f| f.strip_prefix(&prefix)) else { continue };
+        let Some(pid) = rest.split('.').next().and_then(|p| p.parse::<u32>().ok()) else { continue };
+        if pid != std::process::id() && !Path::new("/proc").join(pid.to_string()).exists() {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// Outputs written all or nothing: `write` streams each into a temporary sibling, `commit`
+/// renames them all into place; a batch dropped without `commit` (an error on the way)
+/// removes its temporaries, so the previous files stay as they were.
+#[derive(Default)]
+pub struct Batch {
+    staged: Vec<(PathBuf, PathBuf)>,
+}
+
+impl Batch {
+    pub fn new() -> Batch {
+        Batch::default()
+    }
+
+    /// Writes `path`'s content into its temporary through `write`. The parent must exist.
+    pub fn write(&mut self, path: &Path, write: impl FnOnce(&mut File) -> std::io::Result<()>) -> std::io::Result<()> {
+        remove_stale_temps(path);
+        let tmp = temp_name(path);
+        pending().push(tmp.clone());
+        let written = File::create(&tmp).and_then(|mut f| write(&mut f).and_then(|_| f.flush()));
+        self.staged.push((tmp, path.to_path_buf()));
+        written
+    }
+
+    /// Renames every temporary over its file, in order.
+    pub fn commit(mut self) -> std::io::Result<()> {
+        for (tmp, path) in std::mem::take(&mut self.staged) {
+            std::fs::rename(&tmp, &path).inspect_err(|_| {
+                let _ = std::fs::remove_file(&tmp);
+            })?;
+            pending().retain(|p| *p != tmp);
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Batch {
+    fn drop(&mut self) {
+        let mut pending = pending();
+        for (tmp, _) in self.staged.drain(..) {
             let _ = std::fs::remove_file(&tmp);
-        })
+            pending.retain(|p| *p != tmp);
+        }
+    }
+}
+
+/// Streams into a temporary sibling through `write`, then renames it over `path`; on any
+/// error the temporary is removed. The parent directory must exist.
+pub fn write_atomic_with(path: &Path, write: impl FnOnce(&mut File) -> std::io::Result<()>) -> std::io::Result<()> {
+    let mut batch = Batch::new();
+    batch.write(path, write)?;
+    batch.commit()
 }
 
 pub fn write_atomic(path: &Path, data: &[u8]) -> std::io::Result<()> {

@@ -80,10 +80,22 @@ impl GBuffer {
         self.width as usize * self.height as usize
     }
 
-    /// Writes position.exr, normal.exr, depth.exr and PNG previews into `dir`. Each file is
-    /// written to a temporary name first, so a failure leaves no half-written dump.
+    /// Writes position.exr, normal.exr, depth.exr and PNG previews into `dir`, all or nothing:
+    /// the files are renamed into place together, and a directory this call created is
+    /// removed again when the dump fails.
     pub fn write_dir(&self, dir: &Path) -> Result<()> {
+        let created = !dir.exists();
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        let written = self.write_files(dir);
+        if written.is_err() && created {
+            let _ = std::fs::remove_dir(dir); // only when still empty: the batch left nothing
+        }
+        written
+    }
+
+    /// The six files of the dump, renamed into place together.
+    fn write_files(&self, dir: &Path) -> Result<()> {
+        let mut batch = crate::fsutil::Batch::new();
         let (w, h) = (self.width, self.height);
         let dense = self.dense();
         let texel = |x: u32, y: u32| &dense[(y * w + x) as usize];
@@ -97,9 +109,9 @@ impl GBuffer {
             let d = if t.covered() { t.depth } else { 0.0 };
             Rgb([d, d, d])
         });
-        save(dir, "position.exr", &position)?;
-        save(dir, "normal.exr", &normal)?;
-        save(dir, "depth.exr", &depth)?;
+        save_in(&mut batch, &dir.join("position.exr"), &position)?;
+        save_in(&mut batch, &dir.join("normal.exr"), &normal)?;
+        save_in(&mut batch, &dir.join("depth.exr"), &depth)?;
 
         let normal_png = ImageBuffer::<Rgb<u8>, _>::from_fn(w, h, |x, y| {
             let t = texel(x, y);
@@ -119,21 +131,11 @@ impl GBuffer {
             Luma([(255.0 - (t.depth - near) / span * 223.0).round() as u8])
         });
         let coverage_png = ImageBuffer::<Luma<u8>, _>::from_fn(w, h, |x, y| Luma([if texel(x, y).covered() { 255 } else { 0 }]));
-        save(dir, "normal.png", &normal_png)?;
-        save(dir, "depth.png", &depth_png)?;
-        save(dir, "coverage.png", &coverage_png)?;
-        Ok(())
+        save_in(&mut batch, &dir.join("normal.png"), &normal_png)?;
+        save_in(&mut batch, &dir.join("depth.png"), &depth_png)?;
+        save_in(&mut batch, &dir.join("coverage.png"), &coverage_png)?;
+        batch.commit().map_err(|e| Error::io(dir, e))
     }
-}
-
-/// Saves an image atomically into `dir` (see `save_as`).
-pub fn save<P, C>(dir: &Path, name: &str, img: &ImageBuffer<P, C>) -> Result<()>
-where
-    P: image::Pixel + image::PixelWithColorType,
-    [P::Subpixel]: image::EncodableLayout,
-    C: std::ops::Deref<Target = [P::Subpixel]>,
-{
-    save_as(&dir.join(name), img)
 }
 
 /// The image format a file name asks for: PNG or OpenEXR, by extension.
@@ -156,29 +158,42 @@ where
     [P::Subpixel]: image::EncodableLayout,
     C: std::ops::Deref<Target = [P::Subpixel]>,
 {
+    let mut batch = crate::fsutil::Batch::new();
+    save_in(&mut batch, path, img)?;
+    batch.commit().map_err(|e| Error::io(path, e))
+}
+
+/// Encodes `img` into `batch` (renamed into place with the batch's other files on commit).
+pub fn save_in<P, C>(batch: &mut crate::fsutil::Batch, path: &Path, img: &ImageBuffer<P, C>) -> Result<()>
+where
+    P: image::Pixel + image::PixelWithColorType,
+    [P::Subpixel]: image::EncodableLayout,
+    C: std::ops::Deref<Target = [P::Subpixel]>,
+{
     let format = image_format(path)?;
     let mut encode_error = None;
-    crate::fsutil::write_atomic_with(path, |f| {
-        let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-        let encoded = if format == image::ImageFormat::Png {
-            // Fast deflate with adaptive filters: a 1080p render in a few ms instead of ~40
-            // (the default level), at a file about 20 % larger.
-            use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-            let (w_px, h_px) = img.dimensions();
-            let enc = PngEncoder::new_with_quality(&mut w, CompressionType::Fast, FilterType::Adaptive);
-            image::ImageEncoder::write_image(enc, image::EncodableLayout::as_bytes(&**img), w_px, h_px, P::COLOR_TYPE)
-        } else {
-            img.write_to(&mut w, format)
-        };
-        encoded.map_err(|e| {
-            let io = std::io::Error::other(e.to_string());
-            encode_error = Some(e.to_string());
-            io
-        })?;
-        std::io::Write::flush(&mut w)
-    })
-    .map_err(|e| match encode_error {
-        Some(message) => Error::Image { path: path.to_path_buf(), message },
-        None => Error::io(path, e),
-    })
+    batch
+        .write(path, |f| {
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
+            let encoded = if format == image::ImageFormat::Png {
+                // Fast deflate with adaptive filters: a 1080p render in a few ms instead of ~40
+                // (the default level), at a file about 20 % larger.
+                use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+                let (w_px, h_px) = img.dimensions();
+                let enc = PngEncoder::new_with_quality(&mut w, CompressionType::Fast, FilterType::Adaptive);
+                image::ImageEncoder::write_image(enc, image::EncodableLayout::as_bytes(&**img), w_px, h_px, P::COLOR_TYPE)
+            } else {
+                img.write_to(&mut w, format)
+            };
+            encoded.map_err(|e| {
+                let io = std::io::Error::other(e.to_string());
+                encode_error = Some(e.to_string());
+                io
+            })?;
+            std::io::Write::flush(&mut w)
+        })
+        .map_err(|e| match encode_error {
+            Some(message) => Error::Image { path: path.to_path_buf(), message },
+            None => Error::io(path, e),
+        })
 }

@@ -276,6 +276,13 @@ fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
 
 fn main() {
     let cli = Cli::parse();
+    // SIGINT, SIGTERM, SIGHUP: remove this run's temporaries (the previous outputs stay as
+    // they were) and exit as interrupted.
+    let _ = ctrlc::set_handler(|| {
+        shadelab::fsutil::remove_pending();
+        eprintln!("interrupted: the files being written were not replaced");
+        std::process::exit(130);
+    });
     if let Err(e) = run(cli) {
         eprintln!("error: {e:#}");
         std::process::exit(1);

@@ -105,15 +105,29 @@ impl Radiance {
         save_as(path, &self.to_rgb8(q))
     }
 
+    /// The PNG into a batch of outputs renamed together.
+    pub fn write_png_in(&self, batch: &mut crate::fsutil::Batch, path: &Path, q: Quantize) -> Result<()> {
+        crate::gbuffer::save_in(batch, path, &self.to_rgb8(q))
+    }
+
     /// RGBA f32 linear radiance, A = coverage.
     pub fn write_exr(&self, path: &Path) -> Result<()> {
+        save_as(path, &self.to_rgba32f())
+    }
+
+    /// The EXR into a batch of outputs renamed together.
+    pub fn write_exr_in(&self, batch: &mut crate::fsutil::Batch, path: &Path) -> Result<()> {
+        crate::gbuffer::save_in(batch, path, &self.to_rgba32f())
+    }
+
+    fn to_rgba32f(&self) -> ImageBuffer<Rgba<f32>, Vec<f32>> {
         let mut img = ImageBuffer::<Rgba<f32>, Vec<f32>>::new(self.width, self.height);
         for (&i, p) in self.index.iter().zip(&self.values) {
             let (x, y) = (i % self.width, i / self.width);
             let p = p.as_vec3();
             img.put_pixel(x, y, Rgba([p.x, p.y, p.z, 1.0]));
         }
-        save_as(path, &img)
+        img
     }
 
     /// Zero radiance over the covered pixels of `gb`.

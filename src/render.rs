@@ -96,12 +96,15 @@ pub struct Output {
     pub srgb: bool,
 }
 
+/// The job's PNG and EXR, renamed into place together (neither is replaced if either fails).
 fn write(job: &Job, p: &Prepared, radiance: &Radiance, out: Output) -> Result<f64> {
     let t = Instant::now();
-    radiance.write_png(&job.png, Quantize::for_convention(p.scene.convention, out.srgb))?;
+    let mut batch = crate::fsutil::Batch::new();
+    radiance.write_png_in(&mut batch, &job.png, Quantize::for_convention(p.scene.convention, out.srgb))?;
     if let Some(exr) = &job.exr {
-        radiance.write_exr(exr)?;
+        radiance.write_exr_in(&mut batch, exr)?;
     }
+    batch.commit().map_err(|e| crate::error::Error::io(&job.png, e))?;
     Ok(ms(t))
 }
 

@@ -162,3 +162,78 @@ fn counts_and_tolerances_are_bounded() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+/// A scene of the project at another size, written into `dir` (mesh path made absolute).
+fn sized_scene(dir: &std::path::Path, name: &str, w: u32, h: u32) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(scene(name)).unwrap();
+    let teapot = format!("{}/assets/teapot.obj", env!("CARGO_MANIFEST_DIR"));
+    let text = text.replace("width = 500", &format!("width = {w}")).replace("height = 480", &format!("height = {h}")).replace("../teapot.obj", &teapot);
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+fn temporaries(dir: &std::path::Path) -> Vec<String> {
+    std::fs::read_dir(dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).filter(|n| n.contains(".tmp.")).collect()
+}
+
+#[test]
+fn a_failed_exr_write_replaces_neither_output() {
+    let dir = scratch_dir("cli-all-or-nothing");
+    let png = dir.join("out.png");
+    std::fs::write(&png, b"previous").unwrap();
+    let exr = dir.join("missing-dir").join("out.exr");
+    for device in ["cpu", "gpu"] {
+        let (code, _, err) = shadelab(&["render", &scene("cook-torrance.toml"), "--device", device, "-o", png.to_str().unwrap(), "--exr", exr.to_str().unwrap()]);
+        assert_eq!(code, 1, "{err}");
+        assert!(err.contains("out.exr"), "{err}");
+        assert_eq!(std::fs::read(&png).unwrap(), b"previous", "{device}: the PNG of the failed command must not replace the old one");
+        assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
+    }
+}
+
+#[test]
+fn temporaries_of_a_killed_run_are_removed_by_the_next() {
+    let dir = scratch_dir("cli-stale-temporaries");
+    let png = dir.join("out.png");
+    // A process id that is not running.
+    let dead = (4_000_000u32..).find(|p| !std::path::Path::new(&format!("/proc/{p}")).exists()).unwrap();
+    let stale = dir.join(format!("out.png.tmp.{dead}.0"));
+    std::fs::write(&stale, b"left by a killed run").unwrap();
+    let (code, _, err) = shadelab(&["render", &scene("cook-torrance.toml"), "--device", "cpu", "-o", png.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!stale.exists(), "the stale temporary is removed");
+    assert!(png.is_file());
+}
+
+#[test]
+fn sigterm_during_a_render_leaves_the_previous_outputs() {
+    let dir = scratch_dir("cli-sigterm");
+    let big = sized_scene(&dir, "cook-torrance.toml", 3840, 2160);
+    let (png, exr) = (dir.join("out.png"), dir.join("out.exr"));
+    std::fs::write(&png, b"previous png").unwrap();
+    std::fs::write(&exr, b"previous exr").unwrap();
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(["render", big.to_str().unwrap(), "--device", "cpu", "-o", png.to_str().unwrap(), "--exr", exr.to_str().unwrap()])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until it is writing (a temporary exists), then terminate it.
+    let t = std::time::Instant::now();
+    while temporaries(&dir).is_empty() && t.elapsed().as_secs() < 30 && child.try_wait().unwrap().is_none() {
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    assert!(!temporaries(&dir).is_empty(), "the render never started writing");
+    std::process::Command::new("kill").args(["-TERM", &child.id().to_string()]).status().unwrap();
+    let out = child.wait_with_output().unwrap();
+    match out.status.code() {
+        Some(130) => {
+            assert_eq!(std::fs::read(&png).unwrap(), b"previous png");
+            assert_eq!(std::fs::read(&exr).unwrap(), b"previous exr");
+        }
+        // It finished (both files renamed) before the signal landed: nothing to check there.
+        Some(0) => {}
+        other => panic!("exit {other:?}: {}", String::from_utf8_lossy(&out.stderr)),
+    }
+    assert!(temporaries(&dir).is_empty(), "left behind: {:?}", temporaries(&dir));
+}
