@@ -107,6 +107,35 @@ fn decode_spirv(bytes: &[u8]) -> Option<Vec<u32>> {
     (words[0] == SPIRV_MAGIC).then_some(words)
 }
 
+/// First bytes of a cache entry: the format, then the sha256 of (key, SPIR-V), then the SPIR-V.
+const ENTRY_MAGIC: &[u8; 16] = b"shadelab-spv v1\n";
+
+fn entry_checksum(key: &str, spirv: &[u8]) -> [u8; 32] {
+    let mut h = Sha256::new();
+    h.update((key.len() as u64).to_le_bytes());
+    h.update(key.as_bytes());
+    h.update(spirv);
+    h.finalize().into()
+}
+
+/// A cache entry for `key`: the checksum covers the key, so a valid module of another shader
+/// copied under this name is rejected like a bit flip or a truncation.
+fn encode_entry(key: &str, spirv: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(ENTRY_MAGIC.len() + 32 + spirv.len());
+    out.extend_from_slice(ENTRY_MAGIC);
+    out.extend_from_slice(&entry_checksum(key, spirv));
+    out.extend_from_slice(spirv);
+    out
+}
+
+/// The SPIR-V of a cache entry for `key`, or None for anything else (old format, damaged,
+/// truncated, another key's).
+fn decode_entry(key: &str, bytes: &[u8]) -> Option<Vec<u32>> {
+    let rest = bytes.strip_prefix(ENTRY_MAGIC.as_slice())?;
+    let (sum, spirv) = (rest.get(..32)?, rest.get(32..)?);
+    (sum == entry_checksum(key, spirv)).then(|| decode_spirv(spirv)).flatten()
+}
+
 impl ShaderCompiler {
     /// `cache_dir`: where compiled SPIR-V is kept; `None` disables the disk cache. Use
     /// `ShaderCompiler::default_cache_dir()` for the standard location.
@@ -198,20 +227,18 @@ impl ShaderCompiler {
         defines: &[(String, String)],
     ) -> Result<Compiled, GpuError> {
         let start = Instant::now();
-        let cache_file = self
-            .cache_dir
-            .as_ref()
-            .map(|d| d.join(format!("{}.spv", self.cache_key(entry, text, defines))));
-        if let Some(spirv) = cache_file
-            .as_ref()
-            .and_then(|p| std::fs::read(p).ok())
-            .and_then(|b| decode_spirv(&b))
-        {
-            return Ok(Compiled {
-                spirv,
-                from_cache: true,
-                compile_ms: ms(start),
-            });
+        let key = self.cache_key(entry, text, defines);
+        let cache_file = self.cache_dir.as_ref().map(|d| d.join(format!("{key}.spv")));
+        if let Some(p) = &cache_file {
+            // A damaged entry is discarded and rewritten below (the cache heals itself).
+            if let Ok(bytes) = std::fs::read(p) {
+                match decode_entry(&key, &bytes) {
+                    Some(spirv) => return Ok(Compiled { spirv, from_cache: true, compile_ms: ms(start) }),
+                    None => {
+                        let _ = std::fs::remove_file(p);
+                    }
+                }
+            }
         }
 
         let mut opts = shaderc::CompileOptions::new().map_err(|e| GpuError::Compile {
@@ -272,7 +299,7 @@ impl ShaderCompiler {
         let spirv = artifact.as_binary().to_vec();
         if let Some(p) = &cache_file {
             // Best effort: a read-only cache must not fail the compile.
-            let _ = write_atomic_in_new_dirs(p, artifact.as_binary_u8());
+            let _ = write_atomic_in_new_dirs(p, &encode_entry(&key, artifact.as_binary_u8()));
         }
         Ok(Compiled {
             spirv,
@@ -315,6 +342,21 @@ mod unit {
             (f.as_str(), l, m.as_str()),
             ("main.comp", 0, "something odd")
         );
+    }
+
+    #[test]
+    fn cache_entries_reject_damage_truncation_and_other_keys() {
+        let mut spirv = SPIRV_MAGIC.to_le_bytes().to_vec();
+        spirv.extend((0u8..64).collect::<Vec<u8>>());
+        let e = encode_entry("key-a", &spirv);
+        assert_eq!(decode_entry("key-a", &e).unwrap().len(), spirv.len() / 4);
+        assert!(decode_entry("key-b", &e).is_none(), "a module filed under another key");
+        assert!(decode_entry("key-a", &e[..e.len() - 4]).is_none(), "truncated");
+        let mut flipped = e.clone();
+        let last = flipped.len() - 1;
+        flipped[last] ^= 0x10;
+        assert!(decode_entry("key-a", &flipped).is_none(), "a flipped bit");
+        assert!(decode_entry("key-a", &spirv).is_none(), "bare SPIR-V (the old format)");
     }
 
     #[test]

@@ -272,6 +272,20 @@ fn spirv_disk_cache_hits_and_survives_corruption() {
         assert!(!again.from_cache);
         assert_eq!(again.spirv, first.spirv);
     }
+    // A flipped bit in a valid entry, a truncated one, and another shader's valid entry filed
+    // under this key: each is discarded, recompiled and rewritten, never used.
+    let good = std::fs::read(&file).unwrap();
+    let mut flipped = good.clone();
+    let n = flipped.len();
+    flipped[n - 8] ^= 1;
+    let other_file = dir.0.join(format!("{}.spv", sc.cache_key("double.comp", MAIN, &[("SCALE".into(), "3.0".into())])));
+    for bad in [flipped, good[..n - 4].to_vec(), std::fs::read(&other_file).unwrap()] {
+        std::fs::write(&file, bad).unwrap();
+        let again = sc.compile("double.comp", &scale_define()).unwrap();
+        assert!(!again.from_cache);
+        assert_eq!(again.spirv, first.spirv);
+        assert_eq!(std::fs::read(&file).unwrap(), good, "the entry is rewritten");
+    }
     assert!(
         sc.compile("double.comp", &scale_define())
             .unwrap()
