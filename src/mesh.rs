@@ -50,8 +50,16 @@ impl Mesh {
             }
             for (i, p) in m.positions.chunks_exact(3).enumerate() {
                 let v = DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64);
-                if !v.is_finite() {
-                    return Err(err(format!("object \"{}\": vertex {} is not finite: {v:?}", model.name, i + 1)));
+                if !v.is_finite() || v.abs().max_element() > crate::scene::MAX_COORDINATE {
+                    return Err(err(format!(
+                        "object \"{}\": vertex {}: coordinates must be within +-1e6 (squared distances must stay finite in f32), got [{}, {}, {}]{}",
+                        model.name,
+                        i + 1,
+                        p[0],
+                        p[1],
+                        p[2],
+                        if v.is_finite() { "" } else { " (beyond f32's range as written)" }
+                    )));
                 }
                 mesh.positions.push(v);
             }

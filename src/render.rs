@@ -118,6 +118,10 @@ pub fn cpu(job: &Job, out: Output) -> Result<Stages> {
     let t = Instant::now();
     let radiance = crate::cpu::render(&p.scene, &p.gbuffer);
     s.cpu_shade_ms = Some(ms(t));
+    let bad = radiance.values.iter().filter(|v| !v.is_finite()).count();
+    if bad > 0 {
+        return Err(crate::error::Error::io(&job.png, std::io::Error::other(format!("not written: {bad} pixels of the f64 reference came out NaN or Inf (a bug: please report {})", job.scene.display()))));
+    }
     s.write_ms = write(job, &p, &radiance, out)?;
     s.total_ms = ms(t0);
     Ok(s)
@@ -184,6 +188,9 @@ fn shade_and_write(gpu: &GpuShader, sp: &ScenePipelines, job: &Job, p: &Prepared
     let image = if job.exr.is_none() { Some(pass.readback_rgb8(&p.gbuffer, q)?) } else { None };
     let radiance = if image.is_none() { Some(pass.readback(&p.gbuffer)?) } else { None };
     let t = &pass.timing;
+    if t.nonfinite > 0 {
+        anyhow::bail!("{}: {} of {} pixels came out NaN or Inf at {}; nothing was written. The scene's values are inside the numeric contract, so this is a bug: please report the scene", job.scene.display(), t.nonfinite, p.gbuffer.covered_count(), sp.precision_name());
+    }
     s.compile_ms = Some(t.compile_ms);
     s.spirv_from_cache = t.spirv_from_cache;
     s.pipeline_ms = Some(t.pipeline_ms);

@@ -306,18 +306,39 @@ fn v3(v: &V3) -> DVec3 {
     DVec3::new(a[0].0, a[1].0, a[2].0)
 }
 
+/// The numeric contract (README, "Numeric contract"): every accepted value keeps every
+/// intermediate of every model finite at every precision. Coordinates stay within +-1e6, so
+/// squared distances (< 1e13) are far inside f32's range (3.4e38) even after an object's scale;
+/// colours and albedos stay within 0..=1e6, so colour x colour x the largest Beckmann D
+/// (about 2.5e7 at m = 1e-4) stays inside f32 (where f16 mode keeps them).
+pub const MAX_COORDINATE: f64 = 1e6;
+pub const MAX_COLOR: f64 = 1e6;
+
 fn finite3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
     let d = v3(v);
     if !d.is_finite() {
-        return Err(src.error(v.span(), format!("{key}: every component must be a finite number, got {d:?}")));
+        return Err(src.error(v.span(), format!("{key}: every component must be a finite number, got {}", show3(d))));
+    }
+    Ok(d)
+}
+
+/// Components as written (no `inf` for a value that is merely large).
+fn show3(d: DVec3) -> String {
+    format!("[{}, {}, {}]", d.x, d.y, d.z)
+}
+
+fn coord3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
+    let d = finite3(src, key, v)?;
+    if d.abs().max_element() > MAX_COORDINATE {
+        return Err(src.error(v.span(), format!("{key}: components must be within +-{MAX_COORDINATE:e} (squared distances must stay finite in f32), got {}", show3(d))));
     }
     Ok(d)
 }
 
 fn color3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
     let d = finite3(src, key, v)?;
-    if d.min_element() < 0.0 {
-        return Err(src.error(v.span(), format!("{key}: components must be >= 0, got {d:?}")));
+    if d.min_element() < 0.0 || d.max_element() > MAX_COLOR {
+        return Err(src.error(v.span(), format!("{key}: components must be within 0..={MAX_COLOR:e} (radiance must stay finite in f32), got {}", show3(d))));
     }
     Ok(d)
 }
@@ -377,8 +398,8 @@ impl RawScene {
         let height = side("height", &self.image.height)?;
 
         let c = &self.camera;
-        let eye = finite3(src, "camera.eye", &c.eye)?;
-        let target = finite3(src, "camera.target", &c.target)?;
+        let eye = coord3(src, "camera.eye", &c.eye)?;
+        let target = coord3(src, "camera.target", &c.target)?;
         let up = finite3(src, "camera.up", &c.up)?;
         let f = target - eye;
         if f.length() < 1e-12 {
@@ -390,8 +411,8 @@ impl RawScene {
         let pair = |key: &str, v: &Option<V2>, default: [f64; 2], positive: bool| -> Result<[f64; 2]> {
             let Some(v) = v else { return Ok(default) };
             let a = [v.get_ref()[0].0, v.get_ref()[1].0];
-            if a.iter().any(|x| !x.is_finite() || (positive && *x <= 0.0)) {
-                let what = if positive { "finite numbers > 0" } else { "finite numbers" };
+            if a.iter().any(|x| !x.is_finite() || (positive && *x <= 0.0) || x.abs() > 1e7) {
+                let what = if positive { "finite numbers in (0, 1e7]" } else { "finite numbers within +-1e7" };
                 return Err(src.error(v.span(), format!("camera.{key}: expected {what}, got {a:?}")));
             }
             Ok(a)
@@ -407,7 +428,7 @@ impl RawScene {
         let mut lights = Vec::new();
         for (i, l) in self.lights.iter().enumerate() {
             lights.push(Light {
-                position: finite3(src, &format!("lights[{i}].position"), &l.position)?,
+                position: coord3(src, &format!("lights[{i}].position"), &l.position)?,
                 color: color3(src, &format!("lights[{i}].color"), &l.color)?,
                 ambient: match &l.ambient {
                     Some(a) => color3(src, &format!("lights[{i}].ambient"), a)?,
@@ -446,11 +467,11 @@ impl RawScene {
             })?;
             let transform = Transform {
                 translate: match &o.translate {
-                    Some(t) => finite3(src, &format!("objects[{i}].translate"), t)?,
+                    Some(t) => coord3(src, &format!("objects[{i}].translate"), t)?,
                     None => DVec3::ZERO,
                 },
                 scale: match &o.scale {
-                    Some(s) => scalar(src, &format!("objects[{i}].scale"), s, |x| x > 0.0, "> 0")?,
+                    Some(s) => scalar(src, &format!("objects[{i}].scale"), s, |x| (1e-6..=1e6).contains(&x), "in 1e-6..=1e6 (positions must stay finite in f32)")?,
                     None => 1.0,
                 },
                 rotate_y_deg: match &o.rotate_y {
@@ -495,7 +516,7 @@ impl RawMaterial {
                 forbid(src, &owner, &present, &["albedo"])?;
                 let a = require(src, &span, &key("albedo"), &self.albedo, "a number, the sheet's MATERIAL_ALBEDO")?;
                 Ok(Shading::Lambert {
-                    albedo: scalar(src, &key("albedo"), a, |x| x >= 0.0, ">= 0")?,
+                    albedo: scalar(src, &key("albedo"), a, |x| (0.0..=MAX_COLOR).contains(&x), "in 0..=1e6 (radiance must stay finite in f32)")?,
                 })
             }
             "phong" => {
@@ -508,7 +529,7 @@ impl RawMaterial {
                     ambient: rgb("ambient", &self.ambient)?,
                     diffuse: rgb("diffuse", &self.diffuse)?,
                     specular: rgb("specular", &self.specular)?,
-                    shininess: scalar(src, &key("shininess"), m, |x| x >= 0.0, ">= 0")?,
+                    shininess: scalar(src, &key("shininess"), m, |x| x == 0.0 || (1e-3..=1e4).contains(&x), "0 or in 1e-3..=1e4 (f16 overflows at 65504; smaller values round to 0 in f16 and f32 exponents)")?,
                 }))
             }
             "brdf" => {
@@ -558,12 +579,12 @@ impl RawBrdf {
                 let m = require(src, &span, &key("roughness"), &self.roughness, "the Beckmann m, a number > 0")?;
                 let r0 = require(src, &span, &key("r0"), &self.r0, "Fresnel reflectance at normal incidence, 0..1")?;
                 let denominator = match &self.denominator {
-                    Some(d) => scalar(src, &key("denominator"), d, |x| x > 0.0, "> 0")?,
+                    Some(d) => scalar(src, &key("denominator"), d, |x| (1e-3..=1e3).contains(&x), "in 1e-3..=1e3 (the sheet's 4, the framework's 1)")?,
                     None => 4.0,
                 };
                 Ok(Brdf::CookTorrance(CookTorrance {
                     albedo: albedo()?,
-                    m: scalar(src, &key("roughness"), m, |x| x > 0.0, "> 0 (the Beckmann m)")?,
+                    m: scalar(src, &key("roughness"), m, |x| (1e-4..=100.0).contains(&x), "in 1e-4..=100 (the Beckmann m; 1/(4 m^2) must stay finite in f32)")?,
                     r0: scalar(src, &key("r0"), r0, |x| (0.0..=1.0).contains(&x), "in 0..=1")?,
                     denominator,
                 }))
@@ -586,7 +607,7 @@ impl RawBrdf {
                 };
                 Ok(Brdf::OrenNayar(OrenNayar {
                     albedo: albedo()?,
-                    sigma2: scalar(src, &key("sigma2"), s2, |x| x >= 0.0, ">= 0")?,
+                    sigma2: scalar(src, &key("sigma2"), s2, |x| (0.0..=1e4).contains(&x), "in 0..=1e4 (f16 carries it: its range ends at 65504)")?,
                     phi,
                 }))
             }

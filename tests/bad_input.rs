@@ -119,7 +119,7 @@ fn nan_roughness() {
 #[test]
 fn negative_roughness() {
     let bad = GOOD.replace("roughness = 0.4", "roughness = -0.4");
-    expect("negative-roughness", &bad, TRI, &["scene.toml:20:", "roughness", "> 0", "got -0.4"]);
+    expect("negative-roughness", &bad, TRI, &["scene.toml:20:", "roughness", "1e-4..=100", "got -0.4"]);
 }
 
 #[test]
@@ -200,4 +200,35 @@ fn an_output_that_is_an_input_is_refused() {
     }
     assert_eq!(std::fs::read_to_string(&scene).unwrap(), GOOD.replace("tri.obj", "tri.exr"), "the scene survives");
     assert_eq!(std::fs::read_to_string(dir.join("tri.exr")).unwrap(), TRI, "the mesh survives");
+}
+
+/// Values that parse as numbers but would overflow some precision's intermediates: each is
+/// refused with its file, line and key, and the reason (the numeric contract).
+#[test]
+fn values_outside_the_numeric_contract_are_refused_with_the_reason() {
+    let on = GOOD.replace(
+        "model = \"cook-torrance\"\nalbedo = [0.7, 0.7, 0.7]\nroughness = 0.4\nr0 = 0.2\n",
+        "model = \"oren-nayar\"\nalbedo = [0.7, 0.7, 0.7]\nsigma2 = 0.5\n",
+    );
+    let phong = "[materials.m]\nshading = \"phong\"\nambient = [0.1, 0.1, 0.1]\ndiffuse = [0.5, 0.5, 0.5]\nspecular = [0.5, 0.5, 0.5]\nshininess = 2.0\n";
+    let phong_scene = format!("{}{phong}", &GOOD[..GOOD.find("[materials.m]").unwrap()]);
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("sigma2", on.replace("sigma2 = 0.5", "sigma2 = 1e39"), "materials.m.brdfs[0].sigma2"),
+        ("denominator", GOOD.replace("r0 = 0.2", "r0 = 0.2\ndenominator = 1e-300"), "denominator"),
+        ("shininess-f16", phong_scene.replace("shininess = 2.0", "shininess = 65504"), "shininess"),
+        ("shininess-tiny", phong_scene.replace("shininess = 2.0", "shininess = 1e-300"), "shininess"),
+        ("light-color", GOOD.replace("color = [0.3, 0.3, 0.3]", "color = [1e300, 0.3, 0.3]"), "lights[0].color"),
+        ("albedo", GOOD.replace("albedo = [0.7, 0.7, 0.7]", "albedo = [1e300, 0.7, 0.7]"), "albedo"),
+        ("light-far", GOOD.replace("position = [-4.0, 4.0, 5.0]", "position = [1e20, 1e20, 1e20]"), "lights[0].position"),
+        ("scale", GOOD.replace("material = \"m\"", "material = \"m\"\nscale = 1e300"), "objects[0].scale"),
+        ("roughness-tiny", GOOD.replace("roughness = 0.4", "roughness = 1e-300"), "roughness"),
+    ];
+    for (name, scene, key) in cases {
+        let (code, err) = render(name, &scene, TRI);
+        assert_eq!(code, 1, "{name}: {err}");
+        assert!(err.contains("scene.toml:") && err.contains(key) && (err.contains("must") || err.contains("expected")), "{name}: {err}");
+        assert!(err.contains("f32") || err.contains("f16") || err.contains("1e-3..=1e3"), "{name}: the reason names the precision: {err}");
+    }
+    // A mesh vertex beyond the coordinate bound.
+    expect("vertex-far", GOOD, "v -1 -1 0\nv 1e30 -1 0\nv 0 1 0\nf 1 2 3\n", &["tri.obj", "vertex 2", "+-1e6"]);
 }

@@ -27,6 +27,8 @@ pub struct GpuTiming {
     pub readback_ms: f64,
     pub chunks: usize,
     pub invocations: usize,
+    /// Outputs that were NaN or Inf when read back (the numeric contract says none).
+    pub nonfinite: usize,
     /// The model files the specialised shader compiled in.
     pub models: Vec<&'static str>,
 }
@@ -58,6 +60,13 @@ pub struct ScenePipelines {
     precision: Precision,
     /// Compile and pipeline-creation times, the models compiled in.
     pub timing: GpuTiming,
+}
+
+impl ScenePipelines {
+    /// "f16", "f32" or "f64".
+    pub fn precision_name(&self) -> &'static str {
+        self.precision.name()
+    }
 }
 
 /// A pass's pipelines: its own, or a scene's shared ones.
@@ -462,11 +471,12 @@ impl PreparedPass<'_> {
             let order = &self.order[at..at + *count as usize];
             at += *count as usize;
             // Quantized in parallel straight from the mapped outputs, then placed.
-            let quantized: Vec<[u8; 3]> = if self.sp.precision == Precision::F64 {
-                output.with_contents(|src: &[[f64; 4]]| src.par_iter().with_min_len(4096).map(|v| q.apply3(v[0], v[1], v[2])).collect())?
+            let (quantized, bad): (Vec<[u8; 3]>, usize) = if self.sp.precision == Precision::F64 {
+                output.with_contents(|src: &[[f64; 4]]| quantize_outputs(src, q, |v| [v[0], v[1], v[2]]))?
             } else {
-                output.with_contents(|src: &[[f32; 4]]| src.par_iter().with_min_len(4096).map(|v| q.apply3(v[0] as f64, v[1] as f64, v[2] as f64)).collect())?
+                output.with_contents(|src: &[[f32; 4]]| quantize_outputs(src, q, |v| [v[0] as f64, v[1] as f64, v[2] as f64]))?
             };
+            self.timing.nonfinite += bad;
             for (&k, c) in order.iter().zip(&quantized).filter(|(&k, _)| k != u32::MAX) {
                 let i = 3 * gb.index[k as usize] as usize;
                 bytes[i..i + 3].copy_from_slice(c);
@@ -490,14 +500,31 @@ impl PreparedPass<'_> {
         let t = Instant::now();
         let mut img = Radiance::zeros_like(gb);
         let mut order = self.order.iter();
+        let mut bad = 0;
         self.for_each_output(|v, _| {
             if let Some(&k) = order.next().filter(|&&k| k != u32::MAX) {
+                bad += !v.is_finite() as usize;
                 img.values[k as usize] = v;
             }
         })?;
+        self.timing.nonfinite = bad;
         self.timing.readback_ms = ms(t);
         Ok(img)
     }
+}
+
+/// Quantized RGB triples of device outputs, in parallel, and how many were not finite.
+fn quantize_outputs<V: Sync>(src: &[V], q: Quantize, rgb: impl Fn(&V) -> [f64; 3] + Sync) -> (Vec<[u8; 3]>, usize) {
+    let out: Vec<([u8; 3], bool)> = src
+        .par_iter()
+        .with_min_len(4096)
+        .map(|v| {
+            let [r, g, b] = rgb(v);
+            (q.apply3(r, g, b), !(r.is_finite() && g.is_finite() && b.is_finite()))
+        })
+        .collect();
+    let bad = out.iter().filter(|(_, bad)| *bad).count();
+    (out.into_iter().map(|(c, _)| c).collect(), bad)
 }
 
 /// Octahedral encoding of a direction in 2 x 16-bit unorm (Cigolle et al. 2014), with the
@@ -511,4 +538,18 @@ pub fn pack_texel(t: &Texel) -> [u32; 4] {
     let (x, y) = if n.z < 0.0 { ((1.0 - n.y.abs()) * sign(n.x), (1.0 - n.x.abs()) * sign(n.y)) } else { (n.x, n.y) };
     let q = |v: f32| ((v * 0.5 + 0.5).clamp(0.0, 1.0) * 65535.0).round() as u32;
     [t.position[0].to_bits(), t.position[1].to_bits(), t.position[2].to_bits(), q(x) | (q(y) << 16)]
+}
+
+#[cfg(test)]
+mod unit {
+    use super::*;
+
+    #[test]
+    fn quantized_outputs_count_what_is_not_finite() {
+        let src = [[0.5f32, 0.25, 1.0, 0.0], [f32::NAN, 0.0, 0.0, 0.0], [0.0, f32::INFINITY, 0.0, 0.0], [2.0, -1.0, 0.0, 0.0]];
+        let (q, bad) = quantize_outputs(&src, Quantize::Round, |v| [v[0] as f64, v[1] as f64, v[2] as f64]);
+        assert_eq!(bad, 2);
+        assert_eq!(q[0], [128, 64, 255]);
+        assert_eq!(q[3], [255, 0, 0]);
+    }
 }
