@@ -322,9 +322,17 @@ fn finite3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
     Ok(d)
 }
 
-/// Components as written (no `inf` for a value that is merely large).
+/// Components as a person writes them: plain, or with an exponent when very large or small.
 fn show3(d: DVec3) -> String {
-    format!("[{}, {}, {}]", d.x, d.y, d.z)
+    format!("[{}, {}, {}]", num(d.x), num(d.y), num(d.z))
+}
+
+fn num(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
 }
 
 fn coord3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
@@ -347,7 +355,7 @@ fn color3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
 fn scalar(src: &Source, key: &str, v: &Spanned<Num>, ok: impl Fn(f64) -> bool, what: &str) -> Result<f64> {
     let x = v.get_ref().0;
     if !x.is_finite() || !ok(x) {
-        return Err(src.error(v.span(), format!("{key}: expected a finite number {what}, got {x}")));
+        return Err(src.error(v.span(), format!("{key}: expected a finite number {what}, got {}", num(x))));
     }
     Ok(x)
 }
