@@ -96,45 +96,66 @@ impl GBuffer {
     /// The six files of the dump, renamed into place together.
     fn write_files(&self, dir: &Path) -> Result<()> {
         let mut batch = crate::fsutil::Batch::new();
-        let (w, h) = (self.width, self.height);
-        let dense = self.dense();
-        let texel = |x: u32, y: u32| &dense[(y * w + x) as usize];
-        let position = ImageBuffer::<Rgba<f32>, _>::from_fn(w, h, |x, y| {
-            let t = texel(x, y);
-            Rgba([t.position[0], t.position[1], t.position[2], t.covered() as u32 as f32])
-        });
-        let normal = ImageBuffer::<Rgb<f32>, _>::from_fn(w, h, |x, y| Rgb(texel(x, y).normal));
-        let depth = ImageBuffer::<Rgb<f32>, _>::from_fn(w, h, |x, y| {
-            let t = texel(x, y);
-            let d = if t.covered() { t.depth } else { 0.0 };
-            Rgb([d, d, d])
-        });
+        // Each image is a zeroed frame (the background) with the covered pixels written in,
+        // made just before it is saved: no dense copy of the G-buffer, one frame at a time.
+        let covered = || self.index.iter().map(|&i| i as usize).zip(&self.texels);
+        let mut position = self.frame::<Rgba<f32>>("position.exr")?;
+        let px: &mut [_] = &mut position;
+        for (i, t) in covered() {
+            px[i * 4..i * 4 + 4].copy_from_slice(&[t.position[0], t.position[1], t.position[2], 1.0]);
+        }
         save_in(&mut batch, &dir.join("position.exr"), &position)?;
+        drop(position);
+        let mut normal = self.frame::<Rgb<f32>>("normal.exr")?;
+        let px: &mut [_] = &mut normal;
+        for (i, t) in covered() {
+            px[i * 3..i * 3 + 3].copy_from_slice(&t.normal);
+        }
         save_in(&mut batch, &dir.join("normal.exr"), &normal)?;
+        drop(normal);
+        let mut depth = self.frame::<Rgb<f32>>("depth.exr")?;
+        let px: &mut [_] = &mut depth;
+        for (i, t) in covered() {
+            px[i * 3..i * 3 + 3].copy_from_slice(&[t.depth; 3]);
+        }
         save_in(&mut batch, &dir.join("depth.exr"), &depth)?;
+        drop(depth);
 
-        let normal_png = ImageBuffer::<Rgb<u8>, _>::from_fn(w, h, |x, y| {
-            let t = texel(x, y);
-            if !t.covered() {
-                return Rgb([0, 0, 0]);
-            }
-            Rgb(t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8))
-        });
+        let mut normal_png = self.frame::<Rgb<u8>>("normal.png")?;
+        let px: &mut [_] = &mut normal_png;
+        for (i, t) in covered() {
+            px[i * 3..i * 3 + 3].copy_from_slice(&t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8));
+        }
+        save_in(&mut batch, &dir.join("normal.png"), &normal_png)?;
+        drop(normal_png);
         // Depth preview: near is white, far is dark, the covered range stretched to 32..255.
         let (near, far) = self.texels.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), t| (a.min(t.depth), b.max(t.depth)));
         let span = (far - near).max(1e-20);
-        let depth_png = ImageBuffer::<Luma<u8>, _>::from_fn(w, h, |x, y| {
-            let t = texel(x, y);
-            if !t.covered() {
-                return Luma([0]);
-            }
-            Luma([(255.0 - (t.depth - near) / span * 223.0).round() as u8])
-        });
-        let coverage_png = ImageBuffer::<Luma<u8>, _>::from_fn(w, h, |x, y| Luma([if texel(x, y).covered() { 255 } else { 0 }]));
-        save_in(&mut batch, &dir.join("normal.png"), &normal_png)?;
+        let mut depth_png = self.frame::<Luma<u8>>("depth.png")?;
+        let px: &mut [_] = &mut depth_png;
+        for (i, t) in covered() {
+            px[i] = (255.0 - (t.depth - near) / span * 223.0).round() as u8;
+        }
         save_in(&mut batch, &dir.join("depth.png"), &depth_png)?;
+        drop(depth_png);
+        let mut coverage_png = self.frame::<Luma<u8>>("coverage.png")?;
+        let px: &mut [_] = &mut coverage_png;
+        for (i, _) in covered() {
+            px[i] = 255;
+        }
         save_in(&mut batch, &dir.join("coverage.png"), &coverage_png)?;
         batch.commit().map_err(|e| Error::io(dir, e))
+    }
+
+    /// A zeroed width x height image, or the out-of-memory error naming `what`.
+    fn frame<P>(&self, what: &str) -> Result<ImageBuffer<P, Vec<P::Subpixel>>>
+    where
+        P: image::Pixel,
+        P::Subpixel: bytemuck::Zeroable,
+    {
+        let n = self.pixel_count() * P::CHANNEL_COUNT as usize;
+        let data = crate::alloc::zeroed_or_error(n, &format!("{what} ({}x{})", self.width, self.height))?;
+        Ok(ImageBuffer::from_raw(self.width, self.height, data).expect("sized for the frame"))
     }
 }
 

@@ -1,5 +1,6 @@
 //! shadelab: a headless shading laboratory. A CPU rasterizer fills a G-buffer, lighting models
 //! run as Vulkan compute shaders, and an f64 CPU evaluation of the same formulas checks them.
+pub mod alloc;
 pub mod bench;
 pub mod compare;
 pub mod cpu;

@@ -2,7 +2,7 @@
 use crate::error::Result;
 use crate::gbuffer::GBuffer;
 use crate::mesh::Mesh;
-use crate::raster::rasterize;
+use crate::raster::try_rasterize;
 use crate::scene::Scene;
 use std::path::Path;
 use std::time::Instant;
@@ -53,7 +53,7 @@ pub fn prepare_scene(scene: Scene) -> Result<Prepared> {
     let meshes = load_meshes(&scene)?;
     let load_ms = t.elapsed().as_secs_f64() * 1e3;
     let t = Instant::now();
-    let gbuffer = rasterize(&scene, &meshes);
+    let gbuffer = try_rasterize(&scene, &meshes)?;
     let raster_ms = t.elapsed().as_secs_f64() * 1e3;
     Ok(Prepared { scene, gbuffer, load_ms, raster_ms })
 }

@@ -77,6 +77,11 @@ const NO_TRI: u32 = 0;
 /// interpolating the attributes of hidden surfaces; the only fresh memory is the id frame and
 /// the output, which is what a fresh process pays page faults for (profile.md).
 pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
+    try_rasterize(scene, meshes).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// `rasterize`, with a failed large allocation as an error (the CLI's path).
+pub fn try_rasterize(scene: &Scene, meshes: &[Mesh]) -> crate::Result<GBuffer> {
     let tris = setup(scene, meshes);
     let (w, h) = (scene.width as usize, scene.height as usize);
     // Bands of a few rows: enough of them to balance the two cores, few enough that the
@@ -94,7 +99,7 @@ pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
     }
     // Pass 1, per band: the visibility buffer (winner id + 1 per pixel, 0 = background, so
     // that the frame is a lazily zeroed allocation) and the band's covered count.
-    let mut ids: Vec<u32> = bytemuck::zeroed_vec(w * h);
+    let mut ids: Vec<u32> = crate::alloc::zeroed_or_error(w * h, &format!("the {w}x{h} visibility buffer"))?;
     let counts: Vec<usize> = ids
         .par_chunks_mut(band * w)
         .enumerate()
@@ -115,8 +120,8 @@ pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
     // Pass 2: each band resolves its winners straight into its part of the output, in
     // parallel (both cores take the first-touch page faults of the output).
     let covered = counts.iter().sum();
-    let mut index: Vec<u32> = bytemuck::zeroed_vec(covered);
-    let mut texels: Vec<Texel> = bytemuck::zeroed_vec(covered);
+    let mut index: Vec<u32> = crate::alloc::zeroed_or_error(covered, "the G-buffer index")?;
+    let mut texels: Vec<Texel> = crate::alloc::zeroed_or_error(covered, &format!("the G-buffer ({covered} covered pixels)"))?;
     let mut parts = Vec::with_capacity(n_bands);
     let (mut rest_i, mut rest_t) = (&mut index[..], &mut texels[..]);
     for (b, &n) in counts.iter().enumerate() {
@@ -128,7 +133,7 @@ pub fn rasterize(scene: &Scene, meshes: &[Mesh]) -> GBuffer {
     parts.into_par_iter().zip(ids.par_chunks(band * w)).for_each(|((b, index, texels), ids)| {
         resolve(&tris, convention, b * band, w, ids, index, texels);
     });
-    GBuffer { width: scene.width, height: scene.height, index: index.into(), texels }
+    Ok(GBuffer { width: scene.width, height: scene.height, index: index.into(), texels })
 }
 
 /// Depth test of every triangle over rows `y_start..=y_end`: the nearest depth and its

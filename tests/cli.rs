@@ -237,3 +237,18 @@ fn sigterm_during_a_render_leaves_the_previous_outputs() {
     }
     assert!(temporaries(&dir).is_empty(), "left behind: {:?}", temporaries(&dir));
 }
+
+#[test]
+fn out_of_memory_is_an_error_that_names_the_allocation() {
+    // A 16384x16384 G-buffer dump needs a 4 GiB position frame: under a 1.5 GB address-space
+    // limit that is a message and exit status 1, not an abort, and no directory is left.
+    let dir = scratch_dir("cli-oom");
+    let big = sized_scene(&dir, "cook-torrance.toml", 16384, 16384);
+    let out = dir.join("dump");
+    let cmd = format!("ulimit -v 1500000; exec '{}' gbuffer '{}' -o '{}'", env!("CARGO_BIN_EXE_shadelab"), big.display(), out.display());
+    let o = std::process::Command::new("sh").args(["-c", &cmd]).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("not enough memory for") && err.contains("16384x16384"), "{err}");
+    assert!(!out.exists(), "the directory the failed dump created is removed");
+}

@@ -52,6 +52,8 @@ pub enum GpuError {
     },
 
     /// A size over a device limit; the caller is expected to chunk the work.
+    #[error("not enough host memory for {what}: {bytes} bytes could not be allocated")]
+    OutOfHostMemory { what: String, bytes: usize },
     #[error("{what} is too large: {size} > limit {limit} (split the work into smaller chunks)")]
     TooLarge { what: String, size: u64, limit: u64 },
 

@@ -465,7 +465,8 @@ impl PreparedPass<'_> {
     /// bytes as `readback` + `Radiance::to_rgb8`).
     pub fn readback_rgb8(&mut self, gb: &GBuffer, q: Quantize) -> Result<image::RgbImage, GpuError> {
         let t = Instant::now();
-        let mut bytes = vec![0u8; gb.pixel_count() * 3];
+        let n = gb.pixel_count() * 3;
+        let mut bytes: Vec<u8> = crate::alloc::try_zeroed_vec(n).ok_or_else(|| GpuError::OutOfHostMemory { what: format!("the {}x{} image", gb.width, gb.height), bytes: n })?;
         let mut at = 0;
         for (_, output, count) in self.groups.iter().flat_map(|g| &g.chunks) {
             let order = &self.order[at..at + *count as usize];
