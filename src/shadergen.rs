@@ -302,6 +302,36 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool, o: &PassO
     src
 }
 
+/// Above these sizes the per-scene code would cost more to build than it saves: a material
+/// pipeline each for hundreds of materials (55 s for 300 on lavapipe), or one specialised term
+/// per BRDF for hundreds of BRDFs (4 s for 200, minutes for 800). There the pass falls back to
+/// one pipeline with a switch on the material, or to the generic interpreting shader, so that
+/// build time stays linear in the scene and small.
+pub const MAX_MATERIAL_PIPELINES: usize = 16;
+pub const MAX_SPECIALISED_TERMS: usize = 64;
+
+/// The options a scene of this size gets (see MAX_MATERIAL_PIPELINES).
+pub fn bounded_cost(scene: &Scene, mut o: PassOptions) -> PassOptions {
+    let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
+    let terms: usize = used
+        .iter()
+        .map(|&m| match &scene.materials[m].shading {
+            Shading::Brdf { brdfs } => brdfs.len(),
+            _ => 1,
+        })
+        .sum();
+    if used.len() > MAX_MATERIAL_PIPELINES {
+        o.material_pipelines = false;
+    }
+    // Unrolled lights repeat every term once per light; a light loop holds each term once.
+    let lights = scene.lights.len();
+    let copies = if lights <= o.max_unrolled_lights { lights.max(1) } else { 1 };
+    if terms * copies > MAX_SPECIALISED_TERMS {
+        o.specialize = false;
+    }
+    o.normalized()
+}
+
 /// Model files in a fixed order (dependencies first), only those used.
 fn includes(src: &mut String, used: &BTreeSet<&'static str>) {
     for f in ["lambert.glsl", "phong.glsl", "reflectance.glsl", "lambert_brdf.glsl", "cook_torrance.glsl", "oren_nayar.glsl"] {
@@ -317,7 +347,7 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
 }
 
 pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> ShaderPlan {
-    let o = o.normalized();
+    let o = bounded_cost(scene, o.normalized());
     if !o.specialize {
         return generate_generic(scene, precision, &o);
     }

@@ -42,3 +42,41 @@ fn every_variant_matches_the_reference_within_its_cost() {
     }
     finish(&gpu);
 }
+
+/// Scenes too large for per-scene code fall back (many materials: one pipeline with a switch;
+/// many BRDF terms: the generic shader) and still render what the reference does.
+#[test]
+fn large_scenes_fall_back_to_bounded_build_cost() {
+    use shadelab::shadergen::{bounded_cost, PassOptions, MAX_MATERIAL_PIPELINES, MAX_SPECIALISED_TERMS};
+    let gpu = lavapipe();
+    let dir = scratch_dir("large-scenes");
+    let teapot = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/teapot.obj");
+    let head = "convention = \"exact\"\n[image]\nwidth = 160\nheight = 120\n[camera]\neye = [0.0, 2.0, 9.0]\ntarget = [0.0, 0.0, 0.0]\nup = [0.0, 1.0, 0.0]\n[[lights]]\nposition = [-3.0, 4.0, 5.0]\ncolor = [0.9, 0.85, 0.8]\n";
+    // 24 materials, one object each (side by side); and one material of 100 BRDF terms.
+    let mut many_materials = head.to_string();
+    for m in 0..24 {
+        let x = (m % 6) as f64 * 2.5 - 6.25;
+        let y = (m / 6) as f64 * 2.0 - 3.0;
+        many_materials += &format!("[[objects]]\nmesh = \"{teapot}\"\nmaterial = \"m{m}\"\nscale = 0.5\ntranslate = [{x}, {y}, 0.0]\n[materials.m{m}]\nshading = \"lambert\"\nalbedo = {}\n", 0.2 + 0.03 * m as f64);
+    }
+    let mut many_terms = format!("{head}[[objects]]\nmesh = \"{teapot}\"\nmaterial = \"m\"\n[materials.m]\nshading = \"brdf\"\n");
+    for k in 0..100 {
+        many_terms += &format!("[[materials.m.brdfs]]\nmodel = \"cook-torrance\"\nalbedo = [0.005, 0.005, 0.005]\nroughness = {}\nr0 = 0.2\n", 0.1 + 0.005 * k as f64);
+    }
+    for (name, text) in [("materials.toml", many_materials), ("terms.toml", many_terms)] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let p = prepare(&path).unwrap();
+        let o = bounded_cost(&p.scene, PassOptions::default());
+        assert!(!(o.specialize && o.material_pipelines), "{name}: {o:?}");
+        let t = std::time::Instant::now();
+        let (got, timing) = gpu.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
+        let reference = shadelab::cpu::render(&p.scene, &p.gbuffer);
+        let m = compare(&got, &reference, &p.gbuffer, Quantize::Round);
+        eprintln!("{name}: {:.0} ms, compile {:.0} ms, pipeline {:.0} ms, max rel {:.2e}", t.elapsed().as_secs_f64() * 1e3, timing.compile_ms, timing.pipeline_ms, m.overall.max_rel_significant);
+        assert!(p.gbuffer.covered_count() > 1000, "{name}: something is drawn");
+        assert!(m.overall.max_rel_significant <= 1e-5, "{name}: {:.3e}", m.overall.max_rel_significant);
+    }
+    const { assert!(MAX_MATERIAL_PIPELINES < 24 && MAX_SPECIALISED_TERMS < 100) };
+    finish(&gpu);
+}
