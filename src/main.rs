@@ -338,6 +338,11 @@ fn run(cli: Cli) -> Result<()> {
             );
         }
         Command::Diff { scene, gpu, precision, heatmap, json, tolerance } => {
+            if let Some(h) = &heatmap {
+                if !matches!(shadelab::gbuffer::image_format(h), Ok(image::ImageFormat::Png)) {
+                    bail!("{}: the heatmap is an 8-bit colour image; name it *.png", h.display());
+                }
+            }
             let (shader, prepared) = rayon::join(|| gpu.open(), || prepare(&scene));
             let (shader, p) = (shader?, prepared?);
             let (got, _) = shader.render(&p.scene, &p.gbuffer, precision)?;
@@ -368,7 +373,10 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Eval { brdf, l, v, n, json, cpu_only, gpu } => {
             let b = shadelab::scene::load_brdf(&brdf)?;
-            let (l, v, n) = (l.normalize(), v.normalize(), n.normalize());
+            // Scaled before normalising: a component near f64's range would overflow the length
+            // and normalise to 0.
+            let unit = |d: DVec3| (d / d.abs().max_element()).normalize();
+            let (l, v, n) = (unit(l), unit(v), unit(n));
             let mut rows = vec![("cpu-f64".to_string(), shadelab::models::brdf_radiance(&b, v, l, n))];
             if !cpu_only {
                 let shader = gpu.open()?;
@@ -386,7 +394,8 @@ fn run(cli: Cli) -> Result<()> {
                 }
                 println!("{out}");
             } else {
-                println!("L = {l:?}\nV = {v:?}\nN = {n:?}");
+                let show = |d: DVec3| format!("[{}, {}, {}]", d.x, d.y, d.z);
+                println!("L = {}\nV = {}\nN = {}", show(l), show(v), show(n));
                 println!("{:<8} {:>24} {:>24} {:>24}", "path", "r", "g", "b");
                 for (k, r) in &rows {
                     println!("{k:<8} {:>24.17e} {:>24.17e} {:>24.17e}", r.x, r.y, r.z);

@@ -1,5 +1,5 @@
 //! Scene file -> meshes -> G-buffer: the part both shading paths share.
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gbuffer::GBuffer;
 use crate::mesh::Mesh;
 use crate::raster::try_rasterize;
@@ -22,7 +22,11 @@ pub fn load_meshes(scene: &Scene) -> Result<Vec<Mesh>> {
     let mut loaded: Vec<(&Path, Mesh)> = Vec::new();
     for o in &scene.objects {
         if !loaded.iter().any(|(p, _)| *p == o.mesh.as_path()) {
-            loaded.push((&o.mesh, Mesh::load(&o.mesh)?));
+            let mesh = Mesh::load(&o.mesh).map_err(|e| match e {
+                Error::Mesh { file, message } => Error::Mesh { file, message: format!("{message} (named at {})", o.mesh_origin) },
+                other => other,
+            })?;
+            loaded.push((&o.mesh, mesh));
         }
     }
     scene

@@ -71,6 +71,8 @@ pub struct Material {
 #[derive(Clone, Debug)]
 pub struct Object {
     pub mesh: PathBuf,
+    /// Where the scene names the mesh (`scene.toml:17:8: objects[0].mesh`), for mesh errors.
+    pub mesh_origin: String,
     pub material: usize,
     /// World placement: p' = translate + R_y(rotate_y) * (scale * p). Uniform scale and a
     /// rotation keep normals valid with the rotation alone.
@@ -487,8 +489,13 @@ impl RawScene {
                     None => 0.0,
                 },
             };
+            let origin = match src.error(o.mesh.span(), String::new()) {
+                Error::Scene { line, col, .. } => format!("{}:{line}:{col}: objects[{i}].mesh", src.path.display()),
+                _ => format!("objects[{i}].mesh"),
+            };
             objects.push(Object {
                 mesh: dir.join(o.mesh.get_ref()),
+                mesh_origin: origin,
                 material,
                 transform,
             });

@@ -417,7 +417,7 @@ pub fn hazards(gpu: &GpuShader, precisions: &[Precision], seed: u64) -> Result<V
                 height: 1,
                 camera: Camera { eye: DVec3::new(0.0, 0.0, 9.0), target: DVec3::ZERO, up: DVec3::Y, focal: [1.0, 1.0], principal: [0.0, 0.0] },
                 lights: vec![Light { position: *light, color: DVec3::splat(0.8), ambient: DVec3::splat(0.1) }],
-                objects: (0..materials.len()).map(|m| Object { mesh: "stress".into(), material: m, transform: Transform::IDENTITY }).collect(),
+                objects: (0..materials.len()).map(|m| Object { mesh: "stress".into(), mesh_origin: String::new(), material: m, transform: Transform::IDENTITY }).collect(),
                 materials: materials.clone(),
             };
             let reference = crate::cpu::render(&scene, &gb);

@@ -232,3 +232,41 @@ fn values_outside_the_numeric_contract_are_refused_with_the_reason() {
     // A mesh vertex beyond the coordinate bound.
     expect("vertex-far", GOOD, "v -1 -1 0\nv 1e30 -1 0\nv 0 1 0\nf 1 2 3\n", &["tri.obj", "vertex 2", "+-1e6"]);
 }
+
+#[test]
+fn messages_name_where_the_problem_is() {
+    // A missing mesh names the scene line that names it.
+    let (code, err) = render("mesh-origin", &GOOD.replace("tri.obj", "nowhere.obj"), TRI);
+    assert_eq!(code, 1);
+    assert!(err.contains("nowhere.obj: mesh file not found (named at ") && err.contains("scene.toml:13:8: objects[0].mesh"), "{err}");
+    // A heatmap that is not a PNG is refused before any work.
+    let dir = scratch_dir("heatmap-exr");
+    std::fs::write(dir.join("scene.toml"), GOOD).unwrap();
+    std::fs::write(dir.join("tri.obj"), TRI).unwrap();
+    let (code, _, err) = shadelab(&["diff", dir.join("scene.toml").to_str().unwrap(), "--heatmap", dir.join("h.exr").to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("name it *.png"), "{err}");
+    // A direction near f64's range is normalised, not turned into zero.
+    std::fs::write(dir.join("b.toml"), "[brdf]\nmodel = \"lambert\"\nalbedo = [0.5, 0.5, 0.5]\n").unwrap();
+    let (code, out, err) = shadelab(&["eval", dir.join("b.toml").to_str().unwrap(), "--l=1e308,1e308,1e308", "--v=0,0,1", "--n=0,0,1", "--cpu-only"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("L = [0.57735026918962"), "{out}");
+}
+
+#[test]
+fn a_malformed_driver_manifest_is_named_as_such() {
+    let dir = scratch_dir("bad-icd");
+    let icd = dir.join("icd.json");
+    std::fs::write(&icd, "{ not json").unwrap();
+    std::fs::write(dir.join("scene.toml"), GOOD).unwrap();
+    std::fs::write(dir.join("tri.obj"), TRI).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(["render", dir.join("scene.toml").to_str().unwrap(), "-o", dir.join("o.png").to_str().unwrap()])
+        .env("VK_DRIVER_FILES", &icd)
+        .env_remove("SHADELAB_VALIDATION")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("driver manifest") && err.contains("icd.json"), "{err}");
+}

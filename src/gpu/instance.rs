@@ -244,6 +244,13 @@ pub(crate) fn create_instance(
                 ),
             }
         }
+        // The loader answers a malformed driver manifest (JSON) with "out of host memory".
+        vk::Result::ERROR_OUT_OF_HOST_MEMORY if std::env::var_os("VK_DRIVER_FILES").is_some() || std::env::var_os("VK_ICD_FILENAMES").is_some() => GpuError::NoDriver {
+            detail: format!(
+                "vkCreateInstance failed with {e:?}, which the Vulkan loader also reports for a driver manifest it cannot parse: check the JSON files named by {}",
+                driver_env()
+            ),
+        },
         other => GpuError::Vulkan {
             call: "vkCreateInstance",
             result: other,
