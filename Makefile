@@ -14,7 +14,7 @@ export SHADELAB_SYSTEM_MESA
 TEST_ENV := SHADELAB_VALIDATION=1 MESA_SHADER_CACHE_DISABLE=true \
             SHADELAB_CACHE_DIR=$(CURDIR)/target/spirv-cache-test
 
-.PHONY: all deps mesa build demo test bench accuracy clippy clean
+.PHONY: all deps mesa build demo test bench accuracy fuzz clippy clean
 
 all: build
 
@@ -60,6 +60,17 @@ bench: build mesa
 # The stress suite over 10^6 random direction pairs per case: regenerates docs/accuracy.md.
 accuracy: build mesa
 	env $(MESA_ENV) ./target/release/shadelab stress --samples 1000000 --report docs
+
+# Fuzz the file readers (scene, BRDF, OBJ, SPIR-V cache entries) for FUZZ_SECONDS each; needs
+# the nightly toolchain and installs cargo-fuzz when absent. Not part of `make test`, which
+# replays the committed corpus and crash reproducers (tests/fuzz_corpus.rs).
+FUZZ_TARGETS := scene brdf obj spirv_cache
+FUZZ_SECONDS ?= 30
+fuzz:
+	@command -v cargo-fuzz >/dev/null || $(CARGO) install cargo-fuzz --locked
+	cd fuzz && for t in $(FUZZ_TARGETS); do \
+	  cargo +nightly fuzz run -O $$t corpus/$$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=4096 || exit 1; \
+	done
 
 clippy:
 	$(CARGO) clippy --release --all-targets -- -D warnings

@@ -23,6 +23,15 @@ impl Mesh {
             std::io::ErrorKind::NotFound => err("mesh file not found".into()),
             _ => err(e.to_string()),
         })?;
+        Mesh::parse(&bytes, path)
+    }
+
+    /// Parses OBJ bytes (`path` names the file in messages).
+    pub fn parse(bytes: &[u8], path: &Path) -> Result<Mesh> {
+        let err = |message: String| Error::Mesh {
+            file: path.to_path_buf(),
+            message,
+        };
         let opts = tobj::LoadOptions {
             triangulate: true,
             single_index: true,

@@ -642,13 +642,18 @@ impl RawBrdf {
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
 pub fn load_brdf(path: &Path) -> Result<Brdf> {
+    let text = crate::fsutil::read_input_text(path, MAX_SCENE_BYTES).map_err(|e| Error::io(path, e))?;
+    parse_brdf(&text, path)
+}
+
+/// Parses a BRDF file's text (`path` names it in messages).
+pub fn parse_brdf(text: &str, path: &Path) -> Result<Brdf> {
     #[derive(Deserialize)]
     #[serde(deny_unknown_fields)]
     struct RawBrdfFile {
         brdf: Spanned<RawBrdf>,
     }
-    let text = crate::fsutil::read_input_text(path, MAX_SCENE_BYTES).map_err(|e| Error::io(path, e))?;
-    let src = Source { path, text: &text };
-    let raw: RawBrdfFile = toml::from_str(&text).map_err(|e| src.toml_error(&e))?;
+    let src = Source { path, text };
+    let raw: RawBrdfFile = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
     raw.brdf.get_ref().validate(&src, "brdf", raw.brdf.span())
 }

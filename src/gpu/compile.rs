@@ -129,8 +129,8 @@ fn encode_entry(key: &str, spirv: &[u8]) -> Vec<u8> {
 }
 
 /// The SPIR-V of a cache entry for `key`, or None for anything else (old format, damaged,
-/// truncated, another key's).
-fn decode_entry(key: &str, bytes: &[u8]) -> Option<Vec<u32>> {
+/// truncated, another key's). Public for the fuzz target.
+pub fn decode_entry(key: &str, bytes: &[u8]) -> Option<Vec<u32>> {
     let rest = bytes.strip_prefix(ENTRY_MAGIC.as_slice())?;
     let (sum, spirv) = (rest.get(..32)?, rest.get(32..)?);
     (sum == entry_checksum(key, spirv)).then(|| decode_spirv(spirv)).flatten()

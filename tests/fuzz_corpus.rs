@@ -1,0 +1,62 @@
+//! The fuzz targets' corpora and crash reproducers (fuzz/corpus, fuzz/regressions), replayed
+//! through the same entry points on every `make test`: an input that once crashed stays fixed.
+use std::path::{Path, PathBuf};
+
+fn inputs(target: &str) -> Vec<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz");
+    let mut files: Vec<PathBuf> = ["corpus", "regressions"]
+        .iter()
+        .filter_map(|d| std::fs::read_dir(root.join(d).join(target)).ok())
+        .flat_map(|r| r.flatten().map(|e| e.path()))
+        .filter(|p| p.is_file())
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn scene_inputs_parse_or_fail_cleanly() {
+    let files = inputs("scene");
+    assert!(!files.is_empty());
+    for f in files {
+        let data = std::fs::read(&f).unwrap();
+        if let Ok(text) = std::str::from_utf8(&data) {
+            let _ = shadelab::scene::Scene::parse(text, Path::new("fuzz.toml"));
+        }
+    }
+}
+
+#[test]
+fn brdf_inputs_parse_or_fail_cleanly() {
+    let files = inputs("brdf");
+    assert!(!files.is_empty());
+    for f in files {
+        let data = std::fs::read(&f).unwrap();
+        if let Ok(text) = std::str::from_utf8(&data) {
+            let _ = shadelab::scene::parse_brdf(text, Path::new("fuzz.toml"));
+        }
+    }
+}
+
+#[test]
+fn obj_inputs_load_valid_meshes_or_fail_cleanly() {
+    let files = inputs("obj");
+    assert!(!files.is_empty());
+    for f in files {
+        let data = std::fs::read(&f).unwrap();
+        if let Ok(m) = shadelab::mesh::Mesh::parse(&data, Path::new("fuzz.obj")) {
+            assert_eq!(m.positions.len(), m.normals.len(), "{}", f.display());
+            assert!(m.triangles.iter().flatten().all(|&i| (i as usize) < m.positions.len()), "{}", f.display());
+        }
+    }
+}
+
+#[test]
+fn spirv_cache_inputs_are_accepted_only_whole() {
+    for f in inputs("spirv_cache") {
+        let data = std::fs::read(&f).unwrap();
+        if let Some(w) = shadelab::gpu::compile::decode_entry("fuzz-key", &data) {
+            assert_eq!(w[0], shadelab::gpu::compile::SPIRV_MAGIC);
+        }
+    }
+}
