@@ -42,7 +42,7 @@ impl Mesh {
         // teapot names a Teapot.mtl that does not exist, and a `mtllib` could name a FIFO).
         let no_materials = |_: &Path| Err(tobj::LoadError::OpenFileFailed);
         let (models, _materials) = tobj::load_obj_buf(&mut &bytes[..], &opts, no_materials).map_err(|e| {
-            let at = std::str::from_utf8(&bytes).ok().and_then(locate_bad_face);
+            let at = std::str::from_utf8(bytes).ok().and_then(locate_bad_face);
             match at {
                 Some((line, msg)) => err(format!("line {line}: {msg}")),
                 None => err(format!("not a readable OBJ file: {e}")),
