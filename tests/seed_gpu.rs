@@ -8,14 +8,14 @@ use shadelab::shadergen::Precision;
 
 fn run(index: usize) {
     let Some(dir) = seed_dir() else { return };
-    let (name, scene, gold) = SEED_TESTS[index];
+    let (name, scene, gold, measured) = SEED_TESTS[index];
     let p = prepare(&dir.join("scenes").join(scene)).unwrap();
     let gpu = lavapipe();
     let (radiance, timing) = gpu.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
     assert_eq!(timing.invocations, p.gbuffer.covered_count(), "one invocation per covered pixel");
     let img = radiance.to_rgba8(Quantize::Floor);
     let gold = image::open(dir.join("gold").join(gold)).unwrap().to_rgba8();
-    assert_meets_seed_bar(name, &img, &gold);
+    assert_meets_seed_bar(name, &img, &gold, measured, false);
     finish(&gpu);
 }
 

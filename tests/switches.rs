@@ -17,9 +17,12 @@ fn every_variant_matches_the_reference_within_its_cost() {
     for path in scenes {
         let p = prepare(&path).unwrap();
         let reference = shadelab::cpu::render(&p.scene, &p.gbuffer);
+        let (baseline, _) = gpu.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
         for (label, o) in shadelab::bench::switch_variants() {
             let (got, t) = gpu.render_with(&p.scene, &p.gbuffer, Precision::F32, &o).unwrap();
             let m = compare(&got, &reference, &p.gbuffer, Quantize::Floor);
+            // Against the default pass too: a switch may only move the image by rounding.
+            let b = compare(&got, &baseline, &p.gbuffer, Quantize::Floor);
             let seed = p.scene.convention == shadelab::scene::Convention::Seed;
             let limit = if o.packed {
                 // Octahedral normals lose the raw normal's length (the seed <L,N> weight).
@@ -32,6 +35,7 @@ fn every_variant_matches_the_reference_within_its_cost() {
             eprintln!("{} {label}: {:.3e} ({} invocations)", path.display(), m.overall.max_rel_significant, t.invocations);
             assert_eq!(m.overall.nan + m.overall.inf, 0);
             assert!(m.overall.max_rel_significant <= limit, "{label}: {:.3e} > {limit:e}", m.overall.max_rel_significant);
+            assert!(b.overall.max_rel_significant <= 2.0 * limit, "{label} against the default pass: {:.3e}", b.overall.max_rel_significant);
             let all = p.gbuffer.pixel_count();
             if o.compact {
                 assert_eq!(t.invocations, p.gbuffer.covered_count(), "{label}");

@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 /// `../shared/seed-framework` beside the project (override: SHADELAB_SEED_DIR). Missing data
-/// fails the test under CI and skips it (with a note) elsewhere.
+/// fails the test, so that a suite without it cannot pass unseen; SHADELAB_SEED_OPTIONAL=1
+/// skips those tests instead (with a note), for a checkout without the shared data.
 pub fn seed_dir() -> Option<PathBuf> {
     let dir = std::env::var_os("SHADELAB_SEED_DIR")
         .map(PathBuf::from)
@@ -11,25 +12,27 @@ pub fn seed_dir() -> Option<PathBuf> {
     if dir.join("Teapot.obj").is_file() {
         return Some(dir);
     }
-    if std::env::var_os("CI").is_some() {
-        panic!("seed data not found at {} (CI must provide ../shared/seed-framework)", dir.display());
+    if std::env::var_os("SHADELAB_SEED_OPTIONAL").is_some_and(|v| v == "1") && std::env::var_os("CI").is_none() {
+        eprintln!("note: seed data not found at {}; test skipped (SHADELAB_SEED_OPTIONAL=1)", dir.display());
+        return None;
     }
-    eprintln!("note: seed data not found at {}; test skipped", dir.display());
-    None
+    panic!("seed data not found at {} (put shared/ beside the project, set SHADELAB_SEED_DIR, or SHADELAB_SEED_OPTIONAL=1 to skip)", dir.display());
 }
 
-/// The six seed tests: (name, scene file, reference image).
-pub const SEED_TESTS: [(&str, &str, &str); 6] = [
-    ("Lambert Renderer", "lambert-renderer.toml", "LambertRenderer.png"),
-    ("Phong Reflectance Model", "phong-reflectance-model.toml", "PhongReflectanceModel.png"),
-    ("Reflectance Renderer: Lambert", "reflectance-lambert.toml", "LambertRenderer.png"),
+/// The six seed tests: (name, scene file, reference image, pixels the f64 reference differs
+/// by one level in, as measured: the CPU must match exactly, the GPU may not do worse).
+pub const SEED_TESTS: [(&str, &str, &str, usize); 6] = [
+    ("Lambert Renderer", "lambert-renderer.toml", "LambertRenderer.png", 0),
+    ("Phong Reflectance Model", "phong-reflectance-model.toml", "PhongReflectanceModel.png", 0),
+    ("Reflectance Renderer: Lambert", "reflectance-lambert.toml", "LambertRenderer.png", 0),
     (
         "Reflectance Renderer: Lambert with multiple lightSources",
         "reflectance-lambert-multiple-lights.toml",
         "ReflectanceRendererMultipleLightSources.png",
+        0,
     ),
-    ("Cook-Torrance: Lambert + Cook-Torrance", "cook-torrance-lambert.toml", "Cook-Torrance.png"),
-    ("OrenNayar", "oren-nayar.toml", "OrenNayar.png"),
+    ("Cook-Torrance: Lambert + Cook-Torrance", "cook-torrance-lambert.toml", "Cook-Torrance.png", 1),
+    ("OrenNayar", "oren-nayar.toml", "OrenNayar.png", 36),
 ];
 
 /// The six seed tests as test functions calling `$run(index)`, named after the seed tests.
@@ -76,13 +79,18 @@ pub fn image_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> (u8, usize) {
     (max, count)
 }
 
-/// The bar of the seed tests: at most 1 level, at most 0.05 % of the pixels differing.
-pub fn assert_meets_seed_bar(name: &str, img: &image::RgbaImage, gold: &image::RgbaImage) {
+/// The seed tests' bar: at most 1 level, and exactly (`exact`) or at most the measured
+/// number of differing pixels.
+pub fn assert_meets_seed_bar(name: &str, img: &image::RgbaImage, gold: &image::RgbaImage, measured: usize, exact: bool) {
     let (max, count) = image_diff(img, gold);
     let total = (gold.width() * gold.height()) as usize;
     eprintln!("{name}: max diff {max}, {count} of {total} pixels differ");
     assert!(max <= 1, "{name}: largest difference {max} levels (bar: 1)");
-    assert!(count * 2000 <= total, "{name}: {count} pixels differ (bar: 0.05 % = {})", total / 2000);
+    if exact {
+        assert_eq!(count, measured, "{name}: {count} pixels differ, {measured} measured");
+    } else {
+        assert!(count <= measured, "{name}: {count} pixels differ, at most {measured} allowed");
+    }
 }
 
 /// A fresh directory under the target dir for one test's files.
@@ -131,7 +139,7 @@ pub fn finish(s: &shadelab::gpu::GpuShader) {
 pub fn all_scenes() -> Vec<PathBuf> {
     let mut v = Vec::new();
     if let Some(dir) = seed_dir() {
-        v.extend(SEED_TESTS.iter().map(|(_, s, _)| dir.join("scenes").join(s)));
+        v.extend(SEED_TESTS.iter().map(|(_, s, _, _)| dir.join("scenes").join(s)));
     }
     let demo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
     let mut d: Vec<PathBuf> = std::fs::read_dir(demo).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
