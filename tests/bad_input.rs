@@ -38,8 +38,10 @@ fn render(name: &str, scene: &str, obj: &str) -> (i32, String) {
     eprintln!("{name}: {err}");
     assert!(!err.contains("panicked"), "{err}");
     if code != 0 {
-        assert!(!out.exists(), "a failed render left {}", out.display());
-        assert!(!dir.join("out.partial.png").exists());
+        // Nothing but the inputs: no output, no temporary.
+        let mut left: Vec<String> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+        left.sort();
+        assert_eq!(left, ["scene.toml", "tri.obj"], "a failed render left files behind");
     }
     (code, err)
 }

@@ -43,6 +43,29 @@ fn exact_fill_rule_covers_shared_edges_exactly_once() {
         shared_edge_pixels += (ca || cb) as usize;
     }
     assert!(shared_edge_pixels > 1000, "{shared_edge_pixels}");
+    // Every pixel centre strictly inside the quad (away from its four outer edges) is covered
+    // by one of the two triangles: none on the shared diagonal is dropped by both.
+    let frame = Frame::new(&s1.camera);
+    let cam = &s1.camera;
+    let screen: Vec<(f64, f64)> = q
+        .iter()
+        .map(|&p| {
+            let c = frame.to_camera(p);
+            (cam.principal[0] + cam.focal[0] * c.x / -c.z, cam.principal[1] - cam.focal[1] * c.y / -c.z)
+        })
+        .collect();
+    let side = |a: (f64, f64), b: (f64, f64), p: (f64, f64)| ((b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0)) / ((b.0 - a.0).hypot(b.1 - a.1));
+    let orientation = side(screen[0], screen[1], screen[2]).signum();
+    let mut interior = 0;
+    for i in 0..both.len() {
+        let p = ((i % 97) as f64 + 0.5, (i / 97) as f64 + 0.5);
+        let inside = (0..4).all(|k| orientation * side(screen[k], screen[(k + 1) % 4], p) > 1e-6);
+        if inside {
+            interior += 1;
+            assert!(ga[i].covered() || gb[i].covered(), "pixel {i} inside the quad is dropped by both triangles");
+        }
+    }
+    assert!(interior > 1000, "{interior}");
 }
 
 #[test]
