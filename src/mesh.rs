@@ -41,6 +41,10 @@ impl Mesh {
         // Material libraries are never opened: shading does not use OBJ materials (the seed
         // teapot names a Teapot.mtl that does not exist, and a `mtllib` could name a FIFO).
         let no_materials = |_: &Path| Err(tobj::LoadError::OpenFileFailed);
+        if let Err(e) = std::str::from_utf8(bytes) {
+            let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
+            return Err(err(format!("line {line}: not UTF-8 text (byte {})", e.valid_up_to())));
+        }
         let (models, _materials) = tobj::load_obj_buf(&mut &bytes[..], &opts, no_materials).map_err(|e| {
             let at = std::str::from_utf8(bytes).ok().and_then(locate_bad_face);
             match at {
@@ -121,17 +125,39 @@ impl Mesh {
 /// tobj reports a bad face index without its line: find the first face that references a
 /// vertex not defined before it (OBJ indices are 1-based, negative ones count back).
 fn locate_bad_face(text: &str) -> Option<(usize, String)> {
-    let mut vertices = 0i64;
+    let (mut vertices, mut normals, mut uvs) = (0i64, 0i64, 0i64);
+    let number = |w: &str| w.parse::<f32>().is_ok();
     for (no, line) in text.lines().enumerate() {
         let mut words = line.split_whitespace();
+        let here = |msg: String| Some((no + 1, msg));
         match words.next() {
-            Some("v") => vertices += 1,
+            Some(kind @ ("v" | "vn" | "vt")) => {
+                let values: Vec<&str> = words.collect();
+                let need = if kind == "vt" { 1 } else { 3 };
+                if values.len() < need || !values.iter().all(|w| number(w)) {
+                    return here(format!("`{kind}` needs {need} or more numbers, got \"{}\"", values.join(" ")));
+                }
+                match kind {
+                    "v" => vertices += 1,
+                    "vn" => normals += 1,
+                    _ => uvs += 1,
+                }
+            }
             Some("f") => {
                 for w in words {
-                    let idx: i64 = w.split('/').next()?.parse().ok()?;
-                    let resolved = if idx < 0 { vertices + idx + 1 } else { idx };
-                    if resolved < 1 || resolved > vertices {
-                        return Some((no + 1, format!("face references vertex {idx}, but {vertices} vertices are defined before it")));
+                    let mut parts = w.split('/');
+                    for (slot, (count, what, plural)) in [(vertices, "vertex", "vertices"), (uvs, "texture coordinate", "texture coordinates"), (normals, "normal", "normals")].into_iter().enumerate() {
+                        let Some(part) = parts.next() else { break };
+                        if part.is_empty() && slot > 0 {
+                            continue; // `1//2`: no texture coordinate
+                        }
+                        let Ok(idx) = part.parse::<i64>() else {
+                            return here(format!("face entry \"{w}\" is not an index"));
+                        };
+                        let resolved = if idx < 0 { count + idx + 1 } else { idx };
+                        if resolved < 1 || resolved > count {
+                            return here(format!("face references {what} {idx}, but {count} {plural} are defined before it"));
+                        }
                     }
                 }
             }

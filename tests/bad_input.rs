@@ -272,3 +272,15 @@ fn a_malformed_driver_manifest_is_named_as_such() {
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("driver manifest") && err.contains("icd.json"), "{err}");
 }
+
+#[test]
+fn obj_errors_name_their_line() {
+    expect("obj-bad-number", GOOD, "v 1 x 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n", &["tri.obj: line 1:", "`v` needs 3 or more numbers"]);
+    expect("obj-bad-normal", GOOD, "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//5\n", &["tri.obj: line 5:", "normal 5", "1 normals"]);
+    let dir = scratch_dir("obj-not-utf8");
+    std::fs::write(dir.join("scene.toml"), GOOD).unwrap();
+    std::fs::write(dir.join("tri.obj"), b"v -1 -1 0\nv 1 -1 0\n\xff\xfe\nf 1 2 3\n").unwrap();
+    let (code, _, err) = shadelab(&["render", dir.join("scene.toml").to_str().unwrap(), "--device", "cpu", "-o", dir.join("o.png").to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("tri.obj: line 3: not UTF-8 text"), "{err}");
+}
