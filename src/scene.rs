@@ -297,10 +297,43 @@ impl Source<'_> {
     pub fn toml_error(&self, e: &toml::de::Error) -> Error {
         let msg = e.message().trim().to_string();
         match e.span() {
-            Some(span) => self.error(span, msg),
+            Some(span) => {
+                // serde's type errors name no key: add the one the span sits under.
+                let msg = match key_path_at(self.text, span.start) {
+                    Some(key) if !msg.contains(&key) => format!("{key}: {msg}"),
+                    _ => msg,
+                };
+                self.error(span, msg)
+            }
             None => self.error(0..0, msg),
         }
     }
+}
+
+/// The dotted key of the `key = value` line holding byte `offset`, under its table header
+/// (`[[lights]]` counted into `lights[i]`); None where the line is no assignment.
+fn key_path_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[line_start..].lines().next().unwrap_or("");
+    let (key, _) = line.split_once('=')?;
+    let key = key.trim().trim_matches('"');
+    if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
+        return None;
+    }
+    // The last header before this line, and how often an array header appeared.
+    let mut table = String::new();
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    for l in text[..line_start].lines().map(str::trim) {
+        if let Some(name) = l.strip_prefix("[[").and_then(|r| r.split_once("]]")).map(|(n, _)| n.trim().to_string()) {
+            let n = counts.entry(name.clone()).or_insert(0);
+            table = format!("{name}[{}]", *n);
+            *n += 1;
+        } else if let Some(name) = l.strip_prefix('[').and_then(|r| r.split_once(']')).map(|(n, _)| n.trim().to_string()) {
+            table = name;
+        }
+    }
+    Some(if table.is_empty() { key.to_string() } else { format!("{table}.{key}") })
 }
 
 fn v3(v: &V3) -> DVec3 {

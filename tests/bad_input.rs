@@ -284,3 +284,10 @@ fn obj_errors_name_their_line() {
     assert_eq!(code, 1);
     assert!(err.contains("tri.obj: line 3: not UTF-8 text"), "{err}");
 }
+
+#[test]
+fn type_errors_name_the_key() {
+    expect("type-width", &GOOD.replace("width = 64", "width = \"64\""), TRI, &["scene.toml:3:", "image.width: invalid type: string \"64\""]);
+    expect("type-color", &GOOD.replace("color = [0.3, 0.3, 0.3]", "color = \"grey\""), TRI, &["lights[0].color: invalid type"]);
+    expect("type-brdf", &GOOD.replace("roughness = 0.4", "roughness = \"rough\""), TRI, &["materials.m.brdfs[0].roughness"]);
+}
