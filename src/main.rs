@@ -295,21 +295,28 @@ fn run(cli: Cli) -> Result<()> {
             let jobs = render_jobs(&scenes, output, exr)?;
             let out = shadelab::render::Output { srgb };
             let t0 = Instant::now();
+            // Several scenes: a progress bar (on a terminal only; hidden otherwise).
+            let bar = if jobs.len() > 1 { indicatif::ProgressBar::new(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };
+            bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scenes, {elapsed} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+            let report = |line: String| if bar.is_hidden() { eprintln!("{line}") } else { bar.println(line) };
             match device {
                 Device::Cpu => {
                     for job in &jobs {
+                        bar.set_message(job.scene.display().to_string());
                         let s = shadelab::render::cpu(job, out)?;
                         if timings {
-                            eprintln!("{}: cpu-f64: {}", job.scene.display(), s.line());
+                            report(format!("{}: cpu-f64: {}", job.scene.display(), s.line()));
                         }
+                        bar.inc(1);
                     }
                 }
                 Device::Gpu => {
                     let shader = shadelab::render::gpu(&jobs, || gpu.open(), precision, out, |job, g, s| {
                         if timings {
                             let i = g.ctx.info();
-                            eprintln!("{}: {} ({}), {}: {}", job.scene.display(), i.name, i.driver, precision.name(), s.line());
+                            report(format!("{}: {} ({}), {}: {}", job.scene.display(), i.name, i.driver, precision.name(), s.line()));
                         }
+                        bar.inc(1);
                     })?;
                     // Everything is written: the process is about to end and the OS reclaims the
                     // device's memory and threads at once; an orderly Vulkan teardown (lavapipe
@@ -322,6 +329,7 @@ fn run(cli: Cli) -> Result<()> {
                     }
                 }
             }
+            bar.finish_and_clear();
             if timings && jobs.len() > 1 {
                 let total = t0.elapsed().as_secs_f64() * 1e3;
                 eprintln!("{} scenes in {total:.1} ms ({:.1} ms per scene)", jobs.len(), total / jobs.len() as f64);

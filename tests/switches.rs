@@ -84,3 +84,33 @@ fn large_scenes_fall_back_to_bounded_build_cost() {
     const { assert!(MAX_MATERIAL_PIPELINES < 24 && MAX_SPECIALISED_TERMS < 100) };
     finish(&gpu);
 }
+
+/// With compaction off every pixel gets an invocation: the background ones must write zero
+/// radiance, and the covered ones what the compacted pass computes.
+#[test]
+fn without_compaction_the_background_is_written_black() {
+    use shadelab::shadergen::PassOptions;
+    let gpu = lavapipe();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/cook-torrance.toml");
+    let p = prepare(&path).unwrap();
+    let o = PassOptions { compact: false, ..PassOptions::default() };
+    let mut pass = gpu.prepare_with(&p.scene, &p.gbuffer, Precision::F32, &o).unwrap();
+    pass.dispatch().unwrap();
+    let raw = pass.raw_outputs().unwrap();
+    assert_eq!(raw.len(), p.gbuffer.pixel_count());
+    let (compacted, _) = gpu.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
+    let dense = compacted.dense();
+    let covered: std::collections::HashSet<u32> = p.gbuffer.index.iter().copied().collect();
+    let mut background = 0;
+    for (i, v) in raw.iter().enumerate() {
+        if covered.contains(&(i as u32)) {
+            assert!((*v - dense[i]).abs().max_element() <= 1e-6 * dense[i].abs().max_element().max(1e-3), "pixel {i}: {v} vs {}", dense[i]);
+        } else {
+            assert_eq!(*v, glam::DVec3::ZERO, "background pixel {i}");
+            background += 1;
+        }
+    }
+    assert!(background > 1000, "{background}");
+    drop(pass);
+    finish(&gpu);
+}

@@ -487,6 +487,12 @@ impl PreparedPass<'_> {
         Ok(image::RgbImage::from_raw(gb.width, gb.height, bytes).expect("3 bytes per pixel"))
     }
 
+    /// Every output as the device wrote it, in output order (with compaction off, one per
+    /// pixel of the frame, background included), for tests that look past the readback.
+    pub fn raw_outputs(&mut self) -> Result<Vec<DVec3>, GpuError> {
+        Ok(self.read_all()?.into_iter().map(|(v, _)| v).collect())
+    }
+
     fn read_all(&mut self) -> Result<Vec<(DVec3, u32)>, GpuError> {
         let t = Instant::now();
         let mut out = Vec::with_capacity(self.timing.invocations);
