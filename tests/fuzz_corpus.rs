@@ -14,49 +14,48 @@ fn inputs(target: &str) -> Vec<PathBuf> {
     files
 }
 
+/// Runs `check` on every input of `target` (which must have some).
+fn replay(target: &str, check: impl Fn(&Path, &[u8])) {
+    let files = inputs(target);
+    assert!(!files.is_empty(), "no inputs for {target}");
+    for f in files {
+        check(&f, &std::fs::read(&f).unwrap());
+    }
+}
+
 #[test]
 fn scene_inputs_parse_or_fail_cleanly() {
-    let files = inputs("scene");
-    assert!(!files.is_empty());
-    for f in files {
-        let data = std::fs::read(&f).unwrap();
-        if let Ok(text) = std::str::from_utf8(&data) {
+    replay("scene", |_, data| {
+        if let Ok(text) = std::str::from_utf8(data) {
             let _ = shadelab::scene::Scene::parse(text, Path::new("fuzz.toml"));
         }
-    }
+    });
 }
 
 #[test]
 fn brdf_inputs_parse_or_fail_cleanly() {
-    let files = inputs("brdf");
-    assert!(!files.is_empty());
-    for f in files {
-        let data = std::fs::read(&f).unwrap();
-        if let Ok(text) = std::str::from_utf8(&data) {
+    replay("brdf", |_, data| {
+        if let Ok(text) = std::str::from_utf8(data) {
             let _ = shadelab::scene::parse_brdf(text, Path::new("fuzz.toml"));
         }
-    }
+    });
 }
 
 #[test]
 fn obj_inputs_load_valid_meshes_or_fail_cleanly() {
-    let files = inputs("obj");
-    assert!(!files.is_empty());
-    for f in files {
-        let data = std::fs::read(&f).unwrap();
-        if let Ok(m) = shadelab::mesh::Mesh::parse(&data, Path::new("fuzz.obj")) {
+    replay("obj", |f, data| {
+        if let Ok(m) = shadelab::mesh::Mesh::parse(data, Path::new("fuzz.obj")) {
             assert_eq!(m.positions.len(), m.normals.len(), "{}", f.display());
             assert!(m.triangles.iter().flatten().all(|&i| (i as usize) < m.positions.len()), "{}", f.display());
         }
-    }
+    });
 }
 
 #[test]
 fn spirv_cache_inputs_are_accepted_only_whole() {
-    for f in inputs("spirv_cache") {
-        let data = std::fs::read(&f).unwrap();
-        if let Some(w) = shadelab::gpu::compile::decode_entry("fuzz-key", &data) {
+    replay("spirv_cache", |_, data| {
+        if let Some(w) = shadelab::gpu::compile::decode_entry("fuzz-key", data) {
             assert_eq!(w[0], shadelab::gpu::compile::SPIRV_MAGIC);
         }
-    }
+    });
 }
