@@ -95,3 +95,35 @@ fn directional_albedo_of_lambert_is_pi_times_albedo() {
         assert!((a - 0.5 * std::f64::consts::PI).abs() < 1e-4, "{theta}: {a}");
     }
 }
+
+/// Inputs one f32 ulp either side of a guard's threshold, and on it: CPU (f64 on the same f32
+/// inputs) and GPU (f32 and f64) must cut at the same value, so the guard fires below the
+/// threshold on both sides and not at or above it.
+#[test]
+fn guards_cut_at_the_same_value_one_ulp_either_side() {
+    use shadelab::models::guards::{CT_VN_MIN, ON_PROJ_MIN};
+    let gpu = lavapipe();
+    let around = |t: f64| {
+        let t = t as f32;
+        [f32::from_bits(t.to_bits() - 1), t, f32::from_bits(t.to_bits() + 1)].map(|x| x as f64)
+    };
+    let n = DVec3::Z;
+    let s = |v: DVec3, l: DVec3| Sample { v, l, n, family: Family::Singular };
+    // <V,N> at CT_VN_MIN: V's z component is exactly that cosine against N = z.
+    let ct: Vec<Sample> = around(CT_VN_MIN).iter().map(|&c| s(DVec3::new(1.0, 0.0, c), DVec3::new(0.3, 0.4, 0.866))).collect();
+    // The tangent projection of L at ON_PROJ_MIN: L = (p, 0, 1) projects to (p, 0, 0).
+    let on: Vec<Sample> = around(ON_PROJ_MIN).iter().map(|&p| s(DVec3::new(0.6, 0.0, 0.8), DVec3::new(p, 0.0, 1.0))).collect();
+    for (model, set, guard) in [("cook-torrance", ct, "CT_VN_MIN"), ("oren-nayar-azimuth", on, "ON_PROJ_MIN")] {
+        let case = cases(model).remove(0);
+        let want = reference(&case, &set);
+        let cpu_fired: Vec<bool> = want.iter().map(|(_, bits)| *bits != 0).collect();
+        assert_eq!(cpu_fired, [true, false, false], "{model}: the CPU fires {guard} below the threshold only");
+        for p in [Precision::F32, Precision::F64] {
+            let row = run_case(&gpu, &case, p, &set, &want).unwrap();
+            assert_eq!(row.guard_mismatches, 0, "{model} {}: {guard} cuts elsewhere on the GPU", p.name());
+            let fired = row.guards_fired.iter().find(|(g, _)| g == guard).map_or(0, |(_, n)| *n);
+            assert_eq!(fired, 1, "{model} {}: {guard} fires once of three", p.name());
+        }
+    }
+    finish(&gpu);
+}
