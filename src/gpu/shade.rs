@@ -487,6 +487,17 @@ impl PreparedPass<'_> {
         Ok(image::RgbImage::from_raw(gb.width, gb.height, bytes).expect("3 bytes per pixel"))
     }
 
+    /// Fills every output buffer with NaN before a dispatch, so that a test can tell from the
+    /// outputs alone which ones the shader wrote (one invocation per output).
+    pub fn poison_outputs(&mut self) -> Result<(), GpuError> {
+        for g in &mut self.groups {
+            for (_, output, _) in &mut g.chunks {
+                output.fill_with(|w: &mut [u32]| w.fill(0x7fc0_0000))?;
+            }
+        }
+        Ok(())
+    }
+
     /// Every output as the device wrote it, in output order (with compaction off, one per
     /// pixel of the frame, background included), for tests that look past the readback.
     pub fn raw_outputs(&mut self) -> Result<Vec<DVec3>, GpuError> {
