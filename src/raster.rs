@@ -262,12 +262,23 @@ impl Tri {
     }
 }
 
-fn bbox(v: &[Vertex; 3], w: i64, h: i64) -> Option<(i64, i64, i64, i64)> {
+/// The pixel bounding box of a triangle whose pixels are sampled at `offset` (0 for the
+/// seed convention's integer coordinates, 0.5 for pixel centres), None when the triangle holds
+/// no sample point at all: a triangle smaller than a pixel that falls between samples is
+/// dropped here instead of being set up and scanned (thousands of small objects make millions
+/// of them). The margin of 1e-6 px is far above the rounding of the inside tests, so no
+/// triangle that could cover a sample is dropped.
+fn bbox(v: &[Vertex; 3], w: i64, h: i64, offset: f64) -> Option<(i64, i64, i64, i64)> {
     let minx = v.iter().map(|v| v.sx).fold(f64::INFINITY, f64::min);
     let maxx = v.iter().map(|v| v.sx).fold(f64::NEG_INFINITY, f64::max);
     let miny = v.iter().map(|v| v.sy).fold(f64::INFINITY, f64::min);
     let maxy = v.iter().map(|v| v.sy).fold(f64::NEG_INFINITY, f64::max);
     if !(minx.is_finite() && maxx.is_finite() && miny.is_finite() && maxy.is_finite()) {
+        return None;
+    }
+    const MARGIN: f64 = 1e-6;
+    let holds_a_sample = |lo: f64, hi: f64| (lo - offset - MARGIN).ceil() <= (hi - offset + MARGIN).floor();
+    if !(holds_a_sample(minx, maxx) && holds_a_sample(miny, maxy)) {
         return None;
     }
     // Clamp in f64 before the cast so that far-off vertices cannot overflow i64.
@@ -293,7 +304,7 @@ fn setup_seed(cam: &Camera, c: [(DVec3, DVec3, DVec3); 3], material: u32, w: i64
         position: p,
         normal: n,
     });
-    let (x0, x1, y0, y1) = bbox(&v, w, h)?;
+    let (x0, x1, y0, y1) = bbox(&v, w, h, 0.0)?;
     let [a, b, c] = v;
     let det = (b.sy - c.sy) * (a.sx - c.sx) + (c.sx - b.sx) * (a.sy - c.sy);
     (det != 0.0).then_some(Tri { v, material, area: det, own: [true; 3], inv: [0.0; 3], x0, x1, y0, y1 })
@@ -349,7 +360,7 @@ fn setup_exact(cam: &Camera, c: [(DVec3, DVec3, DVec3); 3], material: u32, w: i6
             normal: n,
         }
     });
-    let (x0, x1, y0, y1) = bbox(&v, w, h)?;
+    let (x0, x1, y0, y1) = bbox(&v, w, h, 0.5)?;
     let [mut a, mut b, c] = v;
     let mut area = edge(&a, &b, c.sx, c.sy);
     if area == 0.0 {

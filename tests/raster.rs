@@ -152,3 +152,28 @@ fn sparse_gbuffer_lists_every_covered_pixel_once_in_row_major_order() {
     }
     assert!(!g.texel_at(0).covered(), "the corner pixel is background");
 }
+
+#[test]
+fn sub_pixel_triangles_cover_exactly_the_samples_they_hold() {
+    // Triangles a tenth of a pixel across, placed in screen space: around a sample point they
+    // cover exactly that pixel, between samples nothing (the early cull of triangles that hold
+    // no sample must not drop one that does).
+    for conv in ["seed", "exact"] {
+        let s = scene(conv, 1);
+        let f = Frame::new(&s.camera);
+        let d = (s.camera.target - s.camera.eye).length();
+        let (fx, fy, cx, cy) = (s.camera.focal[0], s.camera.focal[1], s.camera.principal[0], s.camera.principal[1]);
+        // The world point on the plane through the target that projects to (sx, sy).
+        let world = |sx: f64, sy: f64| {
+            let (xc, yc) = if conv == "seed" { ((sx - cx) * -d / fx, (sy - cy) * -d / fy) } else { ((sx - cx) * d / fx, -(sy - cy) * d / fy) };
+            f.eye + f.r * xc + f.u * yc + f.f * d
+        };
+        let sample = if conv == "seed" { (40.0, 25.0) } else { (40.5, 25.5) };
+        for (shift, expect) in [(0.0, 1), (0.5, 0)] {
+            let (sx, sy) = (sample.0 + shift, sample.1 + shift);
+            let t = [world(sx - 0.05, sy - 0.04), world(sx + 0.05, sy - 0.04), world(sx, sy + 0.06)];
+            let g = rasterize(&s, &[tri(t)]);
+            assert_eq!(g.covered_count(), expect, "{conv}: probe at ({sx}, {sy})");
+        }
+    }
+}
