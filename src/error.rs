@@ -19,7 +19,7 @@ pub enum Error {
     Io { path: PathBuf, cause: std::io::Error },
     #[error("{}: {message}", path.display())]
     Image { path: PathBuf, message: String },
-    #[error("not enough memory for {what}: {bytes} bytes ({:.2} GiB) could not be allocated", *bytes as f64 / (1u64 << 30) as f64)]
+    #[error("not enough memory for {what}: {bytes} bytes ({:.2} GiB) are not to be had", *bytes as f64 / (1u64 << 30) as f64)]
     OutOfMemory { what: String, bytes: usize },
     #[error(transparent)]
     Gpu(#[from] crate::gpu::GpuError),

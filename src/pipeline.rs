@@ -52,7 +52,12 @@ pub fn prepare(path: &Path) -> Result<Prepared> {
     Ok(p)
 }
 
+/// Per-pixel bytes a render needs at its peak whatever it covers: the rasterizer's visibility
+/// ids (4 bytes; freed before the 8-bit image of 3 is made).
+pub const FRAME_BYTES_PER_PIXEL: u64 = 4;
+
 pub fn prepare_scene(scene: Scene) -> Result<Prepared> {
+    crate::alloc::check_frame_fits(scene.width, scene.height, FRAME_BYTES_PER_PIXEL, "the frame buffers")?;
     let t = Instant::now();
     let meshes = load_meshes(&scene)?;
     let load_ms = t.elapsed().as_secs_f64() * 1e3;
