@@ -120,7 +120,7 @@ fn entry_checksum(key: &str, spirv: &[u8]) -> [u8; 32] {
 
 /// A cache entry for `key`: the checksum covers the key, so a valid module of another shader
 /// copied under this name is rejected like a bit flip or a truncation.
-fn encode_entry(key: &str, spirv: &[u8]) -> Vec<u8> {
+pub(crate) fn encode_entry(key: &str, spirv: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(ENTRY_MAGIC.len() + 32 + spirv.len());
     out.extend_from_slice(ENTRY_MAGIC);
     out.extend_from_slice(&entry_checksum(key, spirv));
@@ -203,6 +203,12 @@ impl ShaderCompiler {
             field(val.as_bytes());
         }
         h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    }
+
+    /// Removes the cache entry of this shader (a module the driver refused); returns its path.
+    pub fn evict(&self, entry: &str, text: &str, defines: &[(String, String)]) -> Option<PathBuf> {
+        let file = self.cache_dir.as_ref()?.join(format!("{}.spv", self.cache_key(entry, text, defines)));
+        std::fs::remove_file(&file).ok().map(|_| file)
     }
 
     /// Compile `entry` (a table key) as a compute shader with `#define k v` for each define.

@@ -19,6 +19,9 @@ pub enum Validation {
     IfAvailable,
     /// Fail with `MissingFeature` when the layer is not installed.
     Required,
+    /// Off even when SHADELAB_VALIDATION=1 asks for it: for tests that hand the driver input the
+    /// layer itself cannot survive (it crashes on a module with no entry point).
+    Never,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -93,6 +96,9 @@ impl GpuContext {
         let mut validation = opts.validation;
         if env_flag("SHADELAB_VALIDATION") && validation == Validation::Off {
             validation = Validation::IfAvailable;
+        }
+        if validation == Validation::Never {
+            validation = Validation::Off;
         }
         // An empty name means no preference, like None.
         let gpu = opts.gpu.as_deref().map(str::trim).filter(|s| !s.is_empty());

@@ -161,14 +161,30 @@ impl GpuShader {
                 _ => s.f32(id, plan.params[i] as f32),
             }
         });
-        let pipelines = plan
-            .materials
-            .iter()
-            .map(|&m| {
-                let spec = Specialization::new().u32(0, LOCAL_SIZE).u32(1, m as u32).extend(&constants);
-                ComputePipeline::new(&self.ctx, &compiled.spirv, 3, 4, spec)
-            })
-            .collect::<Result<Vec<_>, _>>()?;
+        let build = |spirv: &[u32]| {
+            plan.materials
+                .iter()
+                .map(|&m| {
+                    let spec = Specialization::new().u32(0, LOCAL_SIZE).u32(1, m as u32).extend(&constants);
+                    ComputePipeline::new(&self.ctx, spirv, 3, 4, spec)
+                })
+                .collect::<Result<Vec<_>, _>>()
+        };
+        let pipelines = match build(&compiled.spirv) {
+            Ok(p) => p,
+            // A cached module the driver refuses is discarded and compiled afresh; if the fresh
+            // one fails too, the cache was not the cause and the error says which file it was.
+            Err(e) if compiled.from_cache => {
+                let file = self.compiler.evict(name, &plan.source, &[]);
+                let fresh = self.compiler.compile_source(name, &plan.source, &[])?;
+                timing.spirv_from_cache = false;
+                build(&fresh.spirv).map_err(|again| match file {
+                    Some(f) => GpuError::Usage { detail: format!("{again} (the cached module {} was discarded and recompiled first; the first error was: {e})", f.display()) },
+                    None => again,
+                })?
+            }
+            Err(e) => return Err(e),
+        };
         timing.pipeline_ms = ms(t);
         Ok(pipelines)
     }
