@@ -227,7 +227,7 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
     })
 }
 
-/// Runs this executable's `render` with `args`, into a scratch directory; returns the wall time.
+/// Runs this executable's `render` with `args`; returns the wall time.
 fn render_process(exe: &Path, args: &[std::ffi::OsString]) -> Result<f64> {
     let t = Instant::now();
     let out = std::process::Command::new(exe).arg("render").args(args).output().map_err(|e| crate::Error::io(exe, e))?;
@@ -246,18 +246,18 @@ pub fn process_costs(scenes: &[PathBuf], runs: usize, gpu: Option<&str>) -> Resu
     let dir = std::env::temp_dir().join(format!("shadelab-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).map_err(|e| crate::Error::io(&dir, e))?;
     let png = dir.join("one.png").into_os_string();
-    let device: Vec<std::ffi::OsString> = gpu.map(|g| vec!["--gpu".into(), g.into()]).unwrap_or_default();
-    let render_process = |exe: &Path, args: &[std::ffi::OsString]| render_process(exe, &[args, &device[..]].concat());
+    let gpu_arg: Vec<std::ffi::OsString> = gpu.map(|g| vec!["--gpu".into(), g.into()]).unwrap_or_default();
+    let render = |args: &[std::ffi::OsString]| render_process(&exe, &[args, &gpu_arg[..]].concat());
     let result = (|| {
         let mut costs = Vec::new();
         for p in scenes {
             let args = |device: &str| -> Vec<std::ffi::OsString> { vec![p.into(), "-o".into(), png.clone(), "--device".into(), device.into()] };
-            let (gpu, cpu) = (args("gpu"), args("cpu"));
-            render_process(&exe, &gpu)?; // warm: SPIR-V and Mesa shader caches
+            let (on_gpu, on_cpu) = (args("gpu"), args("cpu"));
+            render(&on_gpu)?; // warm: SPIR-V and Mesa shader caches
             let (mut g, mut c) = (Vec::new(), Vec::new());
             for _ in 0..runs.max(1) {
-                g.push(render_process(&exe, &gpu)?);
-                c.push(render_process(&exe, &cpu)?);
+                g.push(render(&on_gpu)?);
+                c.push(render(&on_cpu)?);
             }
             costs.push(ProcessCost { scene: p.display().to_string(), gpu_ms: Timing::of(g), cpu_ms: Timing::of(c) });
         }
@@ -267,8 +267,8 @@ pub fn process_costs(scenes: &[PathBuf], runs: usize, gpu: Option<&str>) -> Resu
             return Ok((costs, None));
         }
         let all: Vec<std::ffi::OsString> = distinct.iter().map(|p| p.as_os_str().to_owned()).chain(["-o".into(), dir.as_os_str().to_owned()]).collect();
-        let (one_process_ms, _) = time(runs, true, || render_process(&exe, &all))?;
-        let (separate_processes_ms, _) = time(runs, true, || distinct.iter().map(|p| render_process(&exe, &[p.into(), "-o".into(), png.clone()])).sum::<Result<f64>>())?;
+        let (one_process_ms, _) = time(runs, true, || render(&all))?;
+        let (separate_processes_ms, _) = time(runs, true, || distinct.iter().map(|p| render(&[p.into(), "-o".into(), png.clone()])).sum::<Result<f64>>())?;
         let batch = BatchCost { scenes: distinct.iter().map(|p| p.display().to_string()).collect(), one_process_ms, separate_processes_ms };
         Ok((costs, Some(batch)))
     })();

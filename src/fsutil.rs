@@ -34,8 +34,18 @@ fn temp_name(path: &Path) -> PathBuf {
 }
 
 /// Removes temporaries of `path` left by processes that no longer run (killed before they
-/// could clean up). Only where process ids can be checked (/proc).
+/// could clean up). Only where process ids can be checked (/proc), and once per path and
+/// process: the pipeline cache is saved after every render, its directory need not be listed
+/// each time.
 fn remove_stale_temps(path: &Path) {
+    static SWEPT: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+    {
+        let mut swept = SWEPT.lock().unwrap_or_else(|p| p.into_inner());
+        if swept.iter().any(|p| p == path) {
+            return;
+        }
+        swept.push(path.to_path_buf());
+    }
     let (Some(name), Some(dir)) = (path.file_name().and_then(|n| n.to_str()), path.parent()) else { return };
     let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
     if !Path::new("/proc/self").exists() {

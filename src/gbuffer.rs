@@ -98,55 +98,36 @@ impl GBuffer {
     /// The six files of the dump, renamed into place together.
     fn write_files(&self, dir: &Path) -> Result<()> {
         let mut batch = crate::fsutil::Batch::new();
-        // Each image is a zeroed frame (the background) with the covered pixels written in,
-        // made just before it is saved: no dense copy of the G-buffer, one frame at a time.
-        let covered = || self.index.iter().map(|&i| i as usize).zip(&self.texels);
-        let mut position = self.frame::<Rgba<f32>>("position.exr")?;
-        let px: &mut [_] = &mut position;
-        for (i, t) in covered() {
-            px[i * 4..i * 4 + 4].copy_from_slice(&[t.position[0], t.position[1], t.position[2], 1.0]);
-        }
-        save_in(&mut batch, &dir.join("position.exr"), &position)?;
-        drop(position);
-        let mut normal = self.frame::<Rgb<f32>>("normal.exr")?;
-        let px: &mut [_] = &mut normal;
-        for (i, t) in covered() {
-            px[i * 3..i * 3 + 3].copy_from_slice(&t.normal);
-        }
-        save_in(&mut batch, &dir.join("normal.exr"), &normal)?;
-        drop(normal);
-        let mut depth = self.frame::<Rgb<f32>>("depth.exr")?;
-        let px: &mut [_] = &mut depth;
-        for (i, t) in covered() {
-            px[i * 3..i * 3 + 3].copy_from_slice(&[t.depth; 3]);
-        }
-        save_in(&mut batch, &dir.join("depth.exr"), &depth)?;
-        drop(depth);
-
-        let mut normal_png = self.frame::<Rgb<u8>>("normal.png")?;
-        let px: &mut [_] = &mut normal_png;
-        for (i, t) in covered() {
-            px[i * 3..i * 3 + 3].copy_from_slice(&t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8));
-        }
-        save_in(&mut batch, &dir.join("normal.png"), &normal_png)?;
-        drop(normal_png);
+        let b = &mut batch;
+        self.save_frame::<Rgba<f32>>(b, dir, "position.exr", |t, px| px.copy_from_slice(&[t.position[0], t.position[1], t.position[2], 1.0]))?;
+        self.save_frame::<Rgb<f32>>(b, dir, "normal.exr", |t, px| px.copy_from_slice(&t.normal))?;
+        self.save_frame::<Rgb<f32>>(b, dir, "depth.exr", |t, px| px.copy_from_slice(&[t.depth; 3]))?;
+        self.save_frame::<Rgb<u8>>(b, dir, "normal.png", |t, px| px.copy_from_slice(&t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8)))?;
         // Depth preview: near is white, far is dark, the covered range stretched to 32..255.
         let (near, far) = self.texels.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), t| (a.min(t.depth), b.max(t.depth)));
         let span = (far - near).max(1e-20);
-        let mut depth_png = self.frame::<Luma<u8>>("depth.png")?;
-        let px: &mut [_] = &mut depth_png;
-        for (i, t) in covered() {
-            px[i] = (255.0 - (t.depth - near) / span * 223.0).round() as u8;
-        }
-        save_in(&mut batch, &dir.join("depth.png"), &depth_png)?;
-        drop(depth_png);
-        let mut coverage_png = self.frame::<Luma<u8>>("coverage.png")?;
-        let px: &mut [_] = &mut coverage_png;
-        for (i, _) in covered() {
-            px[i] = 255;
-        }
-        save_in(&mut batch, &dir.join("coverage.png"), &coverage_png)?;
+        self.save_frame::<Luma<u8>>(b, dir, "depth.png", |t, px| px[0] = (255.0 - (t.depth - near) / span * 223.0).round() as u8)?;
+        self.save_frame::<Luma<u8>>(b, dir, "coverage.png", |_, px| px[0] = 255)?;
         batch.commit().map_err(|e| Error::io(dir, e))
+    }
+
+    /// One file of the dump into `batch`: a zeroed frame (the background) with each covered
+    /// pixel's channels set by `pixel`, made just before it is saved and dropped after, so the
+    /// dump holds one frame at a time and never a dense copy of the G-buffer.
+    fn save_frame<P>(&self, batch: &mut crate::fsutil::Batch, dir: &Path, name: &str, pixel: impl Fn(&Texel, &mut [P::Subpixel])) -> Result<()>
+    where
+        P: image::Pixel + image::PixelWithColorType,
+        P::Subpixel: bytemuck::Zeroable,
+        [P::Subpixel]: image::EncodableLayout,
+    {
+        let mut img = self.frame::<P>(name)?;
+        let channels = P::CHANNEL_COUNT as usize;
+        let px: &mut [P::Subpixel] = &mut img;
+        for (&i, t) in self.index.iter().zip(&self.texels) {
+            let i = i as usize * channels;
+            pixel(t, &mut px[i..i + channels]);
+        }
+        save_in(batch, &dir.join(name), &img)
     }
 
     /// A zeroed width x height image, or the out-of-memory error naming `what`.

@@ -1,6 +1,6 @@
 //! Radiance images and their files: 8-bit PNG in the convention's quantization, float EXR.
 use crate::error::Result;
-use crate::gbuffer::{save_as, GBuffer};
+use crate::gbuffer::GBuffer;
 use crate::scene::Convention;
 use glam::DVec3;
 use image::{ImageBuffer, RgbImage, Rgba, RgbaImage};
@@ -51,19 +51,17 @@ impl Quantize {
             }
         }
     }
-}
 
-impl Quantize {
     /// One RGB triple.
     pub fn apply3(self, r: f64, g: f64, b: f64) -> [u8; 3] {
         [self.apply(r), self.apply(g), self.apply(b)]
     }
 }
 
-/// Writes quantized triples at their row-major pixel indices of an RGB8 frame (quantizing is
-/// the part worth doing in parallel; placing them is a copy).
-pub fn place_rgb8(frame: &mut [u8], pixels: impl Iterator<Item = u32>, quantized: &[[u8; 3]]) {
-    for (i, c) in pixels.zip(quantized) {
+/// Writes (row-major pixel index, quantized triple) pairs into an RGB8 frame (quantizing is
+/// the part worth doing in parallel; placing the triples is a copy).
+pub fn place_rgb8<'a>(frame: &mut [u8], pixels: impl Iterator<Item = (u32, &'a [u8; 3])>) {
+    for (i, c) in pixels {
         frame[3 * i as usize..3 * i as usize + 3].copy_from_slice(c);
     }
 }
@@ -97,12 +95,8 @@ impl Radiance {
     pub fn to_rgb8(&self, q: Quantize) -> RgbImage {
         let mut bytes = vec![0u8; self.width as usize * self.height as usize * 3];
         let quantized: Vec<[u8; 3]> = self.values.par_iter().with_min_len(4096).map(|p| q.apply3(p.x, p.y, p.z)).collect();
-        place_rgb8(&mut bytes, self.index.iter().copied(), &quantized);
+        place_rgb8(&mut bytes, self.index.iter().copied().zip(&quantized));
         RgbImage::from_raw(self.width, self.height, bytes).expect("3 bytes per pixel")
-    }
-
-    pub fn write_png(&self, path: &Path, q: Quantize) -> Result<()> {
-        save_as(path, &self.to_rgb8(q))
     }
 
     /// The PNG into a batch of outputs renamed together.
@@ -110,12 +104,8 @@ impl Radiance {
         crate::gbuffer::save_in(batch, path, &self.to_rgb8(q))
     }
 
-    /// RGBA f32 linear radiance, A = coverage.
-    pub fn write_exr(&self, path: &Path) -> Result<()> {
-        save_as(path, &self.to_rgba32f())
-    }
-
-    /// The EXR into a batch of outputs renamed together.
+    /// The EXR, RGBA f32 linear radiance with A = coverage, into a batch of outputs renamed
+    /// together.
     pub fn write_exr_in(&self, batch: &mut crate::fsutil::Batch, path: &Path) -> Result<()> {
         crate::gbuffer::save_in(batch, path, &self.to_rgba32f())
     }

@@ -185,8 +185,14 @@ fn shade_and_write(gpu: &GpuShader, sp: &ScenePipelines, job: &Job, p: &Prepared
     let mut pass = gpu.upload(sp, &p.scene, &p.gbuffer)?;
     pass.dispatch()?;
     let q = Quantize::for_convention(p.scene.convention, out.srgb);
-    let image = if job.exr.is_none() { Some(pass.readback_rgb8(&p.gbuffer, q)?) } else { None };
-    let radiance = if image.is_none() { Some(pass.readback(&p.gbuffer)?) } else { None };
+    enum Read {
+        Png(image::RgbImage),
+        Radiance(Radiance),
+    }
+    let read = match job.exr {
+        None => Read::Png(pass.readback_rgb8(&p.gbuffer, q)?),
+        Some(_) => Read::Radiance(pass.readback(&p.gbuffer)?),
+    };
     let t = &pass.timing;
     if t.nonfinite > 0 {
         anyhow::bail!("{}: {} of {} pixels came out NaN or Inf at {}; nothing was written. The scene's values are inside the numeric contract, so this is a bug: please report the scene", job.scene.display(), t.nonfinite, p.gbuffer.covered_count(), sp.precision_name());
@@ -198,14 +204,13 @@ fn shade_and_write(gpu: &GpuShader, sp: &ScenePipelines, job: &Job, p: &Prepared
     s.pass_ms = t.gpu_ms;
     s.readback_ms = Some(t.readback_ms);
     s.models = t.models.clone();
-    s.write_ms = match (image, radiance) {
-        (Some(img), _) => {
+    s.write_ms = match read {
+        Read::Png(img) => {
             let t = Instant::now();
             crate::gbuffer::save_as(&job.png, &img)?;
             ms(t)
         }
-        (None, Some(r)) => write(job, p, &r, out)?,
-        (None, None) => unreachable!("one of the two readbacks ran"),
+        Read::Radiance(r) => write(job, p, &r, out)?,
     };
     Ok(())
 }

@@ -7,7 +7,6 @@ use super::error::{GpuError, VkCall};
 use ash::vk;
 use std::ffi::{c_void, CStr};
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 /// Mesa's CPU driver as the system installs it: Mesa 22 names its manifest
@@ -45,9 +44,6 @@ pub fn vulkan_env_lock() -> MutexGuard<'static, ()> {
     static LOCK: Mutex<()> = Mutex::new(());
     LOCK.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
 }
-
-/// Set when this process pinned lavapipe itself, so that an explicit `gpu` choice can undo it.
-static PINNED_BY_US: AtomicBool = AtomicBool::new(false);
 
 pub(crate) type Messages = Arc<Mutex<Vec<String>>>;
 
@@ -135,6 +131,8 @@ pub(crate) fn driver_env() -> String {
 pub(crate) fn pin_driver(gpu: Option<&str>) {
     let configured = std::env::var_os("VK_DRIVER_FILES").is_some()
         || std::env::var_os("VK_ICD_FILENAMES").is_some();
+    // The ICD this process pinned itself (None: it pinned nothing), so that an explicit `gpu`
+    // choice can undo exactly that pin.
     static PIN: Mutex<Option<std::ffi::OsString>> = Mutex::new(None);
     let mut pin = PIN.lock().unwrap_or_else(|p| p.into_inner());
     match gpu {
@@ -145,16 +143,15 @@ pub(crate) fn pin_driver(gpu: Option<&str>) {
                 // pinned CPU driver (and may not match a newer local Mesa).
                 std::env::set_var("NODEVICE_SELECT", "1");
                 *pin = Some(icd.into_os_string());
-                PINNED_BY_US.store(true, Ordering::SeqCst);
             }
         }
-        Some(_) if PINNED_BY_US.load(Ordering::SeqCst) => {
+        Some(_) if pin.is_some() => {
             // An explicit choice must see every driver, not the pin an earlier context set.
-            if std::env::var_os("VK_DRIVER_FILES") == *pin {
+            let ours = pin.take();
+            if std::env::var_os("VK_DRIVER_FILES") == ours {
                 std::env::remove_var("VK_DRIVER_FILES");
                 std::env::remove_var("NODEVICE_SELECT");
             }
-            PINNED_BY_US.store(false, Ordering::SeqCst);
         }
         _ => {}
     }

@@ -494,10 +494,8 @@ impl PreparedPass<'_> {
                 output.with_contents(|src: &[[f32; 4]]| quantize_outputs(src, q, |v| [v[0] as f64, v[1] as f64, v[2] as f64]))?
             };
             self.timing.nonfinite += bad;
-            for (&k, c) in order.iter().zip(&quantized).filter(|(&k, _)| k != u32::MAX) {
-                let i = 3 * gb.index[k as usize] as usize;
-                bytes[i..i + 3].copy_from_slice(c);
-            }
+            let covered = order.iter().zip(&quantized).filter(|(&k, _)| k != u32::MAX);
+            crate::output::place_rgb8(&mut bytes, covered.map(|(&k, c)| (gb.index[k as usize], c)));
         }
         self.timing.readback_ms = ms(t);
         Ok(image::RgbImage::from_raw(gb.width, gb.height, bytes).expect("3 bytes per pixel"))
