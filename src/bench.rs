@@ -358,8 +358,11 @@ pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
             color: series_color(g.precision),
         })
         .collect();
-    let title = format!("gpu pass time vs max rel error - {} - {}", r.device.name, r.date);
-    let legend: Vec<(&str, [u8; 3])> = ["f16", "f32", "f64"].iter().map(|&p| (p, series_color(p))).collect();
+    // The driver, not just the device name: lavapipe's name is the same on every Mesa.
+    let title = format!("gpu pass time vs max rel error - {} - {}", r.device.driver, r.date);
+    // Only the precisions that were measured.
+    let measured = |p: &str| r.cells.iter().any(|c| c.gpu.iter().any(|g| g.precision == p));
+    let legend: Vec<(&str, [u8; 3])> = ["f16", "f32", "f64"].into_iter().filter(|&p| measured(p)).map(|p| (p, series_color(p))).collect();
     scatter(path, &title, "max relative error (ref >= 1e-3)", "gpu pass ns per pixel", &points, &legend)
 }
 

@@ -160,7 +160,9 @@ fn ramp(t: f64) -> [u8; 3] {
 /// the scale, background black, NaN/Inf red), a colour bar with its decades below.
 pub fn write_heatmap(path: &Path, got: &Radiance, reference: &Radiance, gb: &GBuffer) -> Result<()> {
     let (w, h) = (gb.width, gb.height);
-    let bar_h = 40u32;
+    // Labels scale with the image so that they stay legible on a large one.
+    let s = (w.max(200) / 400).clamp(1, 4);
+    let bar_h = 31 + 10 * s;
     let mut img = RgbImage::new(w.max(200), h + bar_h);
     for (k, &i) in gb.index.iter().enumerate() {
         let e = pixel_error(got.values[k], reference.values[k]);
@@ -188,10 +190,11 @@ pub fn write_heatmap(path: &Path, got: &Radiance, reference: &Radiance, gb: &GBu
             img.put_pixel(x, y, Rgb([255, 255, 255]));
         }
         let label = format!("{}", LOG_MIN as i32 + d as i32);
-        let lx = x.saturating_sub(label.len() as u32 * 2);
-        draw_text(&mut img, lx, h + 23, &label, 1, [255, 255, 255]);
+        let lx = x.saturating_sub(crate::font::text_width(&label, s) / 2).min(bw.saturating_sub(crate::font::text_width(&label, s)));
+        draw_text(&mut img, lx, h + 23, &label, s, [255, 255, 255]);
     }
-    draw_text(&mut img, x0, h + 32, "log10 rel err", 1, [255, 255, 255]);
+    let caption = format!("log10 relative error against f64 (exact or below 1e{} at the left end, nan/inf red)", LOG_MIN as i32);
+    draw_text(&mut img, x0, h + 27 + 5 * s, &caption, s, [255, 255, 255]);
     save_as(path, &img)
 }
 
