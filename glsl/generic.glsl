@@ -1,26 +1,17 @@
 // The unspecialised shader (PassOptions::specialize off): every model compiled in, the light
 // count and the materials read from the params block and interpreted at run time. It exists
-// to measure what per-scene specialisation buys.
+// to measure what per-scene specialisation buys. brdf_record and model_record are generated
+// from the model registry (shadergen::interpreter).
 CVEC3 shade_material(uint material, Geometry g, int i) {
     uint o = uint(prm[MATERIAL_TABLE + material]);
-    int kind = int(prm[o]);
-    if (kind == 0) return lambert_radiance(C(o + 1u), light_color(i), g);
-    if (kind == 1) return phong_radiance(C3(o + 1u), C3(o + 4u), C3(o + 7u), P(o + 10u), -1, light_color(i), light_ambient(i), g);
+    if (int(prm[o]) != BRDF_SHADING_CODE) return model_record(o, i, g);
 #if EARLY_EXIT
     if (!(g.ln > CREAL(0))) return CVEC3(0);
 #endif
     CVEC3 sum = CVEC3(0);
     int count = int(prm[o + 1u]);
     for (int k = 0; k < count; ++k) {
-        uint b = o + 2u + 7u * uint(k);
-        int type = int(prm[b]);
-        if (type == 0) {
-            sum += lambert_brdf(C3(b + 1u));
-        } else if (type == 1) {
-            sum += cook_torrance(C3(b + 1u), C(b + 4u), P(b + 5u), C(b + 6u), g);
-        } else {
-            sum += oren_nayar(C3(b + 1u), P(b + 4u), type - 2, g);
-        }
+        sum += brdf_record(o + 2u + RECORD_STRIDE * uint(k), g);
     }
     return g.ln > CREAL(0) ? reflectance_radiance(sum, light_color(i), g) : CVEC3(0);
 }

@@ -1,19 +1,24 @@
-// Twin of Surface::geometry in src/models/mod.rs: the directions one light sees at one point.
+// Twin of src/models/geometry.rs: the directions one light sees at one point.
 struct Geometry {
     VEC3 n;   // normalized normal, zero where the interpolated normal has no length
     VEC3 l;   // to the light, normalized
     VEC3 v;   // to the eye, normalized
+    VEC3 x;   // tangent frame (X, Y, N right-handed; TANGENT_FRAME only, else zero)
+    VEC3 y;
     CREAL ln; // <L,N> weight: raw normal in the seed convention (any length), normalized in exact
     REAL nl;  // <L,N> and <V,N> with the normalized normal, accurate near 0
     REAL nv;
 };
 
-// The geometry of a direction triple (point evaluations): cosines from the vectors.
-Geometry directions_geometry(VEC3 v, VEC3 l, VEC3 n) {
+// The geometry of a direction triple and its frame (point evaluations): cosines from the
+// vectors.
+Geometry directions_geometry(VEC3 v, VEC3 l, VEC3 n, VEC3 x, VEC3 y) {
     Geometry g;
     g.n = n;
     g.l = l;
     g.v = v;
+    g.x = x;
+    g.y = y;
     g.nl = dot(l, n);
     g.nv = dot(v, n);
     g.ln = CREAL(g.nl);
@@ -70,12 +75,34 @@ double dot_of_difference(dvec3 a, dvec3 p, dvec3 n) {
 }
 #endif
 
+// Twin of tangent_frame in src/models/geometry.rs: Frisvad's frame, a = 1/(1+z) written as
+// (1-z)/(x^2+y^2) below the equator (no cancellation); fixed within FRAME_R2_MIN of N = -Z.
+void tangent_frame(GEOM_VEC3 n, out GEOM_VEC3 x, out GEOM_VEC3 y) {
+    GEOM_REAL r2 = n.x * n.x + n.y * n.y;
+    GEOM_REAL a;
+    if (n.z >= GEOM_REAL(0)) {
+        a = GEOM_REAL(1) / (GEOM_REAL(1) + n.z);
+    } else if (r2 >= GEOM_REAL(FRAME_R2_MIN)) {
+        a = (GEOM_REAL(1) - n.z) / r2;
+    } else {
+        guards_fired |= FIRED_FRAME_R2_MIN;
+        x = GEOM_VEC3(1, 0, 0);
+        y = GEOM_VEC3(0, -1, 0);
+        return;
+    }
+    GEOM_REAL b = -n.x * n.y * a;
+    x = GEOM_VEC3(GEOM_REAL(1) - n.x * n.x * a, b, -n.x);
+    y = GEOM_VEC3(b, GEOM_REAL(1) - n.y * n.y * a, -n.y);
+}
+
 // What a surface point sees independently of the lights: computed once per pixel.
 struct View {
     GEOM_VEC3 p;
     GEOM_VEC3 raw_n;
     GEOM_VEC3 n;
     GEOM_VEC3 v;
+    GEOM_VEC3 x;
+    GEOM_VEC3 y;
     GEOM_REAL nlen;
     GEOM_REAL nv;
 };
@@ -90,6 +117,12 @@ View make_view(GEOM_VEC3 p, GEOM_VEC3 raw_n, GEOM_VEC3 eye) {
     w.nlen = length(raw_n);
     // Cosines from the unnormalized vectors: <eye - p, raw_n> / (|eye - p| |raw_n|).
     w.nv = (w.n != GEOM_VEC3(0) && w.v != GEOM_VEC3(0)) ? dot_of_difference(eye, p, raw_n) / (length(e) * w.nlen) : GEOM_REAL(0);
+#if TANGENT_FRAME
+    tangent_frame(w.n, w.x, w.y);
+#else
+    w.x = GEOM_VEC3(0);
+    w.y = GEOM_VEC3(0);
+#endif
     return w;
 }
 
@@ -111,6 +144,8 @@ Geometry make_geometry(View w, GEOM_VEC3 light) {
     g.n = VEC3(n);
     g.l = VEC3(l);
     g.v = VEC3(v);
+    g.x = VEC3(w.x);
+    g.y = VEC3(w.y);
     g.ln = CREAL(ln);
     g.nl = REAL(nl);
     g.nv = REAL(nv);

@@ -44,8 +44,13 @@ struct Texel {
 };
 
 #if EVAL_ENTRY
-// (V, L, N) per sample, three vec4s (xyz used): the point evaluations of eval and stress.
+// (V, L, N, X, Y) per sample, SAMPLE_VECS vec4s (xyz used; dvec4 at f64, so that an f64
+// evaluation reads f64 inputs): the point evaluations of eval and stress.
+#if PRECISION_F64
+layout(std430, binding = 0) readonly buffer Samples { dvec4 samples[]; };
+#else
 layout(std430, binding = 0) readonly buffer Samples { vec4 samples[]; };
+#endif
 #elif PACKED
 // 16-byte texels: position.xyz, w = octahedral normal (2 x 16 bit unorm) as bits.
 layout(std430, binding = 0) readonly buffer Texels { vec4 packed_texels[]; };
@@ -67,6 +72,6 @@ CVEC3 C3(uint i) { return CVEC3(prm[i], prm[i + 1u], prm[i + 2u]); }
 GEOM_VEC3 G3(uint i) { return GEOM_VEC3(prm[i], prm[i + 1u], prm[i + 2u]); }
 
 GEOM_VEC3 eye_position() { return G3(0u); }
-GEOM_VEC3 light_position(int i) { return G3(LIGHT_BASE + 9u * uint(i)); }
-CVEC3 light_color(int i) { return C3(LIGHT_BASE + 3u + 9u * uint(i)); }
-CVEC3 light_ambient(int i) { return C3(LIGHT_BASE + 6u + 9u * uint(i)); }
+GEOM_VEC3 light_position(int i) { return G3(LIGHT_BASE + LIGHT_STRIDE * uint(i)); }
+CVEC3 light_color(int i) { return C3(LIGHT_BASE + 3u + LIGHT_STRIDE * uint(i)); }
+CVEC3 light_ambient(int i) { return C3(LIGHT_BASE + 6u + LIGHT_STRIDE * uint(i)); }

@@ -70,7 +70,7 @@ pub struct GpuCell {
 #[derive(Clone, Debug, Serialize)]
 pub struct SceneCell {
     pub scene: String,
-    pub models: Vec<&'static str>,
+    pub models: Vec<String>,
     pub width: u32,
     pub height: u32,
     pub covered: usize,

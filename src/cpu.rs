@@ -1,9 +1,10 @@
 //! The f64 CPU reference: every covered pixel of a G-buffer shaded with the formulas of
 //! `models`, in parallel over pixels.
 use crate::gbuffer::GBuffer;
-use crate::models::{shade, Surface};
+use crate::models::{shade_light, Convention, Lit, Shading, Surface};
 use crate::output::Radiance;
-use crate::scene::Scene;
+use crate::scene::{Light, Scene};
+use glam::DVec3;
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -28,4 +29,13 @@ pub fn render(scene: &Scene, gb: &GBuffer) -> Radiance {
         index: gb.index.clone(),
         values,
     }
+}
+
+/// Outgoing radiance of one surface point, summed over all lights.
+pub fn shade(shading: &Shading, lights: &[Light], convention: Convention, eye: DVec3, s: &Surface) -> DVec3 {
+    let view = s.view(convention, eye);
+    lights
+        .iter()
+        .map(|light| shade_light(shading, &Lit { color: light.color, ambient: light.ambient }, &view.light(light.position)))
+        .sum()
 }

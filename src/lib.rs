@@ -12,6 +12,7 @@ pub mod gpu;
 pub mod mesh;
 pub mod models;
 pub mod output;
+pub mod params;
 pub mod pipeline;
 pub mod plot;
 pub mod raster;

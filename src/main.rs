@@ -77,13 +77,24 @@ enum Command {
     },
     /// Evaluate one BRDF ([brdf] table) at one direction triple: getRadiance, no cosine.
     Eval {
+        /// The TOML file with the [brdf] table.
         brdf: PathBuf,
+        /// Direction to the light, x,y,z (normalized here).
         #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
         l: DVec3,
+        /// Direction to the eye, x,y,z (normalized here).
         #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
         v: DVec3,
+        /// The normal, x,y,z (normalized here).
         #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
         n: DVec3,
+        /// The tangent X of the frame anisotropic models read (with --y; default: the frame
+        /// derived from N, models::geometry::tangent_frame).
+        #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, requires = "y")]
+        x: Option<DVec3>,
+        /// The bitangent Y (with --x).
+        #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, requires = "x")]
+        y: Option<DVec3>,
         #[arg(long)]
         json: bool,
         /// Only the CPU f64 column (no Vulkan device needed).
@@ -119,8 +130,8 @@ enum Command {
     },
     /// Stress every model at every precision: sweeps, singular inputs, extremes, random.
     Stress {
-        /// One model (default: all): lambert, phong, lambert-brdf, cook-torrance, oren-nayar,
-        /// oren-nayar-azimuth.
+        /// One model (default: all), by its stress id: lambert, phong, lambert-brdf,
+        /// cook-torrance, oren-nayar, oren-nayar-azimuth, ... (`shadelab models` lists them).
         #[arg(long)]
         model: Option<String>,
         #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
@@ -379,31 +390,42 @@ fn run(cli: Cli) -> Result<()> {
                 }
             }
         }
-        Command::Eval { brdf, l, v, n, json, cpu_only, gpu } => {
+        Command::Eval { brdf, l, v, n, x, y, json, cpu_only, gpu } => {
             let b = shadelab::scene::load_brdf(&brdf)?;
             // Scaled before normalising: a component near f64's range would overflow the length
             // and normalise to 0.
             let unit = |d: DVec3| (d / d.abs().max_element()).normalize();
             let (l, v, n) = (unit(l), unit(v), unit(n));
-            let mut rows = vec![("cpu-f64".to_string(), shadelab::models::brdf_radiance(&b, v, l, n))];
+            let (x, y) = match (x, y) {
+                (Some(x), Some(y)) => {
+                    let (x, y) = (unit(x), unit(y));
+                    if x.dot(n).abs() > 1e-6 || y.dot(n).abs() > 1e-6 || x.dot(y).abs() > 1e-6 {
+                        bail!("--x and --y must be orthogonal to --n and to each other (a tangent frame), got <X,N> = {:.3e}, <Y,N> = {:.3e}, <X,Y> = {:.3e}", x.dot(n), y.dot(n), x.dot(y));
+                    }
+                    (x, y)
+                }
+                _ => shadelab::models::geometry::tangent_frame(n),
+            };
+            let g = shadelab::models::Geometry::with_frame(v, l, n, x, y);
+            let mut rows = vec![("cpu-f64".to_string(), b.eval(&shadelab::models::Lit::NONE, &g))];
             if !cpu_only {
                 let shader = gpu.open()?;
                 for p in Precision::ALL {
                     if shader.supports(p) {
-                        let r = shader.eval_brdf(&b, &[[v, l, n]], p)?;
+                        let r = shader.eval_brdf(&b, &[[v, l, n, x, y]], p)?;
                         rows.push((format!("gpu-{}", p.name()), r[0]));
                     }
                 }
             }
             if json {
-                let mut out = serde_json::json!({ "l": l.to_array(), "v": v.to_array(), "n": n.to_array() });
+                let mut out = serde_json::json!({ "l": l.to_array(), "v": v.to_array(), "n": n.to_array(), "x": x.to_array(), "y": y.to_array() });
                 for (k, r) in &rows {
                     out[k] = serde_json::json!(r.to_array());
                 }
                 println!("{out}");
             } else {
                 let show = |d: DVec3| format!("[{}, {}, {}]", d.x, d.y, d.z);
-                println!("L = {}\nV = {}\nN = {}", show(l), show(v), show(n));
+                println!("L = {}\nV = {}\nN = {}\nX = {}\nY = {}", show(l), show(v), show(n), show(x), show(y));
                 println!("{:<8} {:>24} {:>24} {:>24}", "path", "r", "g", "b");
                 for (k, r) in &rows {
                     println!("{k:<8} {:>24.17e} {:>24.17e} {:>24.17e}", r.x, r.y, r.z);
@@ -466,9 +488,9 @@ fn run(cli: Cli) -> Result<()> {
         }
         Command::Stress { model, precision, samples, seed, gpu, json, report } => {
             let models: Vec<&str> = match &model {
-                Some(m) if shadelab::stress::MODELS.contains(&m.as_str()) => vec![m.as_str()],
-                Some(m) => bail!("unknown model \"{m}\" (expected one of {})", shadelab::stress::MODELS.join(", ")),
-                None => shadelab::stress::MODELS.to_vec(),
+                Some(m) if shadelab::stress::models().contains(&m.as_str()) => vec![m.as_str()],
+                Some(m) => bail!("unknown model \"{m}\" (expected one of {})", shadelab::stress::models().join(", ")),
+                None => shadelab::stress::models(),
             };
             let shader = gpu.open()?;
             let bar = indicatif::ProgressBar::new(0);

@@ -1,26 +1,18 @@
 //! Scene files (TOML, design.md's contract): parsing with serde, then validation that names the
 //! file, the line and the key of every problem.
 use crate::error::{Error, Result};
-use crate::models::cook_torrance::CookTorrance;
-use crate::models::oren_nayar::OrenNayar;
-use crate::models::phong::Phong;
+pub use crate::models::{Brdf, Convention, Material, Shading};
+use crate::params::{instance, num, show3, Source, Table};
 use glam::DVec3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
+use crate::models::Role;
 
 /// Largest accepted image side; 7680x4320 must work, far beyond that is a typo.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Convention {
-    /// Reproduces the exercise framework pixel for pixel.
-    Seed,
-    /// The physically sensible variant.
-    Exact,
-}
 
 #[derive(Clone, Debug)]
 pub struct Camera {
@@ -37,35 +29,6 @@ pub struct Light {
     pub color: DVec3,
     /// Phong's per-light ambient intensity; zero when absent.
     pub ambient: DVec3,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Phi {
-    /// The sheet read literally: cos(theta_i - theta_o).
-    Polar,
-    /// Oren & Nayar: cosine of the azimuth difference.
-    Azimuth,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum Brdf {
-    Lambert { albedo: DVec3 },
-    CookTorrance(CookTorrance),
-    OrenNayar(OrenNayar),
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum Shading {
-    /// The Lambert renderer with the sheet's scalar MATERIAL_ALBEDO.
-    Lambert { albedo: f64 },
-    Phong(Phong),
-    Brdf { brdfs: Vec<Brdf> },
-}
-
-#[derive(Clone, Debug)]
-pub struct Material {
-    pub name: String,
-    pub shading: Shading,
 }
 
 #[derive(Clone, Debug)]
@@ -144,24 +107,13 @@ impl Scene {
         s
     }
 
-    /// The models a scene's objects use, for labels ("lambert", "phong", "cook-torrance", ...).
-    pub fn model_names(&self) -> Vec<&'static str> {
-        let mut v = Vec::new();
+    /// The models a scene's objects use, for labels ("lambert", "phong", "cook-torrance",
+    /// "oren-nayar-azimuth", ...).
+    pub fn model_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = Vec::new();
         for o in &self.objects {
-            let names: Vec<&'static str> = match &self.materials[o.material].shading {
-                Shading::Lambert { .. } => vec!["lambert"],
-                Shading::Phong(_) => vec!["phong"],
-                Shading::Brdf { brdfs } => brdfs
-                    .iter()
-                    .map(|b| match b {
-                        Brdf::Lambert { .. } => "lambert-brdf",
-                        Brdf::CookTorrance(_) => "cook-torrance",
-                        Brdf::OrenNayar(p) if p.phi == Phi::Azimuth => "oren-nayar-azimuth",
-                        Brdf::OrenNayar(_) => "oren-nayar",
-                    })
-                    .collect(),
-            };
-            for n in names {
+            for i in self.materials[o.material].shading.instances() {
+                let n = i.label();
                 if !v.contains(&n) {
                     v.push(n);
                 }
@@ -173,7 +125,7 @@ impl Scene {
 
 /// A number that accepts TOML integers too (`roughness = 1` is what people write).
 #[derive(Clone, Copy, Debug)]
-struct Num(f64);
+pub(crate) struct Num(pub f64);
 
 impl<'de> Deserialize<'de> for Num {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Num, D::Error> {
@@ -211,7 +163,7 @@ struct RawScene {
     #[serde(default)]
     objects: Vec<Spanned<RawObject>>,
     #[serde(default)]
-    materials: BTreeMap<String, Spanned<RawMaterial>>,
+    materials: BTreeMap<String, Spanned<Table>>,
 }
 
 #[derive(Deserialize)]
@@ -249,93 +201,6 @@ struct RawObject {
     rotate_y: Option<Spanned<Num>>,
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMaterial {
-    shading: Spanned<String>,
-    albedo: Option<Spanned<Num>>,
-    ambient: Option<V3>,
-    diffuse: Option<V3>,
-    specular: Option<V3>,
-    shininess: Option<Spanned<Num>>,
-    brdfs: Option<Vec<Spanned<RawBrdf>>>,
-}
-
-/// One `[[materials.X.brdfs]]` entry, also the `[brdf]` table of `shadelab eval`.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub(crate) struct RawBrdf {
-    model: Spanned<String>,
-    albedo: Option<V3>,
-    roughness: Option<Spanned<Num>>,
-    r0: Option<Spanned<Num>>,
-    denominator: Option<Spanned<Num>>,
-    sigma2: Option<Spanned<Num>>,
-    phi: Option<Spanned<String>>,
-}
-
-/// The text being validated, to turn byte spans into `file:line:col`.
-pub(crate) struct Source<'a> {
-    pub path: &'a Path,
-    pub text: &'a str,
-}
-
-impl Source<'_> {
-    pub fn error(&self, span: Range<usize>, message: impl Into<String>) -> Error {
-        let start = span.start.min(self.text.len());
-        let before = &self.text[..start];
-        let line = before.matches('\n').count() + 1;
-        let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-        Error::Scene {
-            file: self.path.to_path_buf(),
-            line,
-            col,
-            message: message.into(),
-        }
-    }
-
-    pub fn toml_error(&self, e: &toml::de::Error) -> Error {
-        let msg = e.message().trim().to_string();
-        match e.span() {
-            Some(span) => {
-                // serde's type errors name no key: add the one the span sits under.
-                let msg = match key_path_at(self.text, span.start) {
-                    Some(key) if !msg.contains(&key) => format!("{key}: {msg}"),
-                    _ => msg,
-                };
-                self.error(span, msg)
-            }
-            None => self.error(0..0, msg),
-        }
-    }
-}
-
-/// The dotted key of the `key = value` line holding byte `offset`, under its table header
-/// (`[[lights]]` counted into `lights[i]`); None where the line is no assignment.
-fn key_path_at(text: &str, offset: usize) -> Option<String> {
-    let offset = offset.min(text.len());
-    let line_start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
-    let line = text[line_start..].lines().next().unwrap_or("");
-    let (key, _) = line.split_once('=')?;
-    let key = key.trim().trim_matches('"');
-    if key.is_empty() || key.starts_with('[') || key.starts_with('#') {
-        return None;
-    }
-    // The last header before this line, and how often an array header appeared.
-    let mut table = String::new();
-    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
-    for l in text[..line_start].lines().map(str::trim) {
-        if let Some(name) = l.strip_prefix("[[").and_then(|r| r.split_once("]]")).map(|(n, _)| n.trim().to_string()) {
-            let n = counts.entry(name.clone()).or_insert(0);
-            table = format!("{name}[{}]", *n);
-            *n += 1;
-        } else if let Some(name) = l.strip_prefix('[').and_then(|r| r.split_once(']')).map(|(n, _)| n.trim().to_string()) {
-            table = name;
-        }
-    }
-    Some(if table.is_empty() { key.to_string() } else { format!("{table}.{key}") })
-}
-
 fn v3(v: &V3) -> DVec3 {
     let a = v.get_ref();
     DVec3::new(a[0].0, a[1].0, a[2].0)
@@ -349,25 +214,12 @@ fn v3(v: &V3) -> DVec3 {
 pub const MAX_COORDINATE: f64 = 1e6;
 pub const MAX_COLOR: f64 = 1e6;
 
-fn finite3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
+pub(crate) fn finite3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
     let d = v3(v);
     if !d.is_finite() {
         return Err(src.error(v.span(), format!("{key}: every component must be a finite number, got {}", show3(d))));
     }
     Ok(d)
-}
-
-/// Components as a person writes them: plain, or with an exponent when very large or small.
-fn show3(d: DVec3) -> String {
-    format!("[{}, {}, {}]", num(d.x), num(d.y), num(d.z))
-}
-
-fn num(x: f64) -> String {
-    if x != 0.0 && x.is_finite() && !(1e-4..1e6).contains(&x.abs()) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
 }
 
 fn coord3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
@@ -378,7 +230,7 @@ fn coord3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
     Ok(d)
 }
 
-fn color3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
+pub(crate) fn color3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
     let d = finite3(src, key, v)?;
     if d.min_element() < 0.0 || d.max_element() > MAX_COLOR {
         return Err(src.error(v.span(), format!("{key}: components must be within 0..={MAX_COLOR:e} (radiance must stay finite in f32), got {}", show3(d))));
@@ -395,25 +247,6 @@ fn scalar(src: &Source, key: &str, v: &Spanned<Num>, ok: impl Fn(f64) -> bool, w
     Ok(x)
 }
 
-fn require<'t, T>(src: &Source, table: &Range<usize>, key: &str, v: &'t Option<T>, what: &str) -> Result<&'t T> {
-    v.as_ref()
-        .ok_or_else(|| src.error(table.clone(), format!("missing key `{key}` ({what})")))
-}
-
-/// Rejects keys that parse but do not belong to the chosen shading or model.
-fn forbid(src: &Source, owner: &str, present: &[(&str, Option<Range<usize>>)], allowed: &[&str]) -> Result<()> {
-    for (key, span) in present {
-        if let Some(span) = span {
-            if !allowed.contains(key) {
-                return Err(src.error(
-                    span.clone(),
-                    format!("key `{key}` does not belong to {owner} (its keys: {})", allowed.join(", ")),
-                ));
-            }
-        }
-    }
-    Ok(())
-}
 
 impl RawScene {
     fn validate(self, src: &Source) -> Result<Scene> {
@@ -486,7 +319,7 @@ impl RawScene {
             index.insert(name.clone(), materials.len());
             materials.push(Material {
                 name: name.clone(),
-                shading: m.get_ref().validate(src, name, m.span())?,
+                shading: material(src, name, m.get_ref(), m.span())?,
             });
         }
 
@@ -546,130 +379,6 @@ impl RawScene {
     }
 }
 
-impl RawMaterial {
-    fn validate(&self, src: &Source, name: &str, span: Range<usize>) -> Result<Shading> {
-        let key = |k: &str| format!("materials.{name}.{k}");
-        let present = [
-            ("albedo", self.albedo.as_ref().map(|v| v.span())),
-            ("ambient", self.ambient.as_ref().map(|v| v.span())),
-            ("diffuse", self.diffuse.as_ref().map(|v| v.span())),
-            ("specular", self.specular.as_ref().map(|v| v.span())),
-            ("shininess", self.shininess.as_ref().map(|v| v.span())),
-            ("brdfs", self.brdfs.as_ref().and_then(|b| b.first()).map(|v| v.span())),
-        ];
-        let shading = self.shading.get_ref().as_str();
-        let owner = format!("shading = \"{shading}\" (materials.{name})");
-        match shading {
-            "lambert" => {
-                forbid(src, &owner, &present, &["albedo"])?;
-                let a = require(src, &span, &key("albedo"), &self.albedo, "a number, the sheet's MATERIAL_ALBEDO")?;
-                Ok(Shading::Lambert {
-                    albedo: scalar(src, &key("albedo"), a, |x| (0.0..=MAX_COLOR).contains(&x), "in 0..=1e6 (radiance must stay finite in f32)")?,
-                })
-            }
-            "phong" => {
-                forbid(src, &owner, &present, &["ambient", "diffuse", "specular", "shininess"])?;
-                let rgb = |k: &str, v: &Option<V3>| -> Result<DVec3> {
-                    color3(src, &key(k), require(src, &span, &key(k), v, "[r, g, b]")?)
-                };
-                let m = require(src, &span, &key("shininess"), &self.shininess, "a number >= 0")?;
-                Ok(Shading::Phong(Phong {
-                    ambient: rgb("ambient", &self.ambient)?,
-                    diffuse: rgb("diffuse", &self.diffuse)?,
-                    specular: rgb("specular", &self.specular)?,
-                    shininess: scalar(src, &key("shininess"), m, |x| x == 0.0 || (1e-3..=1e4).contains(&x), "0 or in 1e-3..=1e4 (f16 overflows at 65504; smaller values round to 0 in f16 and f32 exponents)")?,
-                }))
-            }
-            "brdf" => {
-                forbid(src, &owner, &present, &["brdfs"])?;
-                let list = self.brdfs.as_deref().unwrap_or_default();
-                if list.is_empty() {
-                    return Err(src.error(span, format!("materials.{name}: shading = \"brdf\" needs at least one [[materials.{name}.brdfs]] entry")));
-                }
-                let brdfs = list
-                    .iter()
-                    .enumerate()
-                    .map(|(i, b)| b.get_ref().validate(src, &key(&format!("brdfs[{i}]")), b.span()))
-                    .collect::<Result<_>>()?;
-                Ok(Shading::Brdf { brdfs })
-            }
-            other => Err(src.error(
-                self.shading.span(),
-                format!("{}: unknown shading \"{other}\" (expected \"lambert\", \"phong\" or \"brdf\")", key("shading")),
-            )),
-        }
-    }
-}
-
-impl RawBrdf {
-    pub(crate) fn validate(&self, src: &Source, prefix: &str, span: Range<usize>) -> Result<Brdf> {
-        let key = |k: &str| format!("{prefix}.{k}");
-        let present = [
-            ("albedo", self.albedo.as_ref().map(|v| v.span())),
-            ("roughness", self.roughness.as_ref().map(|v| v.span())),
-            ("r0", self.r0.as_ref().map(|v| v.span())),
-            ("denominator", self.denominator.as_ref().map(|v| v.span())),
-            ("sigma2", self.sigma2.as_ref().map(|v| v.span())),
-            ("phi", self.phi.as_ref().map(|v| v.span())),
-        ];
-        let model = self.model.get_ref().as_str();
-        let owner = format!("model = \"{model}\" ({prefix})");
-        let albedo = || -> Result<DVec3> {
-            color3(src, &key("albedo"), require(src, &span, &key("albedo"), &self.albedo, "[r, g, b]")?)
-        };
-        match model {
-            "lambert" => {
-                forbid(src, &owner, &present, &["albedo"])?;
-                Ok(Brdf::Lambert { albedo: albedo()? })
-            }
-            "cook-torrance" => {
-                forbid(src, &owner, &present, &["albedo", "roughness", "r0", "denominator"])?;
-                let m = require(src, &span, &key("roughness"), &self.roughness, "the Beckmann m, a number > 0")?;
-                let r0 = require(src, &span, &key("r0"), &self.r0, "Fresnel reflectance at normal incidence, 0..1")?;
-                let denominator = match &self.denominator {
-                    Some(d) => scalar(src, &key("denominator"), d, |x| (1e-3..=1e3).contains(&x), "in 1e-3..=1e3 (the sheet's 4, the framework's 1)")?,
-                    None => 4.0,
-                };
-                Ok(Brdf::CookTorrance(CookTorrance {
-                    albedo: albedo()?,
-                    m: scalar(src, &key("roughness"), m, |x| (1e-4..=100.0).contains(&x), "in 1e-4..=100 (the Beckmann m; 1/(4 m^2) must stay finite in f32)")?,
-                    r0: scalar(src, &key("r0"), r0, |x| (0.0..=1.0).contains(&x), "in 0..=1")?,
-                    denominator,
-                }))
-            }
-            "oren-nayar" => {
-                forbid(src, &owner, &present, &["albedo", "sigma2", "phi"])?;
-                let s2 = require(src, &span, &key("sigma2"), &self.sigma2, "the sheet's sigma^2, a number >= 0")?;
-                let phi = match &self.phi {
-                    None => Phi::Polar,
-                    Some(p) => match p.get_ref().as_str() {
-                        "polar" => Phi::Polar,
-                        "azimuth" => Phi::Azimuth,
-                        other => {
-                            return Err(src.error(
-                                p.span(),
-                                format!("{}: expected \"polar\" or \"azimuth\", got \"{other}\"", key("phi")),
-                            ))
-                        }
-                    },
-                };
-                Ok(Brdf::OrenNayar(OrenNayar {
-                    albedo: albedo()?,
-                    sigma2: scalar(src, &key("sigma2"), s2, |x| (0.0..=1e4).contains(&x), "in 0..=1e4 (f16 carries it: its range ends at 65504)")?,
-                    phi,
-                }))
-            }
-            other => Err(src.error(
-                self.model.span(),
-                format!(
-                    "{}: unknown model \"{other}\" (expected \"lambert\", \"cook-torrance\" or \"oren-nayar\")",
-                    key("model")
-                ),
-            )),
-        }
-    }
-}
-
 /// The file of `shadelab eval`: one `[brdf]` table with the keys of a brdfs entry.
 /// The largest scene or BRDF file read (16 MiB: a scene of 100,000 lights is about 10 MB).
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
@@ -684,9 +393,32 @@ pub fn parse_brdf(text: &str, path: &Path) -> Result<Brdf> {
     #[derive(Deserialize)]
     #[serde(deny_unknown_fields)]
     struct RawBrdfFile {
-        brdf: Spanned<RawBrdf>,
+        brdf: Spanned<Table>,
     }
     let src = Source { path, text };
     let raw: RawBrdfFile = toml::from_str(text).map_err(|e| src.toml_error(&e))?;
-    raw.brdf.get_ref().validate(&src, "brdf", raw.brdf.span())
+    instance(&src, "brdf", raw.brdf.get_ref(), raw.brdf.span(), Role::Brdf)
+}
+
+/// One `[materials.NAME]` table: a renderer model's keys, or `shading = "brdf"` with a list
+/// of `[[materials.NAME.brdfs]]` entries.
+fn material(src: &Source, name: &str, t: &Table, span: Range<usize>) -> Result<Shading> {
+    let prefix = format!("materials.{name}");
+    let (shading, shading_span) = t.string(src, &prefix, "shading", &span, "\"lambert\", \"phong\" or \"brdf\"")?;
+    if shading != "brdf" {
+        return instance(src, &prefix, t, span, Role::Shading).map(Shading::Model);
+    }
+    let owner = format!("shading = \"brdf\" ({prefix})");
+    t.only(src, &owner, &["shading", "brdfs"])?;
+    let list = t.tables(src, &prefix, "brdfs")?;
+    if list.is_empty() {
+        let _ = shading_span;
+        return Err(src.error(span, format!("{prefix}: shading = \"brdf\" needs at least one [[{prefix}.brdfs]] entry")));
+    }
+    let brdfs = list
+        .iter()
+        .enumerate()
+        .map(|(i, (b, s))| instance(src, &format!("{prefix}.brdfs[{i}]"), b, s.clone(), Role::Brdf))
+        .collect::<Result<_>>()?;
+    Ok(Shading::Brdf { brdfs })
 }

@@ -2,9 +2,10 @@
 //! scene uses are included, the light count is a compile-time constant, and each material's
 //! parameters are read at offsets fixed in the generated code. Parameter *values* live in a
 //! buffer, so editing a colour or roughness reuses the cached SPIR-V.
-use crate::models::guards;
-use crate::scene::{Brdf, Convention, Phi, Scene, Shading};
+use crate::models::{guards, reflectance, Brdf, Convention, Instance, Kind, Role, Shading, MODELS};
+use crate::scene::Scene;
 use std::collections::BTreeSet;
+use std::sync::OnceLock;
 use std::fmt::Write;
 
 /// Working precision of the shading arithmetic.
@@ -97,23 +98,29 @@ impl PassOptions {
     }
 }
 
-/// The GLSL files, embedded so that the binary needs no source tree at run time.
-pub const GLSL_SOURCES: &[(&str, &str)] = &[
+/// The shared GLSL files, embedded so that the binary needs no source tree at run time.
+const COMMON_GLSL: &[(&str, &str)] = &[
     ("prelude.glsl", include_str!("../glsl/prelude.glsl")),
     ("math.glsl", include_str!("../glsl/math.glsl")),
     ("guards.glsl", include_str!("../glsl/guards.glsl")),
     ("geometry.glsl", include_str!("../glsl/geometry.glsl")),
-    ("lambert.glsl", include_str!("../glsl/lambert.glsl")),
-    ("phong.glsl", include_str!("../glsl/phong.glsl")),
-    ("reflectance.glsl", include_str!("../glsl/reflectance.glsl")),
-    ("lambert_brdf.glsl", include_str!("../glsl/lambert_brdf.glsl")),
-    ("cook_torrance.glsl", include_str!("../glsl/cook_torrance.glsl")),
     ("generic.glsl", include_str!("../glsl/generic.glsl")),
-    ("oren_nayar.glsl", include_str!("../glsl/oren_nayar.glsl")),
     ("main.glsl", include_str!("../glsl/main.glsl")),
     ("eval_main.glsl", include_str!("../glsl/eval_main.glsl")),
     ("stream_copy.comp", include_str!("../glsl/stream_copy.comp")),
 ];
+
+/// Every GLSL file the shaders may include: the shared ones, the reflectance renderer and each
+/// model's own (from its declaration).
+pub fn glsl_sources() -> &'static [(&'static str, &'static str)] {
+    static ALL: OnceLock<Vec<(&'static str, &'static str)>> = OnceLock::new();
+    ALL.get_or_init(|| {
+        let mut v = COMMON_GLSL.to_vec();
+        v.push(reflectance::GLSL);
+        v.extend(MODELS.iter().map(|m| m.glsl));
+        v
+    })
+}
 
 /// How the scene's constants (eye, lights, material parameters) reach the specialised shader.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
@@ -127,6 +134,14 @@ pub enum Constants {
     /// Read from the params storage buffer by every invocation (the old default).
     Buffer,
 }
+
+/// Values per light in the params block: position, colour, ambient (prelude.glsl's
+/// LIGHT_STRIDE).
+pub const LIGHT_STRIDE: usize = 9;
+/// Vectors per point-evaluation sample: V, L, N, X, Y (prelude.glsl's SAMPLE_VECS).
+pub const SAMPLE_VECS: usize = 5;
+// prelude.glsl's `struct Texel { vec4 pd; vec4 nm; }`.
+const _: () = assert!(std::mem::size_of::<crate::gbuffer::Texel>() == 32);
 
 /// Lights up to this count take their values as constants (unrolled, or in constant arrays);
 /// more lights are read from the params buffer in a loop, so that neither the code nor the
@@ -165,6 +180,14 @@ struct Gen {
     params: Vec<f64>,
     used: BTreeSet<&'static str>,
     early_exit: bool,
+    /// Some model reads the tangent frame.
+    frame: bool,
+}
+
+impl Gen {
+    fn new(early_exit: bool) -> Gen {
+        Gen { params: Vec::new(), used: BTreeSet::new(), early_exit, frame: false }
+    }
 }
 
 /// `K{i}`, the name of scene constant i in the generated code.
@@ -189,50 +212,39 @@ impl Gen {
         self.push(&v.to_array())
     }
 
-    fn brdf_term(&mut self, b: &Brdf) -> String {
-        match b {
-            Brdf::Lambert { albedo } => {
-                self.used.insert("lambert_brdf.glsl");
-                format!("lambert_brdf({})", c3(self.push3(*albedo)))
-            }
-            Brdf::CookTorrance(p) => {
-                self.used.insert("cook_torrance.glsl");
-                let o = self.push3(p.albedo);
-                self.push(&[p.m, p.r0, p.denominator]);
-                format!("cook_torrance({}, CREAL({}), REAL({}), CREAL({}), g)", c3(o), k(o + 3), k(o + 4), k(o + 5))
-            }
-            Brdf::OrenNayar(p) => {
-                self.used.insert("oren_nayar.glsl");
-                let o = self.push3(p.albedo);
-                self.push(&[p.sigma2]);
-                let az = (p.phi == Phi::Azimuth) as i32;
-                format!("oren_nayar({}, REAL({}), {az}, g)", c3(o), k(o + 3))
-            }
+    /// The call of one model's GLSL function with its values as scene constants (structural
+    /// values as literals), then `tail` (the geometry, and a renderer's light).
+    fn call(&mut self, i: &Instance, tail: &str) -> String {
+        let m = i.model;
+        self.used.insert(m.glsl.0);
+        self.frame |= m.frame;
+        let values = m.gpu_values(&i.values);
+        let mut args = Vec::new();
+        let mut at = 0;
+        for kind in m.gpu_kinds() {
+            args.push(match kind {
+                Kind::Color => c3(self.push(&values[at..at + 3])),
+                Kind::Range => format!("CREAL({})", k(self.push(&values[at..at + 1]))),
+                Kind::Shape => format!("REAL({})", k(self.push(&values[at..at + 1]))),
+                Kind::Enum(_) | Kind::Bool | Kind::Int => format!("{}", values[at] as i32),
+            });
+            at += kind.width();
         }
+        args.push(tail.to_string());
+        format!("{}({})", m.function, args.join(", "))
+    }
+
+    fn brdf_term(&mut self, b: &Brdf) -> String {
+        self.call(b, "g")
     }
 
     /// The statement that adds one light's contribution of one material to `acc`; the light's
     /// colour and ambient are `lc` and `la`.
     fn material(&mut self, s: &Shading) -> String {
         match s {
-            Shading::Lambert { albedo } => {
-                self.used.insert("lambert.glsl");
-                format!("acc += lambert_radiance(CREAL({}), lc, g);", k(self.push(&[*albedo])))
-            }
-            Shading::Phong(m) => {
-                self.used.insert("phong.glsl");
-                let o = self.push3(m.ambient);
-                self.push3(m.diffuse);
-                self.push3(m.specular);
-                self.push(&[m.shininess]);
-                // Specialisation by value: an integer shininess up to 16 becomes repeated
-                // multiplication (the seed's m = 2 is rv * rv); other values keep pow.
-                let s = m.shininess;
-                let int_exp = if s.fract() == 0.0 && (0.0..=16.0).contains(&s) { s as i32 } else { -1 };
-                format!("acc += phong_radiance({}, {}, {}, REAL({}), {int_exp}, lc, la, g);", c3(o), c3(o + 3), c3(o + 6), k(o + 9))
-            }
+            Shading::Model(i) => format!("acc += {};", self.call(i, "lc, la, g")),
             Shading::Brdf { brdfs } => {
-                self.used.insert("reflectance.glsl");
+                self.used.insert(reflectance::GLSL.0);
                 let terms: Vec<String> = brdfs.iter().map(|b| self.brdf_term(b)).collect();
                 let sum = terms.join("\n                + ");
                 if self.early_exit {
@@ -274,7 +286,7 @@ fn declare_constants(src: &mut String, params: &[f64], names: &[usize], mode: Co
 
 /// Version, precision, convention, light count, pass options and guard defines, the common
 /// includes.
-fn header(precision: Precision, seed: bool, lights: usize, eval: bool, o: &PassOptions) -> String {
+fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bool, o: &PassOptions) -> String {
     let mut src = String::from("#version 450\n");
     if precision == Precision::F16 {
         src.push_str("#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n");
@@ -285,6 +297,7 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool, o: &PassO
     let _ = writeln!(src, "#define SEED {}", seed as i32);
     let _ = writeln!(src, "#define LIGHT_COUNT {lights}");
     let _ = writeln!(src, "#define EVAL_ENTRY {}", eval as i32);
+    let _ = writeln!(src, "#define TANGENT_FRAME {}", frame as i32);
     let _ = writeln!(src, "#define COMPACT {}", o.compact as i32);
     let _ = writeln!(src, "#define MATERIAL_PIPELINES {}", o.material_pipelines as i32);
     let _ = writeln!(src, "#define EARLY_EXIT {}", o.early_exit as i32);
@@ -293,6 +306,7 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool, o: &PassO
     let _ = writeln!(src, "#define POW5_LIBRARY {}", (o.math == MathVariant::Library) as i32);
     // The generic shader reads the light count from the params block (offset 3).
     let _ = writeln!(src, "#define LIGHT_BASE {}u", if o.specialize { 3 } else { 4 });
+    let _ = writeln!(src, "#define LIGHT_STRIDE {LIGHT_STRIDE}u\n#define SAMPLE_VECS {SAMPLE_VECS}u");
     for (k, v) in guards::glsl_defines() {
         let _ = writeln!(src, "#define {k} {v}");
     }
@@ -313,13 +327,7 @@ pub const MAX_SPECIALISED_TERMS: usize = 64;
 /// The options a scene of this size gets (see MAX_MATERIAL_PIPELINES).
 pub fn bounded_cost(scene: &Scene, mut o: PassOptions) -> PassOptions {
     let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
-    let terms: usize = used
-        .iter()
-        .map(|&m| match &scene.materials[m].shading {
-            Shading::Brdf { brdfs } => brdfs.len(),
-            _ => 1,
-        })
-        .sum();
+    let terms: usize = used.iter().map(|&m| scene.materials[m].shading.instances().len()).sum();
     if used.len() > MAX_MATERIAL_PIPELINES {
         o.material_pipelines = false;
     }
@@ -332,12 +340,11 @@ pub fn bounded_cost(scene: &Scene, mut o: PassOptions) -> PassOptions {
     o.normalized()
 }
 
-/// Model files in a fixed order (dependencies first), only those used.
+/// The used model files, in registry order.
 fn includes(src: &mut String, used: &BTreeSet<&'static str>) {
-    for f in ["lambert.glsl", "phong.glsl", "reflectance.glsl", "lambert_brdf.glsl", "cook_torrance.glsl", "oren_nayar.glsl"] {
-        if used.contains(f) {
-            let _ = writeln!(src, "#include \"{f}\"");
-        }
+    let files = std::iter::once(reflectance::GLSL.0).chain(MODELS.iter().map(|m| m.glsl.0));
+    for f in files.filter(|f| used.contains(f)) {
+        let _ = writeln!(src, "#include \"{f}\"");
     }
 }
 
@@ -351,11 +358,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
     if !o.specialize {
         return generate_generic(scene, precision, &o);
     }
-    let mut g = Gen {
-        params: Vec::new(),
-        used: BTreeSet::new(),
-        early_exit: o.early_exit,
-    };
+    let mut g = Gen::new(o.early_exit);
     g.push3(scene.camera.eye);
     for l in &scene.lights {
         g.push3(l.position);
@@ -375,7 +378,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
     let unroll = constant_lights && scene.lights.len() <= o.max_unrolled_lights;
     let names: Vec<usize> = (0..g.params.len()).filter(|&i| constant_lights || !(3..lights_end).contains(&i)).collect();
 
-    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, &o);
+    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, g.frame, &o);
     // Zero ambient dropped: Phong's ambient term is compiled out when no light has one.
     let ambient = scene.lights.iter().any(|l| l.ambient != glam::DVec3::ZERO);
     let _ = writeln!(src, "#define PHONG_AMBIENT {}", ambient as i32);
@@ -387,7 +390,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
     let body = material_switch(&cases, o.material_pipelines);
     if unroll {
         for i in 0..scene.lights.len() {
-            let b = 3 + 9 * i;
+            let b = 3 + LIGHT_STRIDE * i;
             let _ = writeln!(src, "    {{ // light {i}\n        Geometry g = make_geometry(w, {});", g3(b));
             let _ = writeln!(src, "        CVEC3 lc = {};\n        CVEC3 la = {};", c3(b + 3), c3(b + 6));
             let _ = writeln!(src, "{body}    }}");
@@ -396,7 +399,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
         // Constant arrays indexed by the loop counter (Mesa 25 keeps them as constant data).
         let n = scene.lights.len();
         let arr = |ty: &str, name: &str, at: usize, f: fn(usize) -> String| {
-            let items: Vec<String> = (0..n).map(|i| f(at + 9 * i)).collect();
+            let items: Vec<String> = (0..n).map(|i| f(at + LIGHT_STRIDE * i)).collect();
             format!("    const {ty} {name}[{n}] = {ty}[]({});", items.join(", "))
         };
         let _ = writeln!(src, "{}\n{}\n{}", arr("GEOM_VEC3", "LP", 3, g3), arr("CVEC3", "LC", 6, c3), arr("CVEC3", "LA", 9, c3));
@@ -440,8 +443,9 @@ fn material_switch(cases: &[(usize, String)], material_pipelines: bool) -> Strin
 }
 
 /// The shader without per-scene specialisation: every model compiled in, the light count and
-/// the materials read from the params block (kind, then parameters; BRDF lists with a type
-/// code per entry), interpreted at run time.
+/// the materials read from the params block and interpreted at run time. A material record is
+/// its model's code (its index in MODELS) and the model's GPU values; a `brdf` material is
+/// BRDF_SHADING_CODE, the count, then one record of RECORD_STRIDE values per BRDF.
 fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> ShaderPlan {
     let mut p: Vec<f64> = scene.camera.eye.to_array().to_vec();
     p.push(scene.lights.len() as f64);
@@ -450,44 +454,77 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
         p.extend(l.color.to_array());
         p.extend(l.ambient.to_array());
     }
+    let stride = record_stride();
     let table = p.len();
     p.extend(std::iter::repeat_n(0.0, scene.materials.len()));
     for (m, mat) in scene.materials.iter().enumerate() {
         p[table + m] = p.len() as f64;
         match &mat.shading {
-            Shading::Lambert { albedo } => p.extend([0.0, *albedo]),
-            Shading::Phong(ph) => {
-                p.push(1.0);
-                p.extend(ph.ambient.to_array());
-                p.extend(ph.diffuse.to_array());
-                p.extend(ph.specular.to_array());
-                p.push(ph.shininess);
-            }
+            Shading::Model(i) => p.extend(record(i)),
             Shading::Brdf { brdfs } => {
-                p.extend([2.0, brdfs.len() as f64]);
+                p.extend([BRDF_SHADING_CODE as f64, brdfs.len() as f64]);
                 for b in brdfs {
-                    let rec: [f64; 7] = match b {
-                        Brdf::Lambert { albedo } => [0.0, albedo.x, albedo.y, albedo.z, 0.0, 0.0, 0.0],
-                        Brdf::CookTorrance(c) => [1.0, c.albedo.x, c.albedo.y, c.albedo.z, c.m, c.r0, c.denominator],
-                        Brdf::OrenNayar(n) => {
-                            let t = if n.phi == Phi::Azimuth { 3.0 } else { 2.0 };
-                            [t, n.albedo.x, n.albedo.y, n.albedo.z, n.sigma2, 0.0, 0.0]
-                        }
-                    };
-                    p.extend(rec);
+                    let mut r = record(b);
+                    r.resize(stride, 0.0);
+                    p.extend(r);
                 }
             }
         }
     }
-    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, o);
+    let frame = MODELS.iter().any(|m| m.frame);
+    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, frame, o);
     src.push_str("#define PHONG_AMBIENT 1\n");
-    let all: BTreeSet<&'static str> = ["lambert.glsl", "phong.glsl", "reflectance.glsl", "lambert_brdf.glsl", "cook_torrance.glsl", "oren_nayar.glsl"].into_iter().collect();
+    let all: BTreeSet<&'static str> = glsl_sources().iter().map(|f| f.0).collect();
     includes(&mut src, &all);
-    let _ = writeln!(src, "#define MATERIAL_TABLE {table}u");
+    let _ = writeln!(src, "#define MATERIAL_TABLE {table}u\n#define RECORD_STRIDE {stride}u\n#define BRDF_SHADING_CODE {BRDF_SHADING_CODE}");
+    src.push_str(&interpreter());
     src.push_str("#include \"generic.glsl\"\n#include \"main.glsl\"\n");
     let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
     let materials = if o.material_pipelines { used.into_iter().collect() } else { vec![0] };
-    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models: all.into_iter().collect(), materials, options: *o }
+    let models = MODELS.iter().map(|m| m.glsl.0).collect();
+    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models, materials, options: *o }
+}
+
+/// The code of a `brdf` material in the generic shader's records (after every model's).
+const BRDF_SHADING_CODE: usize = 1000;
+
+/// Values of one BRDF record: the code and the widest model's GPU values.
+fn record_stride() -> usize {
+    1 + MODELS.iter().filter(|m| m.role == Role::Brdf).map(|m| m.gpu_kinds().iter().map(|k| k.width()).sum::<usize>()).max().unwrap_or(0)
+}
+
+fn record(i: &Instance) -> Vec<f64> {
+    let code = MODELS.iter().position(|m| std::ptr::eq(*m, i.model)).expect("a registered model");
+    std::iter::once(code as f64).chain(i.model.gpu_values(&i.values)).collect()
+}
+
+/// The generic shader's dispatch on record codes: `brdf_record(b, g)` and
+/// `model_record(o, i, g)`, each model's call with its values read from the record.
+fn interpreter() -> String {
+    let args = |m: &crate::models::Model, base: &str| -> String {
+        let mut at = 1;
+        let mut v = Vec::new();
+        for kind in m.gpu_kinds() {
+            v.push(match kind {
+                Kind::Color => format!("C3({base} + {at}u)"),
+                Kind::Range => format!("C({base} + {at}u)"),
+                Kind::Shape => format!("P({base} + {at}u)"),
+                Kind::Enum(_) | Kind::Bool | Kind::Int => format!("int(prm[{base} + {at}u])"),
+            });
+            at += kind.width();
+        }
+        v.join(", ")
+    };
+    let mut s = String::from("\n// Generated from the model registry (shadergen::interpreter).\nCVEC3 brdf_record(uint b, Geometry g) {\n    int code = int(prm[b]);\n");
+    for (c, m) in MODELS.iter().enumerate().filter(|(_, m)| m.role == Role::Brdf) {
+        let _ = writeln!(s, "    if (code == {c}) return {}({}, g);", m.function, args(m, "b"));
+    }
+    s.push_str("    return CVEC3(0);\n}\n\nCVEC3 model_record(uint o, int i, Geometry g) {\n    int code = int(prm[o]);\n");
+    for (c, m) in MODELS.iter().enumerate().filter(|(_, m)| m.role == Role::Shading) {
+        let _ = writeln!(s, "    if (code == {c}) return {}({}, light_color(i), light_ambient(i), g);", m.function, args(m, "o"));
+    }
+    s.push_str("    return CVEC3(0);\n}\n");
+    s
 }
 
 /// The copy-only roof of a shading pass: the same entry point, bindings, texel loads and
@@ -495,7 +532,7 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
 /// `bench` reports each pass against it.
 pub fn generate_copy(precision: Precision) -> ShaderPlan {
     let o = PassOptions::default();
-    let mut src = header(precision, false, 0, false, &o);
+    let mut src = header(precision, false, 0, false, false, &o);
     src.push_str("#define PHONG_AMBIENT 0\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
     src.push_str("CVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) { return CVEC3(p + raw_n); }\n");
     src.push_str("#include \"main.glsl\"\n");
@@ -513,11 +550,7 @@ pub enum EvalTarget {
 
 /// Generates the point-evaluation shader of `target`: one result per (V, L, N) sample.
 pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
-    let mut g = Gen {
-        params: Vec::new(),
-        used: BTreeSet::new(),
-        early_exit: true,
-    };
+    let mut g = Gen::new(true);
     let body = match target {
         EvalTarget::Brdf(b) => format!("    return {};", g.brdf_term(b)),
         EvalTarget::Material { shading, color, ambient } => {
@@ -530,7 +563,7 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
         }
     };
     let o = PassOptions::default();
-    let mut src = header(precision, false, 1, true, &o);
+    let mut src = header(precision, false, 1, true, g.frame, &o);
     src.push_str("#define PHONG_AMBIENT 1\n");
     includes(&mut src, &g.used);
     let names: Vec<usize> = (0..g.params.len()).collect();

@@ -4,36 +4,30 @@
 //! CPU and GPU; reciprocity and directional albedo of the BRDFs.
 use crate::gbuffer::{GBuffer, Texel};
 use crate::gpu::GpuShader;
-use crate::models::cook_torrance::CookTorrance;
-use crate::models::guards::{take_fired, GUARD_NAMES};
-use crate::models::oren_nayar::OrenNayar;
-use crate::models::phong::Phong;
-use crate::models::{brdf_radiance_at, shade_light, Geometry};
-use crate::scene::{Brdf, Camera, Convention, Light, Material, Object, Phi, Scene, Shading, Transform};
+use crate::models::guards::{self, take_fired};
+use crate::models::registry::Stress;
+use crate::models::{cook_torrance, shade_light, stress_subjects, Brdf, Convention, Geometry, Instance, Kind, Lit, Material, Model, Role, Shading};
+use crate::scene::{Camera, Light, Object, Scene, Transform};
 use crate::shadergen::{EvalTarget, Precision};
 use crate::Result;
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
 
-/// The models of the suite, by the names `--model` takes.
-pub const MODELS: [&str; 6] = ["lambert", "phong", "lambert-brdf", "cook-torrance", "oren-nayar", "oren-nayar-azimuth"];
+/// The subjects of the suite (`--model` takes these ids): every model's declared stress
+/// subjects, in registry order.
+pub fn models() -> Vec<&'static str> {
+    stress_subjects().map(|(_, s)| s.id).collect()
+}
+
+fn subject(id: &str) -> Option<(&'static Model, &'static Stress)> {
+    stress_subjects().find(|(_, s)| s.id == id)
+}
 
 /// Error bounds (max relative error in the well-conditioned region, see `well_conditioned`)
-/// per model: (f32, f16). Stated in docs/accuracy.md; `tests/stress.rs` holds every model to
-/// them on a fixed seeded sample set.
-pub fn bound(model: &str, p: Precision) -> f64 {
-    // About twice the largest error seen over 10^6 random pairs plus the sweeps (seed 1).
-    let (f32_bound, f16_bound) = match model {
-        "lambert" => (2e-7, 1e-3),
-        // The albedo is a colour: f32 in f16 mode too (see glsl/prelude.glsl).
-        "lambert-brdf" => (1e-7, 1e-7),
-        "phong" => (1e-6, 5e-3),
-        "cook-torrance" => (1e-5, 0.15),
-        "oren-nayar" => (1e-6, 6e-3),
-        "oren-nayar-azimuth" => (1e-6, 4e-3),
-        _ => (0.0, 0.0),
-    };
+/// of a subject, as its model declares them: f32 and f16; 1e-12 at f64.
+pub fn bound(id: &str, p: Precision) -> f64 {
+    let (f32_bound, f16_bound) = subject(id).map_or((0.0, 0.0), |(_, s)| s.bounds);
     match p {
         Precision::F64 => 1e-12,
         Precision::F32 => f32_bound,
@@ -52,79 +46,70 @@ pub struct Case {
     pub scale: f64,
 }
 
-const GREY: DVec3 = DVec3::splat(0.7);
-
-fn brdf_case(model: &'static str, label: &str, b: Brdf, scale: f64) -> Case {
-    Case { model, label: label.into(), target: EvalTarget::Brdf(b), scale }
+/// The cases of a subject: its base ("default"), then its declared extremes. A renderer's
+/// cases light it with colour `light` (1 unless the case sets it) and ambient (0.2, 0.2, 0.4)
+/// times that.
+pub fn cases(id: &str) -> Vec<Case> {
+    let Some((model, stress)) = subject(id) else { return Vec::new() };
+    stress
+        .cases
+        .iter()
+        .map(|(label, set)| {
+            let light = set.iter().find(|(k, _)| *k == "light").map_or(1.0, |(_, v)| v[0]);
+            let set: Vec<(&str, &[f64])> = stress.base.iter().chain(set.iter()).filter(|(k, _)| *k != "light").copied().collect();
+            let inst = Instance::with(model, &set);
+            let scale = scale_of(&inst, stress.scale_keys);
+            let (target, scale) = match model.role {
+                Role::Brdf => (EvalTarget::Brdf(inst), scale),
+                Role::Shading => (
+                    EvalTarget::Material { shading: Shading::Model(inst), color: DVec3::splat(light), ambient: DVec3::new(0.2, 0.2, 0.4) * light },
+                    scale * light.max(f64::MIN_POSITIVE),
+                ),
+            };
+            Case { model: stress.id, label: label.to_string(), target, scale }
+        })
+        .collect()
 }
 
-fn material_case(model: &'static str, label: &str, shading: Shading, color: f64, scale: f64) -> Case {
-    Case {
-        model,
-        label: label.into(),
-        target: EvalTarget::Material { shading, color: DVec3::splat(color), ambient: DVec3::new(0.2, 0.2, 0.4) * color },
-        scale: scale * color.max(f64::MIN_POSITIVE),
+/// The largest magnitude among the values of `keys` (1 without keys).
+fn scale_of(i: &Instance, keys: &[&str]) -> f64 {
+    if keys.is_empty() {
+        return 1.0;
     }
+    keys.iter()
+        .filter_map(|k| i.model.offset(k))
+        .flat_map(|(at, p)| i.values[at..at + p.kind.width()].iter().map(|x| x.abs()))
+        .fold(0.0, f64::max)
 }
 
-fn ct(m: f64, r0: f64, denominator: f64, albedo: DVec3) -> Brdf {
-    Brdf::CookTorrance(CookTorrance { albedo, m, r0, denominator })
-}
-
-fn on(sigma2: f64, phi: Phi, albedo: DVec3) -> Brdf {
-    Brdf::OrenNayar(OrenNayar { albedo, sigma2, phi })
-}
-
-/// The default parameters of each model first ("default"), then the extremes.
-pub fn cases(model: &str) -> Vec<Case> {
-    let phong = |m: f64| Shading::Phong(Phong { ambient: DVec3::splat(0.4), diffuse: DVec3::new(0.6, 0.2, 0.2), specular: DVec3::splat(0.7), shininess: m });
-    match model {
-        "lambert" => vec![
-            material_case("lambert", "default", Shading::Lambert { albedo: 0.7 }, 1.0, 0.7),
-            material_case("lambert", "albedo=0", Shading::Lambert { albedo: 0.0 }, 1.0, 0.0),
-            material_case("lambert", "albedo=1e6", Shading::Lambert { albedo: 1e6 }, 1.0, 1e6),
-            material_case("lambert", "light=0", Shading::Lambert { albedo: 0.7 }, 0.0, 0.7),
-            material_case("lambert", "light=1e6", Shading::Lambert { albedo: 0.7 }, 1e6, 0.7),
-        ],
-        "phong" => {
-            let mut v = vec![material_case("phong", "default", phong(2.0), 1.0, 1.0)];
-            for m in [0.0, 1.0, 100.0, 1e4] {
-                v.push(material_case("phong", &format!("shininess={m}"), phong(m), 1.0, 1.0));
-            }
-            v.push(material_case("phong", "light=0", phong(2.0), 0.0, 1.0));
-            v.push(material_case("phong", "light=1e6", phong(2.0), 1e6, 1.0));
-            v
+/// The BRDFs of the energy tables (reciprocity, directional albedo): each subject's base and
+/// its declared `energy` variants, with every colour set to 1.
+pub fn energy_brdfs() -> Vec<(String, Brdf)> {
+    let mut v = Vec::new();
+    for (m, s) in stress_subjects().filter(|(m, _)| m.role == Role::Brdf) {
+        for extra in std::iter::once(&[][..]).chain(s.energy.iter().copied()) {
+            let mut set: Vec<(&str, &[f64])> = s.base.iter().chain(extra.iter()).copied().collect();
+            set.extend(m.params.iter().filter(|p| p.kind == Kind::Color).map(|p| (p.key, &[1.0; 3][..])));
+            let b = Instance::with(m, &set);
+            v.push((describe(s.id, &b), b));
         }
-        "lambert-brdf" => vec![
-            brdf_case("lambert-brdf", "default", Brdf::Lambert { albedo: GREY }, 0.7),
-            brdf_case("lambert-brdf", "albedo=0", Brdf::Lambert { albedo: DVec3::ZERO }, 0.0),
-            brdf_case("lambert-brdf", "albedo=1e6", Brdf::Lambert { albedo: DVec3::splat(1e6) }, 1e6),
-        ],
-        "cook-torrance" => {
-            let mut v = vec![brdf_case("cook-torrance", "default", ct(0.4, 0.2, 1.0, GREY), 0.7)];
-            for m in [1e-4, 1e-2, 1.0, 10.0] {
-                v.push(brdf_case("cook-torrance", &format!("m={m}"), ct(m, 0.2, 1.0, GREY), 0.7));
-            }
-            for r0 in [0.0, 1.0] {
-                v.push(brdf_case("cook-torrance", &format!("r0={r0}"), ct(0.4, r0, 1.0, GREY), 0.7));
-            }
-            v.push(brdf_case("cook-torrance", "denominator=4", ct(0.4, 0.2, 4.0, GREY), 0.7));
-            v.push(brdf_case("cook-torrance", "albedo=0", ct(0.4, 0.2, 1.0, DVec3::ZERO), 0.0));
-            v.push(brdf_case("cook-torrance", "albedo=1e6", ct(0.4, 0.2, 1.0, DVec3::splat(1e6)), 1e6));
-            v
-        }
-        "oren-nayar" | "oren-nayar-azimuth" => {
-            let (name, phi) = if model == "oren-nayar" { ("oren-nayar", Phi::Polar) } else { ("oren-nayar-azimuth", Phi::Azimuth) };
-            let mut v = vec![brdf_case(name, "default", on(0.1, phi, GREY), 0.7)];
-            for s2 in [0.0, 1.0, 100.0] {
-                v.push(brdf_case(name, &format!("sigma2={s2}"), on(s2, phi, GREY), 0.7));
-            }
-            v.push(brdf_case(name, "albedo=0", on(0.1, phi, DVec3::ZERO), 0.0));
-            v.push(brdf_case(name, "albedo=1e6", on(0.1, phi, DVec3::splat(1e6)), 1e6));
-            v
-        }
-        _ => Vec::new(),
     }
+    v
+}
+
+/// "cook-torrance roughness=0.4 r0=0.2 denominator=1": the subject and its scalar values
+/// that differ from the model's defaults.
+fn describe(id: &str, b: &Brdf) -> String {
+    let mut s = id.to_string();
+    let mut at = 0;
+    for p in b.model.params {
+        let x = b.values[at];
+        if matches!(p.kind, Kind::Range | Kind::Shape) && p.default != Some(&[x][..]) {
+            s.push_str(&format!(" {}={x}", p.key));
+        }
+        at += p.kind.width();
+    }
+    s
 }
 
 /// Which family of inputs a sample belongs to.
@@ -244,8 +229,8 @@ pub fn cpu_eval(target: &EvalTarget, s: &Sample) -> (DVec3, u32) {
     take_fired();
     let g = Geometry::from_directions(s.v, s.l, s.n);
     let r = match target {
-        EvalTarget::Brdf(b) => brdf_radiance_at(b, &g),
-        EvalTarget::Material { shading, color, ambient } => shade_light(shading, *color, *ambient, &g),
+        EvalTarget::Brdf(b) => b.eval(&Lit::NONE, &g),
+        EvalTarget::Material { shading, color, ambient } => shade_light(shading, &Lit { color: *color, ambient: *ambient }, &g),
     };
     (r, take_fired())
 }
@@ -309,7 +294,7 @@ pub fn run_case(gpu: &GpuShader, case: &Case, p: Precision, samples: &[Sample], 
         wc_max_rel: 0.0,
         max_rel: 0.0,
         worst: Vec::new(),
-        guards_fired: GUARD_NAMES.iter().map(|(_, n)| (n.to_string(), 0)).collect(),
+        guards_fired: guards::all().iter().map(|g| (g.name.to_string(), 0)).collect(),
         guard_mismatches: 0,
         by_theta_l: Vec::new(),
     };
@@ -318,8 +303,8 @@ pub fn run_case(gpu: &GpuShader, case: &Case, p: Precision, samples: &[Sample], 
     for (i, ((g, gbits), (w, wbits))) in got.iter().zip(want).enumerate() {
         row.nan += (g.is_nan() || w.is_nan()) as usize;
         row.inf += (inf3(*g) || inf3(*w)) as usize;
-        for (k, (bit, _)) in GUARD_NAMES.iter().enumerate() {
-            row.guards_fired[k].1 += (wbits & bit != 0) as usize;
+        for (k, g) in guards::all().iter().enumerate() {
+            row.guards_fired[k].1 += (wbits & guards::bit(g) != 0) as usize;
         }
         row.guard_mismatches += (gbits != wbits) as usize;
         let e = rel_err(*g, *w, case.scale);
@@ -370,7 +355,7 @@ pub struct HazardRow {
 
 /// One material per model, for the pixel-path hazards.
 fn hazard_materials() -> Vec<Material> {
-    ["lambert", "phong", "lambert-brdf", "cook-torrance", "oren-nayar", "oren-nayar-azimuth"]
+    models()
         .iter()
         .map(|m| {
             let case = cases(m).remove(0);
@@ -453,8 +438,8 @@ pub fn reciprocity(b: &Brdf, samples: &[Sample]) -> f64 {
         .iter()
         .filter(|s| s.l.dot(s.n) > 0.0 && s.v.dot(s.n) > 0.0)
         .map(|s| {
-            let a = brdf_radiance_at(b, &Geometry::from_directions(s.v, s.l, s.n));
-            let r = brdf_radiance_at(b, &Geometry::from_directions(s.l, s.v, s.n));
+            let a = b.eval(&Lit::NONE, &Geometry::from_directions(s.v, s.l, s.n));
+            let r = b.eval(&Lit::NONE, &Geometry::from_directions(s.l, s.v, s.n));
             (a - r).abs().max_element() / a.abs().max_element().max(r.abs().max_element()).max(1e-3)
         })
         .fold(0.0, f64::max)
@@ -474,7 +459,7 @@ pub fn directional_albedo(b: &Brdf, theta_l_deg: f64) -> f64 {
             let mut sum = 0.0;
             for j in 0..np {
                 let v = dir(t.cos(), (j as f64 + 0.5) * dp);
-                let f = brdf_radiance_at(b, &Geometry::from_directions(v, l, DVec3::Z)).y;
+                let f = b.eval(&Lit::NONE, &Geometry::from_directions(v, l, DVec3::Z)).y;
                 sum += f * t.cos() * t.sin() * dt * dp;
             }
             sum
@@ -522,15 +507,7 @@ pub fn run_suite(gpu: &GpuShader, models: &[&str], precisions: &[Precision], ran
     bar.set_message("geometric hazards");
     let hazards = hazards(gpu, &precisions, seed)?;
     bar.inc(1);
-    let one = DVec3::ONE;
-    let brdfs = [
-        ("lambert-brdf", Brdf::Lambert { albedo: one }),
-        ("cook-torrance m=0.4 r0=0.2 denominator=4", ct(0.4, 0.2, 4.0, one)),
-        ("cook-torrance m=0.4 r0=0.2 denominator=1", ct(0.4, 0.2, 1.0, one)),
-        ("oren-nayar sigma2=0.1", on(0.1, Phi::Polar, one)),
-        ("oren-nayar-azimuth sigma2=0.1", on(0.1, Phi::Azimuth, one)),
-        ("oren-nayar-azimuth sigma2=1", on(1.0, Phi::Azimuth, one)),
-    ];
+    let brdfs = energy_brdfs();
     let upper: Vec<Sample> = samples.iter().filter(|s| s.family == Family::Random).take(200_000).copied().collect();
     let reciprocity = brdfs.iter().map(|(n, b)| (n.to_string(), self::reciprocity(b, &upper))).collect();
     let angles = [0.0, 15.0, 30.0, 45.0, 60.0, 70.0, 80.0, 85.0, 89.0];
@@ -545,7 +522,8 @@ pub fn run_suite(gpu: &GpuShader, models: &[&str], precisions: &[Precision], ran
         for k in 0..16 {
             let m = 10f64.powf(-4.0 + 5.0 * k as f64 / 15.0);
             bar.set_message(format!("cook-torrance m={m:.1e} {}", p.name()));
-            let c = brdf_case("cook-torrance", "m", ct(m, 0.2, 1.0, GREY), 0.7);
+            let b = Instance::with(&cook_torrance::MODEL, &[("albedo", &[0.7; 3]), ("roughness", &[m]), ("r0", &[0.2]), ("denominator", &[1.0])]);
+            let c = Case { model: "cook-torrance", label: "m".into(), target: EvalTarget::Brdf(b), scale: 0.7 };
             let r = run_case(gpu, &c, p, &sweep, &reference(&c, &sweep))?;
             pts.push((m, r.wc_max_rel));
             bar.inc(1);

@@ -64,7 +64,7 @@ fn point_evaluations_match_the_cpu() {
         std::fs::write(&f, format!("[brdf]\n{text}\n")).unwrap();
         let b = shadelab::scene::load_brdf(&f).unwrap();
         for prec in [Precision::F32, Precision::F64] {
-            let got = gpu.eval_brdf(&b, &samples, prec).unwrap();
+            let got: Vec<glam::DVec3> = gpu.eval_points(&shadelab::shadergen::EvalTarget::Brdf(b.clone()), &samples, prec).unwrap().into_iter().map(|r| r.0).collect();
             for (s, g) in samples.iter().zip(&got) {
                 let want = shadelab::models::brdf_radiance(&b, s[0], s[1], s[2]);
                 let err = (*g - want).abs().max_element() / want.abs().max_element().max(1e-3);

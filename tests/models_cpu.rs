@@ -1,11 +1,12 @@
 //! The CPU models against values computed independently (Python, by hand) and against the
 //! properties the exercise and the framework's unit tests state.
 use glam::DVec3;
+use shadelab::cpu::shade;
 use shadelab::models::cook_torrance::CookTorrance;
-use shadelab::models::oren_nayar::OrenNayar;
+use shadelab::models::oren_nayar::{OrenNayar, AZIMUTH, POLAR};
 use shadelab::models::phong::Phong;
-use shadelab::models::{brdf_radiance, shade, Surface};
-use shadelab::scene::{Brdf, Convention, Light, Phi, Shading};
+use shadelab::models::{brdf_radiance, lambert, lambert_brdf, Brdf, Convention, Shading, Surface};
+use shadelab::scene::Light;
 
 fn deg(a: f64) -> f64 {
     a.to_radians()
@@ -22,10 +23,10 @@ const RED: DVec3 = DVec3::new(1.0, 0.0, 0.0);
 const GREY: DVec3 = DVec3::new(0.7, 0.7, 0.7);
 
 fn ct(albedo: DVec3, m: f64, r0: f64, denominator: f64) -> Brdf {
-    Brdf::CookTorrance(CookTorrance { albedo, m, r0, denominator })
+    CookTorrance { albedo, m, r0, denominator }.instance()
 }
-fn on(albedo: DVec3, sigma2: f64, phi: Phi) -> Brdf {
-    Brdf::OrenNayar(OrenNayar { albedo, sigma2, phi })
+fn on(albedo: DVec3, sigma2: f64, phi: f64) -> Brdf {
+    OrenNayar { albedo, sigma2, phi }.instance()
 }
 
 /// Deterministic directions over the sphere (a fixed LCG, no dependency on a RNG crate).
@@ -52,7 +53,7 @@ fn lambert_renderer_leaves_faces_turned_away_from_the_light_untouched() {
     let s = Surface { position: DVec3::ZERO, raw_normal: DVec3::Z };
     let light = Light { position: DVec3::new(0.0, 0.0, -5.0), color: DVec3::ONE, ambient: DVec3::ZERO };
     for conv in [Convention::Seed, Convention::Exact] {
-        let c = shade(&Shading::Lambert { albedo: 0.7 }, std::slice::from_ref(&light), conv, DVec3::new(0.0, 0.0, 9.0), &s);
+        let c = shade(&Shading::Model(lambert::instance(0.7)), std::slice::from_ref(&light), conv, DVec3::new(0.0, 0.0, 9.0), &s);
         assert_eq!(c, DVec3::ZERO);
     }
 }
@@ -67,7 +68,7 @@ fn cook_torrance_red_m1_r0_1_is_black_for_v_n_x_and_l_y() {
 fn oren_nayar_sigma2_0_returns_exactly_its_albedo_for_unit_axes() {
     let axes = [DVec3::X, DVec3::Y, DVec3::Z, DVec3::NEG_X, DVec3::NEG_Y, DVec3::NEG_Z];
     let albedo = DVec3::new(0.3, 0.5, 0.9);
-    for phi in [Phi::Polar, Phi::Azimuth] {
+    for phi in [POLAR, AZIMUTH] {
         for v in axes {
             for l in axes {
                 for n in axes {
@@ -107,14 +108,14 @@ fn cook_torrance_off_axis_matches_python() {
 #[test]
 fn oren_nayar_matches_python() {
     // sigma2 = 0.1, L at 60 deg, V at -45 deg; polar: cos(theta_i - theta_o) = cos 15 deg.
-    let r = brdf_radiance(&on(DVec3::ONE, 0.1, Phi::Polar), xz(-45.0), xz(60.0), DVec3::Z);
+    let r = brdf_radiance(&on(DVec3::ONE, 0.1, POLAR), xz(-45.0), xz(60.0), DVec3::Z);
     assert!(close(r.x, 1.0818151979367743, 1e-12), "{r}");
     // Azimuth 60 deg apart: cos phi = 0.5.
     let v = DVec3::new(deg(45.0).sin() * deg(60.0).cos(), deg(45.0).sin() * deg(60.0).sin(), deg(45.0).cos());
-    let r = brdf_radiance(&on(DVec3::ONE, 0.1, Phi::Azimuth), v, xz(60.0), DVec3::Z);
+    let r = brdf_radiance(&on(DVec3::ONE, 0.1, AZIMUTH), v, xz(60.0), DVec3::Z);
     assert!(close(r.x, 0.9862620686475347, 1e-12), "{r}");
     // V = N: beta = 0, tan(beta) = 0, only A remains (A = 1 - 0.05/0.43).
-    let r = brdf_radiance(&on(DVec3::ONE, 0.1, Phi::Polar), DVec3::Z, xz(60.0), DVec3::Z);
+    let r = brdf_radiance(&on(DVec3::ONE, 0.1, POLAR), DVec3::Z, xz(60.0), DVec3::Z);
     assert!(close(r.x, 1.0 - 0.05 / 0.43, 1e-15), "{r}");
 }
 
@@ -127,7 +128,7 @@ fn phong_matches_hand_values() {
     let m = Phong { ambient: DVec3::splat(0.4), diffuse: DVec3::new(0.6, 0.2, 0.2), specular: DVec3::splat(0.7), shininess: 2.0 };
     let light = Light { position: at(xz(30.0)), color: DVec3::splat(0.3), ambient: DVec3::new(0.2, 0.2, 0.4) };
     let s = Surface { position: DVec3::ZERO, raw_normal: DVec3::Z };
-    let c = shade(&Shading::Phong(m), &[light], Convention::Exact, at(xz(-20.0)), &s);
+    let c = shade(&Shading::Model(m.instance()), &[light], Convention::Exact, at(xz(-20.0)), &s);
     // ln = cos 30; <R,V>^2 = 0.96984631... (Python)
     let ln = deg(30.0).cos();
     let expect = m.ambient * DVec3::new(0.2, 0.2, 0.4) + m.diffuse * 0.3 * ln + m.specular * 0.3 * 0.9698463103929543;
@@ -139,12 +140,12 @@ fn phong_matches_hand_values() {
 #[test]
 fn oren_nayar_with_sigma2_0_equals_lambert() {
     let dirs = directions(64);
-    for phi in [Phi::Polar, Phi::Azimuth] {
+    for phi in [POLAR, AZIMUTH] {
         for (i, &v) in dirs.iter().enumerate() {
             let l = dirs[(i * 7 + 3) % dirs.len()];
             let n = dirs[(i * 13 + 5) % dirs.len()];
             let a = brdf_radiance(&on(GREY, 0.0, phi), v, l, n);
-            assert_eq!(a, brdf_radiance(&Brdf::Lambert { albedo: GREY }, v, l, n));
+            assert_eq!(a, brdf_radiance(&lambert_brdf::instance(GREY), v, l, n));
         }
     }
 }
@@ -167,7 +168,7 @@ fn phong_with_shininess_0_has_a_view_independent_specular() {
     let s = Surface { position: DVec3::ZERO, raw_normal: DVec3::Z };
     for v in directions(50) {
         // x^0 = 1 even where <R,V> <= 0: the specular term is rS * IC wherever <L,N> > 0.
-        let c = shade(&Shading::Phong(m), std::slice::from_ref(&light), Convention::Exact, at(v), &s);
+        let c = shade(&Shading::Model(m.instance()), std::slice::from_ref(&light), Convention::Exact, at(v), &s);
         assert_eq!(c, DVec3::splat(0.5), "{v}");
     }
 }
@@ -178,15 +179,15 @@ fn a_light_behind_the_surface_contributes_nothing() {
     let behind = Light { position: DVec3::new(1.0, 2.0, -3.0), color: DVec3::ONE, ambient: DVec3::splat(0.25) };
     let phong = Phong { ambient: DVec3::splat(0.4), diffuse: DVec3::ONE, specular: DVec3::ONE, shininess: 8.0 };
     let shadings = [
-        Shading::Lambert { albedo: 0.7 },
-        Shading::Brdf { brdfs: vec![Brdf::Lambert { albedo: GREY }, ct(GREY, 0.4, 0.2, 1.0), on(GREY, 0.3, Phi::Azimuth)] },
+        Shading::Model(lambert::instance(0.7)),
+        Shading::Brdf { brdfs: vec![lambert_brdf::instance(GREY), ct(GREY, 0.4, 0.2, 1.0), on(GREY, 0.3, AZIMUTH)] },
     ];
     for conv in [Convention::Seed, Convention::Exact] {
         for sh in &shadings {
             assert_eq!(shade(sh, std::slice::from_ref(&behind), conv, DVec3::new(0.0, 0.0, 9.0), &s), DVec3::ZERO);
         }
         // Phong keeps only its ambient term.
-        let c = shade(&Shading::Phong(phong), std::slice::from_ref(&behind), conv, DVec3::new(0.0, 0.0, 9.0), &s);
+        let c = shade(&Shading::Model(phong.instance()), std::slice::from_ref(&behind), conv, DVec3::new(0.0, 0.0, 9.0), &s);
         assert_eq!(c, DVec3::splat(0.1));
     }
 }

@@ -5,7 +5,9 @@
 mod common;
 use common::*;
 use glam::DVec3;
-use shadelab::scene::{Brdf, Phi};
+use shadelab::models::cook_torrance::{self, CookTorrance};
+use shadelab::models::oren_nayar::{self, OrenNayar};
+use shadelab::models::lambert_brdf;
 use shadelab::shadergen::Precision;
 use shadelab::stress::*;
 
@@ -18,7 +20,7 @@ fn sample_set() -> Vec<Sample> {
 fn no_nan_or_inf_and_every_model_within_its_bound() {
     let gpu = lavapipe();
     let s = sample_set();
-    for model in MODELS {
+    for model in models() {
         for case in cases(model) {
             let want = reference(&case, &s);
             for p in Precision::ALL {
@@ -43,16 +45,20 @@ fn guards_fire_where_the_singularities_are() {
     // The suite's singular inputs must actually reach each guard, or the mask test is empty.
     let gpu = lavapipe();
     let s = sample_set();
+    // Every guard a model declares (and NORMALIZE_MIN_LEN, which L = -V reaches) fires on some
+    // input of one of its subjects' default cases.
     let mut fired = std::collections::BTreeMap::new();
-    for model in ["cook-torrance", "oren-nayar-azimuth"] {
-        let case = cases(model).remove(0);
+    let mut expected = std::collections::BTreeSet::from(["NORMALIZE_MIN_LEN"]);
+    for (m, subject) in shadelab::models::stress_subjects() {
+        expected.extend(m.guards.iter().filter(|g| g.fires).map(|g| g.name));
+        let case = cases(subject.id).remove(0);
         let row = run_case(&gpu, &case, Precision::F64, &s, &reference(&case, &s)).unwrap();
         for (g, n) in row.guards_fired {
             *fired.entry(g).or_insert(0) += n;
         }
     }
-    for (g, n) in &fired {
-        assert!(*n > 0, "guard {g} never fired");
+    for g in expected {
+        assert!(fired.get(g).copied().unwrap_or(0) > 0, "guard {g} never fired");
     }
     finish(&gpu);
 }
@@ -77,19 +83,19 @@ fn reciprocal_models_are_reciprocal_and_cook_torrance_is_not() {
     let s = sample_set();
     let albedo = DVec3::new(0.3, 0.6, 0.9);
     for b in [
-        Brdf::Lambert { albedo },
-        Brdf::OrenNayar(shadelab::models::oren_nayar::OrenNayar { albedo, sigma2: 0.4, phi: Phi::Azimuth }),
-        Brdf::OrenNayar(shadelab::models::oren_nayar::OrenNayar { albedo, sigma2: 0.4, phi: Phi::Polar }),
+        lambert_brdf::instance(albedo),
+        OrenNayar { albedo, sigma2: 0.4, phi: oren_nayar::AZIMUTH }.instance(),
+        OrenNayar { albedo, sigma2: 0.4, phi: oren_nayar::POLAR }.instance(),
     ] {
         assert!(reciprocity(&b, &s) <= 1e-12, "{b:?}: {}", reciprocity(&b, &s));
     }
-    let ct = Brdf::CookTorrance(shadelab::models::cook_torrance::CookTorrance { albedo, m: 0.4, r0: 0.2, denominator: 4.0 });
+    let ct = CookTorrance { albedo, m: 0.4, r0: 0.2, denominator: 4.0 }.instance();
     assert!(reciprocity(&ct, &s) > 0.1, "the sheet's Cook-Torrance divides by <V,N> only");
 }
 
 #[test]
 fn directional_albedo_of_lambert_is_pi_times_albedo() {
-    let b = Brdf::Lambert { albedo: DVec3::splat(0.5) };
+    let b = lambert_brdf::instance(DVec3::splat(0.5));
     for theta in [0.0, 45.0, 89.0] {
         let a = directional_albedo(&b, theta);
         assert!((a - 0.5 * std::f64::consts::PI).abs() < 1e-4, "{theta}: {a}");
@@ -101,7 +107,7 @@ fn directional_albedo_of_lambert_is_pi_times_albedo() {
 /// threshold on both sides and not at or above it.
 #[test]
 fn guards_cut_at_the_same_value_one_ulp_either_side() {
-    use shadelab::models::guards::{CT_VN_MIN, ON_PROJ_MIN};
+    let (ct_vn_min, on_proj_min) = (cook_torrance::CT_VN_MIN.value, oren_nayar::ON_PROJ_MIN.value);
     let gpu = lavapipe();
     let around = |t: f64| {
         let t = t as f32;
@@ -110,9 +116,9 @@ fn guards_cut_at_the_same_value_one_ulp_either_side() {
     let n = DVec3::Z;
     let s = |v: DVec3, l: DVec3| Sample { v, l, n, family: Family::Singular };
     // <V,N> at CT_VN_MIN: V's z component is exactly that cosine against N = z.
-    let ct: Vec<Sample> = around(CT_VN_MIN).iter().map(|&c| s(DVec3::new(1.0, 0.0, c), DVec3::new(0.3, 0.4, 0.866))).collect();
+    let ct: Vec<Sample> = around(ct_vn_min).iter().map(|&c| s(DVec3::new(1.0, 0.0, c), DVec3::new(0.3, 0.4, 0.866))).collect();
     // The tangent projection of L at ON_PROJ_MIN: L = (p, 0, 1) projects to (p, 0, 0).
-    let on: Vec<Sample> = around(ON_PROJ_MIN).iter().map(|&p| s(DVec3::new(0.6, 0.0, 0.8), DVec3::new(p, 0.0, 1.0))).collect();
+    let on: Vec<Sample> = around(on_proj_min).iter().map(|&p| s(DVec3::new(0.6, 0.0, 0.8), DVec3::new(p, 0.0, 1.0))).collect();
     for (model, set, guard) in [("cook-torrance", ct, "CT_VN_MIN"), ("oren-nayar-azimuth", on, "ON_PROJ_MIN")] {
         let case = cases(model).remove(0);
         let want = reference(&case, &set);

@@ -5,7 +5,7 @@ use super::{run, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch,
 use crate::gbuffer::{GBuffer, Texel};
 use crate::output::{Quantize, Radiance};
 use crate::scene::{Brdf, Scene};
-use crate::shadergen::{self, EvalTarget, PassOptions, Precision, ShaderPlan, GLSL_SOURCES};
+use crate::shadergen::{self, EvalTarget, PassOptions, Precision, ShaderPlan, glsl_sources};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -110,7 +110,7 @@ impl GpuShader {
 
     pub fn with_cache(opts: &ContextOptions, cache: Option<std::path::PathBuf>) -> Result<GpuShader, GpuError> {
         let ctx = GpuContext::new(opts)?;
-        let compiler = ShaderCompiler::new(GLSL_SOURCES, cache)?;
+        let compiler = ShaderCompiler::new(glsl_sources(), cache)?;
         Ok(GpuShader { ctx, compiler, pool: Default::default() })
     }
 
@@ -396,25 +396,42 @@ impl GpuShader {
         Ok(2.0 * bytes as f64 / ns[ns.len() / 2])
     }
 
-    /// getRadiance of `brdf` at each (V, L, N), on the device. The directions travel as f32:
-    /// a reference should be computed from the f32-rounded values.
-    pub fn eval_brdf(&self, brdf: &Brdf, samples: &[[DVec3; 3]], precision: Precision) -> Result<Vec<DVec3>, GpuError> {
-        let r = self.eval_points(&EvalTarget::Brdf(brdf.clone()), samples, precision)?;
+    /// getRadiance of `brdf` at each (V, L, N, X, Y), on the device. The directions travel as
+    /// f32 at f16 and f32 (a reference should be computed from the f32-rounded values), as f64
+    /// at f64.
+    pub fn eval_brdf(&self, brdf: &Brdf, samples: &[[DVec3; 5]], precision: Precision) -> Result<Vec<DVec3>, GpuError> {
+        let r = self.eval_framed(&EvalTarget::Brdf(brdf.clone()), samples, precision)?;
         Ok(r.into_iter().map(|(v, _)| v).collect())
     }
 
-    /// `target` at each (V, L, N) sample, with the FIRED_* bits of the guards that fired.
+    /// `target` at each (V, L, N) sample (the tangent frame from N), with the FIRED_* bits of
+    /// the guards that fired.
     pub fn eval_points(&self, target: &EvalTarget, samples: &[[DVec3; 3]], precision: Precision) -> Result<Vec<(DVec3, u32)>, GpuError> {
+        let framed: Vec<[DVec3; 5]> = samples
+            .iter()
+            .map(|&[v, l, n]| {
+                let (x, y) = crate::models::geometry::tangent_frame(n);
+                [v, l, n, x, y]
+            })
+            .collect();
+        self.eval_framed(target, &framed, precision)
+    }
+
+    /// `target` at each (V, L, N, X, Y) sample, with the FIRED_* bits of the guards that fired.
+    pub fn eval_framed(&self, target: &EvalTarget, samples: &[[DVec3; 5]], precision: Precision) -> Result<Vec<(DVec3, u32)>, GpuError> {
         self.require(precision)?;
         if samples.is_empty() {
             return Ok(Vec::new());
         }
         let sp = self.compile_plan(shadergen::generate_eval(target, precision), precision)?;
-        let packed: Vec<[f32; 4]> = samples
-            .iter()
-            .flat_map(|s| s.map(|d| [d.x as f32, d.y as f32, d.z as f32, 0.0]))
-            .collect();
-        let chunks = self.upload_items(&packed, 3, precision)?;
+        let per = shadergen::SAMPLE_VECS;
+        let chunks = if precision == Precision::F64 {
+            let packed: Vec<[f64; 4]> = samples.iter().flat_map(|s| s.map(|d| [d.x, d.y, d.z, 0.0])).collect();
+            self.upload_items(&packed, per, precision)?
+        } else {
+            let packed: Vec<[f32; 4]> = samples.iter().flat_map(|s| s.map(|d| [d.x as f32, d.y as f32, d.z as f32, 0.0])).collect();
+            self.upload_items(&packed, per, precision)?
+        };
         let timing = GpuTiming { invocations: samples.len(), ..sp.timing.clone() };
         let groups = vec![Group { pipeline: 0, chunks }];
         let mut pass = PreparedPass { shader: self, sp: Pipelines::Owned(Box::new(sp)), groups, order: Vec::new(), timing };

@@ -1,123 +1,130 @@
-//! The lighting models of the exercise, one file each, evaluated in f64: the trusted reference.
-//! Every file has a GLSL twin of the same name in `glsl/`.
-pub mod cook_torrance;
+//! The lighting models, one unit each (`<name>/mod.rs`: the declaration, the f64 twin, the
+//! typed parameters; `<name>/<name>.glsl`: the GPU twin), evaluated in f64: the trusted
+//! reference. `registry!` below is the one line a new model adds.
+pub mod geometry;
 pub mod guards;
-pub mod lambert;
-pub mod lambert_brdf;
-pub mod oren_nayar;
-pub mod phong;
 pub mod reflectance;
+pub mod registry;
 
-use crate::scene::{Brdf, Convention, Light, Shading};
+pub use geometry::{Convention, Geometry, Lit, Surface, View};
+pub use registry::{Instance, Kind, Model, Param, Role};
+
 use glam::DVec3;
-use guards::safe_normalize;
 
-/// The directions one light sees at one surface point.
-#[derive(Clone, Copy, Debug)]
-pub struct Geometry {
-    /// Normalized normal (zero where the interpolated normal has no length).
-    pub n: DVec3,
-    /// Direction to the light, normalized (zero for a light at the point).
-    pub l: DVec3,
-    /// Direction to the eye, normalized.
-    pub v: DVec3,
-    /// The <L,N> weight: with the raw interpolated normal in the seed convention, with the
-    /// normalized one in the exact convention.
-    pub ln: f64,
-    /// <L,N> and <V,N> with the normalized normal, each evaluated from the unnormalized
-    /// vectors (the GPU's f32 twin keeps them accurate near 0, where the models are
-    /// ill-conditioned).
-    pub nl: f64,
-    pub nv: f64,
+/// Declares the model units and lists them in `MODELS`, in the order shaders include them.
+macro_rules! registry {
+    ($($unit:ident),* $(,)?) => {
+        $(pub mod $unit;)*
+        /// Every model, renderers and BRDFs.
+        pub static MODELS: &[&Model] = &[$(&$unit::MODEL),*];
+    };
 }
 
-impl Geometry {
-    /// The geometry of a direction triple (point evaluations): cosines from the vectors.
-    pub fn from_directions(v: DVec3, l: DVec3, n: DVec3) -> Geometry {
-        let nl = l.dot(n);
-        Geometry { n, l, v, ln: nl, nl, nv: v.dot(n) }
+registry!(lambert, phong, lambert_brdf, cook_torrance, oren_nayar);
+
+/// A BRDF material's entry (one model with its values).
+pub type Brdf = Instance;
+
+/// What a material computes per light.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shading {
+    /// A renderer model of its own (Lambert's scalar albedo, Phong).
+    Model(Instance),
+    /// The reflectance renderer over a list of BRDFs (`shading = "brdf"`).
+    Brdf { brdfs: Vec<Brdf> },
+}
+
+#[derive(Clone, Debug)]
+pub struct Material {
+    pub name: String,
+    pub shading: Shading,
+}
+
+/// The model of a role by scene name.
+pub fn find(role: Role, name: &str) -> Option<&'static Model> {
+    MODELS.iter().copied().find(|m| m.role == role && m.name == name)
+}
+
+/// The names a role accepts, quoted, for messages: "\"lambert\", \"phong\" or \"brdf\"".
+pub fn names(role: Role) -> String {
+    let mut v: Vec<String> = MODELS.iter().filter(|m| m.role == role).map(|m| format!("\"{}\"", m.name)).collect();
+    if role == Role::Shading {
+        v.push("\"brdf\"".into());
+    }
+    or_list(&v)
+}
+
+/// "a", "a or b", "a, b or c".
+pub fn or_list(v: &[String]) -> String {
+    match v {
+        [] => String::new(),
+        [a] => a.clone(),
+        [rest @ .., last] => format!("{} or {last}", rest.join(", ")),
     }
 }
 
-/// A surface point as the G-buffer holds it.
-#[derive(Clone, Copy, Debug)]
-pub struct Surface {
-    pub position: DVec3,
-    pub raw_normal: DVec3,
-}
-
-/// What a surface point sees independently of the lights, computed once per pixel (twin of
-/// `View` in glsl/geometry.glsl).
-#[derive(Clone, Copy, Debug)]
-pub struct View {
-    s: Surface,
-    convention: Convention,
-    n: DVec3,
-    v: DVec3,
-    nlen: f64,
-    nv: f64,
-}
-
-impl Surface {
-    pub fn view(&self, convention: Convention, eye: DVec3) -> View {
-        let n = safe_normalize(self.raw_normal);
-        let e = eye - self.position;
-        let v = safe_normalize(e);
-        let nlen = self.raw_normal.length();
-        // Cosines are written from the unnormalized vectors, <eye - p, raw_n> / (|eye - p|
-        // |raw_n|), because the f32 GPU twin evaluates that dot product in double-f32
-        // (accuracy near 0); in f64 it is simply the same value.
-        let nv = if n != DVec3::ZERO && v != DVec3::ZERO { e.dot(self.raw_normal) / (e.length() * nlen) } else { 0.0 };
-        View { s: *self, convention, n, v, nlen, nv }
-    }
-}
-
-impl View {
-    /// The geometry of one light. <L, N_w> = <light - p, raw_n> / (|light - p| |raw_n|),
-    /// without |raw_n| in the seed convention (its weight normal is the raw one). A normal
-    /// too short to normalize or a light at the point lights nothing.
-    pub fn light(&self, light: DVec3) -> Geometry {
-        let d = light - self.s.position;
-        let l = safe_normalize(d);
-        let lit = self.n != DVec3::ZERO && l != DVec3::ZERO;
-        let nl = if lit { d.dot(self.s.raw_normal) / (d.length() * self.nlen) } else { 0.0 };
-        let ln = match self.convention {
-            Convention::Seed if lit => d.dot(self.s.raw_normal) / d.length(),
-            Convention::Seed => 0.0,
-            Convention::Exact => nl,
-        };
-        Geometry { n: self.n, l, v: self.v, ln, nl, nv: self.nv }
-    }
+/// Every stress subject with its model.
+pub fn stress_subjects() -> impl Iterator<Item = (&'static Model, &'static registry::Stress)> {
+    MODELS.iter().flat_map(|m| m.stress.iter().map(move |s| (*m, s)))
 }
 
 /// getRadiance(V, L, N) of one BRDF: no cosine, no light colour.
 pub fn brdf_radiance(b: &Brdf, v: DVec3, l: DVec3, n: DVec3) -> DVec3 {
-    brdf_radiance_at(b, &Geometry::from_directions(v, l, n))
-}
-
-/// getRadiance of one BRDF for a prepared geometry.
-pub fn brdf_radiance_at(b: &Brdf, g: &Geometry) -> DVec3 {
-    match *b {
-        Brdf::Lambert { albedo } => lambert_brdf::get_radiance(albedo),
-        Brdf::CookTorrance(ref p) => cook_torrance::get_radiance(p, g),
-        Brdf::OrenNayar(ref p) => oren_nayar::get_radiance(p, g),
-    }
+    b.eval(&Lit::NONE, &Geometry::from_directions(v, l, n))
 }
 
 /// One light's contribution through one material, for a prepared geometry.
-pub fn shade_light(shading: &Shading, color: DVec3, ambient: DVec3, g: &Geometry) -> DVec3 {
+pub fn shade_light(shading: &Shading, lit: &Lit, g: &Geometry) -> DVec3 {
     match shading {
-        Shading::Lambert { albedo } => lambert::radiance(*albedo, color, g),
-        Shading::Phong(m) => phong::radiance(m, color, ambient, g),
-        Shading::Brdf { brdfs } => reflectance::radiance(brdfs, color, g),
+        Shading::Model(m) => m.eval(lit, g),
+        Shading::Brdf { brdfs } => reflectance::radiance(brdfs, lit.color, g),
     }
 }
 
-/// Outgoing radiance of one surface point, summed over all lights.
-pub fn shade(shading: &Shading, lights: &[Light], convention: Convention, eye: DVec3, s: &Surface) -> DVec3 {
-    let view = s.view(convention, eye);
-    lights
-        .iter()
-        .map(|light| shade_light(shading, light.color, light.ambient, &view.light(light.position)))
-        .sum()
+impl Shading {
+    /// The instances it evaluates.
+    pub fn instances(&self) -> &[Instance] {
+        match self {
+            Shading::Model(m) => std::slice::from_ref(m),
+            Shading::Brdf { brdfs } => brdfs,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every declaration is consistent: unique ids, defaults and bounds of the right width,
+    /// stress overrides naming real keys, twins that read exactly the declared values.
+    #[test]
+    fn declarations_are_consistent() {
+        let mut ids = std::collections::BTreeSet::new();
+        for m in MODELS {
+            assert!(ids.insert(m.id), "duplicate id {}", m.id);
+            for p in m.params {
+                if let Some(d) = p.default {
+                    assert_eq!(d.len(), p.kind.width(), "{}.{}", m.name, p.key);
+                }
+                assert!(p.min <= p.max, "{}.{}", m.name, p.key);
+            }
+            for s in m.stress {
+                assert!(s.bounds.0 > 0.0 && s.bounds.1 >= s.bounds.0, "{}", s.id);
+                let base = Instance::with(m, s.base);
+                for (_, set) in s.cases {
+                    let set: Vec<_> = set.iter().filter(|(k, _)| *k != "light").copied().collect();
+                    let v = Instance::with(m, &[s.base, &set].concat());
+                    assert_eq!(v.values.len(), base.values.len());
+                }
+                // The twin reads the packed values as its struct (a size mismatch panics).
+                let g = Geometry::from_directions(DVec3::Z, DVec3::new(0.6, 0.0, 0.8), DVec3::Z);
+                let _ = base.eval(&Lit { color: DVec3::ONE, ambient: DVec3::ONE }, &g);
+            }
+            if let Some(d) = &m.derive {
+                let base = m.values_with(m.stress.first().map_or(&[][..], |s| s.base));
+                let gpu = (d.map)(&base);
+                assert_eq!(gpu.len(), d.kinds.iter().map(|k| k.width()).sum::<usize>(), "{}", m.name);
+            }
+        }
+    }
 }

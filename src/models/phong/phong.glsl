@@ -1,4 +1,4 @@
-// Phong (sheet task 2), twin of src/models/phong.rs, per light:
+// Phong (sheet task 2), twin of mod.rs, per light:
 // I = rA*IA + rD*IC*max(0,<L,N>) + rS*IC*max(0,<R,V>)^m, R = 2<L,N>N - L,
 // specular only where <L,N> > 0, x^0 = 1 (lavapipe's pow(0,0) is 0).
 // int_shininess: the shininess when it is a small integer the scene specialised on, else -1.

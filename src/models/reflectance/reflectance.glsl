@@ -1,4 +1,4 @@
-// BRDF framework / reflectance renderer (sheet task 3), twin of src/models/reflectance.rs:
+// BRDF framework / reflectance renderer (sheet task 3), twin of mod.rs:
 // per light where <L,N> > 0, the sum of getRadiance over the material's BRDFs, weighted by
 // <L,N> and multiplied by the light colour. The generated code evaluates the sum only where
 // g.ln > 0 and hands it here.

@@ -1,4 +1,4 @@
-// Cook-Torrance (sheet task 4), twin of src/models/cook_torrance.rs:
+// Cook-Torrance (sheet task 4), twin of mod.rs:
 // getRadiance = albedo * F*D*G / (denominator * <V,N>), H = (L+V)/|L+V|.
 
 // Beckmann D; 0 where its exponent passes CT_EXPONENT_MAX (also <N,H> = 0). The exponent's

@@ -1,4 +1,4 @@
-// Oren-Nayar (sheet task 5), twin of src/models/oren_nayar.rs:
+// Oren-Nayar (sheet task 5), twin of mod.rs:
 // A = 1 - 0.5 s2/(s2+0.33), B = 0.45 s2/(s2+0.09),
 // getRadiance = albedo * (A + B * max(0, cos(phi_i - phi_o)) * sin(alpha) * tan(beta)).
 // No angle is computed: sines are cross-product lengths, the cosine of a difference comes

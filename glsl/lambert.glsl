@@ -1,5 +1,0 @@
-// Lambert renderer (sheet task 1), twin of src/models/lambert.rs:
-// I = I_light * <L,N> * albedo where <L,N> > 0.
-CVEC3 lambert_radiance(CREAL albedo, CVEC3 light_color, Geometry g) {
-    return g.ln > CREAL(0) ? light_color * g.ln * albedo : CVEC3(0);
-}

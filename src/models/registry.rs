@@ -1,0 +1,289 @@
+//! What a lighting model declares about itself, once: its scene name, its keys (kind, default,
+//! bounds and why), its GLSL, its f64 twin, its guards and its stress cases with their error
+//! bounds. Scene parsing, both shaders' parameter packing and calls, the include lists, `eval`,
+//! `stress`, `bench` and the README's model table are all derived from these declarations;
+//! `models::MODELS` lists them.
+use super::geometry::{Geometry, Lit};
+use glam::DVec3;
+
+/// How a parameter is held, checked, packed and typed in GLSL.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kind {
+    /// [r, g, b], each component within [min, max]; CVEC3 in GLSL.
+    Color,
+    /// A quantity that exceeds f16's range in ordinary use (CREAL: f32 in f16 mode).
+    Range,
+    /// A shape quantity of the working precision (REAL).
+    Shape,
+    /// One of the names; passed as its index, a literal int in the specialised shader.
+    Enum(&'static [&'static str]),
+    /// true/false (also 0/1); a literal int in the specialised shader.
+    Bool,
+    /// An integer the host derives from the values (never a scene key): a literal int.
+    Int,
+}
+
+impl Kind {
+    /// Values it occupies in a packed parameter list.
+    pub const fn width(self) -> usize {
+        match self {
+            Kind::Color => 3,
+            _ => 1,
+        }
+    }
+    /// Decided when the shader is generated (a literal), not a scene constant.
+    pub const fn structural(self) -> bool {
+        matches!(self, Kind::Enum(_) | Kind::Bool | Kind::Int)
+    }
+}
+
+/// One key of a model.
+#[derive(Clone, Copy, Debug)]
+pub struct Param {
+    pub key: &'static str,
+    pub kind: Kind,
+    /// None: the key is required.
+    pub default: Option<&'static [f64]>,
+    /// The accepted interval (per component for colours); `zero` also accepts exactly 0.
+    pub min: f64,
+    pub max: f64,
+    pub zero: bool,
+    /// Why the interval ends where it does (the message and the README say it).
+    pub why: &'static str,
+    /// What the value is, for "missing key" messages and the model table.
+    pub doc: &'static str,
+}
+
+impl Param {
+    pub const fn new(key: &'static str, kind: Kind, min: f64, max: f64, why: &'static str, doc: &'static str) -> Param {
+        Param { key, kind, default: None, min, max, zero: false, why, doc }
+    }
+    /// A colour within 0..=MAX_COLOR.
+    pub const fn color(key: &'static str, doc: &'static str) -> Param {
+        Param::new(key, Kind::Color, 0.0, MAX_COLOR, "radiance must stay finite in f32", doc)
+    }
+    pub const fn choice(key: &'static str, names: &'static [&'static str], doc: &'static str) -> Param {
+        Param::new(key, Kind::Enum(names), 0.0, (names.len() - 1) as f64, "", doc).or(&[0.0])
+    }
+    pub const fn flag(key: &'static str, doc: &'static str) -> Param {
+        Param::new(key, Kind::Bool, 0.0, 1.0, "", doc).or(&[0.0])
+    }
+    /// With a default.
+    pub const fn or(mut self, default: &'static [f64]) -> Param {
+        self.default = Some(default);
+        self
+    }
+    /// Exactly 0 is accepted besides [min, max].
+    pub const fn or_zero(mut self) -> Param {
+        self.zero = true;
+        self
+    }
+    pub fn accepts(&self, x: f64) -> bool {
+        x.is_finite() && ((self.zero && x == 0.0) || (self.min..=self.max).contains(&x))
+    }
+    /// "in 1e-4..=100 (the Beckmann m; ...)", as messages and the README print it.
+    pub fn interval(&self) -> String {
+        let zero = if self.zero { "0 or " } else { "" };
+        let why = if self.why.is_empty() { String::new() } else { format!(" ({})", self.why) };
+        format!("{zero}in {}..={}{why}", short(self.min), short(self.max))
+    }
+}
+
+/// Bounds as people write them: 0, 1, 100, 1e-4, 1e6.
+pub fn short(x: f64) -> String {
+    if x == 0.0 || (x.abs() >= 1e-2 && x.abs() <= 100.0) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// Largest accepted colour component (the numeric contract, README).
+pub const MAX_COLOR: f64 = 1e6;
+
+/// A numerical guard: a threshold near a singularity, cut the same way on CPU and GPU.
+#[derive(Debug)]
+pub struct Guard {
+    /// Also the GLSL define (and FIRED_<name>, its bit).
+    pub name: &'static str,
+    pub value: f64,
+    /// What it prevents, for the README's guard table.
+    pub why: &'static str,
+    /// It cuts (and records a FIRED bit); false for a constant of the formula itself.
+    pub fires: bool,
+}
+
+/// Is a model a BRDF (an entry of a `brdf` material) or a renderer of its own (a shading)?
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// getRadiance(V, L, N): no cosine, no light colour. GLSL: `f(params..., g)`.
+    Brdf,
+    /// A whole per-light renderer. GLSL: `f(params..., lc, la, g)`.
+    Shading,
+}
+
+/// A stress subject: the model with some values fixed (Oren-Nayar's two phi readings are two
+/// subjects), its base values, its extreme cases and its error bounds.
+#[derive(Debug)]
+pub struct Stress {
+    /// The name `stress --model` and the reports use.
+    pub id: &'static str,
+    /// Base values as (key, values) overrides of the declared defaults.
+    pub base: &'static [(&'static str, &'static [f64])],
+    /// Each case: a label and overrides of the base.
+    pub cases: &'static [(&'static str, &'static [(&'static str, &'static [f64])])],
+    /// Keys whose magnitude sets the output's scale (the relative error's floor is 1e-3 of
+    /// it); none: scale 1.
+    pub scale_keys: &'static [&'static str],
+    /// Further override sets (of the base) shown in the reciprocity and directional-albedo
+    /// tables besides the base.
+    pub energy: &'static [&'static [(&'static str, &'static [f64])]],
+    /// Max relative error in the well-conditioned region: (f32, f16). About twice the largest
+    /// error seen over 10^6 random pairs plus the sweeps (seed 1); tests hold every subject to
+    /// them, docs/accuracy.md and the README print them.
+    pub bounds: (f64, f64),
+}
+
+/// The f64 twin: the packed parameter values (declaration order, `Kind::width` each), the
+/// light (renderers use it) and the geometry.
+pub type Twin = fn(&[f64], &Lit, &Geometry) -> DVec3;
+
+/// Everything one lighting model is.
+#[derive(Debug)]
+pub struct Model {
+    /// Under `shading =` (Role::Shading) or `model =` (Role::Brdf).
+    pub name: &'static str,
+    /// Unique over both roles: labels, reports and `stress --model` ("lambert-brdf").
+    pub id: &'static str,
+    pub role: Role,
+    /// Its origin and formula in one line (the README's model table).
+    pub summary: &'static str,
+    pub params: &'static [Param],
+    /// The GLSL file (name and text) and the function it defines.
+    pub glsl: (&'static str, &'static str),
+    pub function: &'static str,
+    pub twin: Twin,
+    /// The values the GLSL function receives, computed on the host from the declared ones
+    /// (terms that depend on parameters only, folded once in f64); None: the declared values.
+    pub derive: Option<Derive>,
+    /// Reads the tangent frame (Geometry x, y).
+    pub frame: bool,
+    pub guards: &'static [&'static Guard],
+    pub stress: &'static [Stress],
+}
+
+/// Parameters the GPU function takes instead of the declared ones: their kinds and the map.
+#[derive(Debug)]
+pub struct Derive {
+    pub kinds: &'static [Kind],
+    pub map: fn(&[f64]) -> Vec<f64>,
+}
+
+impl Model {
+    /// Packed length of the declared values.
+    pub fn width(&self) -> usize {
+        self.params.iter().map(|p| p.kind.width()).sum()
+    }
+    /// The GPU's parameter kinds, in order.
+    pub fn gpu_kinds(&self) -> Vec<Kind> {
+        match &self.derive {
+            Some(d) => d.kinds.to_vec(),
+            None => self.params.iter().map(|p| p.kind).collect(),
+        }
+    }
+    /// The values the GPU function receives.
+    pub fn gpu_values(&self, values: &[f64]) -> Vec<f64> {
+        match &self.derive {
+            Some(d) => (d.map)(values),
+            None => values.to_vec(),
+        }
+    }
+    /// Every declared value at its default (None where a key is required).
+    pub fn defaults(&self) -> Option<Vec<f64>> {
+        let mut v = Vec::with_capacity(self.width());
+        for p in self.params {
+            v.extend_from_slice(p.default?);
+        }
+        Some(v)
+    }
+    /// Where key `key` starts in the packed values.
+    pub fn offset(&self, key: &str) -> Option<(usize, &Param)> {
+        let mut at = 0;
+        for p in self.params {
+            if p.key == key {
+                return Some((at, p));
+            }
+            at += p.kind.width();
+        }
+        None
+    }
+    /// Defaults with `overrides` applied (stress subjects; panics on a key it does not have:
+    /// declarations are code, checked by the registry's tests).
+    pub fn values_with(&self, overrides: &[(&str, &[f64])]) -> Vec<f64> {
+        let mut v: Vec<f64> = self.params.iter().flat_map(|p| p.default.map_or_else(|| vec![0.0; p.kind.width()], |d| d.to_vec())).collect();
+        for (k, x) in overrides {
+            let (at, p) = self.offset(k).unwrap_or_else(|| panic!("{}: no key {k}", self.name));
+            assert_eq!(x.len(), p.kind.width(), "{}.{k}", self.name);
+            v[at..at + x.len()].copy_from_slice(x);
+        }
+        v
+    }
+    pub fn keys(&self) -> Vec<&'static str> {
+        self.params.iter().map(|p| p.key).collect()
+    }
+}
+
+/// A model with its values: one BRDF entry or one renderer's parameters.
+#[derive(Clone, Debug)]
+pub struct Instance {
+    pub model: &'static Model,
+    /// Declaration order, `Kind::width` values each.
+    pub values: Vec<f64>,
+}
+
+impl PartialEq for Instance {
+    fn eq(&self, o: &Instance) -> bool {
+        std::ptr::eq(self.model, o.model) && self.values == o.values
+    }
+}
+
+impl Instance {
+    pub fn new(model: &'static Model, values: Vec<f64>) -> Instance {
+        debug_assert_eq!(values.len(), model.width(), "{}", model.name);
+        Instance { model, values }
+    }
+    /// The model's defaults with `overrides` (see Model::values_with).
+    pub fn with(model: &'static Model, overrides: &[(&str, &[f64])]) -> Instance {
+        Instance::new(model, model.values_with(overrides))
+    }
+    pub fn eval(&self, lit: &Lit, g: &Geometry) -> DVec3 {
+        (self.model.twin)(&self.values, lit, g)
+    }
+    /// A label for reports: the model name, with a structural choice where it has one
+    /// ("oren-nayar" with phi = azimuth is "oren-nayar-azimuth").
+    pub fn label(&self) -> String {
+        let mut s = self.model.id.to_string();
+        let mut at = 0;
+        for p in self.model.params {
+            if let Kind::Enum(names) = p.kind {
+                let i = self.values[at] as usize;
+                if i != 0 {
+                    s = format!("{s}-{}", names[i]);
+                }
+            }
+            at += p.kind.width();
+        }
+        s
+    }
+}
+
+/// A model's packed values as its typed twin struct (`#[repr(C)]` of f64 fields in
+/// declaration order; the registry's tests check the sizes).
+pub fn cast<T: bytemuck::Pod>(values: &[f64]) -> &T {
+    bytemuck::from_bytes(bytemuck::cast_slice(values))
+}
+
+/// An instance from a model's typed twin struct (the inverse of `cast`).
+pub fn typed<T: bytemuck::Pod>(model: &'static Model, t: T) -> Instance {
+    Instance::new(model, bytemuck::cast_slice::<T, f64>(std::slice::from_ref(&t)).to_vec())
+}
