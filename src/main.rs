@@ -150,6 +150,12 @@ enum Command {
         #[arg(long)]
         report: Option<PathBuf>,
     },
+    /// List the lighting models, their keys and the guards (from the model registry).
+    Models {
+        /// The README's tables as markdown instead.
+        #[arg(long)]
+        markdown: bool,
+    },
     /// Write the project's Utah teapot (Newell's Bezier patches, tessellated) as OBJ.
     Teapot {
         /// Subdivisions of each Bezier patch edge, 1..=256 (32 x 2 x segments^2 triangles).
@@ -286,6 +292,12 @@ fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
 }
 
 fn main() {
+    // A closed pipe (`shadelab models | head`) ends the process quietly, as it does other
+    // command-line tools, instead of a panic in println!.
+    // SAFETY: restoring a signal's default disposition before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     // SIGINT, SIGTERM, SIGHUP: remove this run's temporaries (the previous outputs stay as
     // they were) and exit as interrupted.
@@ -387,6 +399,19 @@ fn run(cli: Cli) -> Result<()> {
             if let Some(tol) = tolerance {
                 if m.overall.max_rel > tol {
                     bail!("largest relative error {:.3e} exceeds the tolerance {tol:e}", m.overall.max_rel);
+                }
+            }
+        }
+        Command::Models { markdown } => {
+            if markdown {
+                print!("{}", shadelab::models::table::markdown());
+            } else {
+                for m in shadelab::models::MODELS {
+                    let how = if m.role == shadelab::models::Role::Brdf { "model" } else { "shading" };
+                    println!("{how} = \"{}\"  ({}; stress: {})\n    {}", m.name, m.id, m.stress.iter().map(|s| s.id).collect::<Vec<_>>().join(", "), m.summary);
+                    for k in shadelab::params::describe(m) {
+                        println!("    {k}");
+                    }
                 }
             }
         }

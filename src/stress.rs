@@ -371,14 +371,20 @@ fn hazard_materials() -> Vec<Material> {
 /// Makes the (position, raw normal) of the i-th texel of a hazard.
 type TexelMaker<'a> = dyn Fn(&mut Rng, usize) -> (DVec3, DVec3) + 'a;
 
-/// Zero-length and unnormalized normals, a light at the surface point and one at 1e6,
+/// Zero-length, unnormalized and -z normals, a light at the surface point and one at 1e6,
 /// through the real shading pass (G-buffer -> GPU, and the CPU reference).
 pub fn hazards(gpu: &GpuShader, precisions: &[Precision], seed: u64) -> Result<Vec<HazardRow>> {
     let materials = hazard_materials();
     let light_near = DVec3::new(1.0, 2.0, 3.0);
     let mut rng = Rng::new(seed);
     let mut rows = Vec::new();
-    let hazards: [(&'static str, DVec3, &TexelMaker); 4] = [
+    // Normals at and near -z, where the tangent frame has its pole (FRAME_R2_MIN).
+    let pole = |r: &mut Rng, i: usize| {
+        let e = [0.0, 1e-30, 1e-12, 1e-9, 1e-6, 1e-3][i % 6];
+        (r.sphere() * 2.0, DVec3::new(e, -0.5 * e, -1.0))
+    };
+    let hazards: [(&'static str, DVec3, &TexelMaker); 5] = [
+        ("normal at and near -z (the tangent frame's pole)", DVec3::new(0.5, -0.3, -4.0), &pole),
         ("zero-length normal", light_near, &|r: &mut Rng, _| (r.sphere() * 2.0, DVec3::ZERO)),
         ("unnormalized normal (1e-6..1e6)", light_near, &|r: &mut Rng, i| (r.sphere() * 2.0, r.sphere() * 10f64.powi((i % 13) as i32 - 6))),
         ("light at the surface point", light_near, &|r: &mut Rng, _| (light_near, r.sphere())),

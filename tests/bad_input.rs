@@ -80,7 +80,7 @@ fn unknown_shading_lists_the_valid_ones() {
 
 #[test]
 fn unknown_model_lists_the_valid_ones() {
-    let bad = GOOD.replace("model = \"cook-torrance\"", "model = \"ggx\"");
+    let bad = GOOD.replace("model = \"cook-torrance\"", "model = \"blinn-phong\"");
     expect("unknown-model", &bad, TRI, &["scene.toml:18:", "materials.m.brdfs[0].model", "\"oren-nayar\""]);
 }
 

@@ -252,3 +252,16 @@ fn out_of_memory_is_an_error_that_names_the_allocation() {
     assert!(err.contains("not enough memory for") && err.contains("16384x16384"), "{err}");
     assert!(!out.exists(), "the directory the failed dump created is removed");
 }
+
+/// The README's model, key and guard tables are what the registry declares today.
+#[test]
+fn readme_model_tables_are_the_registrys() {
+    let (code, out, err) = shadelab(&["models", "--markdown"]);
+    assert_eq!(code, 0, "{err}");
+    let readme = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    let block = readme.split("<!-- models:begin -->\n").nth(1).and_then(|r| r.split("<!-- models:end -->").next()).expect("README has the models block");
+    assert_eq!(block, out, "README's model tables are stale: paste `shadelab models --markdown` between the markers");
+    for m in shadelab::models::MODELS {
+        assert!(out.contains(m.summary), "{} missing", m.id);
+    }
+}

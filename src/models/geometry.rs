@@ -132,3 +132,38 @@ impl View {
         Geometry { n: self.n, l, v: self.v, x: self.x, y: self.y, ln, nl, nv: self.nv }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::models::guards::{bit, take_fired};
+
+    /// Orthonormal and right-handed everywhere, BRDF Explorer's frame at +z, continuous (a
+    /// small step of N moves the frame by a comparably small step) but at the pole -z, where
+    /// FRAME_R2_MIN fires.
+    #[test]
+    fn the_tangent_frame_is_orthonormal_right_handed_and_continuous() {
+        assert_eq!(tangent_frame(DVec3::Z), (DVec3::X, DVec3::Y));
+        let mut rng = crate::stress::Rng::new(5);
+        for i in 0..100_000 {
+            let mut n = rng.sphere();
+            if i % 10 == 0 {
+                n = DVec3::new(n.x * 1e-7, n.y * 1e-7, -1.0).normalize(); // near the pole
+            }
+            let (x, y) = tangent_frame(n);
+            for (a, b) in [(x, y), (x, n), (y, n)] {
+                assert!(a.dot(b).abs() < 1e-12, "{n}: not orthogonal");
+            }
+            assert!((x.length() - 1.0).abs() < 1e-12 && (y.length() - 1.0).abs() < 1e-12, "{n}");
+            assert!((x.cross(y) - n).length() < 1e-12, "{n}: not right-handed");
+            if n.z > -0.99 {
+                let step = (n + DVec3::splat(1e-7)).normalize();
+                let (x2, y2) = tangent_frame(step);
+                assert!((x2 - x).length() < 1e-5 && (y2 - y).length() < 1e-5, "{n}: jumps");
+            }
+        }
+        take_fired();
+        assert_eq!(tangent_frame(DVec3::NEG_Z), (DVec3::X, DVec3::NEG_Y));
+        assert_eq!(take_fired(), bit(&FRAME_R2_MIN));
+    }
+}

@@ -14,7 +14,7 @@ use std::sync::OnceLock;
 pub static NORMALIZE_MIN_LEN: Guard = Guard {
     name: "NORMALIZE_MIN_LEN",
     value: 1.0 / (1u64 << 33) as f64, // 1.16e-10
-    why: "vectors shorter than this normalize to zero instead of 0/0 (zero-length normals, a light at the point, L = -V in the half vector)",
+    why: "a vector shorter than this normalizes to 0 instead of 0/0: zero-length interpolated normals (degenerate meshes), a light at the surface point, L = -V in the half vector. A zero direction makes every cosine 0, so that light contributes nothing (Phong keeps its ambient term); GGX, Disney D and clearcoat are 0 where H is zero.",
     fires: true,
 };
 
@@ -22,7 +22,7 @@ pub static NORMALIZE_MIN_LEN: Guard = Guard {
 pub static FRAME_R2_MIN: Guard = Guard {
     name: "FRAME_R2_MIN",
     value: 1.0 / (1u128 << 64) as f64, // 5.4e-20
-    why: "tangent frame (models::geometry::tangent_frame): where x^2 + y^2 of a normal below the equator is smaller, N is -Z to working precision and X = +x, Y = -y",
+    why: "the tangent frame (Frisvad's, `models::geometry::tangent_frame`; anisotropic models read it) is continuous but at N = -z: where x^2 + y^2 of a normal below the equator is smaller than this, N is -z to working precision and the frame is X = +x, Y = -y.",
     fires: true,
 };
 

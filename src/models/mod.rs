@@ -5,8 +5,9 @@ pub mod geometry;
 pub mod guards;
 pub mod reflectance;
 pub mod registry;
+pub mod table;
 
-pub use geometry::{Convention, Geometry, Lit, Surface, View};
+pub use geometry::{tangent_frame, Convention, Geometry, Lit, Surface, View};
 pub use registry::{Instance, Kind, Model, Param, Role};
 
 use glam::DVec3;
@@ -20,7 +21,7 @@ macro_rules! registry {
     };
 }
 
-registry!(lambert, phong, lambert_brdf, cook_torrance, oren_nayar);
+registry!(lambert, phong, lambert_brdf, cook_torrance, oren_nayar, ggx, disney);
 
 /// A BRDF material's entry (one model with its values).
 pub type Brdf = Instance;

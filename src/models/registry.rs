@@ -122,6 +122,11 @@ pub enum Role {
     Shading,
 }
 
+/// Values set by key: (key, its packed values).
+pub type Set = &'static [(&'static str, &'static [f64])];
+/// Labelled override sets.
+pub type Cases = &'static [(&'static str, Set)];
+
 /// A stress subject: the model with some values fixed (Oren-Nayar's two phi readings are two
 /// subjects), its base values, its extreme cases and its error bounds.
 #[derive(Debug)]
@@ -129,15 +134,15 @@ pub struct Stress {
     /// The name `stress --model` and the reports use.
     pub id: &'static str,
     /// Base values as (key, values) overrides of the declared defaults.
-    pub base: &'static [(&'static str, &'static [f64])],
+    pub base: Set,
     /// Each case: a label and overrides of the base.
-    pub cases: &'static [(&'static str, &'static [(&'static str, &'static [f64])])],
+    pub cases: Cases,
     /// Keys whose magnitude sets the output's scale (the relative error's floor is 1e-3 of
     /// it); none: scale 1.
     pub scale_keys: &'static [&'static str],
     /// Further override sets (of the base) shown in the reciprocity and directional-albedo
     /// tables besides the base.
-    pub energy: &'static [&'static [(&'static str, &'static [f64])]],
+    pub energy: &'static [Set],
     /// Max relative error in the well-conditioned region: (f32, f16). About twice the largest
     /// error seen over 10^6 random pairs plus the sweeps (seed 1); tests hold every subject to
     /// them, docs/accuracy.md and the README print them.

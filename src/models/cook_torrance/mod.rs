@@ -11,7 +11,7 @@ use glam::DVec3;
 pub static CT_VN_MIN: Guard = Guard {
     name: "CT_VN_MIN",
     value: 1.0 / (1u64 << 20) as f64, // 9.54e-7
-    why: "Cook-Torrance: |<V,N>| below this divides by +-this instead (silhouettes, where the interpolated normal turns away from the eye)",
+    why: "Cook-Torrance divides by <V,N>; where |<V,N>| is below this it divides by +-2^-20 (silhouettes, where interpolated normals turn away from the eye; about 120 pixels of the seed scene have <V,N> < 0 and keep the framework's sign).",
     fires: true,
 };
 
@@ -21,7 +21,7 @@ pub static CT_VN_MIN: Guard = Guard {
 pub static CT_EXPONENT_MAX: Guard = Guard {
     name: "CT_EXPONENT_MAX",
     value: 100.0,
-    why: "Beckmann D = 0 where its exponent passes this (exp underflows while 1/<N,H>^4 overflows; the D dropped is below 1e-35)",
+    why: "Beckmann D = 0 where its exponent (1-NH^2)/(NH^2 m^2) exceeds 100: there exp underflows while 1/NH^4 overflows (0 * inf); the dropped D is below e^-100 (1 + 100 m^2)^2/(4 m^2), under 1e-35 for m <= 100. Also catches NH = 0 and NaN.",
     fires: true,
 };
 

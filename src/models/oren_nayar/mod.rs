@@ -4,14 +4,14 @@
 //! lengths, the cosine of a difference comes from the product formula.
 use super::geometry::Geometry;
 use super::guards::fired;
-use super::registry::{cast, Guard, Kind, Model, Param, Role, Stress};
+use super::registry::{Cases, cast, Guard, Kind, Model, Param, Role, Stress};
 use glam::DVec3;
 
 /// tan(beta) = sin(beta) / (cos(beta) + this), the sheet's own constant.
 pub static ON_TAN_EPS: Guard = Guard {
     name: "ON_TAN_EPS",
     value: 1e-4,
-    why: "Oren-Nayar: tan(beta) = sin(beta) / (cos(beta) + this), the sheet's own constant",
+    why: "the sheet's own tan(beta) = sin(beta)/(cos(beta) + 1e-4) (a constant of the formula, not a cut).",
     fires: false,
 };
 
@@ -20,11 +20,11 @@ pub static ON_TAN_EPS: Guard = Guard {
 pub static ON_PROJ_MIN: Guard = Guard {
     name: "ON_PROJ_MIN",
     value: 1.0 / (1u64 << 13) as f64, // 1.22e-4
-    why: "Oren-Nayar azimuth: tangent-plane projections of L or V shorter than this have no azimuth; the cosine term is 0 there",
+    why: "Oren-Nayar azimuth: a tangent-plane projection of L or V shorter than this has no azimuth; the cosine term is 0.",
     fires: true,
 };
 
-const CASES: &[(&str, &[(&str, &[f64])])] = &[
+const CASES: Cases = &[
     ("default", &[]),
     ("sigma2=0", &[("sigma2", &[0.0])]),
     ("sigma2=1", &[("sigma2", &[1.0])]),

@@ -2,10 +2,10 @@
 //! I = rA*IA + rD*IC*max(0,<L,N>) + rS*IC*max(0,<R,V>)^m, R = 2<L,N>N - L,
 //! the specular term only where <L,N> > 0, and x^0 = 1 (lavapipe's pow(0,0) is 0).
 use super::geometry::{Geometry, Lit};
-use super::registry::{cast, Derive, Kind, Model, Param, Role, Stress};
+use super::registry::{Cases, cast, Derive, Kind, Model, Param, Role, Stress};
 use glam::DVec3;
 
-const SHININESS: &[(&str, &[(&str, &[f64])])] = &[
+const SHININESS: Cases = &[
     ("default", &[]),
     ("shininess=0", &[("shininess", &[0.0])]),
     ("shininess=1", &[("shininess", &[1.0])]),

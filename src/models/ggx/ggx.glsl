@@ -1,0 +1,33 @@
+// GGX (Walter et al. 2007, BRDF Explorer's walter.brdf), twin of mod.rs:
+// kd/pi + ks D G F / (4 <N,L><N,V>), 0 where <N,L> < 0 or <N,V> < 0.
+// The host passes kd/pi, ks, a2 = alpha^2 and a2/pi (parameter-only terms folded in f64).
+
+// The file's smithG_GGX(c) / c = 2 / (c + sqrt(c^2 + a2 (1 - c^2))), here halved: finite at
+// c = 0. A range quantity: 1/alpha reaches 1e4.
+CREAL ggx_smith_over_cos(REAL c, CREAL a2) {
+    CREAL cc = CREAL(c);
+    return CREAL(1) / (cc + sqrt(cc * cc + a2 * (CREAL(1) - cc * cc)));
+}
+
+// The dielectric Fresnel term, c = <V,H> >= 0; g > c since ior > 1.
+REAL ggx_fresnel(REAL c, REAL ior) {
+    REAL g = sqrt(ior * ior + c * c - REAL(1));
+    REAL a = (g - c) / (g + c);
+    REAL b = (c * (g + c) - REAL(1)) / (c * (g - c) + REAL(1));
+    return REAL(0.5) * a * a * (REAL(1) + b * b);
+}
+
+CVEC3 ggx(CREAL kd_pi, CREAL ks, CREAL a2, CREAL a2_pi, REAL ior, int use_fresnel, Geometry g) {
+    REAL nl = g.nl, nv = g.nv;
+    if (nl < REAL(0) || nv < REAL(0)) return CVEC3(0);
+    VEC3 h = VEC3(safe_normalize(GEOM_VEC3(g.l + g.v)));
+    REAL nh = dot(g.n, h), vh = dot(g.v, h);
+    VEC3 nxh = cross(g.n, h);
+    // <N,H>^2 (a2 - 1) + 1 as |N x H|^2 + <N,H>^2 a2 (no cancellation as <N,H> -> 1); 0 only
+    // where H is (NORMALIZE_MIN_LEN fired), D = 0 there.
+    CREAL t = CREAL(dot(nxh, nxh)) + CREAL(nh * nh) * a2;
+    CREAL d = t > CREAL(0) ? a2_pi / (t * t) : CREAL(0);
+    REAL f = use_fresnel != 0 ? ggx_fresnel(vh, ior) : REAL(1);
+    CREAL spec = ks * d * CREAL(f) * ggx_smith_over_cos(nl, a2) * ggx_smith_over_cos(nv, a2);
+    return CVEC3(kd_pi + spec);
+}

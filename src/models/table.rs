@@ -1,0 +1,67 @@
+//! The README's model, key and guard tables, written from the declarations (`shadelab models
+//! --markdown`; a test keeps the README's copy equal to it).
+use super::guards;
+use super::registry::{short, Kind, Role};
+use super::MODELS;
+use std::fmt::Write;
+
+/// The three tables as markdown.
+pub fn markdown() -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "| model | role | summary | unit |");
+    let _ = writeln!(s, "|---|---|---|---|");
+    for m in MODELS {
+        let role = match m.role {
+            Role::Brdf => format!("`model = \"{}\"` in a `brdf` material", m.name),
+            Role::Shading => format!("`shading = \"{}\"`", m.name),
+        };
+        let unit = m.glsl.0.trim_end_matches(".glsl");
+        let _ = writeln!(s, "| {} | {role} | {} | `src/models/{unit}/` |", m.id, m.summary);
+    }
+    let _ = writeln!(s, "\n| model | key | kind | default | accepted | meaning |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    for m in MODELS {
+        for p in m.params {
+            let (kind, accepted) = match p.kind {
+                Kind::Color => ("colour", format!("components {}..={} ({})", short(p.min), short(p.max), p.why)),
+                Kind::Range => ("range quantity", p.interval()),
+                Kind::Shape => ("shape quantity", p.interval()),
+                Kind::Enum(names) => ("choice", names.iter().map(|n| format!("\"{n}\"")).collect::<Vec<_>>().join(" or ")),
+                Kind::Bool => ("bool", "true or false (0/1)".to_string()),
+                Kind::Int => ("integer", String::new()),
+            };
+            let default = match (p.default, p.kind) {
+                (None, _) => "required".to_string(),
+                (Some(d), Kind::Enum(names)) => format!("\"{}\"", names[d[0] as usize]),
+                (Some(d), Kind::Bool) => (d[0] != 0.0).to_string(),
+                (Some(d), Kind::Color) => format!("[{}, {}, {}]", d[0], d[1], d[2]),
+                (Some(d), _) => d[0].to_string(),
+            };
+            let _ = writeln!(s, "| {} | `{}` | {kind} | {default} | {} | {} |", m.id, p.key, accepted.replace('|', "\\|"), p.doc);
+        }
+    }
+    let _ = writeln!(s, "\n| guard | threshold | where and why |");
+    let _ = writeln!(s, "|---|---|---|");
+    for g in guards::all() {
+        let _ = writeln!(s, "| `{}` | {} | {} |", g.name, threshold(g.value), g.why.replace('|', "\\|"));
+    }
+    s
+}
+
+/// 2^-20 (9.54e-7) for powers of two below 1, the value otherwise.
+fn threshold(x: f64) -> String {
+    let e = x.log2();
+    if x < 1.0 && e == e.round() {
+        format!("2^{} ({:.3})", e as i64, Sci(x))
+    } else {
+        short(x)
+    }
+}
+
+struct Sci(f64);
+impl std::fmt::Display for Sci {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        let s = format!("{:.*e}", f.precision().unwrap_or(3) - 1, self.0);
+        f.write_str(&s)
+    }
+}
