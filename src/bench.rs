@@ -2,12 +2,12 @@
 //! pass from timestamps, upload, readback, end to end) and on the CPU (raster, f64 reference),
 //! with the `diff` metrics of the result and the bandwidth bound of the pass.
 use crate::compare::{compare, Metrics};
-use crate::gpu::GpuShader;
+use crate::pass::GpuShader;
 use crate::output::Quantize;
 use crate::pipeline::load_meshes;
 use crate::raster::rasterize;
 use crate::scene::Scene;
-use crate::shadergen::{PassOptions, Precision};
+use crate::pass::shadergen::{PassOptions, Precision};
 use crate::Result;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -84,7 +84,7 @@ pub struct SceneCell {
 pub struct Report {
     pub date: String,
     pub machine: String,
-    pub device: crate::gpu::DeviceInfo,
+    pub device: crate::vk::DeviceInfo,
     /// Streaming copy on the device, GB/s (read + write bytes over time).
     pub stream_gbps: f64,
     pub cells: Vec<SceneCell>,
@@ -179,7 +179,7 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
                 })?;
                 let sp = gpu.compile_scene(&scene, p, &PassOptions::default())?;
                 let passes = pass_times(gpu, &sp, &scene, &gb, cfg.runs)?;
-                let copy = gpu.compile_plan(crate::shadergen::generate_copy(p), p)?;
+                let copy = gpu.compile_plan(crate::pass::shadergen::generate_copy(p), p)?;
                 let copy_floor_ms = Timing::of(pass_times(gpu, &copy, &scene, &gb, cfg.runs)?);
                 let bpp = bytes_per_pixel(p);
                 let memcpy_ms = host_memcpy(covered * bpp, cfg.runs);
@@ -278,7 +278,7 @@ pub fn process_costs(scenes: &[PathBuf], runs: usize, gpu: Option<&str>) -> Resu
 
 /// Timestamp times of `runs` dispatches of a pass after one warm-up (lavapipe finishes
 /// compiling on first use).
-fn pass_times(gpu: &GpuShader, sp: &crate::gpu::ScenePipelines, scene: &Scene, gb: &crate::gbuffer::GBuffer, runs: usize) -> Result<Vec<f64>> {
+fn pass_times(gpu: &GpuShader, sp: &crate::pass::ScenePipelines, scene: &Scene, gb: &crate::gbuffer::GBuffer, runs: usize) -> Result<Vec<f64>> {
     let mut pass = gpu.upload(sp, scene, gb)?;
     pass.dispatch()?;
     let mut v = Vec::new();
@@ -382,14 +382,14 @@ pub struct SwitchRow {
 
 /// The variants of the pass, each with one saving off (or, for `packed` and the math
 /// variants, one alternative on), at `size` and `precision`.
-pub fn switch_variants() -> Vec<(&'static str, crate::shadergen::PassOptions)> {
-    use crate::shadergen::{Constants, MathVariant, PassOptions};
+pub fn switch_variants() -> Vec<(&'static str, crate::pass::shadergen::PassOptions)> {
+    use crate::pass::shadergen::{Constants, MathVariant, PassOptions};
     let base = PassOptions::default();
     vec![
         ("baseline (all savings on)", base),
         ("constants as GLSL literals (recompile per value)", PassOptions { constants: Constants::Literal, ..base }),
         ("constants read from the params buffer", PassOptions { constants: Constants::Buffer, ..base }),
-        ("lights all unrolled (up to 32)", PassOptions { max_unrolled_lights: crate::shadergen::MAX_CONSTANT_LIGHTS, ..base }),
+        ("lights all unrolled (up to 32)", PassOptions { max_unrolled_lights: crate::pass::shadergen::MAX_CONSTANT_LIGHTS, ..base }),
         ("lights as a loop over constant arrays", PassOptions { max_unrolled_lights: 0, ..base }),
         ("compaction off (background invocations)", PassOptions { compact: false, ..base }),
         ("per-material pipelines off (dynamic switch)", PassOptions { material_pipelines: false, ..base }),
@@ -444,7 +444,7 @@ pub fn switches(gpu: &GpuShader, scenes: &[PathBuf], size: (u32, u32), p: Precis
         let spirv_dir = dir.join("spirv");
         let pcache = dir.join("pipeline-cache.bin");
         let fresh = |spirv: Option<PathBuf>, pipeline: Option<PathBuf>| -> Result<f64> {
-            let opts = crate::gpu::ContextOptions { pipeline_cache: pipeline, ..Default::default() };
+            let opts = crate::vk::ContextOptions { pipeline_cache: pipeline, ..Default::default() };
             let s = GpuShader::with_cache(&opts, spirv)?;
             let t = Instant::now();
             s.render(&scene, &gb, p)?;

@@ -22,7 +22,7 @@ pub enum Error {
     #[error("not enough memory for {what}: {bytes} bytes ({:.2} GiB) are not to be had", *bytes as f64 / (1u64 << 30) as f64)]
     OutOfMemory { what: String, bytes: usize },
     #[error(transparent)]
-    Gpu(#[from] crate::gpu::GpuError),
+    Gpu(#[from] crate::vk::GpuError),
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -8,18 +8,19 @@ pub mod error;
 pub mod font;
 pub mod fsutil;
 pub mod gbuffer;
-pub mod gpu;
+
 pub mod mesh;
 pub mod models;
 pub mod output;
 pub mod params;
+pub mod pass;
 pub mod pipeline;
 pub mod plot;
+pub mod precision;
 pub mod raster;
 pub mod render;
 pub mod scene;
-pub mod shadergen;
 pub mod stress;
-pub mod teapot;
+pub mod vk;
 
 pub use error::{Error, Result};

@@ -2,10 +2,11 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use glam::DVec3;
-use shadelab::gpu::{ContextOptions, GpuShader, ShaderCompiler};
+use shadelab::pass::GpuShader;
+use shadelab::vk::{ContextOptions, ShaderCompiler};
 use shadelab::output::Quantize;
 use shadelab::pipeline::prepare;
-use shadelab::shadergen::Precision;
+use shadelab::pass::shadergen::Precision;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -156,14 +157,6 @@ enum Command {
         #[arg(long)]
         markdown: bool,
     },
-    /// Write the project's Utah teapot (Newell's Bezier patches, tessellated) as OBJ.
-    Teapot {
-        /// Subdivisions of each Bezier patch edge, 1..=256 (32 x 2 x segments^2 triangles).
-        #[arg(long, default_value_t = 12, value_parser = bounded::<1, 256>)]
-        segments: usize,
-        #[arg(short, long)]
-        output: PathBuf,
-    },
 }
 
 #[derive(clap::Args, Clone, Debug)]
@@ -181,7 +174,7 @@ impl GpuArgs {
         let cache = ShaderCompiler::default_cache_dir();
         let opts = ContextOptions {
             gpu: self.name.clone(),
-            validation: if self.validate { shadelab::gpu::Validation::Required } else { shadelab::gpu::Validation::Off },
+            validation: if self.validate { shadelab::vk::Validation::Required } else { shadelab::vk::Validation::Off },
             pipeline_cache: cache.as_ref().map(|d| d.join("pipeline-cache.bin")),
         };
         Ok(GpuShader::with_cache(&opts, cache)?)
@@ -550,13 +543,6 @@ fn run(cli: Cli) -> Result<()> {
             if bad > 0 {
                 bail!("{bad} outputs were NaN or Inf");
             }
-        }
-        Command::Teapot { segments, output } => {
-            let mesh = shadelab::teapot::tessellate(segments);
-            let header = shadelab::teapot::obj_header(segments);
-            let text = shadelab::teapot::to_obj(&mesh, &header);
-            write_atomic(&output, text.as_bytes())?;
-            println!("{}: {} vertices, {} triangles", output.display(), mesh.positions.len(), mesh.triangles.len());
         }
     }
     Ok(())

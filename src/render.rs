@@ -7,11 +7,11 @@
 //! dispatch per pipeline, so that lavapipe's on-first-use compile is paid beside the rasterizer
 //! too. Later scenes reuse the device, the compiler and the caches.
 use crate::error::Result;
-use crate::gpu::{GpuShader, ScenePipelines};
+use crate::pass::{GpuShader, ScenePipelines};
 use crate::output::{Quantize, Radiance};
 use crate::pipeline::{prepare_scene, Prepared};
 use crate::scene::Scene;
-use crate::shadergen::{PassOptions, Precision};
+use crate::pass::shadergen::{PassOptions, Precision};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;

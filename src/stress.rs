@@ -3,12 +3,12 @@
 //! reference; the geometric hazards through the real pixel path; guard masks compared between
 //! CPU and GPU; reciprocity and directional albedo of the BRDFs.
 use crate::gbuffer::{GBuffer, Texel};
-use crate::gpu::GpuShader;
+use crate::pass::GpuShader;
 use crate::models::guards::{self, take_fired};
 use crate::models::registry::Stress;
 use crate::models::{cook_torrance, shade_light, stress_subjects, Brdf, Convention, Geometry, Instance, Kind, Lit, Material, Model, Role, Shading};
 use crate::scene::{Camera, Light, Object, Scene, Transform};
-use crate::shadergen::{EvalTarget, Precision};
+use crate::pass::shadergen::{EvalTarget, Precision};
 use crate::Result;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -29,7 +29,7 @@ fn subject(id: &str) -> Option<(&'static Model, &'static Stress)> {
 pub fn bound(id: &str, p: Precision) -> f64 {
     let (f32_bound, f16_bound) = subject(id).map_or((0.0, 0.0), |(_, s)| s.bounds);
     match p {
-        Precision::F64 => 1e-12,
+        Precision::F64 => Precision::F64.pixel_bound(),
         Precision::F32 => f32_bound,
         Precision::F16 => f16_bound,
     }
@@ -481,7 +481,7 @@ fn inf3(v: DVec3) -> bool {
 pub struct StressReport {
     pub date: String,
     pub machine: String,
-    pub device: crate::gpu::DeviceInfo,
+    pub device: crate::vk::DeviceInfo,
     pub random_samples: usize,
     pub seed: u64,
     pub rows: Vec<Row>,
@@ -574,7 +574,7 @@ pub fn markdown(r: &StressReport, plots: &[(&str, &str)]) -> String {
     let _ = writeln!(s, "| model | precision | samples | max abs | max rel | bound (tested) | worst overall (any input) |");
     let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|");
     for row in r.rows.iter().filter(|x| x.params == "default") {
-        let p = match row.precision { "f16" => Precision::F16, "f32" => Precision::F32, _ => Precision::F64 };
+        let p = Precision::from_name(row.precision).unwrap_or(Precision::F64);
         let _ = writeln!(s, "| {} | {} | {} | {} | {} | {} | {} |", row.model, row.precision, row.wc_samples, e(row.wc_max_abs), e(row.wc_max_rel), e(bound(row.model, p)), e(row.max_rel));
     }
     for (title, file) in plots {

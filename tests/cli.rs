@@ -153,7 +153,6 @@ fn counts_and_tolerances_are_bounded() {
         (vec!["bench", "--runs", "0"], "outside 1..=1000"),
         (vec!["bench", "--runs", "18446744073709551615"], "outside 1..=1000"),
         (vec!["stress", "--samples", "18446744073709551615"], "outside 1..=10000000"),
-        (vec!["teapot", "--segments", "4294967295", "-o", "/nonexistent/t.obj"], "outside 1..=256"),
         (vec!["diff", "x.toml", "--tolerance=nan"], "finite number > 0"),
         (vec!["diff", "x.toml", "--tolerance=-1"], "finite number > 0"),
     ] {

@@ -9,7 +9,7 @@ use glam::DVec3;
 use shadelab::models::disney::Disney;
 use shadelab::models::ggx::Ggx;
 use shadelab::models::{tangent_frame, Brdf, Geometry, Lit};
-use shadelab::shadergen::{EvalTarget, Precision};
+use shadelab::pass::shadergen::{EvalTarget, Precision};
 use shadelab::stress::Rng;
 use std::f64::consts::PI;
 

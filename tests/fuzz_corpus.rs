@@ -54,8 +54,8 @@ fn obj_inputs_load_valid_meshes_or_fail_cleanly() {
 #[test]
 fn spirv_cache_inputs_are_accepted_only_whole() {
     replay("spirv_cache", |_, data| {
-        if let Some(w) = shadelab::gpu::compile::decode_entry("fuzz-key", data) {
-            assert_eq!(w[0], shadelab::gpu::compile::SPIRV_MAGIC);
+        if let Some(w) = shadelab::vk::compile::decode_entry("fuzz-key", data) {
+            assert_eq!(w[0], shadelab::vk::compile::SPIRV_MAGIC);
         }
     });
 }

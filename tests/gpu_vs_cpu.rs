@@ -6,16 +6,11 @@ use glam::DVec3;
 use shadelab::compare::compare;
 use shadelab::output::Quantize;
 use shadelab::pipeline::prepare;
-use shadelab::shadergen::Precision;
+use shadelab::pass::shadergen::Precision;
 
 /// Bounds this suite holds each precision to (relative error where |ref| >= 1e-3).
 fn bound(p: Precision) -> f64 {
-    match p {
-        Precision::F64 => 1e-12,
-        Precision::F32 => 1e-5,
-        // f16 carries 11 significant bits; the formulas lose a few more (see docs).
-        Precision::F16 => 5e-2,
-    }
+    p.pixel_bound()
 }
 
 #[test]
@@ -64,7 +59,7 @@ fn point_evaluations_match_the_cpu() {
         std::fs::write(&f, format!("[brdf]\n{text}\n")).unwrap();
         let b = shadelab::scene::load_brdf(&f).unwrap();
         for prec in [Precision::F32, Precision::F64] {
-            let got: Vec<glam::DVec3> = gpu.eval_points(&shadelab::shadergen::EvalTarget::Brdf(b.clone()), &samples, prec).unwrap().into_iter().map(|r| r.0).collect();
+            let got: Vec<glam::DVec3> = gpu.eval_points(&shadelab::pass::shadergen::EvalTarget::Brdf(b.clone()), &samples, prec).unwrap().into_iter().map(|r| r.0).collect();
             for (s, g) in samples.iter().zip(&got) {
                 let want = shadelab::models::brdf_radiance(&b, s[0], s[1], s[2]);
                 let err = (*g - want).abs().max_element() / want.abs().max_element().max(1e-3);

@@ -4,7 +4,7 @@ mod common;
 use common::*;
 use shadelab::output::Quantize;
 use shadelab::pipeline::prepare;
-use shadelab::shadergen::Precision;
+use shadelab::pass::shadergen::Precision;
 
 fn run(index: usize) {
     let Some(dir) = seed_dir() else { return };

@@ -8,7 +8,7 @@ use glam::DVec3;
 use shadelab::models::cook_torrance::{self, CookTorrance};
 use shadelab::models::oren_nayar::{self, OrenNayar};
 use shadelab::models::lambert_brdf;
-use shadelab::shadergen::Precision;
+use shadelab::pass::shadergen::Precision;
 use shadelab::stress::*;
 
 /// 20 000 random pairs plus the sweeps and singular sets (seed 1, as docs/accuracy.md).
@@ -68,11 +68,7 @@ fn geometric_hazards_through_the_shading_pass() {
     let gpu = lavapipe();
     for h in hazards(&gpu, &Precision::ALL, 7).unwrap() {
         assert_eq!(h.nan + h.inf, 0, "{} {} {}", h.hazard, h.convention, h.precision);
-        let limit = match h.precision {
-            "f64" => 1e-12,
-            "f32" => 1e-5,
-            _ => 5e-2,
-        };
+        let limit = Precision::from_name(h.precision).unwrap().pixel_bound();
         assert!(h.max_rel <= limit, "{} {} {}: {:.3e}", h.hazard, h.convention, h.precision, h.max_rel);
     }
     finish(&gpu);

@@ -5,7 +5,7 @@ use common::*;
 use shadelab::compare::compare;
 use shadelab::output::Quantize;
 use shadelab::pipeline::prepare;
-use shadelab::shadergen::{MathVariant, Precision};
+use shadelab::pass::shadergen::{MathVariant, Precision};
 
 #[test]
 fn every_variant_matches_the_reference_within_its_cost() {
@@ -26,11 +26,11 @@ fn every_variant_matches_the_reference_within_its_cost() {
             let seed = p.scene.convention == shadelab::scene::Convention::Seed;
             let limit = if o.packed {
                 // Octahedral normals lose the raw normal's length (the seed <L,N> weight).
-                if seed { 0.3 } else { 5e-2 }
+                if seed { 0.3 } else { Precision::F16.pixel_bound() }
             } else if o.math != MathVariant::Accurate {
                 1e-4
             } else {
-                1e-5
+                Precision::F32.pixel_bound()
             };
             eprintln!("{} {label}: {:.3e} ({} invocations)", path.display(), m.overall.max_rel_significant, t.invocations);
             assert_eq!(m.overall.nan + m.overall.inf, 0);
@@ -51,7 +51,7 @@ fn every_variant_matches_the_reference_within_its_cost() {
 /// many BRDF terms: the generic shader) and still render what the reference does.
 #[test]
 fn large_scenes_fall_back_to_bounded_build_cost() {
-    use shadelab::shadergen::{bounded_cost, PassOptions, MAX_MATERIAL_PIPELINES, MAX_SPECIALISED_TERMS};
+    use shadelab::pass::shadergen::{bounded_cost, PassOptions, MAX_MATERIAL_PIPELINES, MAX_SPECIALISED_TERMS};
     let gpu = lavapipe();
     let dir = scratch_dir("large-scenes");
     let teapot = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/teapot.obj");
@@ -89,7 +89,7 @@ fn large_scenes_fall_back_to_bounded_build_cost() {
 /// radiance, and the covered ones what the compacted pass computes.
 #[test]
 fn without_compaction_the_background_is_written_black() {
-    use shadelab::shadergen::PassOptions;
+    use shadelab::pass::shadergen::PassOptions;
     let gpu = lavapipe();
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/cook-torrance.toml");
     let p = prepare(&path).unwrap();

@@ -4,7 +4,7 @@
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    if let Some(words) = shadelab::gpu::compile::decode_entry("fuzz-key", data) {
-        assert_eq!(words[0], shadelab::gpu::compile::SPIRV_MAGIC);
+    if let Some(words) = shadelab::vk::compile::decode_entry("fuzz-key", data) {
+        assert_eq!(words[0], shadelab::vk::compile::SPIRV_MAGIC);
     }
 });

@@ -4,7 +4,6 @@
 //! within its threshold of the singularity it names. Thresholds that are compared against are
 //! powers of two: exact in f64, f32 and f16 alike, so that CPU and GPU cut at exactly the same
 //! value.
-use super::registry::Guard;
 use glam::DVec3;
 use std::sync::OnceLock;
 
@@ -48,6 +47,18 @@ pub fn all() -> &'static [&'static Guard] {
 /// The FIRED bit of a guard.
 pub fn bit(g: &Guard) -> u32 {
     1 << all().iter().position(|h| std::ptr::eq(*h, g)).expect("guard not in the registry")
+}
+
+/// A numerical guard: a threshold near a singularity, cut the same way on CPU and GPU.
+#[derive(Debug)]
+pub struct Guard {
+    /// Also the GLSL define (and FIRED_<name>, its bit).
+    pub name: &'static str,
+    pub value: f64,
+    /// What it prevents, for the README's guard table.
+    pub why: &'static str,
+    /// It cuts (and records a FIRED bit); false for a constant of the formula itself.
+    pub fires: bool,
 }
 
 thread_local! {

@@ -4,6 +4,7 @@
 //! `stress`, `bench` and the README's model table are all derived from these declarations;
 //! `models::MODELS` lists them.
 use super::geometry::{Geometry, Lit};
+pub use super::guards::Guard;
 use glam::DVec3;
 
 /// How a parameter is held, checked, packed and typed in GLSL.
@@ -100,18 +101,6 @@ pub fn short(x: f64) -> String {
 
 /// Largest accepted colour component (the numeric contract, README).
 pub const MAX_COLOR: f64 = 1e6;
-
-/// A numerical guard: a threshold near a singularity, cut the same way on CPU and GPU.
-#[derive(Debug)]
-pub struct Guard {
-    /// Also the GLSL define (and FIRED_<name>, its bit).
-    pub name: &'static str,
-    pub value: f64,
-    /// What it prevents, for the README's guard table.
-    pub why: &'static str,
-    /// It cuts (and records a FIRED bit); false for a constant of the formula itself.
-    pub fires: bool,
-}
 
 /// Is a model a BRDF (an entry of a `brdf` material) or a renderer of its own (a shading)?
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -117,8 +117,9 @@ pub fn shadelab(args: &[&str]) -> (i32, String, String) {
 /// A lavapipe context with the Khronos validation layer on where it is installed; the test
 /// fails on any validation message (the shading pass checks after every dispatch; `finish`
 /// checks what is left).
-pub fn lavapipe() -> shadelab::gpu::GpuShader {
-    use shadelab::gpu::{ContextOptions, GpuShader, Validation};
+pub fn lavapipe() -> shadelab::pass::GpuShader {
+    use shadelab::pass::GpuShader;
+    use shadelab::vk::{ContextOptions, Validation};
     let cache = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("spirv-cache");
     let s = GpuShader::with_cache(&ContextOptions { validation: Validation::IfAvailable, ..Default::default() }, Some(cache))
         .expect("lavapipe (install mesa-vulkan-drivers)");
@@ -130,7 +131,7 @@ pub fn lavapipe() -> shadelab::gpu::GpuShader {
     s
 }
 
-pub fn finish(s: &shadelab::gpu::GpuShader) {
+pub fn finish(s: &shadelab::pass::GpuShader) {
     let left = s.ctx.take_validation_messages();
     assert!(left.is_empty(), "validation messages: {left:#?}");
 }

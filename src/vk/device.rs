@@ -6,7 +6,7 @@
 //! pipelines). Whatever the user drops first, the device is destroyed last.
 
 use super::error::{GpuError, VkCall};
-use super::instance::{driver_env, InstanceOwner};
+use super::instance::{driver_env, version_string, InstanceOwner};
 use ash::vk;
 use std::ffi::CString;
 
@@ -113,14 +113,6 @@ fn type_rank(t: vk::PhysicalDeviceType) -> u32 {
     }
 }
 
-pub(crate) fn version_string(v: u32) -> String {
-    format!(
-        "{}.{}.{}",
-        vk::api_version_major(v),
-        vk::api_version_minor(v),
-        vk::api_version_patch(v)
-    )
-}
 
 pub(crate) struct Candidate {
     pub(crate) handle: vk::PhysicalDevice,

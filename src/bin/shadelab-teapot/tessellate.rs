@@ -10,10 +10,7 @@ use glam::DVec3;
 use std::collections::HashMap;
 use std::fmt::Write as _;
 
-#[path = "teapot_data.rs"]
-pub mod data;
-
-use data::{PATCHES, VERTICES};
+use crate::patches::{PATCHES, VERTICES};
 
 /// Handle-to-spout extent (x) of the generated teapot.
 pub const WIDTH: f64 = 6.0;
@@ -318,6 +315,7 @@ pub fn to_obj(mesh: &TeapotMesh, header: &str) -> String {
 
 /// Signed volume enclosed by the triangles (divergence theorem about the origin).
 #[must_use]
+#[cfg(test)]
 pub fn signed_volume(mesh: &TeapotMesh) -> f64 {
     mesh.triangles
         .iter()

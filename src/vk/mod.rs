@@ -20,7 +20,7 @@ pub mod instance;
 pub mod memory;
 pub mod pipeline;
 mod pipeline_cache;
-pub mod shade;
+
 
 pub use compile::{Compiled, ShaderCompiler, SourceTable};
 pub use context::{ContextOptions, GpuContext, Validation};
@@ -30,7 +30,7 @@ pub use error::GpuError;
 pub use instance::{lavapipe_icd, vulkan_env_lock, SYSTEM_LAVAPIPE_ICDS};
 pub use memory::Buffer;
 pub use pipeline::ComputePipeline;
-pub use shade::{GpuShader, GpuTiming, PreparedPass, ScenePipelines};
+
 
 #[cfg(test)]
-mod tests;
+pub(crate) mod tests;

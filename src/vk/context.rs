@@ -4,25 +4,13 @@
 use crate::fsutil::write_atomic_in_new_dirs;
 use super::device::{choose_device, create_device, DeviceInfo, DeviceInner};
 use super::error::{GpuError, VkCall};
+pub use super::instance::Validation;
 use super::instance::{create_instance, env_flag, pin_driver, vulkan_env_lock, Messages};
 use super::pipeline_cache::create_pipeline_cache;
 use ash::vk;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::Instant;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Validation {
-    #[default]
-    Off,
-    /// Enable VK_LAYER_KHRONOS_validation when installed, else run without it.
-    IfAvailable,
-    /// Fail with `MissingFeature` when the layer is not installed.
-    Required,
-    /// Off even when SHADELAB_VALIDATION=1 asks for it: for tests that hand the driver input the
-    /// layer itself cannot survive (it crashes on a module with no entry point).
-    Never,
-}
 
 #[derive(Debug, Clone, Default)]
 pub struct ContextOptions {

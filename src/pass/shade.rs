@@ -1,11 +1,11 @@
 //! The shading pass on the device: upload the covered pixels of a G-buffer, run the scene's
 //! specialised compute shader, read the radiance back. Also the point evaluations of one BRDF.
-use super::pipeline::Specialization;
-use super::{run, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch, GpuContext, GpuError, ShaderCompiler};
+use crate::vk::pipeline::Specialization;
+use crate::vk::{run, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch, GpuContext, GpuError, ShaderCompiler};
 use crate::gbuffer::{GBuffer, Texel};
 use crate::output::{Quantize, Radiance};
 use crate::scene::{Brdf, Scene};
-use crate::shadergen::{self, EvalTarget, PassOptions, Precision, ShaderPlan, glsl_sources};
+use crate::pass::shadergen::{self, EvalTarget, PassOptions, Precision, ShaderPlan, glsl_sources};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -592,6 +592,7 @@ pub fn pack_texel(t: &Texel) -> [u32; 4] {
 #[cfg(test)]
 mod unit {
     use super::*;
+    use crate::vk::{ContextOptions, Validation};
 
     #[test]
     fn quantized_outputs_count_what_is_not_finite() {
@@ -600,5 +601,34 @@ mod unit {
         assert_eq!(bad, 2);
         assert_eq!(q[0], [128, 64, 255]);
         assert_eq!(q[3], [255, 0, 0]);
+    }
+
+    #[test]
+    fn a_cached_module_the_driver_refuses_is_discarded_and_recompiled() {
+        let dir = crate::vk::tests::TempDir::new("evict");
+        // The validation layer crashes on the header-only module below: keep it out.
+        let opts = ContextOptions { validation: Validation::Never, ..Default::default() };
+        let shader = GpuShader::with_cache(&opts, Some(dir.0.clone())).unwrap();
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/lambert.toml");
+        let p = crate::pipeline::prepare(&path).unwrap();
+        let (first, t) = shader.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
+        assert!(!t.spirv_from_cache);
+        // Every entry replaced by a well-formed one (right key, right checksum) holding a module
+        // the driver cannot use: a SPIR-V header and nothing else.
+        let header: Vec<u8> = [crate::vk::compile::SPIRV_MAGIC, 0x0001_0300, 0, 1, 0].iter().flat_map(|w| w.to_le_bytes()).collect();
+        let mut replaced = 0;
+        for e in std::fs::read_dir(&dir.0).unwrap().flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if let Some(key) = name.strip_suffix(".spv") {
+                std::fs::write(e.path(), crate::vk::compile::encode_entry(key, &header)).unwrap();
+                replaced += 1;
+            }
+        }
+        assert!(replaced > 0);
+        let (again, t) = shader.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
+        assert!(!t.spirv_from_cache, "the refused module was recompiled");
+        assert_eq!(again.values, first.values);
+        let (_, t) = shader.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
+        assert!(t.spirv_from_cache, "and the rewritten entry serves the next render");
     }
 }

@@ -1,13 +1,33 @@
 //! Loader and instance: driver pinning, the Vulkan environment lock, the validation layer and
 //! its debug messenger.
 
-use super::context::Validation;
-use super::device::version_string;
 use super::error::{GpuError, VkCall};
 use ash::vk;
 use std::ffi::{c_void, CStr};
 use std::path::Path;
 use std::sync::{Arc, Mutex, MutexGuard};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Validation {
+    #[default]
+    Off,
+    /// Enable VK_LAYER_KHRONOS_validation when installed, else run without it.
+    IfAvailable,
+    /// Fail with `MissingFeature` when the layer is not installed.
+    Required,
+    /// Off even when SHADELAB_VALIDATION=1 asks for it: for tests that hand the driver input the
+    /// layer itself cannot survive (it crashes on a module with no entry point).
+    Never,
+}
+
+pub(crate) fn version_string(v: u32) -> String {
+    format!(
+        "{}.{}.{}",
+        vk::api_version_major(v),
+        vk::api_version_minor(v),
+        vk::api_version_patch(v)
+    )
+}
 
 /// Mesa's CPU driver as the system installs it: Mesa 22 names its manifest
 /// lvp_icd.x86_64.json, Mesa 25 lvp_icd.json.

@@ -51,9 +51,9 @@ fn scale_define() -> Vec<(String, String)> {
 }
 
 /// A fresh temporary directory, removed by the guard.
-struct TempDir(PathBuf);
+pub(crate) struct TempDir(pub PathBuf);
 impl TempDir {
-    fn new(tag: &str) -> TempDir {
+    pub fn new(tag: &str) -> TempDir {
         static N: AtomicU32 = AtomicU32::new(0);
         let nanos = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
@@ -556,31 +556,3 @@ fn leaked_objects_are_reported_at_device_destruction() {
     );
 }
 
-#[test]
-fn a_cached_module_the_driver_refuses_is_discarded_and_recompiled() {
-    let dir = TempDir::new("evict");
-    // The validation layer crashes on the header-only module below: keep it out.
-    let opts = ContextOptions { validation: Validation::Never, ..Default::default() };
-    let shader = GpuShader::with_cache(&opts, Some(dir.0.clone())).unwrap();
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/lambert.toml");
-    let p = crate::pipeline::prepare(&path).unwrap();
-    let (first, t) = shader.render(&p.scene, &p.gbuffer, crate::shadergen::Precision::F32).unwrap();
-    assert!(!t.spirv_from_cache);
-    // Every entry replaced by a well-formed one (right key, right checksum) holding a module
-    // the driver cannot use: a SPIR-V header and nothing else.
-    let header: Vec<u8> = [compile::SPIRV_MAGIC, 0x0001_0300, 0, 1, 0].iter().flat_map(|w| w.to_le_bytes()).collect();
-    let mut replaced = 0;
-    for e in std::fs::read_dir(&dir.0).unwrap().flatten() {
-        let name = e.file_name().to_string_lossy().into_owned();
-        if let Some(key) = name.strip_suffix(".spv") {
-            std::fs::write(e.path(), compile::encode_entry(key, &header)).unwrap();
-            replaced += 1;
-        }
-    }
-    assert!(replaced > 0);
-    let (again, t) = shader.render(&p.scene, &p.gbuffer, crate::shadergen::Precision::F32).unwrap();
-    assert!(!t.spirv_from_cache, "the refused module was recompiled");
-    assert_eq!(again.values, first.values);
-    let (_, t) = shader.render(&p.scene, &p.gbuffer, crate::shadergen::Precision::F32).unwrap();
-    assert!(t.spirv_from_cache, "and the rewritten entry serves the next render");
-}

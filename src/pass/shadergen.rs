@@ -6,38 +6,8 @@ use crate::models::{guards, reflectance, Brdf, Convention, Instance, Kind, Role,
 use crate::scene::Scene;
 use std::collections::BTreeSet;
 use std::sync::OnceLock;
+pub use crate::precision::Precision;
 use std::fmt::Write;
-
-/// Working precision of the shading arithmetic.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, clap::ValueEnum, serde::Serialize)]
-pub enum Precision {
-    F16,
-    F32,
-    F64,
-}
-
-impl Precision {
-    pub const ALL: [Precision; 3] = [Precision::F16, Precision::F32, Precision::F64];
-    pub fn name(self) -> &'static str {
-        match self {
-            Precision::F16 => "f16",
-            Precision::F32 => "f32",
-            Precision::F64 => "f64",
-        }
-    }
-    /// Bytes of one parameter value in the params buffer.
-    pub fn param_bytes(self) -> usize {
-        if self == Precision::F64 {
-            8
-        } else {
-            4
-        }
-    }
-    /// Bytes of one output pixel (a vec4 or dvec4).
-    pub fn output_bytes(self) -> usize {
-        4 * self.param_bytes()
-    }
-}
 
 /// How the arithmetic is written: the accuracy techniques can be traded for speed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
@@ -100,14 +70,14 @@ impl PassOptions {
 
 /// The shared GLSL files, embedded so that the binary needs no source tree at run time.
 const COMMON_GLSL: &[(&str, &str)] = &[
-    ("prelude.glsl", include_str!("../glsl/prelude.glsl")),
-    ("math.glsl", include_str!("../glsl/math.glsl")),
-    ("guards.glsl", include_str!("../glsl/guards.glsl")),
-    ("geometry.glsl", include_str!("../glsl/geometry.glsl")),
-    ("generic.glsl", include_str!("../glsl/generic.glsl")),
-    ("main.glsl", include_str!("../glsl/main.glsl")),
-    ("eval_main.glsl", include_str!("../glsl/eval_main.glsl")),
-    ("stream_copy.comp", include_str!("../glsl/stream_copy.comp")),
+    ("prelude.glsl", include_str!("../../glsl/prelude.glsl")),
+    ("math.glsl", include_str!("../../glsl/math.glsl")),
+    ("guards.glsl", include_str!("../../glsl/guards.glsl")),
+    ("geometry.glsl", include_str!("../../glsl/geometry.glsl")),
+    ("generic.glsl", include_str!("../../glsl/generic.glsl")),
+    ("main.glsl", include_str!("../../glsl/main.glsl")),
+    ("eval_main.glsl", include_str!("../../glsl/eval_main.glsl")),
+    ("stream_copy.comp", include_str!("../../glsl/stream_copy.comp")),
 ];
 
 /// Every GLSL file the shaders may include: the shared ones, the reflectance renderer and each
