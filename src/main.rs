@@ -28,135 +28,156 @@ enum Command {
     /// Render scenes to PNG (8-bit) and optionally EXR (f32 linear radiance, A = coverage).
     /// Several scenes render in one process on one device (start-up and caches paid once):
     /// then -o and --exr name directories, each scene writes <stem>.png / <stem>.exr there.
-    Render {
-        /// Scene files (TOML).
-        #[arg(required = true, num_args = 1..)]
-        scenes: Vec<PathBuf>,
-        #[arg(long, value_enum, default_value = "gpu")]
-        device: Device,
-        #[command(flatten)]
-        gpu: GpuArgs,
-        /// Working precision of the GPU shading (the CPU path is always f64).
-        #[arg(long, value_enum, default_value = "f32")]
-        precision: Precision,
-        /// The PNG (one scene; default out.png) or the directory (several scenes).
-        #[arg(short, long)]
-        output: Option<PathBuf>,
-        /// The EXR (one scene) or the directory for them (several scenes).
-        #[arg(long)]
-        exr: Option<PathBuf>,
-        /// Exact convention only: encode the PNG with the sRGB curve instead of linear.
-        #[arg(long)]
-        srgb: bool,
-        /// Print timings of each stage to stderr.
-        #[arg(long)]
-        timings: bool,
-    },
+    Render(RenderArgs),
     /// Rasterize a scene and dump its G-buffer: position.exr, normal.exr, depth.exr, previews.
-    Gbuffer {
-        scene: PathBuf,
-        #[arg(short, long)]
-        output: PathBuf,
-    },
+    Gbuffer(GbufferArgs),
     /// Render on the GPU and on the CPU (f64) and print how far apart they are.
-    Diff {
-        scene: PathBuf,
-        #[command(flatten)]
-        gpu: GpuArgs,
-        #[arg(long, value_enum, default_value = "f32")]
-        precision: Precision,
-        /// Per-pixel relative error map (log scale, with a colour bar).
-        #[arg(long)]
-        heatmap: Option<PathBuf>,
-        /// Print one JSON object instead of the table.
-        #[arg(long)]
-        json: bool,
-        /// Exit with status 1 when the largest relative error exceeds this (a finite number
-        /// > 0). NaN or Inf in either result always fails.
-        #[arg(long, value_parser = parse_tolerance)]
-        tolerance: Option<f64>,
-    },
+    Diff(DiffArgs),
     /// Evaluate one BRDF ([brdf] table) at one direction triple: getRadiance, no cosine.
-    Eval {
-        /// The TOML file with the [brdf] table.
-        brdf: PathBuf,
-        /// Direction to the light, x,y,z (normalized here).
-        #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
-        l: DVec3,
-        /// Direction to the eye, x,y,z (normalized here).
-        #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
-        v: DVec3,
-        /// The normal, x,y,z (normalized here).
-        #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
-        n: DVec3,
-        /// The tangent X of the frame anisotropic models read (with --y; default: the frame
-        /// derived from N, models::geometry::tangent_frame).
-        #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, requires = "y")]
-        x: Option<DVec3>,
-        /// The bitangent Y (with --x).
-        #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, requires = "x")]
-        y: Option<DVec3>,
-        #[arg(long)]
-        json: bool,
-        /// Only the CPU f64 column (no Vulkan device needed).
-        #[arg(long)]
-        cpu_only: bool,
-        #[command(flatten)]
-        gpu: GpuArgs,
-    },
+    Eval(EvalArgs),
     /// Run time against error: scenes x resolutions x precisions, GPU and CPU.
-    Bench {
-        /// Scene files (default: assets/scenes/*.toml).
-        scenes: Vec<PathBuf>,
-        #[command(flatten)]
-        gpu: GpuArgs,
-        /// Resolutions as WxH, comma separated.
-        #[arg(long, default_value = "500x480,1920x1080,3840x2160", value_delimiter = ',', value_parser = parse_size)]
-        sizes: Vec<(u32, u32)>,
-        #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
-        precision: Vec<Precision>,
-        /// Timed runs per measurement (medians are reported), 1..=1000.
-        #[arg(long, default_value_t = 7, value_parser = bounded::<1, 1000>)]
-        runs: usize,
-        /// Write the whole report as JSON here.
-        #[arg(long)]
-        json: Option<PathBuf>,
-        /// Write report.md, report.json and runtime-vs-error.png into this directory.
-        #[arg(long)]
-        report: Option<PathBuf>,
-        /// Measure each skip switch instead (first size, first precision): report.md gets
-        /// switches.md beside it.
-        #[arg(long)]
-        switches: bool,
-    },
+    Bench(BenchArgs),
     /// Stress every model at every precision: sweeps, singular inputs, extremes, random.
-    Stress {
-        /// One model (default: all), by its stress id: lambert, phong, lambert-brdf,
-        /// cook-torrance, oren-nayar, oren-nayar-azimuth, ... (`shadelab models` lists them).
-        #[arg(long)]
-        model: Option<String>,
-        #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
-        precision: Vec<Precision>,
-        /// Seeded random direction pairs per case, 1..=10000000 (about 150 bytes each).
-        #[arg(long, default_value_t = 1_000_000, value_parser = bounded::<1, 10_000_000>)]
-        samples: usize,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
-        #[command(flatten)]
-        gpu: GpuArgs,
-        /// Print the report as one JSON object.
-        #[arg(long)]
-        json: bool,
-        /// Write accuracy.md and its plots into this directory.
-        #[arg(long)]
-        report: Option<PathBuf>,
-    },
+    Stress(StressArgs),
     /// List the lighting models, their keys and the guards (from the model registry).
-    Models {
-        /// The README's tables as markdown instead.
-        #[arg(long)]
-        markdown: bool,
-    },
+    Models(ModelsArgs),
+}
+
+#[derive(clap::Args)]
+struct RenderArgs {
+    /// Scene files (TOML).
+    #[arg(required = true, num_args = 1..)]
+    scenes: Vec<PathBuf>,
+    #[arg(long, value_enum, default_value = "gpu")]
+    device: Device,
+    #[command(flatten)]
+    gpu: GpuArgs,
+    /// Working precision of the GPU shading (the CPU path is always f64).
+    #[arg(long, value_enum, default_value = "f32")]
+    precision: Precision,
+    /// The PNG (one scene; default out.png) or the directory (several scenes).
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// The EXR (one scene) or the directory for them (several scenes).
+    #[arg(long)]
+    exr: Option<PathBuf>,
+    /// Exact convention only: encode the PNG with the sRGB curve instead of linear.
+    #[arg(long)]
+    srgb: bool,
+    /// Print timings of each stage to stderr.
+    #[arg(long)]
+    timings: bool,
+}
+
+#[derive(clap::Args)]
+struct GbufferArgs {
+    scene: PathBuf,
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+#[derive(clap::Args)]
+struct DiffArgs {
+    scene: PathBuf,
+    #[command(flatten)]
+    gpu: GpuArgs,
+    #[arg(long, value_enum, default_value = "f32")]
+    precision: Precision,
+    /// Per-pixel relative error map (log scale, with a colour bar).
+    #[arg(long)]
+    heatmap: Option<PathBuf>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+    /// Exit with status 1 when the largest relative error exceeds this (a finite number
+    /// > 0). NaN or Inf in either result always fails.
+    #[arg(long, value_parser = parse_tolerance)]
+    tolerance: Option<f64>,
+}
+
+#[derive(clap::Args)]
+struct EvalArgs {
+    /// The TOML file with the [brdf] table.
+    brdf: PathBuf,
+    /// Direction to the light, x,y,z (normalized here).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    l: DVec3,
+    /// Direction to the eye, x,y,z (normalized here).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    v: DVec3,
+    /// The normal, x,y,z (normalized here).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true)]
+    n: DVec3,
+    /// The tangent X of the frame anisotropic models read (with --y; default: the frame
+    /// derived from N, models::geometry::tangent_frame).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, requires = "y")]
+    x: Option<DVec3>,
+    /// The bitangent Y (with --x).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, requires = "x")]
+    y: Option<DVec3>,
+    #[arg(long)]
+    json: bool,
+    /// Only the CPU f64 column (no Vulkan device needed).
+    #[arg(long)]
+    cpu_only: bool,
+    #[command(flatten)]
+    gpu: GpuArgs,
+}
+
+#[derive(clap::Args)]
+struct BenchArgs {
+    /// Scene files (default: assets/scenes/*.toml).
+    scenes: Vec<PathBuf>,
+    #[command(flatten)]
+    gpu: GpuArgs,
+    /// Resolutions as WxH, comma separated.
+    #[arg(long, default_value = "500x480,1920x1080,3840x2160", value_delimiter = ',', value_parser = parse_size)]
+    sizes: Vec<(u32, u32)>,
+    #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
+    precision: Vec<Precision>,
+    /// Timed runs per measurement (medians are reported), 1..=1000.
+    #[arg(long, default_value_t = 7, value_parser = bounded::<1, 1000>)]
+    runs: usize,
+    /// Write the whole report as JSON here.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Write report.md, report.json and runtime-vs-error.png into this directory.
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// Measure each skip switch instead (first size, first precision): report.md gets
+    /// switches.md beside it.
+    #[arg(long)]
+    switches: bool,
+}
+
+#[derive(clap::Args)]
+struct StressArgs {
+    /// One model (default: all), by its stress id: lambert, phong, lambert-brdf,
+    /// cook-torrance, oren-nayar, oren-nayar-azimuth, ... (`shadelab models` lists them).
+    #[arg(long)]
+    model: Option<String>,
+    #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
+    precision: Vec<Precision>,
+    /// Seeded random direction pairs per case, 1..=10000000 (about 150 bytes each).
+    #[arg(long, default_value_t = 1_000_000, value_parser = bounded::<1, 10_000_000>)]
+    samples: usize,
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    gpu: GpuArgs,
+    /// Print the report as one JSON object.
+    #[arg(long)]
+    json: bool,
+    /// Write accuracy.md and its plots into this directory.
+    #[arg(long)]
+    report: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct ModelsArgs {
+    /// The README's tables as markdown instead.
+    #[arg(long)]
+    markdown: bool,
 }
 
 #[derive(clap::Args, Clone, Debug)]
@@ -307,243 +328,270 @@ fn main() {
 
 fn run(cli: Cli) -> Result<()> {
     match cli.command {
-        Command::Render { scenes, device, gpu, precision, output, exr, srgb, timings } => {
-            let jobs = render_jobs(&scenes, output, exr)?;
-            let out = shadelab::render::Output { srgb };
-            let t0 = Instant::now();
-            // Several scenes: a progress bar (on a terminal only; hidden otherwise).
-            let bar = if jobs.len() > 1 { indicatif::ProgressBar::new(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };
-            bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scenes, {elapsed} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
-            let report = |line: String| if bar.is_hidden() { eprintln!("{line}") } else { bar.println(line) };
-            match device {
-                Device::Cpu => {
-                    for job in &jobs {
-                        bar.set_message(job.scene.display().to_string());
-                        let s = shadelab::render::cpu(job, out)?;
-                        if timings {
-                            report(format!("{}: cpu-f64: {}", job.scene.display(), s.line()));
-                        }
-                        bar.inc(1);
-                    }
+        Command::Render(a) => render(a),
+        Command::Gbuffer(a) => gbuffer(a),
+        Command::Diff(a) => diff(a),
+        Command::Models(a) => models(a),
+        Command::Eval(a) => eval(a),
+        Command::Bench(a) => bench(a),
+        Command::Stress(a) => stress(a),
+    }
+}
+
+fn render(args: RenderArgs) -> Result<()> {
+    let RenderArgs { scenes, device, gpu, precision, output, exr, srgb, timings } = args;
+    let jobs = render_jobs(&scenes, output, exr)?;
+    let out = shadelab::render::Output { srgb };
+    let t0 = Instant::now();
+    // Several scenes: a progress bar (on a terminal only; hidden otherwise).
+    let bar = if jobs.len() > 1 { indicatif::ProgressBar::new(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scenes, {elapsed} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+    let report = |line: String| if bar.is_hidden() { eprintln!("{line}") } else { bar.println(line) };
+    match device {
+        Device::Cpu => {
+            for job in &jobs {
+                bar.set_message(job.scene.display().to_string());
+                let s = shadelab::render::cpu(job, out)?;
+                if timings {
+                    report(format!("{}: cpu-f64: {}", job.scene.display(), s.line()));
                 }
-                Device::Gpu => {
-                    let shader = shadelab::render::gpu(&jobs, || gpu.open(), precision, out, |job, g, s| {
-                        if timings {
-                            let i = g.ctx.info();
-                            report(format!("{}: {} ({}), {}: {}", job.scene.display(), i.name, i.driver, precision.name(), s.line()));
-                        }
-                        bar.inc(1);
-                    })?;
-                    // Everything is written: the process is about to end and the OS reclaims the
-                    // device's memory and threads at once; an orderly Vulkan teardown (lavapipe
-                    // joins its threads, frees its JIT code) would add ~10 ms to every render.
-                    // With validation on, tear down so that the layer checks the destruction.
-                    if shader.ctx.validation_enabled() {
-                        drop(shader);
-                    } else {
-                        std::mem::forget(shader);
-                    }
-                }
-            }
-            bar.finish_and_clear();
-            if timings && jobs.len() > 1 {
-                let total = t0.elapsed().as_secs_f64() * 1e3;
-                eprintln!("{} scenes in {total:.1} ms ({:.1} ms per scene)", jobs.len(), total / jobs.len() as f64);
+                bar.inc(1);
             }
         }
-        Command::Gbuffer { scene, output } => {
-            let prepared = prepare(&scene)?;
-            prepared.gbuffer.write_dir(&output)?;
+        Device::Gpu => {
+            let shader = shadelab::render::gpu(&jobs, || gpu.open(), precision, out, |job, g, s| {
+                if timings {
+                    let i = g.ctx.info();
+                    report(format!("{}: {} ({}), {}: {}", job.scene.display(), i.name, i.driver, precision.name(), s.line()));
+                }
+                bar.inc(1);
+            })?;
+            // Everything is written: the process is about to end and the OS reclaims the
+            // device's memory and threads at once; an orderly Vulkan teardown (lavapipe
+            // joins its threads, frees its JIT code) would add ~10 ms to every render.
+            // With validation on, tear down so that the layer checks the destruction.
+            if shader.ctx.validation_enabled() {
+                drop(shader);
+            } else {
+                std::mem::forget(shader);
+            }
+        }
+    }
+    bar.finish_and_clear();
+    if timings && jobs.len() > 1 {
+        let total = t0.elapsed().as_secs_f64() * 1e3;
+        eprintln!("{} scenes in {total:.1} ms ({:.1} ms per scene)", jobs.len(), total / jobs.len() as f64);
+    }
+    Ok(())
+}
+
+fn gbuffer(args: GbufferArgs) -> Result<()> {
+    let GbufferArgs { scene, output } = args;
+    let prepared = prepare(&scene)?;
+    prepared.gbuffer.write_dir(&output)?;
+    println!(
+        "{}: {} of {} pixels covered",
+        output.display(),
+        prepared.gbuffer.covered_count(),
+        prepared.gbuffer.pixel_count()
+    );
+    Ok(())
+}
+
+fn diff(args: DiffArgs) -> Result<()> {
+    let DiffArgs { scene, gpu, precision, heatmap, json, tolerance } = args;
+    if let Some(h) = &heatmap {
+        if !matches!(shadelab::gbuffer::image_format(h), Ok(image::ImageFormat::Png)) {
+            bail!("{}: the heatmap is an 8-bit colour image; name it *.png", h.display());
+        }
+    }
+    let (shader, prepared) = rayon::join(|| gpu.open(), || prepare(&scene));
+    let (shader, p) = (shader?, prepared?);
+    let (got, _) = shader.render(&p.scene, &p.gbuffer, precision)?;
+    let reference = shadelab::cpu::render(&p.scene, &p.gbuffer);
+    let q = Quantize::for_convention(p.scene.convention, false);
+    let m = shadelab::compare::compare(&got, &reference, &p.gbuffer, q);
+    if let Some(h) = &heatmap {
+        shadelab::compare::write_heatmap(h, &got, &reference, &p.gbuffer)?;
+    }
+    if json {
+        let out = serde_json::json!({
+            "scene": scene, "device": shader.ctx.info().name, "precision": precision.name(),
+            "metrics": m,
+        });
+        println!("{out}");
+    } else {
+        print_metrics(&format!("{} ({}) vs cpu-f64", precision.name(), shader.ctx.info().name), &m);
+    }
+    let (nan, inf) = (m.overall.nan, m.overall.inf);
+    if nan + inf > 0 {
+        bail!("{nan} NaN and {inf} Inf values in the {} result or the f64 reference", precision.name());
+    }
+    if let Some(tol) = tolerance {
+        if m.overall.max_rel > tol {
+            bail!("largest relative error {:.3e} exceeds the tolerance {tol:e}", m.overall.max_rel);
+        }
+    }
+    Ok(())
+}
+
+fn models(args: ModelsArgs) -> Result<()> {
+    let ModelsArgs { markdown } = args;
+    if markdown {
+        print!("{}", shadelab::models::table::markdown());
+    } else {
+        for m in shadelab::models::MODELS {
+            let how = if m.role == shadelab::models::Role::Brdf { "model" } else { "shading" };
+            println!("{how} = \"{}\"  ({}; stress: {})\n    {}", m.name, m.id, m.stress.iter().map(|s| s.id).collect::<Vec<_>>().join(", "), m.summary);
+            for k in shadelab::params::describe(m) {
+                println!("    {k}");
+            }
+        }
+    }
+    Ok(())
+}
+
+fn eval(args: EvalArgs) -> Result<()> {
+    let EvalArgs { brdf, l, v, n, x, y, json, cpu_only, gpu } = args;
+    let b = shadelab::scene::load_brdf(&brdf)?;
+    // Scaled before normalising: a component near f64's range would overflow the length
+    // and normalise to 0.
+    let unit = |d: DVec3| (d / d.abs().max_element()).normalize();
+    let (l, v, n) = (unit(l), unit(v), unit(n));
+    let (x, y) = match (x, y) {
+        (Some(x), Some(y)) => {
+            let (x, y) = (unit(x), unit(y));
+            if x.dot(n).abs() > 1e-6 || y.dot(n).abs() > 1e-6 || x.dot(y).abs() > 1e-6 {
+                bail!("--x and --y must be orthogonal to --n and to each other (a tangent frame), got <X,N> = {:.3e}, <Y,N> = {:.3e}, <X,Y> = {:.3e}", x.dot(n), y.dot(n), x.dot(y));
+            }
+            (x, y)
+        }
+        _ => shadelab::models::geometry::tangent_frame(n),
+    };
+    let g = shadelab::models::Geometry::with_frame(v, l, n, x, y);
+    let mut rows = vec![("cpu-f64".to_string(), b.eval(&shadelab::models::Lit::NONE, &g))];
+    if !cpu_only {
+        let shader = gpu.open()?;
+        for p in Precision::ALL {
+            if shader.supports(p) {
+                let r = shader.eval_brdf(&b, &[[v, l, n, x, y]], p)?;
+                rows.push((format!("gpu-{}", p.name()), r[0]));
+            }
+        }
+    }
+    if json {
+        let mut out = serde_json::json!({ "l": l.to_array(), "v": v.to_array(), "n": n.to_array(), "x": x.to_array(), "y": y.to_array() });
+        for (k, r) in &rows {
+            out[k] = serde_json::json!(r.to_array());
+        }
+        println!("{out}");
+    } else {
+        let show = |d: DVec3| format!("[{}, {}, {}]", d.x, d.y, d.z);
+        println!("L = {}\nV = {}\nN = {}\nX = {}\nY = {}", show(l), show(v), show(n), show(x), show(y));
+        println!("{:<8} {:>24} {:>24} {:>24}", "path", "r", "g", "b");
+        for (k, r) in &rows {
+            println!("{k:<8} {:>24.17e} {:>24.17e} {:>24.17e}", r.x, r.y, r.z);
+        }
+    }
+    Ok(())
+}
+
+fn bench(args: BenchArgs) -> Result<()> {
+    let BenchArgs { scenes, gpu, sizes, precision, runs, json, report, switches } = args;
+    let scenes = if scenes.is_empty() {
+        let mut v: Vec<PathBuf> = std::fs::read_dir("assets/scenes")
+            .context("no scenes given and no assets/scenes here")?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        v.sort();
+        v
+    } else {
+        scenes
+    };
+    let shader = gpu.open()?;
+    if switches {
+        let (size, p) = (sizes[0], precision[0]);
+        let n = scenes.len() * (shadelab::bench::switch_variants().len() + 3);
+        let bar = indicatif::ProgressBar::new(n as u64);
+        let rows = shadelab::bench::switches(&shader, &scenes, size, p, runs, &bar)?;
+        bar.finish_and_clear();
+        let md = shadelab::bench::switches_markdown(&rows, size, p);
+        println!("{md}");
+        if let Some(j) = &json {
+            write_atomic(j, serde_json::to_string_pretty(&rows)?.as_bytes())?;
+        }
+        if let Some(dir) = &report {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+            write_atomic(&dir.join("switches.md"), md.as_bytes())?;
+        }
+        return Ok(());
+    }
+    let cfg = shadelab::bench::BenchConfig { scenes, resolutions: sizes, precisions: precision, runs };
+    let bar = indicatif::ProgressBar::new((cfg.scenes.len() * cfg.resolutions.len() * cfg.precisions.len()) as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cells, {elapsed} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let mut r = shadelab::bench::run(&shader, &cfg, &bar)?;
+    bar.set_message("fresh-process renders, one process against one per scene");
+    (r.processes, r.batch) = shadelab::bench::process_costs(&cfg.scenes, runs.max(11), gpu.name.as_deref())?;
+    bar.finish_and_clear();
+    let md = shadelab::bench::markdown(&r);
+    println!("{md}");
+    let text = serde_json::to_string_pretty(&r)?;
+    if let Some(j) = &json {
+        write_atomic(j, text.as_bytes())?;
+    }
+    if let Some(dir) = &report {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        write_atomic(&dir.join("report.md"), md.as_bytes())?;
+        write_atomic(&dir.join("report.json"), text.as_bytes())?;
+        shadelab::bench::plot(&r, &dir.join("runtime-vs-error.png"))?;
+        println!("report in {}", dir.display());
+    }
+    Ok(())
+}
+
+fn stress(args: StressArgs) -> Result<()> {
+    let StressArgs { model, precision, samples, seed, gpu, json, report } = args;
+    let models: Vec<&str> = match &model {
+        Some(m) if shadelab::stress::models().contains(&m.as_str()) => vec![m.as_str()],
+        Some(m) => bail!("unknown model \"{m}\" (expected one of {})", shadelab::stress::models().join(", ")),
+        None => shadelab::stress::models(),
+    };
+    let shader = gpu.open()?;
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let r = shadelab::stress::run_suite(&shader, &models, &precision, samples, seed, &bar)?;
+    bar.finish_and_clear();
+    if json {
+        println!("{}", serde_json::to_string(&r)?);
+    }
+    if let Some(dir) = &report {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        let plots = shadelab::stress::write_plots(&r, dir)?;
+        write_atomic(&dir.join("accuracy.md"), shadelab::stress::markdown(&r, &plots).as_bytes())?;
+        eprintln!("report in {}", dir.join("accuracy.md").display());
+    }
+    if !json {
+        println!("{:<20} {:<16} {:<5} {:>9} {:>5} {:>5} {:>11} {:>11} {:>9}", "model", "params", "prec", "samples", "nan", "inf", "max rel", "wc max rel", "guard mm");
+        for row in &r.rows {
             println!(
-                "{}: {} of {} pixels covered",
-                output.display(),
-                prepared.gbuffer.covered_count(),
-                prepared.gbuffer.pixel_count()
+                "{:<20} {:<16} {:<5} {:>9} {:>5} {:>5} {:>11.3e} {:>11.3e} {:>9}",
+                row.model, row.params, row.precision, row.samples, row.nan, row.inf, row.max_rel, row.wc_max_rel, row.guard_mismatches
             );
         }
-        Command::Diff { scene, gpu, precision, heatmap, json, tolerance } => {
-            if let Some(h) = &heatmap {
-                if !matches!(shadelab::gbuffer::image_format(h), Ok(image::ImageFormat::Png)) {
-                    bail!("{}: the heatmap is an 8-bit colour image; name it *.png", h.display());
-                }
-            }
-            let (shader, prepared) = rayon::join(|| gpu.open(), || prepare(&scene));
-            let (shader, p) = (shader?, prepared?);
-            let (got, _) = shader.render(&p.scene, &p.gbuffer, precision)?;
-            let reference = shadelab::cpu::render(&p.scene, &p.gbuffer);
-            let q = Quantize::for_convention(p.scene.convention, false);
-            let m = shadelab::compare::compare(&got, &reference, &p.gbuffer, q);
-            if let Some(h) = &heatmap {
-                shadelab::compare::write_heatmap(h, &got, &reference, &p.gbuffer)?;
-            }
-            if json {
-                let out = serde_json::json!({
-                    "scene": scene, "device": shader.ctx.info().name, "precision": precision.name(),
-                    "metrics": m,
-                });
-                println!("{out}");
-            } else {
-                print_metrics(&format!("{} ({}) vs cpu-f64", precision.name(), shader.ctx.info().name), &m);
-            }
-            let (nan, inf) = (m.overall.nan, m.overall.inf);
-            if nan + inf > 0 {
-                bail!("{nan} NaN and {inf} Inf values in the {} result or the f64 reference", precision.name());
-            }
-            if let Some(tol) = tolerance {
-                if m.overall.max_rel > tol {
-                    bail!("largest relative error {:.3e} exceeds the tolerance {tol:e}", m.overall.max_rel);
-                }
-            }
+        for h in &r.hazards {
+            println!("hazard {:<34} {:<5} {:<4} nan {} inf {} max rel {:.3e}", h.hazard, h.convention, h.precision, h.nan, h.inf, h.max_rel);
         }
-        Command::Models { markdown } => {
-            if markdown {
-                print!("{}", shadelab::models::table::markdown());
-            } else {
-                for m in shadelab::models::MODELS {
-                    let how = if m.role == shadelab::models::Role::Brdf { "model" } else { "shading" };
-                    println!("{how} = \"{}\"  ({}; stress: {})\n    {}", m.name, m.id, m.stress.iter().map(|s| s.id).collect::<Vec<_>>().join(", "), m.summary);
-                    for k in shadelab::params::describe(m) {
-                        println!("    {k}");
-                    }
-                }
-            }
-        }
-        Command::Eval { brdf, l, v, n, x, y, json, cpu_only, gpu } => {
-            let b = shadelab::scene::load_brdf(&brdf)?;
-            // Scaled before normalising: a component near f64's range would overflow the length
-            // and normalise to 0.
-            let unit = |d: DVec3| (d / d.abs().max_element()).normalize();
-            let (l, v, n) = (unit(l), unit(v), unit(n));
-            let (x, y) = match (x, y) {
-                (Some(x), Some(y)) => {
-                    let (x, y) = (unit(x), unit(y));
-                    if x.dot(n).abs() > 1e-6 || y.dot(n).abs() > 1e-6 || x.dot(y).abs() > 1e-6 {
-                        bail!("--x and --y must be orthogonal to --n and to each other (a tangent frame), got <X,N> = {:.3e}, <Y,N> = {:.3e}, <X,Y> = {:.3e}", x.dot(n), y.dot(n), x.dot(y));
-                    }
-                    (x, y)
-                }
-                _ => shadelab::models::geometry::tangent_frame(n),
-            };
-            let g = shadelab::models::Geometry::with_frame(v, l, n, x, y);
-            let mut rows = vec![("cpu-f64".to_string(), b.eval(&shadelab::models::Lit::NONE, &g))];
-            if !cpu_only {
-                let shader = gpu.open()?;
-                for p in Precision::ALL {
-                    if shader.supports(p) {
-                        let r = shader.eval_brdf(&b, &[[v, l, n, x, y]], p)?;
-                        rows.push((format!("gpu-{}", p.name()), r[0]));
-                    }
-                }
-            }
-            if json {
-                let mut out = serde_json::json!({ "l": l.to_array(), "v": v.to_array(), "n": n.to_array(), "x": x.to_array(), "y": y.to_array() });
-                for (k, r) in &rows {
-                    out[k] = serde_json::json!(r.to_array());
-                }
-                println!("{out}");
-            } else {
-                let show = |d: DVec3| format!("[{}, {}, {}]", d.x, d.y, d.z);
-                println!("L = {}\nV = {}\nN = {}\nX = {}\nY = {}", show(l), show(v), show(n), show(x), show(y));
-                println!("{:<8} {:>24} {:>24} {:>24}", "path", "r", "g", "b");
-                for (k, r) in &rows {
-                    println!("{k:<8} {:>24.17e} {:>24.17e} {:>24.17e}", r.x, r.y, r.z);
-                }
-            }
-        }
-        Command::Bench { scenes, gpu, sizes, precision, runs, json, report, switches } => {
-            let scenes = if scenes.is_empty() {
-                let mut v: Vec<PathBuf> = std::fs::read_dir("assets/scenes")
-                    .context("no scenes given and no assets/scenes here")?
-                    .filter_map(|e| e.ok().map(|e| e.path()))
-                    .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-                    .collect();
-                v.sort();
-                v
-            } else {
-                scenes
-            };
-            let shader = gpu.open()?;
-            if switches {
-                let (size, p) = (sizes[0], precision[0]);
-                let n = scenes.len() * (shadelab::bench::switch_variants().len() + 3);
-                let bar = indicatif::ProgressBar::new(n as u64);
-                let rows = shadelab::bench::switches(&shader, &scenes, size, p, runs, &bar)?;
-                bar.finish_and_clear();
-                let md = shadelab::bench::switches_markdown(&rows, size, p);
-                println!("{md}");
-                if let Some(j) = &json {
-                    write_atomic(j, serde_json::to_string_pretty(&rows)?.as_bytes())?;
-                }
-                if let Some(dir) = &report {
-                    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-                    write_atomic(&dir.join("switches.md"), md.as_bytes())?;
-                }
-                return Ok(());
-            }
-            let cfg = shadelab::bench::BenchConfig { scenes, resolutions: sizes, precisions: precision, runs };
-            let bar = indicatif::ProgressBar::new((cfg.scenes.len() * cfg.resolutions.len() * cfg.precisions.len()) as u64);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cells, {elapsed} {msg}")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            let mut r = shadelab::bench::run(&shader, &cfg, &bar)?;
-            bar.set_message("fresh-process renders, one process against one per scene");
-            (r.processes, r.batch) = shadelab::bench::process_costs(&cfg.scenes, runs.max(11), gpu.name.as_deref())?;
-            bar.finish_and_clear();
-            let md = shadelab::bench::markdown(&r);
-            println!("{md}");
-            let text = serde_json::to_string_pretty(&r)?;
-            if let Some(j) = &json {
-                write_atomic(j, text.as_bytes())?;
-            }
-            if let Some(dir) = &report {
-                std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-                write_atomic(&dir.join("report.md"), md.as_bytes())?;
-                write_atomic(&dir.join("report.json"), text.as_bytes())?;
-                shadelab::bench::plot(&r, &dir.join("runtime-vs-error.png"))?;
-                println!("report in {}", dir.display());
-            }
-        }
-        Command::Stress { model, precision, samples, seed, gpu, json, report } => {
-            let models: Vec<&str> = match &model {
-                Some(m) if shadelab::stress::models().contains(&m.as_str()) => vec![m.as_str()],
-                Some(m) => bail!("unknown model \"{m}\" (expected one of {})", shadelab::stress::models().join(", ")),
-                None => shadelab::stress::models(),
-            };
-            let shader = gpu.open()?;
-            let bar = indicatif::ProgressBar::new(0);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
-                    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            let r = shadelab::stress::run_suite(&shader, &models, &precision, samples, seed, &bar)?;
-            bar.finish_and_clear();
-            if json {
-                println!("{}", serde_json::to_string(&r)?);
-            }
-            if let Some(dir) = &report {
-                std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-                let plots = shadelab::stress::write_plots(&r, dir)?;
-                write_atomic(&dir.join("accuracy.md"), shadelab::stress::markdown(&r, &plots).as_bytes())?;
-                eprintln!("report in {}", dir.join("accuracy.md").display());
-            }
-            if !json {
-                println!("{:<20} {:<16} {:<5} {:>9} {:>5} {:>5} {:>11} {:>11} {:>9}", "model", "params", "prec", "samples", "nan", "inf", "max rel", "wc max rel", "guard mm");
-                for row in &r.rows {
-                    println!(
-                        "{:<20} {:<16} {:<5} {:>9} {:>5} {:>5} {:>11.3e} {:>11.3e} {:>9}",
-                        row.model, row.params, row.precision, row.samples, row.nan, row.inf, row.max_rel, row.wc_max_rel, row.guard_mismatches
-                    );
-                }
-                for h in &r.hazards {
-                    println!("hazard {:<34} {:<5} {:<4} nan {} inf {} max rel {:.3e}", h.hazard, h.convention, h.precision, h.nan, h.inf, h.max_rel);
-                }
-            }
-            let bad: usize = r.rows.iter().map(|x| x.nan + x.inf).sum::<usize>() + r.hazards.iter().map(|h| h.nan + h.inf).sum::<usize>();
-            if bad > 0 {
-                bail!("{bad} outputs were NaN or Inf");
-            }
-        }
+    }
+    let bad: usize = r.rows.iter().map(|x| x.nan + x.inf).sum::<usize>() + r.hazards.iter().map(|h| h.nan + h.inf).sum::<usize>();
+    if bad > 0 {
+        bail!("{bad} outputs were NaN or Inf");
     }
     Ok(())
 }

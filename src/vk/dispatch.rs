@@ -214,12 +214,10 @@ pub fn run(
         });
     }
     let info = ctx.info();
-    let shared = &*ctx.shared;
-    let dev = &shared.device;
     // The pool and the queue need external synchronisation: hold the lock for the whole run.
     let sub = ctx.submission.lock().unwrap_or_else(|p| p.into_inner());
     let mut s = Scratch {
-        shared,
+        shared: &ctx.shared,
         pool: sub.command_pool,
         cmd: vk::CommandBuffer::null(),
         descriptor_pool: vk::DescriptorPool::null(),
@@ -227,84 +225,149 @@ pub fn run(
         fence: vk::Fence::null(),
         in_flight: false,
     };
-    let n_buffers: u32 = dispatches.iter().map(|d| d.bindings.len() as u32).sum();
+    let sets = s.descriptor_sets(pipeline, dispatches)?;
+    if info.timestamps_supported {
+        s.create_query_pool()?;
+    }
+    let barriers = s.record(pipeline, dispatches, &sets)?;
+    let submit_wait_ns = s.submit_and_wait(sub.queue)?;
+    let gpu_ns = s.gpu_ns(info.timestamp_valid_bits, info.timestamp_period)?;
+    Ok(DispatchTiming {
+        gpu_ns,
+        submit_wait_ns,
+        barriers,
+    })
+}
 
-    // SAFETY (whole block): handles come from this device; lifetimes are managed by Scratch,
-    // and all buffers and the pipeline are borrowed until this function returns.
-    unsafe {
-        let sets: Vec<vk::DescriptorSet> = if n_buffers > 0 {
-            let sizes = [vk::DescriptorPoolSize {
-                ty: vk::DescriptorType::STORAGE_BUFFER,
-                descriptor_count: n_buffers,
-            }];
-            let dp = vk::DescriptorPoolCreateInfo::default()
-                .max_sets(dispatches.len() as u32)
-                .pool_sizes(&sizes);
-            s.descriptor_pool = dev
-                .create_descriptor_pool(&dp, None)
-                .vk("vkCreateDescriptorPool")?;
-            let layouts = vec![pipeline.set_layout; dispatches.len()];
-            let alloc = vk::DescriptorSetAllocateInfo::default()
-                .descriptor_pool(s.descriptor_pool)
-                .set_layouts(&layouts);
-            let sets = dev
-                .allocate_descriptor_sets(&alloc)
-                .vk("vkAllocateDescriptorSets")?;
-            let infos: Vec<Vec<vk::DescriptorBufferInfo>> = dispatches
-                .iter()
-                .map(|d| {
-                    d.bindings
-                        .iter()
-                        .map(|r| vk::DescriptorBufferInfo {
-                            buffer: r.buffer.handle(),
-                            offset: r.offset,
-                            range: r.range,
-                        })
-                        .collect()
-                })
-                .collect();
-            let writes: Vec<vk::WriteDescriptorSet> = sets
-                .iter()
-                .zip(&infos)
-                .flat_map(|(&set, infos)| {
-                    infos.iter().enumerate().map(move |(b, bi)| {
-                        vk::WriteDescriptorSet::default()
-                            .dst_set(set)
-                            .dst_binding(b as u32)
-                            .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
-                            .buffer_info(std::slice::from_ref(bi))
-                    })
-                })
-                .collect();
-            dev.update_descriptor_sets(&writes, &[]);
-            sets
-        } else {
-            Vec::new()
-        };
+// SAFETY (every block below): the handles come from this device and live in Scratch, which
+// destroys them after the GPU is done; the buffers and the pipeline are borrowed by `run`'s
+// caller until it returns, and the submission lock is held for the whole run.
+impl Scratch<'_> {
+    fn dev(&self) -> &ash::Device {
+        &self.shared.device
+    }
 
-        if info.timestamps_supported {
-            let qp = vk::QueryPoolCreateInfo::default()
-                .query_type(vk::QueryType::TIMESTAMP)
-                .query_count(2);
-            s.query_pool = dev.create_query_pool(&qp, None).vk("vkCreateQueryPool")?;
+    /// One descriptor set per dispatch, its storage buffers written in binding order.
+    fn descriptor_sets(
+        &mut self,
+        pipeline: &ComputePipeline,
+        dispatches: &[Dispatch],
+    ) -> Result<Vec<vk::DescriptorSet>, GpuError> {
+        let n_buffers: u32 = dispatches.iter().map(|d| d.bindings.len() as u32).sum();
+        if n_buffers == 0 {
+            return Ok(Vec::new());
         }
+        let sizes = [vk::DescriptorPoolSize {
+            ty: vk::DescriptorType::STORAGE_BUFFER,
+            descriptor_count: n_buffers,
+        }];
+        let dp = vk::DescriptorPoolCreateInfo::default()
+            .max_sets(dispatches.len() as u32)
+            .pool_sizes(&sizes);
+        self.descriptor_pool = unsafe { self.dev().create_descriptor_pool(&dp, None) }
+            .vk("vkCreateDescriptorPool")?;
+        let layouts = vec![pipeline.set_layout; dispatches.len()];
+        let alloc = vk::DescriptorSetAllocateInfo::default()
+            .descriptor_pool(self.descriptor_pool)
+            .set_layouts(&layouts);
+        let sets = unsafe { self.dev().allocate_descriptor_sets(&alloc) }
+            .vk("vkAllocateDescriptorSets")?;
+        let infos: Vec<Vec<vk::DescriptorBufferInfo>> = dispatches
+            .iter()
+            .map(|d| {
+                d.bindings
+                    .iter()
+                    .map(|r| vk::DescriptorBufferInfo {
+                        buffer: r.buffer.handle(),
+                        offset: r.offset,
+                        range: r.range,
+                    })
+                    .collect()
+            })
+            .collect();
+        let writes: Vec<vk::WriteDescriptorSet> = sets
+            .iter()
+            .zip(&infos)
+            .flat_map(|(&set, infos)| {
+                infos.iter().enumerate().map(move |(b, bi)| {
+                    vk::WriteDescriptorSet::default()
+                        .dst_set(set)
+                        .dst_binding(b as u32)
+                        .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                        .buffer_info(std::slice::from_ref(bi))
+                })
+            })
+            .collect();
+        unsafe { self.dev().update_descriptor_sets(&writes, &[]) };
+        Ok(sets)
+    }
+
+    fn create_query_pool(&mut self) -> Result<(), GpuError> {
+        let qp = vk::QueryPoolCreateInfo::default()
+            .query_type(vk::QueryType::TIMESTAMP)
+            .query_count(2);
+        self.query_pool =
+            unsafe { self.dev().create_query_pool(&qp, None) }.vk("vkCreateQueryPool")?;
+        Ok(())
+    }
+
+    /// Records the command buffer: timestamps around everything, the dispatches with the
+    /// barriers they need, one compute->host barrier. Returns the barriers inserted.
+    fn record(
+        &mut self,
+        pipeline: &ComputePipeline,
+        dispatches: &[Dispatch],
+        sets: &[vk::DescriptorSet],
+    ) -> Result<u32, GpuError> {
         let alloc = vk::CommandBufferAllocateInfo::default()
-            .command_pool(s.pool)
+            .command_pool(self.pool)
             .level(vk::CommandBufferLevel::PRIMARY)
             .command_buffer_count(1);
-        s.cmd = dev
-            .allocate_command_buffers(&alloc)
+        self.cmd = unsafe { self.dev().allocate_command_buffers(&alloc) }
             .vk("vkAllocateCommandBuffers")?[0];
-        let cmd = s.cmd;
+        let (dev, cmd, timed) = (self.dev(), self.cmd, self.query_pool != vk::QueryPool::null());
         let begin = vk::CommandBufferBeginInfo::default()
             .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
-        dev.begin_command_buffer(cmd, &begin)
-            .vk("vkBeginCommandBuffer")?;
-        if s.query_pool != vk::QueryPool::null() {
-            dev.cmd_reset_query_pool(cmd, s.query_pool, 0, 2);
-            dev.cmd_write_timestamp(cmd, vk::PipelineStageFlags::TOP_OF_PIPE, s.query_pool, 0);
+        unsafe { dev.begin_command_buffer(cmd, &begin) }.vk("vkBeginCommandBuffer")?;
+        unsafe {
+            if timed {
+                dev.cmd_reset_query_pool(cmd, self.query_pool, 0, 2);
+                dev.cmd_write_timestamp(cmd, vk::PipelineStageFlags::TOP_OF_PIPE, self.query_pool, 0);
+            }
+            dev.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.pipeline);
         }
-        dev.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.pipeline);
+        let barriers = self.record_dispatches(pipeline, dispatches, sets);
+        // Make shader writes visible to the host's reads of the mapped memory.
+        let to_host = vk::MemoryBarrier::default()
+            .src_access_mask(vk::AccessFlags::SHADER_WRITE)
+            .dst_access_mask(vk::AccessFlags::HOST_READ);
+        unsafe {
+            dev.cmd_pipeline_barrier(
+                cmd,
+                vk::PipelineStageFlags::COMPUTE_SHADER,
+                vk::PipelineStageFlags::HOST,
+                vk::DependencyFlags::empty(),
+                &[to_host],
+                &[],
+                &[],
+            );
+            if timed {
+                dev.cmd_write_timestamp(cmd, vk::PipelineStageFlags::BOTTOM_OF_PIPE, self.query_pool, 1);
+            }
+            dev.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
+        }
+        Ok(barriers)
+    }
+
+    /// The dispatches, a compute->compute barrier before any that touches a range an earlier
+    /// one since the last barrier may have written.
+    fn record_dispatches(
+        &self,
+        pipeline: &ComputePipeline,
+        dispatches: &[Dispatch],
+        sets: &[vk::DescriptorSet],
+    ) -> u32 {
+        let (dev, cmd) = (self.dev(), self.cmd);
         let mut pending: Vec<(vk::Buffer, u64, u64, bool)> = Vec::new();
         let mut barriers = 0;
         for (i, d) in dispatches.iter().enumerate() {
@@ -312,104 +375,84 @@ pub fn run(
                 let mb = vk::MemoryBarrier::default()
                     .src_access_mask(vk::AccessFlags::SHADER_WRITE)
                     .dst_access_mask(vk::AccessFlags::SHADER_READ | vk::AccessFlags::SHADER_WRITE);
-                dev.cmd_pipeline_barrier(
-                    cmd,
-                    vk::PipelineStageFlags::COMPUTE_SHADER,
-                    vk::PipelineStageFlags::COMPUTE_SHADER,
-                    vk::DependencyFlags::empty(),
-                    &[mb],
-                    &[],
-                    &[],
-                );
+                unsafe {
+                    dev.cmd_pipeline_barrier(
+                        cmd,
+                        vk::PipelineStageFlags::COMPUTE_SHADER,
+                        vk::PipelineStageFlags::COMPUTE_SHADER,
+                        vk::DependencyFlags::empty(),
+                        &[mb],
+                        &[],
+                        &[],
+                    )
+                };
                 barriers += 1;
                 pending.clear();
             }
-            pending.extend(d.bindings.iter().map(|r| {
-                (
-                    r.buffer.handle(),
-                    r.offset,
-                    r.offset + r.range,
-                    !r.read_only,
-                )
-            }));
-            if !sets.is_empty() {
-                dev.cmd_bind_descriptor_sets(
-                    cmd,
-                    vk::PipelineBindPoint::COMPUTE,
-                    pipeline.layout,
-                    0,
-                    &sets[i..=i],
-                    &[],
-                );
-            }
-            if !d.push.is_empty() {
-                dev.cmd_push_constants(
-                    cmd,
-                    pipeline.layout,
-                    vk::ShaderStageFlags::COMPUTE,
-                    0,
-                    &d.push,
-                );
-            }
-            if d.groups.iter().all(|&g| g > 0) {
-                dev.cmd_dispatch(cmd, d.groups[0], d.groups[1], d.groups[2]);
+            pending.extend(
+                d.bindings
+                    .iter()
+                    .map(|r| (r.buffer.handle(), r.offset, r.offset + r.range, !r.read_only)),
+            );
+            unsafe {
+                if !sets.is_empty() {
+                    dev.cmd_bind_descriptor_sets(
+                        cmd,
+                        vk::PipelineBindPoint::COMPUTE,
+                        pipeline.layout,
+                        0,
+                        &sets[i..=i],
+                        &[],
+                    );
+                }
+                if !d.push.is_empty() {
+                    dev.cmd_push_constants(
+                        cmd,
+                        pipeline.layout,
+                        vk::ShaderStageFlags::COMPUTE,
+                        0,
+                        &d.push,
+                    );
+                }
+                if d.groups.iter().all(|&g| g > 0) {
+                    dev.cmd_dispatch(cmd, d.groups[0], d.groups[1], d.groups[2]);
+                }
             }
         }
-        // Make shader writes visible to the host's reads of the mapped memory.
-        let to_host = vk::MemoryBarrier::default()
-            .src_access_mask(vk::AccessFlags::SHADER_WRITE)
-            .dst_access_mask(vk::AccessFlags::HOST_READ);
-        dev.cmd_pipeline_barrier(
-            cmd,
-            vk::PipelineStageFlags::COMPUTE_SHADER,
-            vk::PipelineStageFlags::HOST,
-            vk::DependencyFlags::empty(),
-            &[to_host],
-            &[],
-            &[],
-        );
-        if s.query_pool != vk::QueryPool::null() {
-            dev.cmd_write_timestamp(cmd, vk::PipelineStageFlags::BOTTOM_OF_PIPE, s.query_pool, 1);
-        }
-        dev.end_command_buffer(cmd).vk("vkEndCommandBuffer")?;
+        barriers
+    }
 
-        s.fence = dev
-            .create_fence(&vk::FenceCreateInfo::default(), None)
+    /// Submits the command buffer and waits on its fence; the wall time in ns.
+    fn submit_and_wait(&mut self, queue: vk::Queue) -> Result<f64, GpuError> {
+        self.fence = unsafe { self.dev().create_fence(&vk::FenceCreateInfo::default(), None) }
             .vk("vkCreateFence")?;
-        let cmds = [cmd];
+        let cmds = [self.cmd];
         let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
         let t0 = Instant::now();
-        dev.queue_submit(sub.queue, &submit, s.fence)
-            .vk("vkQueueSubmit")?;
-        s.in_flight = true;
-        dev.wait_for_fences(&[s.fence], true, u64::MAX)
+        unsafe { self.dev().queue_submit(queue, &submit, self.fence) }.vk("vkQueueSubmit")?;
+        self.in_flight = true;
+        unsafe { self.dev().wait_for_fences(&[self.fence], true, u64::MAX) }
             .vk("vkWaitForFences")?;
-        let submit_wait_ns = t0.elapsed().as_secs_f64() * 1e9;
-        s.in_flight = false;
+        self.in_flight = false;
+        Ok(t0.elapsed().as_secs_f64() * 1e9)
+    }
 
-        let gpu_ns = if s.query_pool != vk::QueryPool::null() {
-            let mut ts = [0u64; 2];
-            dev.get_query_pool_results(
-                s.query_pool,
+    /// The time between the two timestamps, where the queue has them.
+    fn gpu_ns(&self, valid_bits: u32, period_ns: f32) -> Result<Option<f64>, GpuError> {
+        if self.query_pool == vk::QueryPool::null() {
+            return Ok(None);
+        }
+        let mut ts = [0u64; 2];
+        unsafe {
+            self.dev().get_query_pool_results(
+                self.query_pool,
                 0,
                 &mut ts,
                 vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
             )
-            .vk("vkGetQueryPoolResults")?;
-            Some(timestamp_ns(
-                ts[0],
-                ts[1],
-                info.timestamp_valid_bits,
-                info.timestamp_period,
-            ))
-        } else {
-            None
-        };
-        Ok(DispatchTiming {
-            gpu_ns,
-            submit_wait_ns,
-            barriers,
-        })
+        }
+        .vk("vkGetQueryPoolResults")?;
+        Ok(Some(timestamp_ns(ts[0], ts[1], valid_bits, period_ns)))
     }
 }
 

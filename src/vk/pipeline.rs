@@ -97,6 +97,133 @@ fn destroy_parts(
     }
 }
 
+/// The objects of a pipeline under construction: whatever exists is destroyed when this
+/// drops, so every early return cleans up; `ComputePipeline::new` takes the layouts out on
+/// success.
+struct Parts<'a> {
+    dev: &'a ash::Device,
+    set_layout: vk::DescriptorSetLayout,
+    layout: vk::PipelineLayout,
+    module: vk::ShaderModule,
+}
+
+impl Drop for Parts<'_> {
+    fn drop(&mut self) {
+        destroy_parts(self.dev, self.set_layout, self.layout, self.module);
+    }
+}
+
+impl Parts<'_> {
+    /// The descriptor set layout (`n` storage buffers) and the pipeline layout.
+    fn create_layouts(&mut self, n: u32, push_constant_bytes: u32) -> Result<(), GpuError> {
+        let bindings: Vec<_> = (0..n)
+            .map(|b| {
+                vk::DescriptorSetLayoutBinding::default()
+                    .binding(b)
+                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .descriptor_count(1)
+                    .stage_flags(vk::ShaderStageFlags::COMPUTE)
+            })
+            .collect();
+        let dsl_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
+        // SAFETY: a valid device and create info; Drop destroys the result.
+        self.set_layout = unsafe { self.dev.create_descriptor_set_layout(&dsl_info, None) }
+            .vk("vkCreateDescriptorSetLayout")?;
+        let ranges = [vk::PushConstantRange::default()
+            .stage_flags(vk::ShaderStageFlags::COMPUTE)
+            .offset(0)
+            .size(push_constant_bytes)];
+        let set_layouts = [self.set_layout];
+        let mut pl_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts);
+        if push_constant_bytes > 0 {
+            pl_info = pl_info.push_constant_ranges(&ranges);
+        }
+        // SAFETY: as above.
+        self.layout = unsafe { self.dev.create_pipeline_layout(&pl_info, None) }
+            .vk("vkCreatePipelineLayout")?;
+        Ok(())
+    }
+
+    /// The compute pipeline of `spirv` with `spec`, through the context's pipeline cache; the
+    /// shader module lives only as long as the creation needs it.
+    fn create_pipeline(
+        &mut self,
+        cache: vk::PipelineCache,
+        spirv: &[u32],
+        spec: &Specialization,
+    ) -> Result<vk::Pipeline, GpuError> {
+        let code = vk::ShaderModuleCreateInfo::default().code(spirv);
+        // SAFETY: valid device and code (checked SPIR-V magic); Drop destroys the module.
+        self.module = unsafe { self.dev.create_shader_module(&code, None) }
+            .vk("vkCreateShaderModule")?;
+        let spec_info = vk::SpecializationInfo::default()
+            .map_entries(&spec.entries)
+            .data(&spec.data);
+        let stage = vk::PipelineShaderStageCreateInfo::default()
+            .stage(vk::ShaderStageFlags::COMPUTE)
+            .module(self.module)
+            .name(c"main")
+            .specialization_info(&spec_info);
+        let ci = [vk::ComputePipelineCreateInfo::default()
+            .stage(stage)
+            .layout(self.layout)];
+        // SAFETY: the module and the layout are alive; the cache belongs to this device.
+        let created = unsafe { self.dev.create_compute_pipelines(cache, &ci, None) };
+        // SAFETY: the module is only needed during pipeline creation.
+        unsafe { self.dev.destroy_shader_module(self.module, None) };
+        self.module = vk::ShaderModule::null();
+        created
+            .map(|p| p[0])
+            .map_err(|(_, result)| GpuError::Vulkan {
+                call: "vkCreateComputePipelines",
+                result,
+            })
+    }
+}
+
+/// What the device and the arguments must allow before anything is created.
+fn check_args(
+    info: &super::device::DeviceInfo,
+    spirv: &[u32],
+    n_storage_buffers: u32,
+    push_constant_bytes: u32,
+    spec: &Specialization,
+) -> Result<(), GpuError> {
+    if spirv.len() < 5 || spirv[0] != SPIRV_MAGIC {
+        return Err(usage(
+            "the shader code is not SPIR-V (bad magic number or too short)",
+        ));
+    }
+    if !push_constant_bytes.is_multiple_of(4) {
+        return Err(usage(format!(
+            "push-constant size {push_constant_bytes} is not a multiple of 4"
+        )));
+    }
+    if push_constant_bytes > info.max_push_constants_size {
+        return Err(GpuError::TooLarge {
+            what: "push-constant block".into(),
+            size: push_constant_bytes as u64,
+            limit: info.max_push_constants_size as u64,
+        });
+    }
+    if n_storage_buffers > info.max_storage_buffers_per_stage {
+        return Err(GpuError::TooLarge {
+            what: "number of storage buffers".into(),
+            size: n_storage_buffers as u64,
+            limit: info.max_storage_buffers_per_stage as u64,
+        });
+    }
+    for (i, e) in spec.entries.iter().enumerate() {
+        let id = e.constant_id;
+        if spec.entries[..i].iter().any(|o| o.constant_id == id) {
+            return Err(usage(format!(
+                "specialization constant_id {id} given twice"
+            )));
+        }
+    }
+    Ok(())
+}
+
 impl ComputePipeline {
     /// `spec`: the specialization constants, as a [`Specialization`] or (constant_id,
     /// 32-bit value) pairs.
@@ -108,116 +235,21 @@ impl ComputePipeline {
         spec: impl Into<Specialization>,
     ) -> Result<ComputePipeline, GpuError> {
         let spec: Specialization = spec.into();
-        let info = ctx.info();
-        if spirv.len() < 5 || spirv[0] != SPIRV_MAGIC {
-            return Err(usage(
-                "the shader code is not SPIR-V (bad magic number or too short)",
-            ));
-        }
-        if !push_constant_bytes.is_multiple_of(4) {
-            return Err(usage(format!(
-                "push-constant size {push_constant_bytes} is not a multiple of 4"
-            )));
-        }
-        if push_constant_bytes > info.max_push_constants_size {
-            return Err(GpuError::TooLarge {
-                what: "push-constant block".into(),
-                size: push_constant_bytes as u64,
-                limit: info.max_push_constants_size as u64,
-            });
-        }
-        if n_storage_buffers > info.max_storage_buffers_per_stage {
-            return Err(GpuError::TooLarge {
-                what: "number of storage buffers".into(),
-                size: n_storage_buffers as u64,
-                limit: info.max_storage_buffers_per_stage as u64,
-            });
-        }
-        for (i, e) in spec.entries.iter().enumerate() {
-            let id = e.constant_id;
-            if spec.entries[..i].iter().any(|o| o.constant_id == id) {
-                return Err(usage(format!(
-                    "specialization constant_id {id} given twice"
-                )));
-            }
-        }
+        check_args(ctx.info(), spirv, n_storage_buffers, push_constant_bytes, &spec)?;
         let shared = ctx.shared.clone();
-        let dev = &shared.device;
-
-        let bindings: Vec<_> = (0..n_storage_buffers)
-            .map(|b| {
-                vk::DescriptorSetLayoutBinding::default()
-                    .binding(b)
-                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
-                    .descriptor_count(1)
-                    .stage_flags(vk::ShaderStageFlags::COMPUTE)
-            })
-            .collect();
-        let dsl_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
-        // SAFETY (this block): valid device and create infos; on failure, what was created is
-        // destroyed by destroy_parts.
-        let set_layout = unsafe { dev.create_descriptor_set_layout(&dsl_info, None) }
-            .vk("vkCreateDescriptorSetLayout")?;
-        let ranges = [vk::PushConstantRange::default()
-            .stage_flags(vk::ShaderStageFlags::COMPUTE)
-            .offset(0)
-            .size(push_constant_bytes)];
-        let set_layouts = [set_layout];
-        let mut pl_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts);
-        if push_constant_bytes > 0 {
-            pl_info = pl_info.push_constant_ranges(&ranges);
-        }
-        let layout = match unsafe { dev.create_pipeline_layout(&pl_info, None) } {
-            Ok(l) => l,
-            Err(e) => {
-                destroy_parts(
-                    dev,
-                    set_layout,
-                    vk::PipelineLayout::null(),
-                    vk::ShaderModule::null(),
-                );
-                return Err(GpuError::Vulkan {
-                    call: "vkCreatePipelineLayout",
-                    result: e,
-                });
-            }
+        let mut parts = Parts {
+            dev: &shared.device,
+            set_layout: vk::DescriptorSetLayout::null(),
+            layout: vk::PipelineLayout::null(),
+            module: vk::ShaderModule::null(),
         };
-        let module = match unsafe {
-            dev.create_shader_module(&vk::ShaderModuleCreateInfo::default().code(spirv), None)
-        } {
-            Ok(m) => m,
-            Err(e) => {
-                destroy_parts(dev, set_layout, layout, vk::ShaderModule::null());
-                return Err(GpuError::Vulkan {
-                    call: "vkCreateShaderModule",
-                    result: e,
-                });
-            }
-        };
-        let spec_info = vk::SpecializationInfo::default()
-            .map_entries(&spec.entries)
-            .data(&spec.data);
-        let stage = vk::PipelineShaderStageCreateInfo::default()
-            .stage(vk::ShaderStageFlags::COMPUTE)
-            .module(module)
-            .name(c"main")
-            .specialization_info(&spec_info);
-        let ci = [vk::ComputePipelineCreateInfo::default()
-            .stage(stage)
-            .layout(layout)];
-        let created = unsafe { dev.create_compute_pipelines(ctx.pipeline_cache, &ci, None) };
-        // The module is only needed during pipeline creation.
-        unsafe { dev.destroy_shader_module(module, None) };
-        let pipeline = match created {
-            Ok(p) => p[0],
-            Err((_, e)) => {
-                destroy_parts(dev, set_layout, layout, vk::ShaderModule::null());
-                return Err(GpuError::Vulkan {
-                    call: "vkCreateComputePipelines",
-                    result: e,
-                });
-            }
-        };
+        parts.create_layouts(n_storage_buffers, push_constant_bytes)?;
+        let pipeline = parts.create_pipeline(ctx.pipeline_cache, spirv, &spec)?;
+        // Success: the layouts now belong to the pipeline (its Drop destroys them).
+        let (set_layout, layout) = (parts.set_layout, parts.layout);
+        parts.set_layout = vk::DescriptorSetLayout::null();
+        parts.layout = vk::PipelineLayout::null();
+        drop(parts);
         Ok(ComputePipeline {
             shared,
             set_layout,
