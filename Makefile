@@ -14,7 +14,7 @@ export SHADELAB_SYSTEM_MESA
 TEST_ENV := SHADELAB_VALIDATION=1 MESA_SHADER_CACHE_DISABLE=true \
             SHADELAB_CACHE_DIR=$(CURDIR)/target/spirv-cache-test
 
-.PHONY: all deps mesa build demo test bench accuracy fuzz clippy clean
+.PHONY: all deps mesa build demo test bench accuracy fuzz clippy fmt clean
 
 all: build
 
@@ -74,6 +74,10 @@ fuzz:
 
 clippy:
 	$(CARGO) clippy --release --all-targets -- -D warnings
+
+# The one formatting style (rustfmt.toml); needs rustfmt (rustup component add rustfmt).
+fmt:
+	$(CARGO) fmt --check
 
 clean:
 	$(CARGO) clean

@@ -5,17 +5,9 @@ fn main() {
     println!("cargo:rerun-if-env-changed=SHADERC_LIB_DIR");
     let dir = std::env::var("SHADERC_LIB_DIR").unwrap_or_else(|_| "/usr/lib/x86_64-linux-gnu".into());
     println!("cargo:rustc-link-search=native={dir}");
-    for lib in [
-        "glslang",
-        "MachineIndependent",
-        "GenericCodeGen",
-        "OSDependent",
-        "OGLCompiler",
-        "SPIRV",
-        "SPIRV-Tools-opt",
-        "SPIRV-Tools",
-        "HLSL",
-    ] {
+    for lib in
+        ["glslang", "MachineIndependent", "GenericCodeGen", "OSDependent", "OGLCompiler", "SPIRV", "SPIRV-Tools-opt", "SPIRV-Tools", "HLSL"]
+    {
         println!("cargo:rustc-link-lib=static={lib}");
     }
     println!("cargo:rustc-link-lib=dylib=stdc++");

@@ -2,19 +2,14 @@
 //! per-model scenes, at 500x480 and 1920x1080. Each G-buffer is rasterized once, outside the
 //! timed loop; throughput counts covered (shaded) pixels, so criterion's elem/s is pixels/s.
 mod common;
-use criterion::{
-    criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput,
-};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput};
 use shadelab::cpu::render;
 use shadelab::pipeline::prepare_scene;
 use shadelab::scene::Scene;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
-const SEED_DIR: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../shared/seed-framework/scenes"
-);
+const SEED_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../shared/seed-framework/scenes");
 const ASSET_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/scenes");
 
 const SEED_SCENES: [&str; 6] = [
@@ -41,10 +36,7 @@ fn scenes() -> Vec<(String, PathBuf)> {
         }
     }
     for s in DEMO_SCENES {
-        v.push((
-            format!("demo-{s}"),
-            Path::new(ASSET_DIR).join(format!("{s}.toml")),
-        ));
+        v.push((format!("demo-{s}"), Path::new(ASSET_DIR).join(format!("{s}.toml"))));
     }
     v
 }
@@ -54,22 +46,15 @@ fn cpu_reference(c: &mut Criterion) {
         let base = Scene::load(&path).unwrap_or_else(|e| panic!("loading {}: {e}", path.display()));
         let mut group = c.benchmark_group(&name);
         for (w, h) in SIZES {
-            let prepared = prepare_scene(base.resized(w, h))
-                .unwrap_or_else(|e| panic!("preparing {} at {w}x{h}: {e}", path.display()));
+            let prepared = prepare_scene(base.resized(w, h)).unwrap_or_else(|e| panic!("preparing {} at {w}x{h}: {e}", path.display()));
             let covered = prepared.gbuffer.covered_count() as u64;
             group.throughput(Throughput::Elements(covered));
             // Full-HD passes take tens of ms: equal-sized samples fit the 3 s budget, where
             // linear sampling's 1..=10 ramp would not.
-            group.sampling_mode(if w * h > 500 * 480 {
-                SamplingMode::Flat
-            } else {
-                SamplingMode::Auto
+            group.sampling_mode(if w * h > 500 * 480 { SamplingMode::Flat } else { SamplingMode::Auto });
+            group.bench_with_input(BenchmarkId::from_parameter(format!("{w}x{h}")), &prepared, |b, p| {
+                b.iter(|| render(black_box(&p.scene), black_box(&p.gbuffer)))
             });
-            group.bench_with_input(
-                BenchmarkId::from_parameter(format!("{w}x{h}")),
-                &prepared,
-                |b, p| b.iter(|| render(black_box(&p.scene), black_box(&p.gbuffer))),
-            );
         }
         group.finish();
     }

@@ -58,7 +58,11 @@ pub fn check_frame_fits(width: u32, height: u32, bytes_per_pixel: u64, what: &st
     let need = width as u64 * height as u64 * bytes_per_pixel;
     match available_bytes() {
         Some(have) if need > have => Err(crate::Error::OutOfMemory {
-            what: format!("{what} at {width}x{height} (about {:.2} GiB needed, {:.2} GiB available)", need as f64 / (1u64 << 30) as f64, have as f64 / (1u64 << 30) as f64),
+            what: format!(
+                "{what} at {width}x{height} (about {:.2} GiB needed, {:.2} GiB available)",
+                need as f64 / (1u64 << 30) as f64,
+                have as f64 / (1u64 << 30) as f64
+            ),
             bytes: need as usize,
         }),
         _ => Ok(()),

@@ -2,12 +2,12 @@
 //! pass from timestamps, upload, readback, end to end) and on the CPU (raster, f64 reference),
 //! with the `diff` metrics of the result and the bandwidth bound of the pass.
 use crate::compare::{compare, Metrics};
-use crate::pass::GpuShader;
 use crate::output::Quantize;
+use crate::pass::shadergen::{PassOptions, Precision};
+use crate::pass::GpuShader;
 use crate::pipeline::load_meshes;
 use crate::raster::rasterize;
 use crate::scene::Scene;
-use crate::pass::shadergen::{PassOptions, Precision};
 use crate::Result;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -232,7 +232,10 @@ fn render_process(exe: &Path, args: &[std::ffi::OsString]) -> Result<f64> {
     let t = Instant::now();
     let out = std::process::Command::new(exe).arg("render").args(args).output().map_err(|e| crate::Error::io(exe, e))?;
     if !out.status.success() {
-        return Err(crate::Error::Image { path: exe.to_path_buf(), message: format!("render failed: {}", String::from_utf8_lossy(&out.stderr).trim()) });
+        return Err(crate::Error::Image {
+            path: exe.to_path_buf(),
+            message: format!("render failed: {}", String::from_utf8_lossy(&out.stderr).trim()),
+        });
     }
     Ok(t.elapsed().as_secs_f64() * 1e3)
 }
@@ -251,7 +254,8 @@ pub fn process_costs(scenes: &[PathBuf], runs: usize, gpu: Option<&str>) -> Resu
     let result = (|| {
         let mut costs = Vec::new();
         for p in scenes {
-            let args = |device: &str| -> Vec<std::ffi::OsString> { vec![p.into(), "-o".into(), png.clone(), "--device".into(), device.into()] };
+            let args =
+                |device: &str| -> Vec<std::ffi::OsString> { vec![p.into(), "-o".into(), png.clone(), "--device".into(), device.into()] };
             let (on_gpu, on_cpu) = (args("gpu"), args("cpu"));
             render(&on_gpu)?; // warm: SPIR-V and Mesa shader caches
             let (mut g, mut c) = (Vec::new(), Vec::new());
@@ -266,9 +270,11 @@ pub fn process_costs(scenes: &[PathBuf], runs: usize, gpu: Option<&str>) -> Resu
         if distinct.len() < 2 {
             return Ok((costs, None));
         }
-        let all: Vec<std::ffi::OsString> = distinct.iter().map(|p| p.as_os_str().to_owned()).chain(["-o".into(), dir.as_os_str().to_owned()]).collect();
+        let all: Vec<std::ffi::OsString> =
+            distinct.iter().map(|p| p.as_os_str().to_owned()).chain(["-o".into(), dir.as_os_str().to_owned()]).collect();
         let (one_process_ms, _) = time(runs, true, || render(&all))?;
-        let (separate_processes_ms, _) = time(runs, true, || distinct.iter().map(|p| render(&[p.into(), "-o".into(), png.clone()])).sum::<Result<f64>>())?;
+        let (separate_processes_ms, _) =
+            time(runs, true, || distinct.iter().map(|p| render(&[p.into(), "-o".into(), png.clone()])).sum::<Result<f64>>())?;
         let batch = BatchCost { scenes: distinct.iter().map(|p| p.display().to_string()).collect(), one_process_ms, separate_processes_ms };
         Ok((costs, Some(batch)))
     })();
@@ -278,7 +284,13 @@ pub fn process_costs(scenes: &[PathBuf], runs: usize, gpu: Option<&str>) -> Resu
 
 /// Timestamp times of `runs` dispatches of a pass after one warm-up (lavapipe finishes
 /// compiling on first use).
-fn pass_times(gpu: &GpuShader, sp: &crate::pass::ScenePipelines, scene: &Scene, gb: &crate::gbuffer::GBuffer, runs: usize) -> Result<Vec<f64>> {
+fn pass_times(
+    gpu: &GpuShader,
+    sp: &crate::pass::ScenePipelines,
+    scene: &Scene,
+    gb: &crate::gbuffer::GBuffer,
+    runs: usize,
+) -> Result<Vec<f64>> {
     let mut pass = gpu.upload(sp, scene, gb)?;
     pass.dispatch()?;
     let mut v = Vec::new();
@@ -311,7 +323,11 @@ pub fn markdown(r: &Report) -> String {
     use std::fmt::Write;
     let mut s = String::new();
     let d = &r.device;
-    let _ = writeln!(s, "Measured {} on {}; device {} ({}, driver {}), streaming copy {:.1} GB/s. Times are medians in ms.\n", r.date, r.machine, d.name, d.device_type, d.driver, r.stream_gbps);
+    let _ = writeln!(
+        s,
+        "Measured {} on {}; device {} ({}, driver {}), streaming copy {:.1} GB/s. Times are medians in ms.\n",
+        r.date, r.machine, d.name, d.device_type, d.driver, r.stream_gbps
+    );
     let _ = writeln!(s, "| scene | size | covered | raster | cpu f64 | precision | gpu pass | min..max | copy floor | pass/copy | memcpy | pass/memcpy | upload | readback | warm frame | end to end | cpu/gpu | max rel err | max abs err |");
     let _ = writeln!(s, "|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for c in &r.cells {
@@ -332,7 +348,18 @@ pub fn markdown(r: &Report) -> String {
         let _ = writeln!(s, "| scene | gpu render | min..max | --device cpu | min..max | cpu/gpu |");
         let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
         for p in &r.processes {
-            let _ = writeln!(s, "| {} | {:.1} | {:.1}..{:.1} | {:.1} | {:.1}..{:.1} | {:.2} |", p.scene, p.gpu_ms.median, p.gpu_ms.min, p.gpu_ms.max, p.cpu_ms.median, p.cpu_ms.min, p.cpu_ms.max, p.cpu_ms.median / p.gpu_ms.median);
+            let _ = writeln!(
+                s,
+                "| {} | {:.1} | {:.1}..{:.1} | {:.1} | {:.1}..{:.1} | {:.2} |",
+                p.scene,
+                p.gpu_ms.median,
+                p.gpu_ms.min,
+                p.gpu_ms.max,
+                p.cpu_ms.median,
+                p.cpu_ms.min,
+                p.cpu_ms.max,
+                p.cpu_ms.median / p.gpu_ms.median
+            );
         }
     }
     if let Some(b) = &r.batch {
@@ -401,7 +428,14 @@ pub fn switch_variants() -> Vec<(&'static str, crate::pass::shadergen::PassOptio
     ]
 }
 
-pub fn switches(gpu: &GpuShader, scenes: &[PathBuf], size: (u32, u32), p: Precision, runs: usize, progress: &indicatif::ProgressBar) -> Result<Vec<SwitchRow>> {
+pub fn switches(
+    gpu: &GpuShader,
+    scenes: &[PathBuf],
+    size: (u32, u32),
+    p: Precision,
+    runs: usize,
+    progress: &indicatif::ProgressBar,
+) -> Result<Vec<SwitchRow>> {
     let mut rows = Vec::new();
     for path in scenes {
         let base = Scene::load(path)?;
@@ -506,7 +540,16 @@ pub fn switches_markdown(rows: &[SwitchRow], size: (u32, u32), p: Precision) -> 
         let g = if r.gpu_ms.runs > 0 { format!("{:.2}", r.gpu_ms.median) } else { "-".into() };
         let gr = if r.gpu_ratio.is_finite() { format!("{:.2}", r.gpu_ratio) } else { "-".into() };
         let err = |x: f64| if x.is_finite() { format!("{x:.2e}") } else { "-".into() };
-        let _ = writeln!(s, "| {} | {} | {g} | {gr} | {:.2} | {:.2} | {} | {} |", r.scene, r.variant, r.end_to_end_ms.median, r.end_to_end_ratio, err(r.max_rel), err(r.max_abs));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {g} | {gr} | {:.2} | {:.2} | {} | {} |",
+            r.scene,
+            r.variant,
+            r.end_to_end_ms.median,
+            r.end_to_end_ratio,
+            err(r.max_rel),
+            err(r.max_abs)
+        );
     }
     s
 }

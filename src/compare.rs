@@ -1,9 +1,9 @@
 //! Error metrics of a result against the f64 reference, and the per-pixel heatmap.
+use crate::font::draw_text;
 use crate::gbuffer::{save_as, GBuffer};
 use crate::output::{Quantize, Radiance};
 use crate::Result;
 use glam::DVec3;
-use crate::font::draw_text;
 use image::{Rgb, RgbImage};
 use serde::Serialize;
 use std::path::Path;
@@ -95,9 +95,7 @@ fn stats(pairs: &mut [(f64, f64)]) -> ChannelStats {
 pub fn compare(got: &Radiance, reference: &Radiance, gb: &GBuffer, q: Quantize) -> Metrics {
     assert!(got.values.len() == gb.covered_count() && reference.values.len() == gb.covered_count(), "radiance of another G-buffer");
     let covered = 0..gb.covered_count();
-    let channel = |c: usize| -> Vec<(f64, f64)> {
-        covered.clone().map(|i| (got.values[i][c], reference.values[i][c])).collect()
-    };
+    let channel = |c: usize| -> Vec<(f64, f64)> { covered.clone().map(|i| (got.values[i][c], reference.values[i][c])).collect() };
     let (mut r, mut g, mut b) = (channel(0), channel(1), channel(2));
     let mut all: Vec<(f64, f64)> = r.iter().chain(&g).chain(&b).copied().collect();
     let mut m = Metrics {
@@ -109,10 +107,7 @@ pub fn compare(got: &Radiance, reference: &Radiance, gb: &GBuffer, q: Quantize) 
         ..Metrics::default()
     };
     for i in covered {
-        let d = (0..3)
-            .map(|c| q.apply(got.values[i][c]).abs_diff(q.apply(reference.values[i][c])))
-            .max()
-            .unwrap_or(0);
+        let d = (0..3).map(|c| q.apply(got.values[i][c]).abs_diff(q.apply(reference.values[i][c]))).max().unwrap_or(0);
         m.mismatches_8bit += (d > 0) as usize;
         m.max_diff_8bit = m.max_diff_8bit.max(d);
     }
@@ -139,13 +134,7 @@ const LOG_MAX: f64 = 0.0;
 
 /// A perceptually ordered colour ramp (viridis, sampled at 5 stops).
 fn ramp(t: f64) -> [u8; 3] {
-    const STOPS: [[f64; 3]; 5] = [
-        [68.0, 1.0, 84.0],
-        [59.0, 82.0, 139.0],
-        [33.0, 145.0, 140.0],
-        [94.0, 201.0, 98.0],
-        [253.0, 231.0, 37.0],
-    ];
+    const STOPS: [[f64; 3]; 5] = [[68.0, 1.0, 84.0], [59.0, 82.0, 139.0], [33.0, 145.0, 140.0], [94.0, 201.0, 98.0], [253.0, 231.0, 37.0]];
     let t = t.clamp(0.0, 1.0) * 4.0;
     let i = (t.floor() as usize).min(3);
     let f = t - i as f64;

@@ -15,27 +15,16 @@ pub fn render(scene: &Scene, gb: &GBuffer) -> Radiance {
         .par_iter()
         .with_min_len(1024)
         .map(|t| {
-            let s = Surface {
-                position: Vec3::from(t.position).as_dvec3(),
-                raw_normal: Vec3::from(t.normal).as_dvec3(),
-            };
+            let s = Surface { position: Vec3::from(t.position).as_dvec3(), raw_normal: Vec3::from(t.normal).as_dvec3() };
             let material = &scene.materials[t.material as usize];
             shade(&material.shading, &scene.lights, scene.convention, eye, &s)
         })
         .collect();
-    Radiance {
-        width: gb.width,
-        height: gb.height,
-        index: gb.index.clone(),
-        values,
-    }
+    Radiance { width: gb.width, height: gb.height, index: gb.index.clone(), values }
 }
 
 /// Outgoing radiance of one surface point, summed over all lights.
 pub fn shade(shading: &Shading, lights: &[Light], convention: Convention, eye: DVec3, s: &Surface) -> DVec3 {
     let view = s.view(convention, eye);
-    lights
-        .iter()
-        .map(|light| shade_light(shading, &Lit { color: light.color, ambient: light.ambient }, &view.light(light.position)))
-        .sum()
+    lights.iter().map(|light| shade_light(shading, &Lit { color: light.color, ambient: light.ambient }, &view.light(light.position))).sum()
 }

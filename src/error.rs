@@ -5,12 +5,7 @@ use std::path::PathBuf;
 pub enum Error {
     /// A scene or BRDF file that does not parse or does not validate.
     #[error("{}:{line}:{col}: {message}", file.display())]
-    Scene {
-        file: PathBuf,
-        line: usize,
-        col: usize,
-        message: String,
-    },
+    Scene { file: PathBuf, line: usize, col: usize, message: String },
     #[error("{}: {message}", file.display())]
     Mesh { file: PathBuf, message: String },
     /// (The cause is part of the message, not an error source: anyhow's chain would print it
@@ -29,9 +24,6 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
     pub fn io(path: impl Into<PathBuf>, cause: std::io::Error) -> Self {
-        Error::Io {
-            path: path.into(),
-            cause,
-        }
+        Error::Io { path: path.into(), cause }
     }
 }

@@ -174,7 +174,9 @@ fn special_kind(_: &std::fs::FileType) -> &'static str {
 
 /// `read_input` as UTF-8 text.
 pub fn read_input_text(path: &Path, max: u64) -> std::io::Result<String> {
-    String::from_utf8(read_input(path, max)?).map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, format!("is not UTF-8 text (byte {})", e.utf8_error().valid_up_to())))
+    String::from_utf8(read_input(path, max)?).map_err(|e| {
+        std::io::Error::new(std::io::ErrorKind::InvalidData, format!("is not UTF-8 text (byte {})", e.utf8_error().valid_up_to()))
+    })
 }
 
 /// Whether `output` names the same file as `input` (through links and `..`); `output` need not

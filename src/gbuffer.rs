@@ -22,12 +22,7 @@ pub struct Texel {
 }
 
 impl Texel {
-    pub const EMPTY: Texel = Texel {
-        position: [0.0; 3],
-        depth: f32::INFINITY,
-        normal: [0.0; 3],
-        material: NO_MATERIAL,
-    };
+    pub const EMPTY: Texel = Texel { position: [0.0; 3], depth: f32::INFINITY, normal: [0.0; 3], material: NO_MATERIAL };
     pub fn covered(&self) -> bool {
         self.material != NO_MATERIAL
     }
@@ -50,7 +45,8 @@ impl GBuffer {
     /// From a dense row-major frame (uncovered texels are dropped).
     pub fn from_dense(width: u32, height: u32, dense: &[Texel]) -> GBuffer {
         assert_eq!(dense.len(), width as usize * height as usize, "a dense frame has width x height texels");
-        let (index, texels): (Vec<u32>, Vec<Texel>) = dense.iter().enumerate().filter(|(_, t)| t.covered()).map(|(i, t)| (i as u32, *t)).unzip();
+        let (index, texels): (Vec<u32>, Vec<Texel>) =
+            dense.iter().enumerate().filter(|(_, t)| t.covered()).map(|(i, t)| (i as u32, *t)).unzip();
         GBuffer { width, height, index: index.into(), texels }
     }
 
@@ -99,10 +95,14 @@ impl GBuffer {
     fn write_files(&self, dir: &Path) -> Result<()> {
         let mut batch = crate::fsutil::Batch::new();
         let b = &mut batch;
-        self.save_frame::<Rgba<f32>>(b, dir, "position.exr", |t, px| px.copy_from_slice(&[t.position[0], t.position[1], t.position[2], 1.0]))?;
+        self.save_frame::<Rgba<f32>>(b, dir, "position.exr", |t, px| {
+            px.copy_from_slice(&[t.position[0], t.position[1], t.position[2], 1.0])
+        })?;
         self.save_frame::<Rgb<f32>>(b, dir, "normal.exr", |t, px| px.copy_from_slice(&t.normal))?;
         self.save_frame::<Rgb<f32>>(b, dir, "depth.exr", |t, px| px.copy_from_slice(&[t.depth; 3]))?;
-        self.save_frame::<Rgb<u8>>(b, dir, "normal.png", |t, px| px.copy_from_slice(&t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8)))?;
+        self.save_frame::<Rgb<u8>>(b, dir, "normal.png", |t, px| {
+            px.copy_from_slice(&t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8))
+        })?;
         // Depth preview: near is white, far is dark, the covered range stretched to 32..255.
         let (near, far) = self.texels.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(a, b), t| (a.min(t.depth), b.max(t.depth)));
         let span = (far - near).max(1e-20);
@@ -114,7 +114,13 @@ impl GBuffer {
     /// One file of the dump into `batch`: a zeroed frame (the background) with each covered
     /// pixel's channels set by `pixel`, made just before it is saved and dropped after, so the
     /// dump holds one frame at a time and never a dense copy of the G-buffer.
-    fn save_frame<P>(&self, batch: &mut crate::fsutil::Batch, dir: &Path, name: &str, pixel: impl Fn(&Texel, &mut [P::Subpixel])) -> Result<()>
+    fn save_frame<P>(
+        &self,
+        batch: &mut crate::fsutil::Batch,
+        dir: &Path,
+        name: &str,
+        pixel: impl Fn(&Texel, &mut [P::Subpixel]),
+    ) -> Result<()>
     where
         P: image::Pixel + image::PixelWithColorType,
         P::Subpixel: bytemuck::Zeroable,
@@ -147,10 +153,7 @@ pub fn image_format(path: &Path) -> Result<image::ImageFormat> {
     match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("png") => Ok(image::ImageFormat::Png),
         Some("exr") => Ok(image::ImageFormat::OpenExr),
-        _ => Err(Error::Image {
-            path: path.to_path_buf(),
-            message: "unsupported image extension (use .png or .exr)".into(),
-        }),
+        _ => Err(Error::Image { path: path.to_path_buf(), message: "unsupported image extension (use .png or .exr)".into() }),
     }
 }
 

@@ -2,11 +2,11 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use glam::DVec3;
-use shadelab::pass::GpuShader;
-use shadelab::vk::{ContextOptions, ShaderCompiler};
 use shadelab::output::Quantize;
-use shadelab::pipeline::prepare;
 use shadelab::pass::shadergen::Precision;
+use shadelab::pass::GpuShader;
+use shadelab::pipeline::prepare;
+use shadelab::vk::{ContextOptions, ShaderCompiler};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -345,7 +345,10 @@ fn render(args: RenderArgs) -> Result<()> {
     let t0 = Instant::now();
     // Several scenes: a progress bar (on a terminal only; hidden otherwise).
     let bar = if jobs.len() > 1 { indicatif::ProgressBar::new(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };
-    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scenes, {elapsed} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scenes, {elapsed} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
     let report = |line: String| if bar.is_hidden() { eprintln!("{line}") } else { bar.println(line) };
     match device {
         Device::Cpu => {
@@ -359,13 +362,19 @@ fn render(args: RenderArgs) -> Result<()> {
             }
         }
         Device::Gpu => {
-            let shader = shadelab::render::gpu(&jobs, || gpu.open(), precision, out, |job, g, s| {
-                if timings {
-                    let i = g.ctx.info();
-                    report(format!("{}: {} ({}), {}: {}", job.scene.display(), i.name, i.driver, precision.name(), s.line()));
-                }
-                bar.inc(1);
-            })?;
+            let shader = shadelab::render::gpu(
+                &jobs,
+                || gpu.open(),
+                precision,
+                out,
+                |job, g, s| {
+                    if timings {
+                        let i = g.ctx.info();
+                        report(format!("{}: {} ({}), {}: {}", job.scene.display(), i.name, i.driver, precision.name(), s.line()));
+                    }
+                    bar.inc(1);
+                },
+            )?;
             // Everything is written: the process is about to end and the OS reclaims the
             // device's memory and threads at once; an orderly Vulkan teardown (lavapipe
             // joins its threads, frees its JIT code) would add ~10 ms to every render.
@@ -389,12 +398,7 @@ fn gbuffer(args: GbufferArgs) -> Result<()> {
     let GbufferArgs { scene, output } = args;
     let prepared = prepare(&scene)?;
     prepared.gbuffer.write_dir(&output)?;
-    println!(
-        "{}: {} of {} pixels covered",
-        output.display(),
-        prepared.gbuffer.covered_count(),
-        prepared.gbuffer.pixel_count()
-    );
+    println!("{}: {} of {} pixels covered", output.display(), prepared.gbuffer.covered_count(), prepared.gbuffer.pixel_count());
     Ok(())
 }
 
@@ -442,7 +446,13 @@ fn models(args: ModelsArgs) -> Result<()> {
     } else {
         for m in shadelab::models::MODELS {
             let how = if m.role == shadelab::models::Role::Brdf { "model" } else { "shading" };
-            println!("{how} = \"{}\"  ({}; stress: {})\n    {}", m.name, m.id, m.stress.iter().map(|s| s.id).collect::<Vec<_>>().join(", "), m.summary);
+            println!(
+                "{how} = \"{}\"  ({}; stress: {})\n    {}",
+                m.name,
+                m.id,
+                m.stress.iter().map(|s| s.id).collect::<Vec<_>>().join(", "),
+                m.summary
+            );
             for k in shadelab::params::describe(m) {
                 println!("    {k}");
             }
@@ -578,7 +588,10 @@ fn stress(args: StressArgs) -> Result<()> {
         eprintln!("report in {}", dir.join("accuracy.md").display());
     }
     if !json {
-        println!("{:<20} {:<16} {:<5} {:>9} {:>5} {:>5} {:>11} {:>11} {:>9}", "model", "params", "prec", "samples", "nan", "inf", "max rel", "wc max rel", "guard mm");
+        println!(
+            "{:<20} {:<16} {:<5} {:>9} {:>5} {:>5} {:>11} {:>11} {:>9}",
+            "model", "params", "prec", "samples", "nan", "inf", "max rel", "wc max rel", "guard mm"
+        );
         for row in &r.rows {
             println!(
                 "{:<20} {:<16} {:<5} {:>9} {:>5} {:>5} {:>11.3e} {:>11.3e} {:>9}",
@@ -586,7 +599,10 @@ fn stress(args: StressArgs) -> Result<()> {
             );
         }
         for h in &r.hazards {
-            println!("hazard {:<34} {:<5} {:<4} nan {} inf {} max rel {:.3e}", h.hazard, h.convention, h.precision, h.nan, h.inf, h.max_rel);
+            println!(
+                "hazard {:<34} {:<5} {:<4} nan {} inf {} max rel {:.3e}",
+                h.hazard, h.convention, h.precision, h.nan, h.inf, h.max_rel
+            );
         }
     }
     let bad: usize = r.rows.iter().map(|x| x.nan + x.inf).sum::<usize>() + r.hazards.iter().map(|h| h.nan + h.inf).sum::<usize>();

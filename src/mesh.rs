@@ -15,10 +15,7 @@ pub const MAX_MESH_BYTES: u64 = 1 << 30;
 
 impl Mesh {
     pub fn load(path: &Path) -> Result<Mesh> {
-        let err = |message: String| Error::Mesh {
-            file: path.to_path_buf(),
-            message,
-        };
+        let err = |message: String| Error::Mesh { file: path.to_path_buf(), message };
         let bytes = crate::fsutil::read_input(path, MAX_MESH_BYTES).map_err(|e| match e.kind() {
             std::io::ErrorKind::NotFound => err("mesh file not found".into()),
             _ => err(e.to_string()),
@@ -28,16 +25,8 @@ impl Mesh {
 
     /// Parses OBJ bytes (`path` names the file in messages).
     pub fn parse(bytes: &[u8], path: &Path) -> Result<Mesh> {
-        let err = |message: String| Error::Mesh {
-            file: path.to_path_buf(),
-            message,
-        };
-        let opts = tobj::LoadOptions {
-            triangulate: true,
-            single_index: true,
-            ignore_points: true,
-            ignore_lines: true,
-        };
+        let err = |message: String| Error::Mesh { file: path.to_path_buf(), message };
+        let opts = tobj::LoadOptions { triangulate: true, single_index: true, ignore_points: true, ignore_lines: true };
         // Material libraries are never opened: shading does not use OBJ materials (the seed
         // teapot names a Teapot.mtl that does not exist, and a `mtllib` could name a FIFO).
         let no_materials = |_: &Path| Err(tobj::LoadError::OpenFileFailed);
@@ -77,8 +66,7 @@ impl Mesh {
                 mesh.positions.push(v);
             }
             if m.normals.len() == m.positions.len() {
-                mesh.normals
-                    .extend(m.normals.chunks_exact(3).map(|n| DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64)));
+                mesh.normals.extend(m.normals.chunks_exact(3).map(|n| DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64)));
             } else {
                 missing_normals = true;
                 mesh.normals.extend(std::iter::repeat_n(DVec3::ZERO, nv));
@@ -95,8 +83,7 @@ impl Mesh {
                         bad as i64 + 1
                     )));
                 }
-                mesh.triangles
-                    .push([tri[0] + base as u32, tri[1] + base as u32, tri[2] + base as u32]);
+                mesh.triangles.push([tri[0] + base as u32, tri[1] + base as u32, tri[2] + base as u32]);
             }
         }
         if mesh.triangles.is_empty() {
@@ -146,7 +133,14 @@ fn locate_bad_face(text: &str) -> Option<(usize, String)> {
             Some("f") => {
                 for w in words {
                     let mut parts = w.split('/');
-                    for (slot, (count, what, plural)) in [(vertices, "vertex", "vertices"), (uvs, "texture coordinate", "texture coordinates"), (normals, "normal", "normals")].into_iter().enumerate() {
+                    for (slot, (count, what, plural)) in [
+                        (vertices, "vertex", "vertices"),
+                        (uvs, "texture coordinate", "texture coordinates"),
+                        (normals, "normal", "normals"),
+                    ]
+                    .into_iter()
+                    .enumerate()
+                    {
                         let Some(part) = parts.next() else { break };
                         if part.is_empty() && slot > 0 {
                             continue; // `1//2`: no texture coordinate

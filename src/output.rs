@@ -5,8 +5,8 @@ use crate::scene::Convention;
 use glam::DVec3;
 use image::{ImageBuffer, RgbImage, Rgba, RgbaImage};
 use rayon::prelude::*;
-use std::sync::Arc;
 use std::path::Path;
+use std::sync::Arc;
 
 /// Linear radiance of the covered pixels of a frame (the background is zero).
 #[derive(Clone, Debug)]

@@ -1,6 +1,7 @@
 //! A model's keys read from any TOML table (a material, a `[[materials.X.brdfs]]` entry, the
 //! `[brdf]` table of `eval`), checked against the model's declaration (`models::registry`)
 //! with file:line:key messages.
+use crate::error::Error;
 use crate::error::Result;
 use crate::models::{self, Instance, Kind, Model, Param, Role};
 use glam::DVec3;
@@ -8,7 +9,6 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::Path;
-use crate::error::Error;
 use toml::Spanned;
 
 /// Any TOML value with its spans kept at every level (serde's untagged enums lose them).
@@ -110,7 +110,9 @@ impl Table {
         for (k, _) in &self.0 {
             if !allowed.contains(&k.get_ref().as_str()) {
                 let keys: Vec<&str> = allowed.iter().copied().filter(|a| *a != "model" && *a != "shading").collect();
-                return Err(src.error(k.span(), format!("key `{}` does not belong to {owner} (its keys: {})", k.get_ref(), keys.join(", "))));
+                return Err(
+                    src.error(k.span(), format!("key `{}` does not belong to {owner} (its keys: {})", k.get_ref(), keys.join(", ")))
+                );
             }
         }
         Ok(())
@@ -120,7 +122,8 @@ impl Table {
     pub fn tables(&self, src: &Source, prefix: &str, key: &str) -> Result<Vec<(&Table, Range<usize>)>> {
         let Some(v) = self.get(key) else { return Ok(Vec::new()) };
         let Val::List(items) = v.get_ref() else {
-            return Err(src.error(v.span(), format!("{prefix}.{key}: expected an array of tables ([[{prefix}.{key}]]), got {}", v.get_ref().what())));
+            return Err(src
+                .error(v.span(), format!("{prefix}.{key}: expected an array of tables ([[{prefix}.{key}]]), got {}", v.get_ref().what())));
         };
         items
             .iter()
@@ -248,12 +251,7 @@ impl Source<'_> {
         let before = &self.text[..start];
         let line = before.matches('\n').count() + 1;
         let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-        Error::Scene {
-            file: self.path.to_path_buf(),
-            line,
-            col,
-            message: message.into(),
-        }
+        Error::Scene { file: self.path.to_path_buf(), line, col, message: message.into() }
     }
 
     pub fn toml_error(&self, e: &toml::de::Error) -> Error {
@@ -310,4 +308,3 @@ pub fn num(x: f64) -> String {
         format!("{x}")
     }
 }
-

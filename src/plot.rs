@@ -123,7 +123,11 @@ pub fn scatter(path: &Path, title: &str, x_label: &str, y_label: &str, points: &
     let range = |v: &[f64]| {
         let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        if lo.is_finite() { (lo.floor(), hi.ceil().max(lo.floor() + 1.0)) } else { (0.0, 1.0) }
+        if lo.is_finite() {
+            (lo.floor(), hi.ceil().max(lo.floor() + 1.0))
+        } else {
+            (0.0, 1.0)
+        }
     };
     let ((x0, x1), (y0, y1)) = (range(&xs), range(&ys));
     let ax = Axes { x0, x1, y0, y1, log_x: true };
@@ -165,7 +169,17 @@ pub type Series = (String, [u8; 3], Vec<(f64, f64)>);
 /// A line plot of several series, log y, linear or log x.
 pub fn lines(path: &Path, title: &str, x_label: &str, y_label: &str, series: &[Series], log_x: bool) -> Result<()> {
     let mut img = RgbImage::from_pixel(W, H, Rgb([255, 255, 255]));
-    let fx = |v: f64| if log_x { if v > 0.0 { v.log10() } else { f64::NAN } } else { v };
+    let fx = |v: f64| {
+        if log_x {
+            if v > 0.0 {
+                v.log10()
+            } else {
+                f64::NAN
+            }
+        } else {
+            v
+        }
+    };
     let fy = |v: f64| if v > 0.0 { v.log10() } else { f64::NAN };
     let all: Vec<(f64, f64)> = series.iter().flat_map(|s| s.2.iter().map(|&(x, y)| (fx(x), fy(y)))).collect();
     let fin = |v: f64| v.is_finite();

@@ -50,4 +50,3 @@ impl Precision {
         Precision::ALL.into_iter().find(|p| p.name() == name)
     }
 }
-

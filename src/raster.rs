@@ -209,12 +209,7 @@ impl Tri {
         let [a, b, c] = &self.v;
         let p = w0 * a.position + w1 * b.position + w2 * c.position;
         let n = w0 * a.normal + w1 * b.normal + w2 * c.normal;
-        Texel {
-            position: p.as_vec3().to_array(),
-            depth: depth as f32,
-            normal: n.as_vec3().to_array(),
-            material: self.material,
-        }
+        Texel { position: p.as_vec3().to_array(), depth: depth as f32, normal: n.as_vec3().to_array(), material: self.material }
     }
 
     /// The pixels of row `y` that can be inside, clipped to the bounding box: for each edge
@@ -344,9 +339,7 @@ fn clip_near(c: [(DVec3, DVec3, DVec3); 3]) -> Vec<[(DVec3, DVec3, DVec3); 3]> {
             poly.push((p.0.lerp(q.0, s), p.1.lerp(q.1, s), p.2.lerp(q.2, s)));
         }
     }
-    (1..poly.len().saturating_sub(1))
-        .map(|i| [poly[0], poly[i], poly[i + 1]])
-        .collect()
+    (1..poly.len().saturating_sub(1)).map(|i| [poly[0], poly[i], poly[i + 1]]).collect()
 }
 
 fn setup_exact(cam: &Camera, c: [(DVec3, DVec3, DVec3); 3], material: u32, w: i64, h: i64) -> Option<Tri> {

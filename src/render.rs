@@ -7,11 +7,11 @@
 //! dispatch per pipeline, so that lavapipe's on-first-use compile is paid beside the rasterizer
 //! too. Later scenes reuse the device, the compiler and the caches.
 use crate::error::Result;
-use crate::pass::{GpuShader, ScenePipelines};
 use crate::output::{Quantize, Radiance};
+use crate::pass::shadergen::{PassOptions, Precision};
+use crate::pass::{GpuShader, ScenePipelines};
 use crate::pipeline::{prepare_scene, Prepared};
 use crate::scene::Scene;
-use crate::pass::shadergen::{PassOptions, Precision};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -51,7 +51,8 @@ pub struct Stages {
 impl Stages {
     /// One line for `--timings`.
     pub fn line(&self) -> String {
-        let mut parts = vec![format!("load {:.1}", self.load_ms), format!("raster {:.1}", self.raster_ms), format!("ready {:.1}", self.ready_ms)];
+        let mut parts =
+            vec![format!("load {:.1}", self.load_ms), format!("raster {:.1}", self.raster_ms), format!("ready {:.1}", self.ready_ms)];
         let mut opt = |name: &str, v: Option<f64>| {
             if let Some(v) = v {
                 parts.push(format!("{name} {v:.1}"));
@@ -79,7 +80,13 @@ pub fn check_outputs(job: &Job, scene: &Scene) -> crate::error::Result<()> {
     for input in inputs {
         for out in std::iter::once(&job.png).chain(&job.exr) {
             if crate::fsutil::is_same_file(input, out) {
-                return Err(crate::error::Error::io(out, std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("is an input of this render ({}); refusing to overwrite it", input.display()))));
+                return Err(crate::error::Error::io(
+                    out,
+                    std::io::Error::new(
+                        std::io::ErrorKind::InvalidInput,
+                        format!("is an input of this render ({}); refusing to overwrite it", input.display()),
+                    ),
+                ));
             }
         }
     }
@@ -120,7 +127,13 @@ pub fn cpu(job: &Job, out: Output) -> Result<Stages> {
     s.cpu_shade_ms = Some(ms(t));
     let bad = radiance.values.iter().filter(|v| !v.is_finite()).count();
     if bad > 0 {
-        return Err(crate::error::Error::io(&job.png, std::io::Error::other(format!("not written: {bad} pixels of the f64 reference came out NaN or Inf (a bug: please report {})", job.scene.display()))));
+        return Err(crate::error::Error::io(
+            &job.png,
+            std::io::Error::other(format!(
+                "not written: {bad} pixels of the f64 reference came out NaN or Inf (a bug: please report {})",
+                job.scene.display()
+            )),
+        ));
     }
     s.write_ms = write(job, &p, &radiance, out)?;
     s.total_ms = ms(t0);

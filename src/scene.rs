@@ -1,6 +1,7 @@
 //! Scene files (TOML, design.md's contract): parsing with serde, then validation that names the
 //! file, the line and the key of every problem.
 use crate::error::{Error, Result};
+use crate::models::Role;
 pub use crate::models::{Brdf, Convention, Material, Shading};
 use crate::params::{instance, num, show3, Source, Table};
 use glam::DVec3;
@@ -9,7 +10,6 @@ use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
-use crate::models::Role;
 
 /// Largest accepted image side; 7680x4320 must work, far beyond that is a typo.
 pub const MAX_IMAGE_SIDE: u32 = 16384;
@@ -50,11 +50,7 @@ pub struct Transform {
 }
 
 impl Transform {
-    pub const IDENTITY: Transform = Transform {
-        translate: DVec3::ZERO,
-        scale: 1.0,
-        rotate_y_deg: 0.0,
-    };
+    pub const IDENTITY: Transform = Transform { translate: DVec3::ZERO, scale: 1.0, rotate_y_deg: 0.0 };
     pub fn is_identity(&self) -> bool {
         *self == Transform::IDENTITY
     }
@@ -225,7 +221,10 @@ pub(crate) fn finite3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
 fn coord3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
     let d = finite3(src, key, v)?;
     if d.abs().max_element() > MAX_COORDINATE {
-        return Err(src.error(v.span(), format!("{key}: components must be within +-{MAX_COORDINATE:e} (squared distances must stay finite in f32), got {}", show3(d))));
+        return Err(src.error(
+            v.span(),
+            format!("{key}: components must be within +-{MAX_COORDINATE:e} (squared distances must stay finite in f32), got {}", show3(d)),
+        ));
     }
     Ok(d)
 }
@@ -233,7 +232,10 @@ fn coord3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
 pub(crate) fn color3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
     let d = finite3(src, key, v)?;
     if d.min_element() < 0.0 || d.max_element() > MAX_COLOR {
-        return Err(src.error(v.span(), format!("{key}: components must be within 0..={MAX_COLOR:e} (radiance must stay finite in f32), got {}", show3(d))));
+        return Err(src.error(
+            v.span(),
+            format!("{key}: components must be within 0..={MAX_COLOR:e} (radiance must stay finite in f32), got {}", show3(d)),
+        ));
     }
     Ok(d)
 }
@@ -247,7 +249,6 @@ fn scalar(src: &Source, key: &str, v: &Spanned<Num>, ok: impl Fn(f64) -> bool, w
     Ok(x)
 }
 
-
 impl RawScene {
     fn validate(self, src: &Source) -> Result<Scene> {
         let convention = match &self.convention {
@@ -255,12 +256,7 @@ impl RawScene {
             Some(c) => match c.get_ref().as_str() {
                 "seed" => Convention::Seed,
                 "exact" => Convention::Exact,
-                other => {
-                    return Err(src.error(
-                        c.span(),
-                        format!("convention: expected \"seed\" or \"exact\", got \"{other}\""),
-                    ))
-                }
+                other => return Err(src.error(c.span(), format!("convention: expected \"seed\" or \"exact\", got \"{other}\""))),
             },
         };
         let side = |key: &str, v: &Spanned<i64>| -> Result<u32> {
@@ -317,10 +313,7 @@ impl RawScene {
         let mut index = BTreeMap::new();
         for (name, m) in &self.materials {
             index.insert(name.clone(), materials.len());
-            materials.push(Material {
-                name: name.clone(),
-                shading: material(src, name, m.get_ref(), m.span())?,
-            });
+            materials.push(Material { name: name.clone(), shading: material(src, name, m.get_ref(), m.span())? });
         }
 
         if self.objects.is_empty() {
@@ -347,7 +340,13 @@ impl RawScene {
                     None => DVec3::ZERO,
                 },
                 scale: match &o.scale {
-                    Some(s) => scalar(src, &format!("objects[{i}].scale"), s, |x| (1e-6..=1e6).contains(&x), "in 1e-6..=1e6 (positions must stay finite in f32)")?,
+                    Some(s) => scalar(
+                        src,
+                        &format!("objects[{i}].scale"),
+                        s,
+                        |x| (1e-6..=1e6).contains(&x),
+                        "in 1e-6..=1e6 (positions must stay finite in f32)",
+                    )?,
                     None => 1.0,
                 },
                 rotate_y_deg: match &o.rotate_y {
@@ -359,23 +358,9 @@ impl RawScene {
                 Error::Scene { line, col, .. } => format!("{}:{line}:{col}: objects[{i}].mesh", src.path.display()),
                 _ => format!("objects[{i}].mesh"),
             };
-            objects.push(Object {
-                mesh: dir.join(o.mesh.get_ref()),
-                mesh_origin: origin,
-                material,
-                transform,
-            });
+            objects.push(Object { mesh: dir.join(o.mesh.get_ref()), mesh_origin: origin, material, transform });
         }
-        Ok(Scene {
-            path: src.path.to_path_buf(),
-            convention,
-            width,
-            height,
-            camera,
-            lights,
-            objects,
-            materials,
-        })
+        Ok(Scene { path: src.path.to_path_buf(), convention, width, height, camera, lights, objects, materials })
     }
 }
 

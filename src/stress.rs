@@ -3,12 +3,14 @@
 //! reference; the geometric hazards through the real pixel path; guard masks compared between
 //! CPU and GPU; reciprocity and directional albedo of the BRDFs.
 use crate::gbuffer::{GBuffer, Texel};
-use crate::pass::GpuShader;
 use crate::models::guards::{self, take_fired};
 use crate::models::registry::Stress;
-use crate::models::{cook_torrance, shade_light, stress_subjects, Brdf, Convention, Geometry, Instance, Kind, Lit, Material, Model, Role, Shading};
-use crate::scene::{Camera, Light, Object, Scene, Transform};
+use crate::models::{
+    cook_torrance, shade_light, stress_subjects, Brdf, Convention, Geometry, Instance, Kind, Lit, Material, Model, Role, Shading,
+};
 use crate::pass::shadergen::{EvalTarget, Precision};
+use crate::pass::GpuShader;
+use crate::scene::{Camera, Light, Object, Scene, Transform};
 use crate::Result;
 use glam::DVec3;
 use rayon::prelude::*;
@@ -62,7 +64,11 @@ pub fn cases(id: &str) -> Vec<Case> {
             let (target, scale) = match model.role {
                 Role::Brdf => (EvalTarget::Brdf(inst), scale),
                 Role::Shading => (
-                    EvalTarget::Material { shading: Shading::Model(inst), color: DVec3::splat(light), ambient: DVec3::new(0.2, 0.2, 0.4) * light },
+                    EvalTarget::Material {
+                        shading: Shading::Model(inst),
+                        color: DVec3::splat(light),
+                        ambient: DVec3::new(0.2, 0.2, 0.4) * light,
+                    },
                     scale * light.max(f64::MIN_POSITIVE),
                 ),
             };
@@ -406,9 +412,17 @@ pub fn hazards(gpu: &GpuShader, precisions: &[Precision], seed: u64) -> Result<V
                 convention,
                 width: gb.width,
                 height: 1,
-                camera: Camera { eye: DVec3::new(0.0, 0.0, 9.0), target: DVec3::ZERO, up: DVec3::Y, focal: [1.0, 1.0], principal: [0.0, 0.0] },
+                camera: Camera {
+                    eye: DVec3::new(0.0, 0.0, 9.0),
+                    target: DVec3::ZERO,
+                    up: DVec3::Y,
+                    focal: [1.0, 1.0],
+                    principal: [0.0, 0.0],
+                },
                 lights: vec![Light { position: *light, color: DVec3::splat(0.8), ambient: DVec3::splat(0.1) }],
-                objects: (0..materials.len()).map(|m| Object { mesh: "stress".into(), mesh_origin: String::new(), material: m, transform: Transform::IDENTITY }).collect(),
+                objects: (0..materials.len())
+                    .map(|m| Object { mesh: "stress".into(), mesh_origin: String::new(), material: m, transform: Transform::IDENTITY })
+                    .collect(),
                 materials: materials.clone(),
             };
             let reference = crate::cpu::render(&scene, &gb);
@@ -496,7 +510,14 @@ pub struct StressReport {
 
 /// The whole suite: every case of every model at every precision, hazards, reciprocity,
 /// directional albedo, error against roughness.
-pub fn run_suite(gpu: &GpuShader, models: &[&str], precisions: &[Precision], random: usize, seed: u64, bar: &indicatif::ProgressBar) -> Result<StressReport> {
+pub fn run_suite(
+    gpu: &GpuShader,
+    models: &[&str],
+    precisions: &[Precision],
+    random: usize,
+    seed: u64,
+    bar: &indicatif::ProgressBar,
+) -> Result<StressReport> {
     let samples = samples(random, seed);
     let cases: Vec<Case> = models.iter().flat_map(|m| cases(m)).collect();
     let precisions: Vec<Precision> = precisions.iter().copied().filter(|&p| gpu.supports(p)).collect();
@@ -517,10 +538,8 @@ pub fn run_suite(gpu: &GpuShader, models: &[&str], precisions: &[Precision], ran
     let upper: Vec<Sample> = samples.iter().filter(|s| s.family == Family::Random).take(200_000).copied().collect();
     let reciprocity = brdfs.iter().map(|(n, b)| (n.to_string(), self::reciprocity(b, &upper))).collect();
     let angles = [0.0, 15.0, 30.0, 45.0, 60.0, 70.0, 80.0, 85.0, 89.0];
-    let directional_albedo = brdfs
-        .iter()
-        .map(|(n, b)| (n.to_string(), angles.iter().map(|&a| (a, directional_albedo(b, a))).collect()))
-        .collect();
+    let directional_albedo =
+        brdfs.iter().map(|(n, b)| (n.to_string(), angles.iter().map(|&a| (a, directional_albedo(b, a))).collect())).collect();
     let sweep: Vec<Sample> = samples.iter().filter(|s| s.family == Family::Sweep).copied().collect();
     let mut error_vs_roughness = Vec::new();
     for &p in precisions.iter().filter(|&&p| p != Precision::F64) {
@@ -528,7 +547,10 @@ pub fn run_suite(gpu: &GpuShader, models: &[&str], precisions: &[Precision], ran
         for k in 0..16 {
             let m = 10f64.powf(-4.0 + 5.0 * k as f64 / 15.0);
             bar.set_message(format!("cook-torrance m={m:.1e} {}", p.name()));
-            let b = Instance::with(&cook_torrance::MODEL, &[("albedo", &[0.7; 3]), ("roughness", &[m]), ("r0", &[0.2]), ("denominator", &[1.0])]);
+            let b = Instance::with(
+                &cook_torrance::MODEL,
+                &[("albedo", &[0.7; 3]), ("roughness", &[m]), ("r0", &[0.2]), ("denominator", &[1.0])],
+            );
             let c = Case { model: "cook-torrance", label: "m".into(), target: EvalTarget::Brdf(b), scale: 0.7 };
             let r = run_case(gpu, &c, p, &sweep, &reference(&c, &sweep))?;
             pts.push((m, r.wc_max_rel));
@@ -564,18 +586,36 @@ pub fn markdown(r: &StressReport, plots: &[(&str, &str)]) -> String {
     let mut s = String::new();
     let d = &r.device;
     let _ = writeln!(s, "# Accuracy and numerical stability\n");
-    let _ = writeln!(s, "Generated by `make accuracy` (`shadelab stress --samples {} --report docs`) on {}, {}; device {} (driver {}). Seed {}.\n", r.random_samples, r.date, r.machine, d.name, d.driver, r.seed);
+    let _ = writeln!(
+        s,
+        "Generated by `make accuracy` (`shadelab stress --samples {} --report docs`) on {}, {}; device {} (driver {}). Seed {}.\n",
+        r.random_samples, r.date, r.machine, d.name, d.driver, r.seed
+    );
     let total: usize = r.rows.iter().map(|x| x.samples).sum();
     let nan: usize = r.rows.iter().map(|x| x.nan).sum::<usize>() + r.hazards.iter().map(|h| h.nan).sum::<usize>();
     let inf: usize = r.rows.iter().map(|x| x.inf).sum::<usize>() + r.hazards.iter().map(|h| h.inf).sum::<usize>();
-    let _ = writeln!(s, "**{total} point evaluations and {} shaded pixels: {nan} NaN, {inf} Inf** (GPU and CPU outputs, all precisions, counted).\n", r.hazards.iter().map(|h| h.pixels).sum::<usize>());
+    let _ = writeln!(
+        s,
+        "**{total} point evaluations and {} shaded pixels: {nan} NaN, {inf} Inf** (GPU and CPU outputs, all precisions, counted).\n",
+        r.hazards.iter().map(|h| h.pixels).sum::<usize>()
+    );
     let _ = writeln!(s, "Inputs: sweeps of theta_l and theta_v over 0..90 degrees (every 2 degrees, plus cosines 1e-8..1e-1) and of the azimuth difference 0..180 (every 15); the singular configurations (L = V, L = -V, L = N, V = N, <N,H> -> 0, |L+V| -> 0, <V,N> <= 0 with <L,N> > 0, grazing L and V together); {} seeded random direction pairs over the whole sphere; parameter extremes per model. Directions are rounded to f32 before both evaluations. Relative error = |gpu - cpu| / max(|cpu|, 1e-3 x parameter scale). *Well-conditioned*: <L,N>, <V,N> and <N,H> >= 0.01 and |L+V| >= 0.1.\n", r.random_samples);
     let _ = writeln!(s, "## Summary: error bounds (default parameters, well-conditioned region)\n");
     let _ = writeln!(s, "| model | precision | samples | max abs | max rel | bound (tested) | worst overall (any input) |");
     let _ = writeln!(s, "|---|---|---:|---:|---:|---:|---:|");
     for row in r.rows.iter().filter(|x| x.params == "default") {
         let p = Precision::from_name(row.precision).unwrap_or(Precision::F64);
-        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {} | {} |", row.model, row.precision, row.wc_samples, e(row.wc_max_abs), e(row.wc_max_rel), e(bound(row.model, p)), e(row.max_rel));
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} |",
+            row.model,
+            row.precision,
+            row.wc_samples,
+            e(row.wc_max_abs),
+            e(row.wc_max_rel),
+            e(bound(row.model, p)),
+            e(row.max_rel)
+        );
     }
     for (title, file) in plots {
         let _ = writeln!(s, "\n![{title}]({file})");
@@ -585,17 +625,35 @@ pub fn markdown(r: &StressReport, plots: &[(&str, &str)]) -> String {
     let _ = writeln!(s, "|---|---|---|---:|---:|---:|---:|---:|---|---|---:|");
     for row in &r.rows {
         let worst = row.worst.first().map_or(String::new(), |w| {
-            format!("({:.3e},{:.3e},{:.3e}; {:.3e},{:.3e},{:.3e}) {:?} -> {:.4e} vs {:.4e}", w.v[0], w.v[1], w.v[2], w.l[0], w.l[1], w.l[2], w.family, w.got[1], w.want[1])
+            format!(
+                "({:.3e},{:.3e},{:.3e}; {:.3e},{:.3e},{:.3e}) {:?} -> {:.4e} vs {:.4e}",
+                w.v[0], w.v[1], w.v[2], w.l[0], w.l[1], w.l[2], w.family, w.got[1], w.want[1]
+            )
         });
         let fired: Vec<String> = row.guards_fired.iter().filter(|(_, n)| *n > 0).map(|(g, n)| format!("{g}: {n}")).collect();
-        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |", row.model, row.params, row.precision, row.samples, row.nan, row.inf, e(row.max_rel), e(row.wc_max_rel), worst, fired.join(", "), row.guard_mismatches);
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            row.model,
+            row.params,
+            row.precision,
+            row.samples,
+            row.nan,
+            row.inf,
+            e(row.max_rel),
+            e(row.wc_max_rel),
+            worst,
+            fired.join(", "),
+            row.guard_mismatches
+        );
     }
     let _ = writeln!(s, "\n## Geometric hazards through the shading pass\n");
     let _ = writeln!(s, "One light, every model (default parameters), both conventions; G-buffer texels made to order.\n");
     let _ = writeln!(s, "| hazard | convention | precision | pixels | NaN | Inf | max rel |");
     let _ = writeln!(s, "|---|---|---|---:|---:|---:|---:|");
     for h in &r.hazards {
-        let _ = writeln!(s, "| {} | {} | {} | {} | {} | {} | {} |", h.hazard, h.convention, h.precision, h.pixels, h.nan, h.inf, e(h.max_rel));
+        let _ =
+            writeln!(s, "| {} | {} | {} | {} | {} | {} | {} |", h.hazard, h.convention, h.precision, h.pixels, h.nan, h.inf, e(h.max_rel));
     }
     let _ = writeln!(s, "\n## Helmholtz reciprocity (CPU f64, max |f(V,L) - f(L,V)| / max(|f|, 1e-3), upper hemisphere)\n");
     let _ = writeln!(s, "| BRDF | max asymmetry |");
@@ -626,19 +684,43 @@ pub fn markdown(r: &StressReport, plots: &[(&str, &str)]) -> String {
 pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'static str, &'static str)>> {
     use crate::plot::{lines, series_color};
     let mut series = Vec::new();
-    for row in r.rows.iter().filter(|x| x.params == "default" && x.precision != "f64" && (x.model == "cook-torrance" || x.model == "oren-nayar")) {
+    for row in
+        r.rows.iter().filter(|x| x.params == "default" && x.precision != "f64" && (x.model == "cook-torrance" || x.model == "oren-nayar"))
+    {
         let mut c = series_color(row.precision);
         if row.model == "oren-nayar" {
             c = [c[0] / 2, c[1] / 2, c[2] / 2];
         }
         series.push((format!("{} {}", row.model, row.precision), c, row.by_theta_l.clone()));
     }
-    lines(&dir.join("accuracy-vs-angle.png"), "max rel error vs light angle (sweeps, all view angles)", "theta_l degrees", "max rel err", &series, false)?;
+    lines(
+        &dir.join("accuracy-vs-angle.png"),
+        "max rel error vs light angle (sweeps, all view angles)",
+        "theta_l degrees",
+        "max rel err",
+        &series,
+        false,
+    )?;
     let series: Vec<_> = r.error_vs_roughness.iter().map(|(p, pts)| (format!("cook-torrance {p}"), series_color(p), pts.clone())).collect();
-    lines(&dir.join("accuracy-vs-roughness.png"), "cook-torrance max rel error (well-conditioned) vs roughness m", "m", "max rel err", &series, true)?;
+    lines(
+        &dir.join("accuracy-vs-roughness.png"),
+        "cook-torrance max rel error (well-conditioned) vs roughness m",
+        "m",
+        "max rel err",
+        &series,
+        true,
+    )?;
     let palette = [[40, 110, 220], [230, 120, 30], [200, 30, 30], [30, 160, 70], [120, 60, 160], [90, 90, 90]];
-    let series: Vec<_> = r.directional_albedo.iter().zip(palette.iter().cycle()).map(|((n, pts), c)| (n.clone(), *c, pts.clone())).collect();
-    lines(&dir.join("directional-albedo.png"), "directional albedo vs incidence (albedo 1; >1 reflects more than it receives)", "theta_l degrees", "albedo", &series, false)?;
+    let series: Vec<_> =
+        r.directional_albedo.iter().zip(palette.iter().cycle()).map(|((n, pts), c)| (n.clone(), *c, pts.clone())).collect();
+    lines(
+        &dir.join("directional-albedo.png"),
+        "directional albedo vs incidence (albedo 1; >1 reflects more than it receives)",
+        "theta_l degrees",
+        "albedo",
+        &series,
+        false,
+    )?;
     Ok(vec![
         ("error against light angle", "accuracy-vs-angle.png"),
         ("error against roughness", "accuracy-vs-roughness.png"),

@@ -39,7 +39,8 @@ fn render(name: &str, scene: &str, obj: &str) -> (i32, String) {
     assert!(!err.contains("panicked"), "{err}");
     if code != 0 {
         // Nothing but the inputs: no output, no temporary.
-        let mut left: Vec<String> = std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+        let mut left: Vec<String> =
+            std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
         left.sort();
         assert_eq!(left, ["scene.toml", "tri.obj"], "a failed render left files behind");
     }
@@ -155,7 +156,8 @@ fn eval_rejects_a_zero_direction() {
 #[test]
 fn special_files_are_refused_by_name_not_read() {
     // A scene that is a character device (it would never end), or a FIFO (it would block).
-    let (code, _, err) = shadelab(&["render", "/dev/zero", "--device", "cpu", "-o", scratch_dir("dev-zero").join("o.png").to_str().unwrap()]);
+    let (code, _, err) =
+        shadelab(&["render", "/dev/zero", "--device", "cpu", "-o", scratch_dir("dev-zero").join("o.png").to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(err.contains("/dev/zero: is a character device, not a regular file"), "{err}");
     let dir = scratch_dir("fifo-scene");
@@ -196,7 +198,16 @@ fn an_output_that_is_an_input_is_refused() {
         assert!(err.contains("is an input of this render"), "{err}");
         let via_dots = dir.join("..").join(dir.file_name().unwrap()).join("tri.exr");
         let out = dir.join("o.png");
-        let (code, _, err) = shadelab(&["render", scene.to_str().unwrap(), "--device", device, "-o", out.to_str().unwrap(), "--exr", via_dots.to_str().unwrap()]);
+        let (code, _, err) = shadelab(&[
+            "render",
+            scene.to_str().unwrap(),
+            "--device",
+            device,
+            "-o",
+            out.to_str().unwrap(),
+            "--exr",
+            via_dots.to_str().unwrap(),
+        ]);
         assert_eq!(code, 1, "{err}");
         assert!(err.contains("is an input of this render"), "{err}");
     }
@@ -250,7 +261,8 @@ fn messages_name_where_the_problem_is() {
     assert!(err.contains("name it *.png"), "{err}");
     // A direction near f64's range is normalised, not turned into zero.
     std::fs::write(dir.join("b.toml"), "[brdf]\nmodel = \"lambert\"\nalbedo = [0.5, 0.5, 0.5]\n").unwrap();
-    let (code, out, err) = shadelab(&["eval", dir.join("b.toml").to_str().unwrap(), "--l=1e308,1e308,1e308", "--v=0,0,1", "--n=0,0,1", "--cpu-only"]);
+    let (code, out, err) =
+        shadelab(&["eval", dir.join("b.toml").to_str().unwrap(), "--l=1e308,1e308,1e308", "--v=0,0,1", "--n=0,0,1", "--cpu-only"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("L = [0.57735026918962"), "{out}");
 }
@@ -276,18 +288,29 @@ fn a_malformed_driver_manifest_is_named_as_such() {
 #[test]
 fn obj_errors_name_their_line() {
     expect("obj-bad-number", GOOD, "v 1 x 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n", &["tri.obj: line 1:", "`v` needs 3 or more numbers"]);
-    expect("obj-bad-normal", GOOD, "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//5\n", &["tri.obj: line 5:", "normal 5", "1 normals"]);
+    expect(
+        "obj-bad-normal",
+        GOOD,
+        "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//5\n",
+        &["tri.obj: line 5:", "normal 5", "1 normals"],
+    );
     let dir = scratch_dir("obj-not-utf8");
     std::fs::write(dir.join("scene.toml"), GOOD).unwrap();
     std::fs::write(dir.join("tri.obj"), b"v -1 -1 0\nv 1 -1 0\n\xff\xfe\nf 1 2 3\n").unwrap();
-    let (code, _, err) = shadelab(&["render", dir.join("scene.toml").to_str().unwrap(), "--device", "cpu", "-o", dir.join("o.png").to_str().unwrap()]);
+    let (code, _, err) =
+        shadelab(&["render", dir.join("scene.toml").to_str().unwrap(), "--device", "cpu", "-o", dir.join("o.png").to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(err.contains("tri.obj: line 3: not UTF-8 text"), "{err}");
 }
 
 #[test]
 fn type_errors_name_the_key() {
-    expect("type-width", &GOOD.replace("width = 64", "width = \"64\""), TRI, &["scene.toml:3:", "image.width: invalid type: string \"64\""]);
+    expect(
+        "type-width",
+        &GOOD.replace("width = 64", "width = \"64\""),
+        TRI,
+        &["scene.toml:3:", "image.width: invalid type: string \"64\""],
+    );
     expect("type-color", &GOOD.replace("color = [0.3, 0.3, 0.3]", "color = \"grey\""), TRI, &["lights[0].color: invalid type"]);
     expect("type-brdf", &GOOD.replace("roughness = 0.4", "roughness = \"rough\""), TRI, &["materials.m.brdfs[0].roughness"]);
 }

@@ -166,14 +166,22 @@ fn counts_and_tolerances_are_bounded() {
 fn sized_scene(dir: &std::path::Path, name: &str, w: u32, h: u32) -> std::path::PathBuf {
     let text = std::fs::read_to_string(scene(name)).unwrap();
     let teapot = format!("{}/assets/teapot.obj", env!("CARGO_MANIFEST_DIR"));
-    let text = text.replace("width = 500", &format!("width = {w}")).replace("height = 480", &format!("height = {h}")).replace("../teapot.obj", &teapot);
+    let text = text
+        .replace("width = 500", &format!("width = {w}"))
+        .replace("height = 480", &format!("height = {h}"))
+        .replace("../teapot.obj", &teapot);
     let path = dir.join(name);
     std::fs::write(&path, text).unwrap();
     path
 }
 
 fn temporaries(dir: &std::path::Path) -> Vec<String> {
-    std::fs::read_dir(dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).filter(|n| n.contains(".tmp.")).collect()
+    std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp."))
+        .collect()
 }
 
 #[test]
@@ -183,7 +191,16 @@ fn a_failed_exr_write_replaces_neither_output() {
     std::fs::write(&png, b"previous").unwrap();
     let exr = dir.join("missing-dir").join("out.exr");
     for device in ["cpu", "gpu"] {
-        let (code, _, err) = shadelab(&["render", &scene("cook-torrance.toml"), "--device", device, "-o", png.to_str().unwrap(), "--exr", exr.to_str().unwrap()]);
+        let (code, _, err) = shadelab(&[
+            "render",
+            &scene("cook-torrance.toml"),
+            "--device",
+            device,
+            "-o",
+            png.to_str().unwrap(),
+            "--exr",
+            exr.to_str().unwrap(),
+        ]);
         assert_eq!(code, 1, "{err}");
         assert!(err.contains("out.exr"), "{err}");
         assert_eq!(std::fs::read(&png).unwrap(), b"previous", "{device}: the PNG of the failed command must not replace the old one");
@@ -258,7 +275,11 @@ fn readme_model_tables_are_the_registrys() {
     let (code, out, err) = shadelab(&["models", "--markdown"]);
     assert_eq!(code, 0, "{err}");
     let readme = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
-    let block = readme.split("<!-- models:begin -->\n").nth(1).and_then(|r| r.split("<!-- models:end -->").next()).expect("README has the models block");
+    let block = readme
+        .split("<!-- models:begin -->\n")
+        .nth(1)
+        .and_then(|r| r.split("<!-- models:end -->").next())
+        .expect("README has the models block");
     assert_eq!(block, out, "README's model tables are stale: paste `shadelab models --markdown` between the markers");
     for m in shadelab::models::MODELS {
         assert!(out.contains(m.summary), "{} missing", m.id);

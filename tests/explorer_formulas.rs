@@ -37,7 +37,11 @@ fn walter(l: DVec3, v: DVec3, n: DVec3, p: &Ggx) -> f64 {
     let g = smith_g_ggx(ndotl) * smith_g_ggx(ndotv);
     let c = vdoth;
     let gg = (ior * ior + c * c - 1.0).sqrt();
-    let f = if use_fresnel { 0.5 * (gg - c).powi(2) / (gg + c).powi(2) * (1.0 + (c * (gg + c) - 1.0).powi(2) / (c * (gg - c) + 1.0).powi(2)) } else { 1.0 };
+    let f = if use_fresnel {
+        0.5 * (gg - c).powi(2) / (gg + c).powi(2) * (1.0 + (c * (gg + c) - 1.0).powi(2) / (c * (gg - c) + 1.0).powi(2))
+    } else {
+        1.0
+    };
     kd / PI + ks * d * g * f / (4.0 * ndotl * ndotv)
 }
 
@@ -56,13 +60,16 @@ fn disney(l: DVec3, v: DVec3, n: DVec3, x: DVec3, y: DVec3, p: &Disney) -> DVec3
         let t = 1.0 + (a2 - 1.0) * ndoth * ndoth;
         (a2 - 1.0) / (PI * a2.ln() * t)
     };
-    let gtr2_aniso = |ndoth: f64, hdotx: f64, hdoty: f64, ax: f64, ay: f64| 1.0 / (PI * ax * ay * sqr(sqr(hdotx / ax) + sqr(hdoty / ay) + ndoth * ndoth));
+    let gtr2_aniso = |ndoth: f64, hdotx: f64, hdoty: f64, ax: f64, ay: f64| {
+        1.0 / (PI * ax * ay * sqr(sqr(hdotx / ax) + sqr(hdoty / ay) + ndoth * ndoth))
+    };
     let smith_g_ggx = |ndotv: f64, alpha_g: f64| {
         let a = alpha_g * alpha_g;
         let b = ndotv * ndotv;
         1.0 / (ndotv + (a + b - a * b).sqrt())
     };
-    let smith_g_ggx_aniso = |ndotv: f64, vdotx: f64, vdoty: f64, ax: f64, ay: f64| 1.0 / (ndotv + (sqr(vdotx * ax) + sqr(vdoty * ay) + sqr(ndotv)).sqrt());
+    let smith_g_ggx_aniso =
+        |ndotv: f64, vdotx: f64, vdoty: f64, ax: f64, ay: f64| 1.0 / (ndotv + (sqr(vdotx * ax) + sqr(vdoty * ay) + sqr(ndotv)).sqrt());
     let mix3 = |a: DVec3, b: DVec3, t: f64| a * (1.0 - t) + b * t;
     let ndotl = n.dot(l);
     let ndotv = n.dot(v);
@@ -96,7 +103,9 @@ fn disney(l: DVec3, v: DVec3, n: DVec3, x: DVec3, y: DVec3, p: &Disney) -> DVec3
     let dr = gtr1(ndoth, mix(0.1, 0.001, p.clearcoat_gloss));
     let fr = mix(0.04, 1.0, fh);
     let gr = smith_g_ggx(ndotl, 0.25) * smith_g_ggx(ndotv, 0.25);
-    ((1.0 / PI) * mix(fd, ss, p.subsurface) * cdlin + fsheen) * (1.0 - p.metallic) + gs * fs * ds + DVec3::splat(0.25 * p.clearcoat * gr * fr * dr)
+    ((1.0 / PI) * mix(fd, ss, p.subsurface) * cdlin + fsheen) * (1.0 - p.metallic)
+        + gs * fs * ds
+        + DVec3::splat(0.25 * p.clearcoat * gr * fr * dr)
 }
 
 /// Random (L, V, N, X, Y): N anywhere on the sphere with its tangent frame, L and V in its
@@ -120,16 +129,37 @@ fn directions(count: usize, seed: u64) -> Vec<[DVec3; 5]> {
 }
 
 fn ggx_sets() -> Vec<Ggx> {
-    vec![
-        Ggx { kd: 0.3, ks: 0.6, alpha: 0.25, ior: 1.5, fresnel: 1.0 },
-        Ggx { kd: 0.05, ks: 0.9, alpha: 0.6, ior: 2.5, fresnel: 0.0 },
-    ]
+    vec![Ggx { kd: 0.3, ks: 0.6, alpha: 0.25, ior: 1.5, fresnel: 1.0 }, Ggx { kd: 0.05, ks: 0.9, alpha: 0.6, ior: 2.5, fresnel: 0.0 }]
 }
 
 fn disney_sets() -> Vec<Disney> {
     vec![
-        Disney { base_color: DVec3::new(0.6, 0.3, 0.1), metallic: 0.3, subsurface: 0.5, specular: 0.7, roughness: 0.3, specular_tint: 0.4, anisotropic: 0.6, sheen: 0.5, sheen_tint: 0.3, clearcoat: 0.6, clearcoat_gloss: 0.4 },
-        Disney { base_color: DVec3::new(0.2, 0.7, 0.5), metallic: 0.0, subsurface: 0.0, specular: 0.4, roughness: 0.7, specular_tint: 0.0, anisotropic: 0.0, sheen: 1.0, sheen_tint: 0.8, clearcoat: 1.0, clearcoat_gloss: 0.9 },
+        Disney {
+            base_color: DVec3::new(0.6, 0.3, 0.1),
+            metallic: 0.3,
+            subsurface: 0.5,
+            specular: 0.7,
+            roughness: 0.3,
+            specular_tint: 0.4,
+            anisotropic: 0.6,
+            sheen: 0.5,
+            sheen_tint: 0.3,
+            clearcoat: 0.6,
+            clearcoat_gloss: 0.4,
+        },
+        Disney {
+            base_color: DVec3::new(0.2, 0.7, 0.5),
+            metallic: 0.0,
+            subsurface: 0.0,
+            specular: 0.4,
+            roughness: 0.7,
+            specular_tint: 0.0,
+            anisotropic: 0.0,
+            sheen: 1.0,
+            sheen_tint: 0.8,
+            clearcoat: 1.0,
+            clearcoat_gloss: 0.9,
+        },
     ]
 }
 
@@ -198,7 +228,21 @@ fn eval_json_agrees_with_the_files_formulas() {
         std::fs::write(&path, toml(&b)).unwrap();
         for d in directions(4, 10 + k as u64) {
             let arg = |v: DVec3| format!("{},{},{}", v.x, v.y, v.z);
-            let (code, out, err) = shadelab(&["eval", path.to_str().unwrap(), "--json", "--l", &arg(d[0]), "--v", &arg(d[1]), "--n", &arg(d[2]), "--x", &arg(d[3]), "--y", &arg(d[4])]);
+            let (code, out, err) = shadelab(&[
+                "eval",
+                path.to_str().unwrap(),
+                "--json",
+                "--l",
+                &arg(d[0]),
+                "--v",
+                &arg(d[1]),
+                "--n",
+                &arg(d[2]),
+                "--x",
+                &arg(d[3]),
+                "--y",
+                &arg(d[4]),
+            ]);
             assert_eq!(code, 0, "{err}");
             let j: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
             let vec = |key: &str| DVec3::from_slice(&j[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>());
@@ -218,7 +262,11 @@ fn eval_json_agrees_with_the_files_formulas() {
 fn declared_defaults_are_the_files_defaults() {
     let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/brdf-explorer");
     for (model, file, names) in [
-        (&shadelab::models::ggx::MODEL, "walter.brdf", &[("kd", "Kd"), ("ks", "Ks"), ("alpha", "alphaG"), ("ior", "ior"), ("fresnel", "useFresnel")][..]),
+        (
+            &shadelab::models::ggx::MODEL,
+            "walter.brdf",
+            &[("kd", "Kd"), ("ks", "Ks"), ("alpha", "alphaG"), ("ior", "ior"), ("fresnel", "useFresnel")][..],
+        ),
         (
             &shadelab::models::disney::MODEL,
             "disney.brdf",
@@ -237,11 +285,17 @@ fn declared_defaults_are_the_files_defaults() {
             ][..],
         ),
     ] {
-        let text = std::fs::read_to_string(dir.join(file)).unwrap_or_else(|e| panic!("{}: {e} (BRDF Explorer's files belong in ../shared/brdf-explorer)", dir.join(file).display()));
+        let text = std::fs::read_to_string(dir.join(file))
+            .unwrap_or_else(|e| panic!("{}: {e} (BRDF Explorer's files belong in ../shared/brdf-explorer)", dir.join(file).display()));
         let block = text.split("::begin parameters").nth(1).unwrap().split("::end parameters").next().unwrap();
         assert_eq!(model.params.len(), names.len());
         for (key, name) in names {
-            let line = block.lines().map(str::split_whitespace).map(Iterator::collect::<Vec<_>>).find(|w| w.len() > 1 && w[1] == *name).unwrap_or_else(|| panic!("{file}: no {name}"));
+            let line = block
+                .lines()
+                .map(str::split_whitespace)
+                .map(Iterator::collect::<Vec<_>>)
+                .find(|w| w.len() > 1 && w[1] == *name)
+                .unwrap_or_else(|| panic!("{file}: no {name}"));
             let want: Vec<f64> = match line[0] {
                 "float" => vec![line[4].parse().unwrap()],
                 "bool" => vec![line[2].parse().unwrap()],

@@ -5,8 +5,8 @@ use common::*;
 use glam::DVec3;
 use shadelab::compare::compare;
 use shadelab::output::Quantize;
-use shadelab::pipeline::prepare;
 use shadelab::pass::shadergen::Precision;
+use shadelab::pipeline::prepare;
 
 /// Bounds this suite holds each precision to (relative error where |ref| >= 1e-3).
 fn bound(p: Precision) -> f64 {
@@ -27,9 +27,20 @@ fn every_scene_at_every_precision_is_within_its_bound() {
             let (got, _) = gpu.render(&p.scene, &p.gbuffer, prec).unwrap();
             let m = compare(&got, &reference, &p.gbuffer, Quantize::Floor);
             let name = path.file_name().unwrap().to_string_lossy();
-            eprintln!("{name} {}: max rel (|ref|>=1e-3) {:.3e}, max abs {:.3e}", prec.name(), m.overall.max_rel_significant, m.overall.max_abs);
+            eprintln!(
+                "{name} {}: max rel (|ref|>=1e-3) {:.3e}, max abs {:.3e}",
+                prec.name(),
+                m.overall.max_rel_significant,
+                m.overall.max_abs
+            );
             assert_eq!(m.overall.nan + m.overall.inf, 0, "{name} {}: NaN/Inf", prec.name());
-            assert!(m.overall.max_rel_significant <= bound(prec), "{name} {}: {:.3e} > {:e}", prec.name(), m.overall.max_rel_significant, bound(prec));
+            assert!(
+                m.overall.max_rel_significant <= bound(prec),
+                "{name} {}: {:.3e} > {:e}",
+                prec.name(),
+                m.overall.max_rel_significant,
+                bound(prec)
+            );
         }
     }
     finish(&gpu);
@@ -59,7 +70,12 @@ fn point_evaluations_match_the_cpu() {
         std::fs::write(&f, format!("[brdf]\n{text}\n")).unwrap();
         let b = shadelab::scene::load_brdf(&f).unwrap();
         for prec in [Precision::F32, Precision::F64] {
-            let got: Vec<glam::DVec3> = gpu.eval_points(&shadelab::pass::shadergen::EvalTarget::Brdf(b.clone()), &samples, prec).unwrap().into_iter().map(|r| r.0).collect();
+            let got: Vec<glam::DVec3> = gpu
+                .eval_points(&shadelab::pass::shadergen::EvalTarget::Brdf(b.clone()), &samples, prec)
+                .unwrap()
+                .into_iter()
+                .map(|r| r.0)
+                .collect();
             for (s, g) in samples.iter().zip(&got) {
                 let want = shadelab::models::brdf_radiance(&b, s[0], s[1], s[2]);
                 let err = (*g - want).abs().max_element() / want.abs().max_element().max(1e-3);

@@ -54,7 +54,9 @@ fn exact_fill_rule_covers_shared_edges_exactly_once() {
             (cam.principal[0] + cam.focal[0] * c.x / -c.z, cam.principal[1] - cam.focal[1] * c.y / -c.z)
         })
         .collect();
-    let side = |a: (f64, f64), b: (f64, f64), p: (f64, f64)| ((b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0)) / ((b.0 - a.0).hypot(b.1 - a.1));
+    let side = |a: (f64, f64), b: (f64, f64), p: (f64, f64)| {
+        ((b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0)) / ((b.0 - a.0).hypot(b.1 - a.1))
+    };
     let orientation = side(screen[0], screen[1], screen[2]).signum();
     let mut interior = 0;
     for i in 0..both.len() {
@@ -165,7 +167,8 @@ fn sub_pixel_triangles_cover_exactly_the_samples_they_hold() {
         let (fx, fy, cx, cy) = (s.camera.focal[0], s.camera.focal[1], s.camera.principal[0], s.camera.principal[1]);
         // The world point on the plane through the target that projects to (sx, sy).
         let world = |sx: f64, sy: f64| {
-            let (xc, yc) = if conv == "seed" { ((sx - cx) * -d / fx, (sy - cy) * -d / fy) } else { ((sx - cx) * d / fx, -(sy - cy) * d / fy) };
+            let (xc, yc) =
+                if conv == "seed" { ((sx - cx) * -d / fx, (sy - cy) * -d / fy) } else { ((sx - cx) * d / fx, -(sy - cy) * d / fy) };
             f.eye + f.r * xc + f.u * yc + f.f * d
         };
         let sample = if conv == "seed" { (40.0, 25.0) } else { (40.5, 25.5) };

@@ -3,8 +3,8 @@
 mod common;
 use common::*;
 use shadelab::output::Quantize;
-use shadelab::pipeline::prepare;
 use shadelab::pass::shadergen::Precision;
+use shadelab::pipeline::prepare;
 
 fn run(index: usize) {
     let Some(dir) = seed_dir() else { return };

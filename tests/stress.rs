@@ -6,8 +6,8 @@ mod common;
 use common::*;
 use glam::DVec3;
 use shadelab::models::cook_torrance::{self, CookTorrance};
-use shadelab::models::oren_nayar::{self, OrenNayar};
 use shadelab::models::lambert_brdf;
+use shadelab::models::oren_nayar::{self, OrenNayar};
 use shadelab::pass::shadergen::Precision;
 use shadelab::stress::*;
 
@@ -28,7 +28,13 @@ fn no_nan_or_inf_and_every_model_within_its_bound() {
                 assert_eq!(row.nan + row.inf, 0, "{model} {} {}: {} NaN, {} Inf", case.label, p.name(), row.nan, row.inf);
                 if case.label == "default" {
                     eprintln!("{model} {}: well-conditioned max rel {:.3e} (bound {:.1e})", p.name(), row.wc_max_rel, bound(model, p));
-                    assert!(row.wc_max_rel <= bound(model, p), "{model} {}: {:.3e} > bound {:e}", p.name(), row.wc_max_rel, bound(model, p));
+                    assert!(
+                        row.wc_max_rel <= bound(model, p),
+                        "{model} {}: {:.3e} > bound {:e}",
+                        p.name(),
+                        row.wc_max_rel,
+                        bound(model, p)
+                    );
                 }
                 if p != Precision::F16 {
                     // f64 and f32 compare at the same power-of-two thresholds: identical masks.

@@ -4,8 +4,8 @@ mod common;
 use common::*;
 use shadelab::compare::compare;
 use shadelab::output::Quantize;
-use shadelab::pipeline::prepare;
 use shadelab::pass::shadergen::{MathVariant, Precision};
+use shadelab::pipeline::prepare;
 
 #[test]
 fn every_variant_matches_the_reference_within_its_cost() {
@@ -26,7 +26,11 @@ fn every_variant_matches_the_reference_within_its_cost() {
             let seed = p.scene.convention == shadelab::scene::Convention::Seed;
             let limit = if o.packed {
                 // Octahedral normals lose the raw normal's length (the seed <L,N> weight).
-                if seed { 0.3 } else { Precision::F16.pixel_bound() }
+                if seed {
+                    0.3
+                } else {
+                    Precision::F16.pixel_bound()
+                }
             } else if o.math != MathVariant::Accurate {
                 1e-4
             } else {
@@ -35,7 +39,11 @@ fn every_variant_matches_the_reference_within_its_cost() {
             eprintln!("{} {label}: {:.3e} ({} invocations)", path.display(), m.overall.max_rel_significant, t.invocations);
             assert_eq!(m.overall.nan + m.overall.inf, 0);
             assert!(m.overall.max_rel_significant <= limit, "{label}: {:.3e} > {limit:e}", m.overall.max_rel_significant);
-            assert!(b.overall.max_rel_significant <= 2.0 * limit, "{label} against the default pass: {:.3e}", b.overall.max_rel_significant);
+            assert!(
+                b.overall.max_rel_significant <= 2.0 * limit,
+                "{label} against the default pass: {:.3e}",
+                b.overall.max_rel_significant
+            );
             let all = p.gbuffer.pixel_count();
             if o.compact {
                 assert_eq!(t.invocations, p.gbuffer.covered_count(), "{label}");
@@ -65,7 +73,10 @@ fn large_scenes_fall_back_to_bounded_build_cost() {
     }
     let mut many_terms = format!("{head}[[objects]]\nmesh = \"{teapot}\"\nmaterial = \"m\"\n[materials.m]\nshading = \"brdf\"\n");
     for k in 0..100 {
-        many_terms += &format!("[[materials.m.brdfs]]\nmodel = \"cook-torrance\"\nalbedo = [0.005, 0.005, 0.005]\nroughness = {}\nr0 = 0.2\n", 0.1 + 0.005 * k as f64);
+        many_terms += &format!(
+            "[[materials.m.brdfs]]\nmodel = \"cook-torrance\"\nalbedo = [0.005, 0.005, 0.005]\nroughness = {}\nr0 = 0.2\n",
+            0.1 + 0.005 * k as f64
+        );
     }
     for (name, text) in [("materials.toml", many_materials), ("terms.toml", many_terms)] {
         let path = dir.join(name);
@@ -77,7 +88,13 @@ fn large_scenes_fall_back_to_bounded_build_cost() {
         let (got, timing) = gpu.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
         let reference = shadelab::cpu::render(&p.scene, &p.gbuffer);
         let m = compare(&got, &reference, &p.gbuffer, Quantize::Round);
-        eprintln!("{name}: {:.0} ms, compile {:.0} ms, pipeline {:.0} ms, max rel {:.2e}", t.elapsed().as_secs_f64() * 1e3, timing.compile_ms, timing.pipeline_ms, m.overall.max_rel_significant);
+        eprintln!(
+            "{name}: {:.0} ms, compile {:.0} ms, pipeline {:.0} ms, max rel {:.2e}",
+            t.elapsed().as_secs_f64() * 1e3,
+            timing.compile_ms,
+            timing.pipeline_ms,
+            m.overall.max_rel_significant
+        );
         assert!(p.gbuffer.covered_count() > 1000, "{name}: something is drawn");
         assert!(m.overall.max_rel_significant <= 1e-5, "{name}: {:.3e}", m.overall.max_rel_significant);
     }

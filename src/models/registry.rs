@@ -214,7 +214,8 @@ impl Model {
     /// Defaults with `overrides` applied (stress subjects; panics on a key it does not have:
     /// declarations are code, checked by the registry's tests).
     pub fn values_with(&self, overrides: &[(&str, &[f64])]) -> Vec<f64> {
-        let mut v: Vec<f64> = self.params.iter().flat_map(|p| p.default.map_or_else(|| vec![0.0; p.kind.width()], |d| d.to_vec())).collect();
+        let mut v: Vec<f64> =
+            self.params.iter().flat_map(|p| p.default.map_or_else(|| vec![0.0; p.kind.width()], |d| d.to_vec())).collect();
         for (k, x) in overrides {
             let (at, p) = self.offset(k).unwrap_or_else(|| panic!("{}: no key {k}", self.name));
             assert_eq!(x.len(), p.kind.width(), "{}.{k}", self.name);

@@ -1,11 +1,11 @@
 //! The shading pass on the device: upload the covered pixels of a G-buffer, run the scene's
 //! specialised compute shader, read the radiance back. Also the point evaluations of one BRDF.
-use crate::vk::pipeline::Specialization;
-use crate::vk::{run, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch, GpuContext, GpuError, ShaderCompiler};
 use crate::gbuffer::{GBuffer, Texel};
 use crate::output::{Quantize, Radiance};
+use crate::pass::shadergen::{self, glsl_sources, EvalTarget, PassOptions, Precision, ShaderPlan};
 use crate::scene::{Brdf, Scene};
-use crate::pass::shadergen::{self, EvalTarget, PassOptions, Precision, ShaderPlan, glsl_sources};
+use crate::vk::pipeline::Specialization;
+use crate::vk::{run, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch, GpuContext, GpuError, ShaderCompiler};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -131,10 +131,7 @@ impl GpuShader {
             Precision::F16 => "shaderFloat16 (--precision f16)",
             _ => "shaderFloat64 (--precision f64)",
         };
-        Err(GpuError::MissingFeature {
-            feature: feature.into(),
-            device: self.ctx.info().name.clone(),
-        })
+        Err(GpuError::MissingFeature { feature: feature.into(), device: self.ctx.info().name.clone() })
     }
 
     /// Fails on any message the validation layer collected (only when validation is on).
@@ -149,7 +146,13 @@ impl GpuShader {
 
     /// One SPIR-V module, one pipeline per material (specialisation constant 1), the scene's
     /// constants as specialisation constants from SPEC_PARAM_BASE on.
-    fn pipelines(&self, name: &str, plan: &ShaderPlan, precision: Precision, timing: &mut GpuTiming) -> Result<Vec<ComputePipeline>, GpuError> {
+    fn pipelines(
+        &self,
+        name: &str,
+        plan: &ShaderPlan,
+        precision: Precision,
+        timing: &mut GpuTiming,
+    ) -> Result<Vec<ComputePipeline>, GpuError> {
         let compiled = self.compiler.compile_source(name, &plan.source, &[])?;
         timing.compile_ms = compiled.compile_ms;
         timing.spirv_from_cache = compiled.from_cache;
@@ -179,7 +182,12 @@ impl GpuShader {
                 let fresh = self.compiler.compile_source(name, &plan.source, &[])?;
                 timing.spirv_from_cache = false;
                 build(&fresh.spirv).map_err(|again| match file {
-                    Some(f) => GpuError::Usage { detail: format!("{again} (the cached module {} was discarded and recompiled first; the first error was: {e})", f.display()) },
+                    Some(f) => GpuError::Usage {
+                        detail: format!(
+                            "{again} (the cached module {} was discarded and recompiled first; the first error was: {e})",
+                            f.display()
+                        ),
+                    },
                     None => again,
                 })?
             }
@@ -210,13 +218,26 @@ impl GpuShader {
     }
 
     /// Uploads items (one `in_bytes` record each) in chunks, with an output buffer per chunk.
-    fn upload_items<T: bytemuck::Pod>(&self, items: &[T], per_item: usize, precision: Precision) -> Result<Vec<(Buffer, Buffer, u32)>, GpuError> {
-        self.upload_with(items.len() / per_item, per_item, precision, |k, dst: &mut [T]| dst.copy_from_slice(&items[k * per_item..k * per_item + dst.len()]))
+    fn upload_items<T: bytemuck::Pod>(
+        &self,
+        items: &[T],
+        per_item: usize,
+        precision: Precision,
+    ) -> Result<Vec<(Buffer, Buffer, u32)>, GpuError> {
+        self.upload_with(items.len() / per_item, per_item, precision, |k, dst: &mut [T]| {
+            dst.copy_from_slice(&items[k * per_item..k * per_item + dst.len()])
+        })
     }
 
     /// Uploads `count` items of `per_item` records each, chunked; `fill(first, dst)` writes
     /// the records of items `first..` straight into a chunk's mapped memory.
-    fn upload_with<T: bytemuck::Pod>(&self, count: usize, per_item: usize, precision: Precision, fill: impl Fn(usize, &mut [T])) -> Result<Vec<(Buffer, Buffer, u32)>, GpuError> {
+    fn upload_with<T: bytemuck::Pod>(
+        &self,
+        count: usize,
+        per_item: usize,
+        precision: Precision,
+        fill: impl Fn(usize, &mut [T]),
+    ) -> Result<Vec<(Buffer, Buffer, u32)>, GpuError> {
         let in_bytes = std::mem::size_of::<T>() * per_item;
         let step = self.chunk_items(in_bytes, precision.output_bytes());
         let mut chunks = Vec::new();
@@ -256,7 +277,13 @@ impl GpuShader {
     }
 
     /// `prepare` with some of the savings switched off (benchmarks measure each).
-    pub fn prepare_with(&self, scene: &Scene, gb: &GBuffer, precision: Precision, options: &PassOptions) -> Result<PreparedPass<'_>, GpuError> {
+    pub fn prepare_with(
+        &self,
+        scene: &Scene,
+        gb: &GBuffer,
+        precision: Precision,
+        options: &PassOptions,
+    ) -> Result<PreparedPass<'_>, GpuError> {
         let sp = self.compile_scene(scene, precision, options)?;
         self.upload_pass(Pipelines::Owned(Box::new(sp)), scene, gb)
     }
@@ -284,7 +311,11 @@ impl GpuShader {
         let output = Buffer::new(&self.ctx, 64, "warm-up output")?;
         for pipeline in &sp.pipelines {
             let d = [Dispatch {
-                bindings: vec![BufferRange::whole(&input).read_only(), BufferRange::whole(&sp.params).read_only(), BufferRange::whole(&output)],
+                bindings: vec![
+                    BufferRange::whole(&input).read_only(),
+                    BufferRange::whole(&sp.params).read_only(),
+                    BufferRange::whole(&output),
+                ],
                 push: 0u32.to_le_bytes().to_vec(),
                 groups: [1, 1, 1],
             }];
@@ -360,7 +391,13 @@ impl GpuShader {
         self.render_with(scene, gb, precision, &PassOptions::default())
     }
 
-    pub fn render_with(&self, scene: &Scene, gb: &GBuffer, precision: Precision, options: &PassOptions) -> Result<(Radiance, GpuTiming), GpuError> {
+    pub fn render_with(
+        &self,
+        scene: &Scene,
+        gb: &GBuffer,
+        precision: Precision,
+        options: &PassOptions,
+    ) -> Result<(Radiance, GpuTiming), GpuError> {
         let mut pass = self.prepare_with(scene, gb, precision, options)?;
         pass.dispatch()?;
         let radiance = pass.readback(gb)?;
@@ -499,7 +536,8 @@ impl PreparedPass<'_> {
     pub fn readback_rgb8(&mut self, gb: &GBuffer, q: Quantize) -> Result<image::RgbImage, GpuError> {
         let t = Instant::now();
         let n = gb.pixel_count() * 3;
-        let mut bytes: Vec<u8> = crate::alloc::try_zeroed_vec(n).ok_or_else(|| GpuError::OutOfHostMemory { what: format!("the {}x{} image", gb.width, gb.height), bytes: n })?;
+        let mut bytes: Vec<u8> = crate::alloc::try_zeroed_vec(n)
+            .ok_or_else(|| GpuError::OutOfHostMemory { what: format!("the {}x{} image", gb.width, gb.height), bytes: n })?;
         let mut at = 0;
         for (_, output, count) in self.groups.iter().flat_map(|g| &g.chunks) {
             let order = &self.order[at..at + *count as usize];

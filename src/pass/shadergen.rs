@@ -3,11 +3,11 @@
 //! parameters are read at offsets fixed in the generated code. Parameter *values* live in a
 //! buffer, so editing a colour or roughness reuses the cached SPIR-V.
 use crate::models::{guards, reflectance, Brdf, Convention, Instance, Kind, Role, Shading, MODELS};
+pub use crate::precision::Precision;
 use crate::scene::Scene;
 use std::collections::BTreeSet;
-use std::sync::OnceLock;
-pub use crate::precision::Precision;
 use std::fmt::Write;
+use std::sync::OnceLock;
 
 /// How the arithmetic is written: the accuracy techniques can be traded for speed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
@@ -50,7 +50,16 @@ pub struct PassOptions {
 
 impl Default for PassOptions {
     fn default() -> Self {
-        PassOptions { compact: true, material_pipelines: true, specialize: true, early_exit: true, packed: false, math: MathVariant::Accurate, constants: Constants::Spec, max_unrolled_lights: DEFAULT_UNROLLED_LIGHTS }
+        PassOptions {
+            compact: true,
+            material_pipelines: true,
+            specialize: true,
+            early_exit: true,
+            packed: false,
+            math: MathVariant::Accurate,
+            constants: Constants::Spec,
+            max_unrolled_lights: DEFAULT_UNROLLED_LIGHTS,
+        }
     }
 }
 
@@ -231,10 +240,18 @@ impl Gen {
 /// that rounds back to the same f32 or f64).
 fn literal(v: f64, precision: Precision) -> String {
     if precision == Precision::F64 {
-        if v.is_finite() { format!("{v:e}lf") } else { format!("({}1.0lf / 0.0lf)", if v < 0.0 { "-" } else { "" }) }
+        if v.is_finite() {
+            format!("{v:e}lf")
+        } else {
+            format!("({}1.0lf / 0.0lf)", if v < 0.0 { "-" } else { "" })
+        }
     } else {
         let f = v as f32;
-        if f.is_finite() { format!("{f:e}") } else { format!("uintBitsToFloat({:#x}u)", f.to_bits()) }
+        if f.is_finite() {
+            format!("{f:e}")
+        } else {
+            format!("uintBitsToFloat({:#x}u)", f.to_bits())
+        }
     }
 }
 
@@ -251,7 +268,11 @@ fn declare_constants(src: &mut String, params: &[f64], names: &[usize], mode: Co
             Constants::Buffer => writeln!(src, "#define K{i} prm[{i}u]"),
         };
     }
-    if mode == Constants::Spec { names.to_vec() } else { Vec::new() }
+    if mode == Constants::Spec {
+        names.to_vec()
+    } else {
+        Vec::new()
+    }
 }
 
 /// Version, precision, convention, light count, pass options and guard defines, the common
@@ -338,10 +359,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
     let lights_end = g.params.len();
     // Only materials that some object uses get code.
     let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
-    let cases: Vec<(usize, String)> = used
-        .iter()
-        .map(|&m| (m, g.material(&scene.materials[m].shading)))
-        .collect();
+    let cases: Vec<(usize, String)> = used.iter().map(|&m| (m, g.material(&scene.materials[m].shading))).collect();
     // Unrolled lights take their values as constants; many lights stay a loop over the buffer
     // (the old way, also what Constants::Buffer measures).
     let constant_lights = o.constants != Constants::Buffer && scene.lights.len() <= MAX_CONSTANT_LIGHTS;
@@ -446,7 +464,8 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
     src.push_str("#define PHONG_AMBIENT 1\n");
     let all: BTreeSet<&'static str> = glsl_sources().iter().map(|f| f.0).collect();
     includes(&mut src, &all);
-    let _ = writeln!(src, "#define MATERIAL_TABLE {table}u\n#define RECORD_STRIDE {stride}u\n#define BRDF_SHADING_CODE {BRDF_SHADING_CODE}");
+    let _ =
+        writeln!(src, "#define MATERIAL_TABLE {table}u\n#define RECORD_STRIDE {stride}u\n#define BRDF_SHADING_CODE {BRDF_SHADING_CODE}");
     src.push_str(&interpreter());
     src.push_str("#include \"generic.glsl\"\n#include \"main.glsl\"\n");
     let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
@@ -539,12 +558,5 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
     let names: Vec<usize> = (0..g.params.len()).collect();
     let spec_params = declare_constants(&mut src, &g.params, &names, o.constants, precision);
     let _ = write!(src, "\nCVEC3 eval_target(Geometry g) {{\n{body}\n}}\n\n#include \"eval_main.glsl\"\n");
-    ShaderPlan {
-        source: src,
-        params: g.params,
-        spec_params,
-        models: g.used.into_iter().collect(),
-        materials: vec![0],
-        options: o,
-    }
+    ShaderPlan { source: src, params: g.params, spec_params, models: g.used.into_iter().collect(), materials: vec![0], options: o }
 }

@@ -4,8 +4,8 @@
 //! the binary needs no shader files at run time and `#include "x.glsl"` resolves inside the
 //! table. A compile costs 100+ ms; a cache hit costs well under 1 ms.
 
-use crate::fsutil::write_atomic_in_new_dirs;
 use super::error::GpuError;
+use crate::fsutil::write_atomic_in_new_dirs;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -33,10 +33,7 @@ pub struct ShaderCompiler {
 impl std::fmt::Debug for ShaderCompiler {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let names: Vec<&str> = self.sources.iter().map(|s| s.0).collect();
-        f.debug_struct("ShaderCompiler")
-            .field("sources", &names)
-            .field("cache_dir", &self.cache_dir)
-            .finish()
+        f.debug_struct("ShaderCompiler").field("sources", &names).field("cache_dir", &self.cache_dir).finish()
     }
 }
 
@@ -65,9 +62,7 @@ fn parse_glslang_error(log: &str, entry: &str) -> (String, u32, String) {
             if let Some(pos) = line.find(": error: ") {
                 let (loc, msg) = (&line[..pos], &line[pos + ": error: ".len()..]);
                 let parsed = match loc.rsplit_once(':') {
-                    Some((file, ln))
-                        if ln.chars().all(|c| c.is_ascii_digit()) && !ln.is_empty() =>
-                    {
+                    Some((file, ln)) if ln.chars().all(|c| c.is_ascii_digit()) && !ln.is_empty() => {
                         (file.to_string(), ln.parse().unwrap_or(0))
                     }
                     _ => (loc.to_string(), 0),
@@ -80,10 +75,7 @@ fn parse_glslang_error(log: &str, entry: &str) -> (String, u32, String) {
     }
     match first {
         Some((file, line, mut msg)) => {
-            let others: Vec<&str> = rest
-                .into_iter()
-                .filter(|l| !l.ends_with("compilation errors.  No code generated."))
-                .collect();
+            let others: Vec<&str> = rest.into_iter().filter(|l| !l.ends_with("compilation errors.  No code generated.")).collect();
             if !others.is_empty() {
                 msg.push('\n');
                 msg.push_str(&others.join("\n"));
@@ -100,10 +92,7 @@ fn decode_spirv(bytes: &[u8]) -> Option<Vec<u32>> {
     if !bytes.len().is_multiple_of(4) || bytes.len() < 20 {
         return None;
     }
-    let words: Vec<u32> = bytes
-        .chunks_exact(4)
-        .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
-        .collect();
+    let words: Vec<u32> = bytes.chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect();
     (words[0] == SPIRV_MAGIC).then_some(words)
 }
 
@@ -139,20 +128,13 @@ pub fn decode_entry(key: &str, bytes: &[u8]) -> Option<Vec<u32>> {
 impl ShaderCompiler {
     /// `cache_dir`: where compiled SPIR-V is kept; `None` disables the disk cache. Use
     /// `ShaderCompiler::default_cache_dir()` for the standard location.
-    pub fn new(
-        sources: SourceTable,
-        cache_dir: Option<PathBuf>,
-    ) -> Result<ShaderCompiler, GpuError> {
+    pub fn new(sources: SourceTable, cache_dir: Option<PathBuf>) -> Result<ShaderCompiler, GpuError> {
         let compiler = shaderc::Compiler::new().map_err(|e| GpuError::Compile {
             file: "<shaderc>".into(),
             line: 0,
             message: format!("cannot initialise shaderc: {e}"),
         })?;
-        Ok(ShaderCompiler {
-            compiler,
-            sources,
-            cache_dir,
-        })
+        Ok(ShaderCompiler { compiler, sources, cache_dir })
     }
 
     /// `$SHADELAB_CACHE_DIR` (empty or "off" disables), else `$XDG_CACHE_HOME/shadelab/spirv`,
@@ -173,10 +155,7 @@ impl ShaderCompiler {
     }
 
     fn source(&self, name: &str) -> Option<&'static str> {
-        self.sources
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, t)| *t)
+        self.sources.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
     }
 
     /// Hex sha256 over everything that can change the output.
@@ -216,22 +195,14 @@ impl ShaderCompiler {
         let text = self.source(entry).ok_or_else(|| GpuError::Compile {
             file: entry.to_string(),
             line: 0,
-            message: format!(
-                "no such shader in the embedded source table (known: {})",
-                self.known()
-            ),
+            message: format!("no such shader in the embedded source table (known: {})", self.known()),
         })?;
         self.compile_source(entry, text, defines)
     }
 
     /// Compile a generated entry point named `entry` (for messages) whose `#include`s resolve
     /// from the table.
-    pub fn compile_source(
-        &self,
-        entry: &str,
-        text: &str,
-        defines: &[(String, String)],
-    ) -> Result<Compiled, GpuError> {
+    pub fn compile_source(&self, entry: &str, text: &str, defines: &[(String, String)]) -> Result<Compiled, GpuError> {
         let start = Instant::now();
         let key = self.cache_key(entry, text, defines);
         let cache_file = self.cache_dir.as_ref().map(|d| d.join(format!("{key}.spv")));
@@ -252,10 +223,7 @@ impl ShaderCompiler {
             line: 0,
             message: format!("cannot create shaderc options: {e}"),
         })?;
-        opts.set_target_env(
-            shaderc::TargetEnv::Vulkan,
-            shaderc::EnvVersion::Vulkan1_1 as u32,
-        );
+        opts.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_1 as u32);
         opts.set_optimization_level(shaderc::OptimizationLevel::Performance);
         for (k, v) in defines {
             opts.add_macro_definition(k, Some(v));
@@ -270,56 +238,27 @@ impl ShaderCompiler {
             candidates
                 .into_iter()
                 .find_map(|name| self.source(&name).map(|t| (name, t)))
-                .map(|(name, t)| shaderc::ResolvedInclude {
-                    resolved_name: name,
-                    content: t.to_string(),
-                })
-                .ok_or_else(|| {
-                    format!(
-                        "'{requested}' is not in the embedded shader table (known: {})",
-                        self.known()
-                    )
-                })
+                .map(|(name, t)| shaderc::ResolvedInclude { resolved_name: name, content: t.to_string() })
+                .ok_or_else(|| format!("'{requested}' is not in the embedded shader table (known: {})", self.known()))
         });
-        let artifact = self
-            .compiler
-            .compile_into_spirv(
-                text,
-                shaderc::ShaderKind::Compute,
-                entry,
-                "main",
-                Some(&opts),
-            )
-            .map_err(|e| {
-                let log = match &e {
-                    shaderc::Error::CompilationError(_, log) => log.clone(),
-                    other => other.to_string(),
-                };
-                let (file, line, message) = parse_glslang_error(&log, entry);
-                GpuError::Compile {
-                    file,
-                    line,
-                    message,
-                }
-            })?;
+        let artifact = self.compiler.compile_into_spirv(text, shaderc::ShaderKind::Compute, entry, "main", Some(&opts)).map_err(|e| {
+            let log = match &e {
+                shaderc::Error::CompilationError(_, log) => log.clone(),
+                other => other.to_string(),
+            };
+            let (file, line, message) = parse_glslang_error(&log, entry);
+            GpuError::Compile { file, line, message }
+        })?;
         let spirv = artifact.as_binary().to_vec();
         if let Some(p) = &cache_file {
             // Best effort: a read-only cache must not fail the compile.
             let _ = write_atomic_in_new_dirs(p, &encode_entry(&key, artifact.as_binary_u8()));
         }
-        Ok(Compiled {
-            spirv,
-            from_cache: false,
-            compile_ms: ms(start),
-        })
+        Ok(Compiled { spirv, from_cache: false, compile_ms: ms(start) })
     }
 
     fn known(&self) -> String {
-        self.sources
-            .iter()
-            .map(|s| s.0)
-            .collect::<Vec<_>>()
-            .join(", ")
+        self.sources.iter().map(|s| s.0).collect::<Vec<_>>().join(", ")
     }
 }
 
@@ -337,17 +276,11 @@ mod unit {
                    helper.glsl:3: error: '' : compilation terminated\n2 errors generated.\n";
         let (f, l, m) = parse_glslang_error(log, "main.comp");
         assert_eq!((f.as_str(), l), ("helper.glsl", 3));
-        assert!(
-            m.starts_with("'undefined_thing' : undeclared identifier"),
-            "{m}"
-        );
+        assert!(m.starts_with("'undefined_thing' : undeclared identifier"), "{m}");
         let (f, l, _) = parse_glslang_error("main.comp: error: linking failed", "main.comp");
         assert_eq!((f.as_str(), l), ("main.comp", 0));
         let (f, l, m) = parse_glslang_error("something odd", "main.comp");
-        assert_eq!(
-            (f.as_str(), l, m.as_str()),
-            ("main.comp", 0, "something odd")
-        );
+        assert_eq!((f.as_str(), l, m.as_str()), ("main.comp", 0, "something odd"));
     }
 
     #[test]

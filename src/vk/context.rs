@@ -1,12 +1,12 @@
 //! `GpuContext`: the device plus its queue, command pool and pipeline cache, and the options
 //! that choose them. Creation steps live in instance.rs and device.rs.
 
-use crate::fsutil::write_atomic_in_new_dirs;
 use super::device::{choose_device, create_device, DeviceInfo, DeviceInner};
 use super::error::{GpuError, VkCall};
 pub use super::instance::Validation;
 use super::instance::{create_instance, env_flag, pin_driver, vulkan_env_lock, Messages};
 use super::pipeline_cache::create_pipeline_cache;
+use crate::fsutil::write_atomic_in_new_dirs;
 use ash::vk;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, MutexGuard};
@@ -48,22 +48,15 @@ impl Drop for GpuContext {
         // SAFETY: waiting for idle first, so neither object is in use.
         unsafe {
             let _ = self.shared.device.device_wait_idle();
-            self.shared
-                .device
-                .destroy_command_pool(sub.command_pool, None);
-            self.shared
-                .device
-                .destroy_pipeline_cache(self.pipeline_cache, None);
+            self.shared.device.destroy_command_pool(sub.command_pool, None);
+            self.shared.device.destroy_pipeline_cache(self.pipeline_cache, None);
         }
     }
 }
 
 impl std::fmt::Debug for GpuContext {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("GpuContext")
-            .field("info", &self.info)
-            .field("validation", &self.validation_enabled())
-            .finish_non_exhaustive()
+        f.debug_struct("GpuContext").field("info", &self.info).field("validation", &self.validation_enabled()).finish_non_exhaustive()
     }
 }
 
@@ -76,10 +69,7 @@ impl GpuContext {
 
     /// As `new`, for a caller that already holds `vulkan_env_lock()` (e.g. to set
     /// VK_DRIVER_FILES for a test without racing other threads).
-    pub fn new_with_env_lock(
-        opts: &ContextOptions,
-        _lock: &MutexGuard<'static, ()>,
-    ) -> Result<GpuContext, GpuError> {
+    pub fn new_with_env_lock(opts: &ContextOptions, _lock: &MutexGuard<'static, ()>) -> Result<GpuContext, GpuError> {
         let start = Instant::now();
         let mut validation = opts.validation;
         if env_flag("SHADELAB_VALIDATION") && validation == Validation::Off {
@@ -93,20 +83,15 @@ impl GpuContext {
         pin_driver(gpu);
 
         // SAFETY: loading libvulkan runs its initialisers; nothing else to uphold.
-        let entry = unsafe { ash::Entry::load() }.map_err(|e| GpuError::NoDriver {
-            detail: format!("cannot load the Vulkan loader (libvulkan.so.1): {e}"),
-        })?;
+        let entry = unsafe { ash::Entry::load() }
+            .map_err(|e| GpuError::NoDriver { detail: format!("cannot load the Vulkan loader (libvulkan.so.1): {e}") })?;
         let instance_owner = create_instance(entry, validation)?;
         let instance = instance_owner.instance.clone();
 
         let (cand, family) = choose_device(&instance, gpu)?;
         let cand = &cand;
-        let (device, info, memory_properties) =
-            create_device(&instance, instance_owner.api_version, cand, family)?;
-        let debug_utils = instance_owner
-            .debug
-            .as_ref()
-            .map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
+        let (device, info, memory_properties) = create_device(&instance, instance_owner.api_version, cand, family)?;
+        let debug_utils = instance_owner.debug.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
         let messages = instance_owner.messages.as_deref().cloned();
         let shared = Arc::new(DeviceInner {
             device,
@@ -120,27 +105,20 @@ impl GpuContext {
 
         // SAFETY: family index was validated above; queue 0 exists (we asked for one).
         let queue = unsafe { dev.get_device_queue(family, 0) };
-        let pool_info = vk::CommandPoolCreateInfo::default()
-            .queue_family_index(family)
-            .flags(vk::CommandPoolCreateFlags::TRANSIENT);
+        let pool_info = vk::CommandPoolCreateInfo::default().queue_family_index(family).flags(vk::CommandPoolCreateFlags::TRANSIENT);
         // SAFETY: valid device. On error `shared` drops and destroys device and instance.
-        let command_pool =
-            unsafe { dev.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
-        let pipeline_cache =
-            match create_pipeline_cache(dev, &cand.props, opts.pipeline_cache.as_deref()) {
-                Ok(c) => c,
-                Err(e) => {
-                    // SAFETY: pool unused so far.
-                    unsafe { dev.destroy_command_pool(command_pool, None) };
-                    return Err(e);
-                }
-            };
+        let command_pool = unsafe { dev.create_command_pool(&pool_info, None) }.vk("vkCreateCommandPool")?;
+        let pipeline_cache = match create_pipeline_cache(dev, &cand.props, opts.pipeline_cache.as_deref()) {
+            Ok(c) => c,
+            Err(e) => {
+                // SAFETY: pool unused so far.
+                unsafe { dev.destroy_command_pool(command_pool, None) };
+                return Err(e);
+            }
+        };
         shared.set_name(command_pool, "shadelab command pool");
         Ok(GpuContext {
-            submission: Mutex::new(Submission {
-                queue,
-                command_pool,
-            }),
+            submission: Mutex::new(Submission { queue, command_pool }),
             pipeline_cache,
             pipeline_cache_path: opts.pipeline_cache.clone(),
             physical_device: cand.handle,
@@ -186,12 +164,7 @@ impl GpuContext {
             return Ok(());
         };
         // SAFETY: the cache is internally synchronised.
-        let data = unsafe {
-            self.shared
-                .device
-                .get_pipeline_cache_data(self.pipeline_cache)
-        }
-        .vk("vkGetPipelineCacheData")?;
+        let data = unsafe { self.shared.device.get_pipeline_cache_data(self.pipeline_cache) }.vk("vkGetPipelineCacheData")?;
         write_atomic_in_new_dirs(path, &data).map_err(|cause| GpuError::Io {
             what: "cannot write the pipeline cache",
             path: path.clone(),

@@ -62,9 +62,7 @@ impl DeviceInner {
     /// Attach a human label to an object so validation messages name it.
     pub(crate) fn set_name<H: vk::Handle>(&self, handle: H, label: &str) {
         if let (Some(du), Ok(name)) = (&self.debug_utils, CString::new(label)) {
-            let info = vk::DebugUtilsObjectNameInfoEXT::default()
-                .object_handle(handle)
-                .object_name(&name);
+            let info = vk::DebugUtilsObjectNameInfoEXT::default().object_handle(handle).object_name(&name);
             // SAFETY: handle belongs to this device; naming failure is harmless.
             let _ = unsafe { du.set_debug_utils_object_name(&info) };
         }
@@ -83,11 +81,7 @@ impl Drop for DeviceInner {
 
 fn c_chars(raw: &[std::ffi::c_char]) -> String {
     // Vulkan's fixed-size name arrays: bytes up to the first NUL.
-    let bytes: Vec<u8> = raw
-        .iter()
-        .take_while(|&&c| c != 0)
-        .map(|&c| c as u8)
-        .collect();
+    let bytes: Vec<u8> = raw.iter().take_while(|&&c| c != 0).map(|&c| c as u8).collect();
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
@@ -113,7 +107,6 @@ fn type_rank(t: vk::PhysicalDeviceType) -> u32 {
     }
 }
 
-
 pub(crate) struct Candidate {
     pub(crate) handle: vk::PhysicalDevice,
     pub(crate) props: vk::PhysicalDeviceProperties,
@@ -123,25 +116,12 @@ pub(crate) struct Candidate {
 
 /// Enumerate, pick (see `select_device`) and check the device; returns it with the compute
 /// queue family to use.
-pub(crate) fn choose_device(
-    instance: &ash::Instance,
-    wanted: Option<&str>,
-) -> Result<(Candidate, u32), GpuError> {
+pub(crate) fn choose_device(instance: &ash::Instance, wanted: Option<&str>) -> Result<(Candidate, u32), GpuError> {
     // SAFETY: valid instance.
-    let physical =
-        unsafe { instance.enumerate_physical_devices() }.map_err(|e| GpuError::NoDriver {
-            detail: format!(
-                "vkEnumeratePhysicalDevices failed: {e:?} ({})",
-                driver_env()
-            ),
-        })?;
+    let physical = unsafe { instance.enumerate_physical_devices() }
+        .map_err(|e| GpuError::NoDriver { detail: format!("vkEnumeratePhysicalDevices failed: {e:?} ({})", driver_env()) })?;
     if physical.is_empty() {
-        return Err(GpuError::NoDriver {
-            detail: format!(
-                "the Vulkan loader reports no physical devices ({})",
-                driver_env()
-            ),
-        });
+        return Err(GpuError::NoDriver { detail: format!("the Vulkan loader reports no physical devices ({})", driver_env()) });
     }
     let mut candidates: Vec<Candidate> = physical
         .iter()
@@ -151,34 +131,20 @@ pub(crate) fn choose_device(
             let families = unsafe { instance.get_physical_device_queue_family_properties(handle) };
             // Prefer a compute family with timestamps (they give the GPU-side timing).
             let compute = |need_ts: bool| {
-                families.iter().position(|f| {
-                    f.queue_flags.contains(vk::QueueFlags::COMPUTE)
-                        && (!need_ts || f.timestamp_valid_bits > 0)
-                })
+                families.iter().position(|f| f.queue_flags.contains(vk::QueueFlags::COMPUTE) && (!need_ts || f.timestamp_valid_bits > 0))
             };
             let compute_family = compute(true).or_else(|| compute(false)).map(|i| i as u32);
-            Candidate {
-                handle,
-                props,
-                name: c_chars(&props.device_name),
-                compute_family,
-            }
+            Candidate { handle, props, name: c_chars(&props.device_name), compute_family }
         })
         .collect();
     let chosen = select_device(&candidates, wanted)?;
     let cand = candidates.swap_remove(chosen);
     let family = cand
         .compute_family
-        .ok_or_else(|| GpuError::MissingFeature {
-            feature: "a compute-capable queue family".into(),
-            device: cand.name.clone(),
-        })?;
+        .ok_or_else(|| GpuError::MissingFeature { feature: "a compute-capable queue family".into(), device: cand.name.clone() })?;
     if cand.props.api_version < vk::API_VERSION_1_1 {
         return Err(GpuError::MissingFeature {
-            feature: format!(
-                "Vulkan 1.1 (device offers {})",
-                version_string(cand.props.api_version)
-            ),
+            feature: format!("Vulkan 1.1 (device offers {})", version_string(cand.props.api_version)),
             device: cand.name.clone(),
         });
     }
@@ -190,12 +156,7 @@ fn select_device(cands: &[Candidate], wanted: Option<&str>) -> Result<usize, Gpu
         // Stable sort: among equal types the loader's order decides; devices without a compute
         // queue come last.
         let mut order: Vec<usize> = (0..cands.len()).collect();
-        order.sort_by_key(|&i| {
-            (
-                cands[i].compute_family.is_none(),
-                type_rank(cands[i].props.device_type),
-            )
-        });
+        order.sort_by_key(|&i| (cands[i].compute_family.is_none(), type_rank(cands[i].props.device_type)));
         return Ok(order[0]);
     };
     let found = match wanted.trim().parse::<usize>() {
@@ -203,18 +164,12 @@ fn select_device(cands: &[Candidate], wanted: Option<&str>) -> Result<usize, Gpu
         Ok(_) => None,
         Err(_) => {
             let w = wanted.to_lowercase();
-            cands
-                .iter()
-                .position(|c| c.name.to_lowercase().contains(&w))
+            cands.iter().position(|c| c.name.to_lowercase().contains(&w))
         }
     };
     found.ok_or_else(|| GpuError::NoSuchDevice {
         wanted: wanted.to_string(),
-        available: cands
-            .iter()
-            .enumerate()
-            .map(|(i, c)| format!("{i}: {} ({})", c.name, type_name(c.props.device_type)))
-            .collect(),
+        available: cands.iter().enumerate().map(|(i, c)| format!("{i}: {} ({})", c.name, type_name(c.props.device_type))).collect(),
     })
 }
 
@@ -236,9 +191,7 @@ pub(crate) fn create_device(
     let mut maint3 = vk::PhysicalDeviceMaintenance3Properties::default();
     let mut driver = vk::PhysicalDeviceDriverProperties::default();
     {
-        let mut p2 = vk::PhysicalDeviceProperties2::default()
-            .push_next(&mut subgroup)
-            .push_next(&mut maint3);
+        let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup).push_next(&mut maint3);
         if is_12 {
             p2 = p2.push_next(&mut driver);
         }
@@ -264,18 +217,11 @@ pub(crate) fn create_device(
         .shader_float64(supports_f64)
         .shader_int64(core.shader_int64 == vk::TRUE)
         .shader_int16(core.shader_int16 == vk::TRUE);
-    let mut en_storage16 = vk::PhysicalDevice16BitStorageFeatures::default()
-        .storage_buffer16_bit_access(supports_f16_storage);
-    let mut en_f16 =
-        vk::PhysicalDeviceShaderFloat16Int8Features::default().shader_float16(supports_f16);
+    let mut en_storage16 = vk::PhysicalDevice16BitStorageFeatures::default().storage_buffer16_bit_access(supports_f16_storage);
+    let mut en_f16 = vk::PhysicalDeviceShaderFloat16Int8Features::default().shader_float16(supports_f16);
     let priorities = [1.0f32];
-    let queues = [vk::DeviceQueueCreateInfo::default()
-        .queue_family_index(family)
-        .queue_priorities(&priorities)];
-    let mut dci = vk::DeviceCreateInfo::default()
-        .queue_create_infos(&queues)
-        .enabled_features(&enabled_core)
-        .push_next(&mut en_storage16);
+    let queues = [vk::DeviceQueueCreateInfo::default().queue_family_index(family).queue_priorities(&priorities)];
+    let mut dci = vk::DeviceCreateInfo::default().queue_create_infos(&queues).enabled_features(&enabled_core).push_next(&mut en_storage16);
     if is_12 {
         dci = dci.push_next(&mut en_f16);
     }
@@ -286,14 +232,8 @@ pub(crate) fn create_device(
     let ts_bits = families[family as usize].timestamp_valid_bits;
     let limits = &cand.props.limits;
     let driver_text = if is_12 {
-        let name = driver
-            .driver_name_as_c_str()
-            .map(|c| c.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let infos = driver
-            .driver_info_as_c_str()
-            .map(|c| c.to_string_lossy().into_owned())
-            .unwrap_or_default();
+        let name = driver.driver_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
+        let infos = driver.driver_info_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
         format!("{name} {infos}").trim().to_string()
     } else {
         "unknown".into()

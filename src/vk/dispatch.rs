@@ -28,22 +28,14 @@ pub struct BufferRange<'a> {
 
 impl<'a> BufferRange<'a> {
     pub fn new(buffer: &'a Buffer, offset: u64, range: u64) -> Self {
-        BufferRange {
-            buffer,
-            offset,
-            range,
-            read_only: false,
-        }
+        BufferRange { buffer, offset, range, read_only: false }
     }
     /// The whole buffer.
     pub fn whole(buffer: &'a Buffer) -> Self {
         Self::new(buffer, 0, buffer.size())
     }
     pub fn read_only(self) -> Self {
-        BufferRange {
-            read_only: true,
-            ..self
-        }
+        BufferRange { read_only: true, ..self }
     }
 }
 
@@ -66,11 +58,7 @@ pub struct DispatchTiming {
     pub barriers: u32,
 }
 
-fn check(
-    ctx: &GpuContext,
-    pipeline: &ComputePipeline,
-    dispatches: &[Dispatch],
-) -> Result<(), GpuError> {
+fn check(ctx: &GpuContext, pipeline: &ComputePipeline, dispatches: &[Dispatch]) -> Result<(), GpuError> {
     let info = ctx.info();
     if !std::sync::Arc::ptr_eq(&pipeline.shared, &ctx.shared) {
         return Err(usage("the pipeline belongs to another GpuContext"));
@@ -90,12 +78,7 @@ fn check(
                 pipeline.push_constant_bytes()
             )));
         }
-        for (axis, (&g, &max)) in disp
-            .groups
-            .iter()
-            .zip(&info.max_compute_workgroup_count)
-            .enumerate()
-        {
+        for (axis, (&g, &max)) in disp.groups.iter().zip(&info.max_compute_workgroup_count).enumerate() {
             if g > max {
                 return Err(GpuError::TooLarge {
                     what: format!("dispatch {d} workgroup count on axis {axis}"),
@@ -107,25 +90,16 @@ fn check(
         for (b, r) in disp.bindings.iter().enumerate() {
             let name = r.buffer.label();
             if !r.buffer.same_device(&ctx.shared) {
-                return Err(usage(format!(
-                    "dispatch {d} binding {b}: buffer '{name}' belongs to another GpuContext"
-                )));
+                return Err(usage(format!("dispatch {d} binding {b}: buffer '{name}' belongs to another GpuContext")));
             }
-            if !r
-                .offset
-                .is_multiple_of(info.min_storage_buffer_offset_alignment)
-            {
+            if !r.offset.is_multiple_of(info.min_storage_buffer_offset_alignment) {
                 return Err(usage(format!(
                     "dispatch {d} binding {b}: offset {} into '{name}' is not a multiple of \
                      minStorageBufferOffsetAlignment = {}",
                     r.offset, info.min_storage_buffer_offset_alignment
                 )));
             }
-            if r.range == 0
-                || r.offset
-                    .checked_add(r.range)
-                    .is_none_or(|end| end > r.buffer.size())
-            {
+            if r.range == 0 || r.offset.checked_add(r.range).is_none_or(|end| end > r.buffer.size()) {
                 return Err(usage(format!(
                     "dispatch {d} binding {b}: range [{}, +{}) is empty or outside '{name}' ({} bytes)",
                     r.offset,
@@ -180,10 +154,7 @@ impl Drop for Scratch<'_> {
 fn needs_barrier(pending: &[(vk::Buffer, u64, u64, bool)], next: &[BufferRange]) -> bool {
     next.iter().any(|r| {
         pending.iter().any(|&(buf, start, end, wrote)| {
-            buf == r.buffer.handle()
-                && r.offset < end
-                && start < r.offset + r.range
-                && (wrote || !r.read_only)
+            buf == r.buffer.handle() && r.offset < end && start < r.offset + r.range && (wrote || !r.read_only)
         })
     })
 }
@@ -191,27 +162,15 @@ fn needs_barrier(pending: &[(vk::Buffer, u64, u64, bool)], next: &[BufferRange])
 /// Nanoseconds between two raw timestamps with `valid_bits` significant bits; the wrapping
 /// difference within those bits stays right if the counter wrapped in between.
 fn timestamp_ns(start: u64, end: u64, valid_bits: u32, period_ns: f32) -> f64 {
-    let mask = if valid_bits >= 64 {
-        u64::MAX
-    } else {
-        (1u64 << valid_bits) - 1
-    };
+    let mask = if valid_bits >= 64 { u64::MAX } else { (1u64 << valid_bits) - 1 };
     (end.wrapping_sub(start) & mask) as f64 * period_ns as f64
 }
 
 /// Runs `dispatches` in order in one submission and waits for them.
-pub fn run(
-    ctx: &GpuContext,
-    pipeline: &ComputePipeline,
-    dispatches: &[Dispatch],
-) -> Result<DispatchTiming, GpuError> {
+pub fn run(ctx: &GpuContext, pipeline: &ComputePipeline, dispatches: &[Dispatch]) -> Result<DispatchTiming, GpuError> {
     check(ctx, pipeline, dispatches)?;
     if dispatches.is_empty() {
-        return Ok(DispatchTiming {
-            gpu_ns: None,
-            submit_wait_ns: 0.0,
-            barriers: 0,
-        });
+        return Ok(DispatchTiming { gpu_ns: None, submit_wait_ns: 0.0, barriers: 0 });
     }
     let info = ctx.info();
     // The pool and the queue need external synchronisation: hold the lock for the whole run.
@@ -232,11 +191,7 @@ pub fn run(
     let barriers = s.record(pipeline, dispatches, &sets)?;
     let submit_wait_ns = s.submit_and_wait(sub.queue)?;
     let gpu_ns = s.gpu_ns(info.timestamp_valid_bits, info.timestamp_period)?;
-    Ok(DispatchTiming {
-        gpu_ns,
-        submit_wait_ns,
-        barriers,
-    })
+    Ok(DispatchTiming { gpu_ns, submit_wait_ns, barriers })
 }
 
 // SAFETY (every block below): the handles come from this device and live in Scratch, which
@@ -248,40 +203,23 @@ impl Scratch<'_> {
     }
 
     /// One descriptor set per dispatch, its storage buffers written in binding order.
-    fn descriptor_sets(
-        &mut self,
-        pipeline: &ComputePipeline,
-        dispatches: &[Dispatch],
-    ) -> Result<Vec<vk::DescriptorSet>, GpuError> {
+    fn descriptor_sets(&mut self, pipeline: &ComputePipeline, dispatches: &[Dispatch]) -> Result<Vec<vk::DescriptorSet>, GpuError> {
         let n_buffers: u32 = dispatches.iter().map(|d| d.bindings.len() as u32).sum();
         if n_buffers == 0 {
             return Ok(Vec::new());
         }
-        let sizes = [vk::DescriptorPoolSize {
-            ty: vk::DescriptorType::STORAGE_BUFFER,
-            descriptor_count: n_buffers,
-        }];
-        let dp = vk::DescriptorPoolCreateInfo::default()
-            .max_sets(dispatches.len() as u32)
-            .pool_sizes(&sizes);
-        self.descriptor_pool = unsafe { self.dev().create_descriptor_pool(&dp, None) }
-            .vk("vkCreateDescriptorPool")?;
+        let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: n_buffers }];
+        let dp = vk::DescriptorPoolCreateInfo::default().max_sets(dispatches.len() as u32).pool_sizes(&sizes);
+        self.descriptor_pool = unsafe { self.dev().create_descriptor_pool(&dp, None) }.vk("vkCreateDescriptorPool")?;
         let layouts = vec![pipeline.set_layout; dispatches.len()];
-        let alloc = vk::DescriptorSetAllocateInfo::default()
-            .descriptor_pool(self.descriptor_pool)
-            .set_layouts(&layouts);
-        let sets = unsafe { self.dev().allocate_descriptor_sets(&alloc) }
-            .vk("vkAllocateDescriptorSets")?;
+        let alloc = vk::DescriptorSetAllocateInfo::default().descriptor_pool(self.descriptor_pool).set_layouts(&layouts);
+        let sets = unsafe { self.dev().allocate_descriptor_sets(&alloc) }.vk("vkAllocateDescriptorSets")?;
         let infos: Vec<Vec<vk::DescriptorBufferInfo>> = dispatches
             .iter()
             .map(|d| {
                 d.bindings
                     .iter()
-                    .map(|r| vk::DescriptorBufferInfo {
-                        buffer: r.buffer.handle(),
-                        offset: r.offset,
-                        range: r.range,
-                    })
+                    .map(|r| vk::DescriptorBufferInfo { buffer: r.buffer.handle(), offset: r.offset, range: r.range })
                     .collect()
             })
             .collect();
@@ -303,31 +241,19 @@ impl Scratch<'_> {
     }
 
     fn create_query_pool(&mut self) -> Result<(), GpuError> {
-        let qp = vk::QueryPoolCreateInfo::default()
-            .query_type(vk::QueryType::TIMESTAMP)
-            .query_count(2);
-        self.query_pool =
-            unsafe { self.dev().create_query_pool(&qp, None) }.vk("vkCreateQueryPool")?;
+        let qp = vk::QueryPoolCreateInfo::default().query_type(vk::QueryType::TIMESTAMP).query_count(2);
+        self.query_pool = unsafe { self.dev().create_query_pool(&qp, None) }.vk("vkCreateQueryPool")?;
         Ok(())
     }
 
     /// Records the command buffer: timestamps around everything, the dispatches with the
     /// barriers they need, one compute->host barrier. Returns the barriers inserted.
-    fn record(
-        &mut self,
-        pipeline: &ComputePipeline,
-        dispatches: &[Dispatch],
-        sets: &[vk::DescriptorSet],
-    ) -> Result<u32, GpuError> {
-        let alloc = vk::CommandBufferAllocateInfo::default()
-            .command_pool(self.pool)
-            .level(vk::CommandBufferLevel::PRIMARY)
-            .command_buffer_count(1);
-        self.cmd = unsafe { self.dev().allocate_command_buffers(&alloc) }
-            .vk("vkAllocateCommandBuffers")?[0];
+    fn record(&mut self, pipeline: &ComputePipeline, dispatches: &[Dispatch], sets: &[vk::DescriptorSet]) -> Result<u32, GpuError> {
+        let alloc =
+            vk::CommandBufferAllocateInfo::default().command_pool(self.pool).level(vk::CommandBufferLevel::PRIMARY).command_buffer_count(1);
+        self.cmd = unsafe { self.dev().allocate_command_buffers(&alloc) }.vk("vkAllocateCommandBuffers")?[0];
         let (dev, cmd, timed) = (self.dev(), self.cmd, self.query_pool != vk::QueryPool::null());
-        let begin = vk::CommandBufferBeginInfo::default()
-            .flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
+        let begin = vk::CommandBufferBeginInfo::default().flags(vk::CommandBufferUsageFlags::ONE_TIME_SUBMIT);
         unsafe { dev.begin_command_buffer(cmd, &begin) }.vk("vkBeginCommandBuffer")?;
         unsafe {
             if timed {
@@ -338,9 +264,8 @@ impl Scratch<'_> {
         }
         let barriers = self.record_dispatches(pipeline, dispatches, sets);
         // Make shader writes visible to the host's reads of the mapped memory.
-        let to_host = vk::MemoryBarrier::default()
-            .src_access_mask(vk::AccessFlags::SHADER_WRITE)
-            .dst_access_mask(vk::AccessFlags::HOST_READ);
+        let to_host =
+            vk::MemoryBarrier::default().src_access_mask(vk::AccessFlags::SHADER_WRITE).dst_access_mask(vk::AccessFlags::HOST_READ);
         unsafe {
             dev.cmd_pipeline_barrier(
                 cmd,
@@ -361,12 +286,7 @@ impl Scratch<'_> {
 
     /// The dispatches, a compute->compute barrier before any that touches a range an earlier
     /// one since the last barrier may have written.
-    fn record_dispatches(
-        &self,
-        pipeline: &ComputePipeline,
-        dispatches: &[Dispatch],
-        sets: &[vk::DescriptorSet],
-    ) -> u32 {
+    fn record_dispatches(&self, pipeline: &ComputePipeline, dispatches: &[Dispatch], sets: &[vk::DescriptorSet]) -> u32 {
         let (dev, cmd) = (self.dev(), self.cmd);
         let mut pending: Vec<(vk::Buffer, u64, u64, bool)> = Vec::new();
         let mut barriers = 0;
@@ -389,30 +309,13 @@ impl Scratch<'_> {
                 barriers += 1;
                 pending.clear();
             }
-            pending.extend(
-                d.bindings
-                    .iter()
-                    .map(|r| (r.buffer.handle(), r.offset, r.offset + r.range, !r.read_only)),
-            );
+            pending.extend(d.bindings.iter().map(|r| (r.buffer.handle(), r.offset, r.offset + r.range, !r.read_only)));
             unsafe {
                 if !sets.is_empty() {
-                    dev.cmd_bind_descriptor_sets(
-                        cmd,
-                        vk::PipelineBindPoint::COMPUTE,
-                        pipeline.layout,
-                        0,
-                        &sets[i..=i],
-                        &[],
-                    );
+                    dev.cmd_bind_descriptor_sets(cmd, vk::PipelineBindPoint::COMPUTE, pipeline.layout, 0, &sets[i..=i], &[]);
                 }
                 if !d.push.is_empty() {
-                    dev.cmd_push_constants(
-                        cmd,
-                        pipeline.layout,
-                        vk::ShaderStageFlags::COMPUTE,
-                        0,
-                        &d.push,
-                    );
+                    dev.cmd_push_constants(cmd, pipeline.layout, vk::ShaderStageFlags::COMPUTE, 0, &d.push);
                 }
                 if d.groups.iter().all(|&g| g > 0) {
                     dev.cmd_dispatch(cmd, d.groups[0], d.groups[1], d.groups[2]);
@@ -424,15 +327,13 @@ impl Scratch<'_> {
 
     /// Submits the command buffer and waits on its fence; the wall time in ns.
     fn submit_and_wait(&mut self, queue: vk::Queue) -> Result<f64, GpuError> {
-        self.fence = unsafe { self.dev().create_fence(&vk::FenceCreateInfo::default(), None) }
-            .vk("vkCreateFence")?;
+        self.fence = unsafe { self.dev().create_fence(&vk::FenceCreateInfo::default(), None) }.vk("vkCreateFence")?;
         let cmds = [self.cmd];
         let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
         let t0 = Instant::now();
         unsafe { self.dev().queue_submit(queue, &submit, self.fence) }.vk("vkQueueSubmit")?;
         self.in_flight = true;
-        unsafe { self.dev().wait_for_fences(&[self.fence], true, u64::MAX) }
-            .vk("vkWaitForFences")?;
+        unsafe { self.dev().wait_for_fences(&[self.fence], true, u64::MAX) }.vk("vkWaitForFences")?;
         self.in_flight = false;
         Ok(t0.elapsed().as_secs_f64() * 1e9)
     }
@@ -444,12 +345,7 @@ impl Scratch<'_> {
         }
         let mut ts = [0u64; 2];
         unsafe {
-            self.dev().get_query_pool_results(
-                self.query_pool,
-                0,
-                &mut ts,
-                vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT,
-            )
+            self.dev().get_query_pool_results(self.query_pool, 0, &mut ts, vk::QueryResultFlags::TYPE_64 | vk::QueryResultFlags::WAIT)
         }
         .vk("vkGetQueryPoolResults")?;
         Ok(Some(timestamp_ns(ts[0], ts[1], valid_bits, period_ns)))

@@ -15,14 +15,8 @@ pub enum GpuError {
     NoDriver { detail: String },
 
     /// `--gpu`/`ContextOptions::gpu` named a device that is not there.
-    #[error(
-        "no Vulkan device matches {wanted:?}; available devices:\n{}",
-        list_devices(available)
-    )]
-    NoSuchDevice {
-        wanted: String,
-        available: Vec<String>,
-    },
+    #[error("no Vulkan device matches {wanted:?}; available devices:\n{}", list_devices(available))]
+    NoSuchDevice { wanted: String, available: Vec<String> },
 
     /// The device lacks something this operation needs (f64, a compute queue, a layer...).
     #[error("{feature} is not supported by {device}")]
@@ -30,26 +24,15 @@ pub enum GpuError {
 
     /// A Vulkan call failed; `call` is the entry point's name (e.g. "vkCreateBuffer").
     #[error("Vulkan call {call} failed: {result:?}\nhint: {}", vk_hint(*result))]
-    Vulkan {
-        call: &'static str,
-        result: vk::Result,
-    },
+    Vulkan { call: &'static str, result: vk::Result },
 
     /// A GLSL compile error, mapped to the embedded source file (an included file when the
     /// error is in one) and its 1-based line (0 when glslang gives none).
     #[error("shader compile error in {file}:{line}: {message}")]
-    Compile {
-        file: String,
-        line: u32,
-        message: String,
-    },
+    Compile { file: String, line: u32, message: String },
 
     #[error("{what} {}: {cause}", path.display())]
-    Io {
-        what: &'static str,
-        path: PathBuf,
-        cause: std::io::Error,
-    },
+    Io { what: &'static str, path: PathBuf, cause: std::io::Error },
 
     /// A size over a device limit; the caller is expected to chunk the work.
     #[error("not enough host memory for {what}: {bytes} bytes could not be allocated")]
@@ -71,29 +54,19 @@ fn list_devices(available: &[String]) -> String {
     if available.is_empty() {
         return "  (none)".into();
     }
-    available
-        .iter()
-        .map(|d| format!("  {d}"))
-        .collect::<Vec<_>>()
-        .join("\n")
+    available.iter().map(|d| format!("  {d}")).collect::<Vec<_>>().join("\n")
 }
 
 /// What a user can do about a failed call; generic advice where Vulkan gives no clue.
 fn vk_hint(result: vk::Result) -> &'static str {
     match result {
         vk::Result::ERROR_OUT_OF_HOST_MEMORY => "the host ran out of memory",
-        vk::Result::ERROR_OUT_OF_DEVICE_MEMORY => {
-            "the device ran out of memory; use a smaller image or smaller chunks"
-        }
-        vk::Result::ERROR_DEVICE_LOST => {
-            "the device was lost (driver crash or timeout); rerun with SHADELAB_VALIDATION=1"
-        }
+        vk::Result::ERROR_OUT_OF_DEVICE_MEMORY => "the device ran out of memory; use a smaller image or smaller chunks",
+        vk::Result::ERROR_DEVICE_LOST => "the device was lost (driver crash or timeout); rerun with SHADELAB_VALIDATION=1",
         vk::Result::ERROR_INCOMPATIBLE_DRIVER | vk::Result::ERROR_INITIALIZATION_FAILED => {
             "the Vulkan driver could not be initialised; install mesa-vulkan-drivers or use --device cpu"
         }
-        vk::Result::ERROR_LAYER_NOT_PRESENT => {
-            "a requested layer is missing; install vulkan-validationlayers or disable validation"
-        }
+        vk::Result::ERROR_LAYER_NOT_PRESENT => "a requested layer is missing; install vulkan-validationlayers or disable validation",
         vk::Result::ERROR_EXTENSION_NOT_PRESENT | vk::Result::ERROR_FEATURE_NOT_PRESENT => {
             "the driver lacks a required extension or feature; try another device (--gpu)"
         }
@@ -115,7 +88,5 @@ impl<T> VkCall<T> for Result<T, vk::Result> {
 }
 
 pub(crate) fn usage(detail: impl Into<String>) -> GpuError {
-    GpuError::Usage {
-        detail: detail.into(),
-    }
+    GpuError::Usage { detail: detail.into() }
 }

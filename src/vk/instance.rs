@@ -21,12 +21,7 @@ pub enum Validation {
 }
 
 pub(crate) fn version_string(v: u32) -> String {
-    format!(
-        "{}.{}.{}",
-        vk::api_version_major(v),
-        vk::api_version_minor(v),
-        vk::api_version_patch(v)
-    )
+    format!("{}.{}.{}", vk::api_version_major(v), vk::api_version_minor(v), vk::api_version_patch(v))
 }
 
 /// Mesa's CPU driver as the system installs it: Mesa 22 names its manifest
@@ -39,18 +34,11 @@ pub const SYSTEM_LAVAPIPE_ICDS: [&str; 2] = ["/usr/share/vulkan/icd.d/lvp_icd.x8
 /// lies beside this executable (target/release/shadelab, or target/release/deps/* for tests),
 /// unless SHADELAB_SYSTEM_MESA=1; else the system's.
 pub fn lavapipe_icd() -> Option<std::path::PathBuf> {
-    let local = (!env_flag("SHADELAB_SYSTEM_MESA"))
-        .then(|| std::env::current_exe().ok())
-        .flatten()
-        .into_iter()
-        .flat_map(|exe| {
-            let dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
-            [dir.join("../mesa25/lvp_icd.json"), dir.join("../../mesa25/lvp_icd.json")]
-        });
-    local
-        .filter_map(|p| p.canonicalize().ok())
-        .chain(SYSTEM_LAVAPIPE_ICDS.iter().map(std::path::PathBuf::from))
-        .find(|p| p.is_file())
+    let local = (!env_flag("SHADELAB_SYSTEM_MESA")).then(|| std::env::current_exe().ok()).flatten().into_iter().flat_map(|exe| {
+        let dir = exe.parent().map(Path::to_path_buf).unwrap_or_default();
+        [dir.join("../mesa25/lvp_icd.json"), dir.join("../../mesa25/lvp_icd.json")]
+    });
+    local.filter_map(|p| p.canonicalize().ok()).chain(SYSTEM_LAVAPIPE_ICDS.iter().map(std::path::PathBuf::from)).find(|p| p.is_file())
 }
 pub const VALIDATION_LAYER: &CStr = c"VK_LAYER_KHRONOS_validation";
 /// Upper bound on stored validation messages, so a message storm cannot exhaust memory.
@@ -105,20 +93,11 @@ unsafe extern "system" fn debug_callback(
         // SAFETY: the layer passes valid data; `user` is the Box<Messages> in InstanceOwner.
         let (text, id, messages) = unsafe {
             let d = &*data;
-            let text = d
-                .message_as_c_str()
-                .map(|c| c.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            let id = d
-                .message_id_name_as_c_str()
-                .map(|c| c.to_string_lossy().into_owned());
+            let text = d.message_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
+            let id = d.message_id_name_as_c_str().map(|c| c.to_string_lossy().into_owned());
             (text, id, &*(user as *const Messages))
         };
-        let sev = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
-            "ERROR"
-        } else {
-            "WARNING"
-        };
+        let sev = if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) { "ERROR" } else { "WARNING" };
         let line = match id {
             Some(id) => format!("[{sev} {types:?}] {id}: {text}"),
             None => format!("[{sev} {types:?}] {text}"),
@@ -132,9 +111,7 @@ unsafe extern "system" fn debug_callback(
 }
 
 pub(crate) fn env_flag(name: &str) -> bool {
-    std::env::var(name)
-        .map(|v| matches!(v.trim(), "1" | "true" | "yes" | "on"))
-        .unwrap_or(false)
+    std::env::var(name).map(|v| matches!(v.trim(), "1" | "true" | "yes" | "on")).unwrap_or(false)
 }
 
 /// Describes the loader's driver configuration for NoDriver messages.
@@ -149,8 +126,7 @@ pub(crate) fn driver_env() -> String {
 /// Pin lavapipe unless the user configured drivers or asked for a specific device.
 /// Called with the env lock held.
 pub(crate) fn pin_driver(gpu: Option<&str>) {
-    let configured = std::env::var_os("VK_DRIVER_FILES").is_some()
-        || std::env::var_os("VK_ICD_FILENAMES").is_some();
+    let configured = std::env::var_os("VK_DRIVER_FILES").is_some() || std::env::var_os("VK_ICD_FILENAMES").is_some();
     // The ICD this process pinned itself (None: it pinned nothing), so that an explicit `gpu`
     // choice can undo exactly that pin.
     static PIN: Mutex<Option<std::ffi::OsString>> = Mutex::new(None);
@@ -177,21 +153,12 @@ pub(crate) fn pin_driver(gpu: Option<&str>) {
     }
 }
 
-pub(crate) fn create_instance(
-    entry: ash::Entry,
-    validation: Validation,
-) -> Result<InstanceOwner, GpuError> {
+pub(crate) fn create_instance(entry: ash::Entry, validation: Validation) -> Result<InstanceOwner, GpuError> {
     // SAFETY: plain queries on a loaded entry.
-    let loader_version = unsafe { entry.try_enumerate_instance_version() }
-        .ok()
-        .flatten()
-        .unwrap_or(vk::API_VERSION_1_0);
+    let loader_version = unsafe { entry.try_enumerate_instance_version() }.ok().flatten().unwrap_or(vk::API_VERSION_1_0);
     if loader_version < vk::API_VERSION_1_1 {
         return Err(GpuError::NoDriver {
-            detail: format!(
-                "the Vulkan loader only offers {}; 1.1 is needed",
-                version_string(loader_version)
-            ),
+            detail: format!("the Vulkan loader only offers {}; 1.1 is needed", version_string(loader_version)),
         });
     }
     let api = loader_version.min(vk::API_VERSION_1_3);
@@ -199,9 +166,7 @@ pub(crate) fn create_instance(
     let mut use_validation = false;
     if validation != Validation::Off {
         let layers = unsafe { entry.enumerate_instance_layer_properties() }.unwrap_or_default();
-        let has_layer = layers
-            .iter()
-            .any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER));
+        let has_layer = layers.iter().any(|l| l.layer_name_as_c_str() == Ok(VALIDATION_LAYER));
         // debug_utils may come from the loader/ICD or from the layer itself.
         let has_debug_utils = |layer: Option<&CStr>| {
             unsafe { entry.enumerate_instance_extension_properties(layer) }
@@ -209,8 +174,7 @@ pub(crate) fn create_instance(
                 .iter()
                 .any(|e| e.extension_name_as_c_str() == Ok(ash::ext::debug_utils::NAME))
         };
-        use_validation =
-            has_layer && (has_debug_utils(None) || has_debug_utils(Some(VALIDATION_LAYER)));
+        use_validation = has_layer && (has_debug_utils(None) || has_debug_utils(Some(VALIDATION_LAYER)));
         if !use_validation && validation == Validation::Required {
             return Err(GpuError::MissingFeature {
                 feature: "VK_LAYER_KHRONOS_validation with VK_EXT_debug_utils (install vulkan-validationlayers)".into(),
@@ -219,23 +183,13 @@ pub(crate) fn create_instance(
         }
     }
 
-    let app = vk::ApplicationInfo::default()
-        .application_name(c"shadelab")
-        .application_version(1)
-        .engine_name(c"shadelab")
-        .api_version(api);
+    let app = vk::ApplicationInfo::default().application_name(c"shadelab").application_version(1).engine_name(c"shadelab").api_version(api);
     let layers = [VALIDATION_LAYER.as_ptr()];
     let exts = [ash::ext::debug_utils::NAME.as_ptr()];
-    let messages: Option<Box<Messages>> =
-        use_validation.then(|| Box::new(Arc::new(Mutex::new(Vec::new()))));
-    let user_data = messages.as_ref().map_or(std::ptr::null_mut(), |b| {
-        &**b as *const Messages as *mut c_void
-    });
+    let messages: Option<Box<Messages>> = use_validation.then(|| Box::new(Arc::new(Mutex::new(Vec::new()))));
+    let user_data = messages.as_ref().map_or(std::ptr::null_mut(), |b| &**b as *const Messages as *mut c_void);
     let mut messenger_info = vk::DebugUtilsMessengerCreateInfoEXT::default()
-        .message_severity(
-            vk::DebugUtilsMessageSeverityFlagsEXT::WARNING
-                | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR,
-        )
+        .message_severity(vk::DebugUtilsMessageSeverityFlagsEXT::WARNING | vk::DebugUtilsMessageSeverityFlagsEXT::ERROR)
         .message_type(
             vk::DebugUtilsMessageTypeFlagsEXT::GENERAL
                 | vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION
@@ -246,10 +200,7 @@ pub(crate) fn create_instance(
     let mut create = vk::InstanceCreateInfo::default().application_info(&app);
     if use_validation {
         // Chained messenger: also catches messages from vkCreateInstance/vkDestroyInstance.
-        create = create
-            .enabled_layer_names(&layers)
-            .enabled_extension_names(&exts)
-            .push_next(&mut messenger_info);
+        create = create.enabled_layer_names(&layers).enabled_extension_names(&exts).push_next(&mut messenger_info);
     }
     // SAFETY: all pointers in `create` outlive the call.
     let instance = unsafe { entry.create_instance(&create, None) }.map_err(|e| match e {
@@ -273,18 +224,11 @@ pub(crate) fn create_instance(
             result: other,
         },
     })?;
-    let mut owner = InstanceOwner {
-        instance,
-        api_version: api,
-        debug: None,
-        messages,
-        _entry: entry,
-    };
+    let mut owner = InstanceOwner { instance, api_version: api, debug: None, messages, _entry: entry };
     if use_validation {
         let loader = ash::ext::debug_utils::Instance::new(&owner._entry, &owner.instance);
         // SAFETY: valid instance with debug_utils enabled; user data outlives the messenger.
-        let messenger = unsafe { loader.create_debug_utils_messenger(&messenger_info, None) }
-            .vk("vkCreateDebugUtilsMessengerEXT")?;
+        let messenger = unsafe { loader.create_debug_utils_messenger(&messenger_info, None) }.vk("vkCreateDebugUtilsMessengerEXT")?;
         owner.debug = Some((loader, messenger));
     }
     Ok(owner)

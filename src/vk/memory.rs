@@ -31,10 +31,7 @@ unsafe impl Sync for Buffer {}
 
 impl std::fmt::Debug for Buffer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("Buffer")
-            .field("label", &self.label)
-            .field("size", &self.size)
-            .finish()
+        f.debug_struct("Buffer").field("label", &self.label).field("size", &self.size).finish()
     }
 }
 
@@ -61,9 +58,7 @@ impl Buffer {
     /// undefined until written. `label` names it in validation messages and errors.
     pub fn new(ctx: &GpuContext, size_bytes: u64, label: &str) -> Result<Buffer, GpuError> {
         if size_bytes == 0 {
-            return Err(usage(format!(
-                "buffer '{label}' has size 0 (Vulkan forbids empty buffers)"
-            )));
+            return Err(usage(format!("buffer '{label}' has size 0 (Vulkan forbids empty buffers)")));
         }
         let shared = ctx.shared.clone();
         if shared.max_memory_allocation_size > 0 && size_bytes > shared.max_memory_allocation_size {
@@ -76,40 +71,28 @@ impl Buffer {
         let dev = &shared.device;
         let info = vk::BufferCreateInfo::default()
             .size(size_bytes)
-            .usage(
-                vk::BufferUsageFlags::STORAGE_BUFFER
-                    | vk::BufferUsageFlags::TRANSFER_SRC
-                    | vk::BufferUsageFlags::TRANSFER_DST,
-            )
+            .usage(vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST)
             .sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid device and create info. Each later failure destroys what exists.
         let buffer = unsafe { dev.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
         let req = unsafe { dev.get_buffer_memory_requirements(buffer) };
-        let Some(type_index) = choose_memory_type(&shared.memory_properties, req.memory_type_bits)
-        else {
+        let Some(type_index) = choose_memory_type(&shared.memory_properties, req.memory_type_bits) else {
             unsafe { dev.destroy_buffer(buffer, None) };
             return Err(GpuError::MissingFeature {
                 feature: "host-visible memory for storage buffers".into(),
                 device: ctx.info().name.clone(),
             });
         };
-        let alloc = vk::MemoryAllocateInfo::default()
-            .allocation_size(req.size)
-            .memory_type_index(type_index);
+        let alloc = vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index);
         let memory = match unsafe { dev.allocate_memory(&alloc, None) } {
             Ok(m) => m,
             Err(e) => {
                 unsafe { dev.destroy_buffer(buffer, None) };
-                return Err(GpuError::Vulkan {
-                    call: "vkAllocateMemory",
-                    result: e,
-                });
+                return Err(GpuError::Vulkan { call: "vkAllocateMemory", result: e });
             }
         };
         let mapped = unsafe {
-            dev.bind_buffer_memory(buffer, memory, 0).and_then(|_| {
-                dev.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty())
-            })
+            dev.bind_buffer_memory(buffer, memory, 0).and_then(|_| dev.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()))
         };
         let mapped = match mapped {
             Ok(p) => p as *mut u8,
@@ -118,26 +101,14 @@ impl Buffer {
                     dev.destroy_buffer(buffer, None);
                     dev.free_memory(memory, None);
                 }
-                return Err(GpuError::Vulkan {
-                    call: "vkBindBufferMemory/vkMapMemory",
-                    result: e,
-                });
+                return Err(GpuError::Vulkan { call: "vkBindBufferMemory/vkMapMemory", result: e });
             }
         };
-        let coherent = shared.memory_properties.memory_types[type_index as usize]
-            .property_flags
-            .contains(vk::MemoryPropertyFlags::HOST_COHERENT);
+        let coherent =
+            shared.memory_properties.memory_types[type_index as usize].property_flags.contains(vk::MemoryPropertyFlags::HOST_COHERENT);
         shared.set_name(buffer, label);
         shared.set_name(memory, label);
-        Ok(Buffer {
-            shared,
-            buffer,
-            memory,
-            mapped,
-            size: size_bytes,
-            coherent,
-            label: label.to_string(),
-        })
+        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string() })
     }
 
     pub fn size(&self) -> u64 {
@@ -157,10 +128,7 @@ impl Buffer {
     fn check_range(&self, offset: u64, len: u64, op: &str) -> Result<(), GpuError> {
         match offset.checked_add(len) {
             Some(end) if end <= self.size => Ok(()),
-            _ => Err(usage(format!(
-                "{op} of {len} bytes at offset {offset} overruns buffer '{}' of {} bytes",
-                self.label, self.size
-            ))),
+            _ => Err(usage(format!("{op} of {len} bytes at offset {offset} overruns buffer '{}' of {} bytes", self.label, self.size))),
         }
     }
 
@@ -173,27 +141,14 @@ impl Buffer {
         let start = offset / atom * atom;
         let end = (offset + len).div_ceil(atom) * atom;
         // Rounded up past the allocation end is not allowed: use WHOLE_SIZE there.
-        let size = if end >= self.size {
-            vk::WHOLE_SIZE
-        } else {
-            end - start
-        };
-        let range = vk::MappedMemoryRange::default()
-            .memory(self.memory)
-            .offset(start)
-            .size(size);
+        let size = if end >= self.size { vk::WHOLE_SIZE } else { end - start };
+        let range = vk::MappedMemoryRange::default().memory(self.memory).offset(start).size(size);
         // SAFETY: memory is mapped for its whole size.
         unsafe {
             if flush {
-                self.shared
-                    .device
-                    .flush_mapped_memory_ranges(&[range])
-                    .vk("vkFlushMappedMemoryRanges")
+                self.shared.device.flush_mapped_memory_ranges(&[range]).vk("vkFlushMappedMemoryRanges")
             } else {
-                self.shared
-                    .device
-                    .invalidate_mapped_memory_ranges(&[range])
-                    .vk("vkInvalidateMappedMemoryRanges")
+                self.shared.device.invalidate_mapped_memory_ranges(&[range]).vk("vkInvalidateMappedMemoryRanges")
             }
         }
     }
@@ -201,13 +156,7 @@ impl Buffer {
     pub fn write_bytes(&mut self, offset: u64, bytes: &[u8]) -> Result<(), GpuError> {
         self.check_range(offset, bytes.len() as u64, "write")?;
         // SAFETY: range checked; the mapping is valid for `size` bytes and not aliased (&mut).
-        unsafe {
-            std::ptr::copy_nonoverlapping(
-                bytes.as_ptr(),
-                self.mapped.add(offset as usize),
-                bytes.len(),
-            )
-        };
+        unsafe { std::ptr::copy_nonoverlapping(bytes.as_ptr(), self.mapped.add(offset as usize), bytes.len()) };
         self.sync_range(offset, bytes.len() as u64, true)
     }
 
@@ -216,8 +165,8 @@ impl Buffer {
     pub fn fill_with<T: Pod>(&mut self, fill: impl FnOnce(&mut [T])) -> Result<(), GpuError> {
         // SAFETY: the mapping is valid for `size` bytes and not aliased (&mut self).
         let bytes = unsafe { std::slice::from_raw_parts_mut(self.mapped, self.size as usize) };
-        let items: &mut [T] = bytemuck::try_cast_slice_mut(bytes)
-            .map_err(|e| usage(format!("buffer '{}' cannot be viewed as items: {e:?}", self.label)))?;
+        let items: &mut [T] =
+            bytemuck::try_cast_slice_mut(bytes).map_err(|e| usage(format!("buffer '{}' cannot be viewed as items: {e:?}", self.label)))?;
         fill(items);
         self.sync_range(0, self.size, true)
     }
@@ -227,8 +176,8 @@ impl Buffer {
         self.sync_range(0, self.size, false)?;
         // SAFETY: the mapping is valid for `size` bytes; the GPU is idle on this buffer.
         let bytes = unsafe { std::slice::from_raw_parts(self.mapped as *const u8, self.size as usize) };
-        let items: &[T] = bytemuck::try_cast_slice(bytes)
-            .map_err(|e| usage(format!("buffer '{}' cannot be viewed as items: {e:?}", self.label)))?;
+        let items: &[T] =
+            bytemuck::try_cast_slice(bytes).map_err(|e| usage(format!("buffer '{}' cannot be viewed as items: {e:?}", self.label)))?;
         Ok(f(items))
     }
 
@@ -248,13 +197,7 @@ impl Buffer {
         self.check_range(offset, bytes.len() as u64, "read")?;
         self.sync_range(offset, bytes.len() as u64, false)?;
         // SAFETY: range checked; the GPU is not running on this buffer (see Send/Sync note).
-        unsafe {
-            std::ptr::copy_nonoverlapping(
-                self.mapped.add(offset as usize),
-                bytes.as_mut_ptr(),
-                bytes.len(),
-            )
-        };
+        unsafe { std::ptr::copy_nonoverlapping(self.mapped.add(offset as usize), bytes.as_mut_ptr(), bytes.len()) };
         Ok(())
     }
 

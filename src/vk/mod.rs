@@ -21,7 +21,6 @@ pub mod memory;
 pub mod pipeline;
 mod pipeline_cache;
 
-
 pub use compile::{Compiled, ShaderCompiler, SourceTable};
 pub use context::{ContextOptions, GpuContext, Validation};
 pub use device::DeviceInfo;
@@ -30,7 +29,6 @@ pub use error::GpuError;
 pub use instance::{lavapipe_icd, vulkan_env_lock, SYSTEM_LAVAPIPE_ICDS};
 pub use memory::Buffer;
 pub use pipeline::ComputePipeline;
-
 
 #[cfg(test)]
 pub(crate) mod tests;

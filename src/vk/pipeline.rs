@@ -83,12 +83,7 @@ impl std::fmt::Debug for ComputePipeline {
 }
 
 /// Destroys whatever of the three layout objects exists (creation error paths and Drop).
-fn destroy_parts(
-    dev: &ash::Device,
-    set_layout: vk::DescriptorSetLayout,
-    layout: vk::PipelineLayout,
-    module: vk::ShaderModule,
-) {
+fn destroy_parts(dev: &ash::Device, set_layout: vk::DescriptorSetLayout, layout: vk::PipelineLayout, module: vk::ShaderModule) {
     // SAFETY: null handles are ignored by Vulkan's destroy functions.
     unsafe {
         dev.destroy_shader_module(module, None);
@@ -127,57 +122,37 @@ impl Parts<'_> {
             .collect();
         let dsl_info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&bindings);
         // SAFETY: a valid device and create info; Drop destroys the result.
-        self.set_layout = unsafe { self.dev.create_descriptor_set_layout(&dsl_info, None) }
-            .vk("vkCreateDescriptorSetLayout")?;
-        let ranges = [vk::PushConstantRange::default()
-            .stage_flags(vk::ShaderStageFlags::COMPUTE)
-            .offset(0)
-            .size(push_constant_bytes)];
+        self.set_layout = unsafe { self.dev.create_descriptor_set_layout(&dsl_info, None) }.vk("vkCreateDescriptorSetLayout")?;
+        let ranges = [vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).offset(0).size(push_constant_bytes)];
         let set_layouts = [self.set_layout];
         let mut pl_info = vk::PipelineLayoutCreateInfo::default().set_layouts(&set_layouts);
         if push_constant_bytes > 0 {
             pl_info = pl_info.push_constant_ranges(&ranges);
         }
         // SAFETY: as above.
-        self.layout = unsafe { self.dev.create_pipeline_layout(&pl_info, None) }
-            .vk("vkCreatePipelineLayout")?;
+        self.layout = unsafe { self.dev.create_pipeline_layout(&pl_info, None) }.vk("vkCreatePipelineLayout")?;
         Ok(())
     }
 
     /// The compute pipeline of `spirv` with `spec`, through the context's pipeline cache; the
     /// shader module lives only as long as the creation needs it.
-    fn create_pipeline(
-        &mut self,
-        cache: vk::PipelineCache,
-        spirv: &[u32],
-        spec: &Specialization,
-    ) -> Result<vk::Pipeline, GpuError> {
+    fn create_pipeline(&mut self, cache: vk::PipelineCache, spirv: &[u32], spec: &Specialization) -> Result<vk::Pipeline, GpuError> {
         let code = vk::ShaderModuleCreateInfo::default().code(spirv);
         // SAFETY: valid device and code (checked SPIR-V magic); Drop destroys the module.
-        self.module = unsafe { self.dev.create_shader_module(&code, None) }
-            .vk("vkCreateShaderModule")?;
-        let spec_info = vk::SpecializationInfo::default()
-            .map_entries(&spec.entries)
-            .data(&spec.data);
+        self.module = unsafe { self.dev.create_shader_module(&code, None) }.vk("vkCreateShaderModule")?;
+        let spec_info = vk::SpecializationInfo::default().map_entries(&spec.entries).data(&spec.data);
         let stage = vk::PipelineShaderStageCreateInfo::default()
             .stage(vk::ShaderStageFlags::COMPUTE)
             .module(self.module)
             .name(c"main")
             .specialization_info(&spec_info);
-        let ci = [vk::ComputePipelineCreateInfo::default()
-            .stage(stage)
-            .layout(self.layout)];
+        let ci = [vk::ComputePipelineCreateInfo::default().stage(stage).layout(self.layout)];
         // SAFETY: the module and the layout are alive; the cache belongs to this device.
         let created = unsafe { self.dev.create_compute_pipelines(cache, &ci, None) };
         // SAFETY: the module is only needed during pipeline creation.
         unsafe { self.dev.destroy_shader_module(self.module, None) };
         self.module = vk::ShaderModule::null();
-        created
-            .map(|p| p[0])
-            .map_err(|(_, result)| GpuError::Vulkan {
-                call: "vkCreateComputePipelines",
-                result,
-            })
+        created.map(|p| p[0]).map_err(|(_, result)| GpuError::Vulkan { call: "vkCreateComputePipelines", result })
     }
 }
 
@@ -190,14 +165,10 @@ fn check_args(
     spec: &Specialization,
 ) -> Result<(), GpuError> {
     if spirv.len() < 5 || spirv[0] != SPIRV_MAGIC {
-        return Err(usage(
-            "the shader code is not SPIR-V (bad magic number or too short)",
-        ));
+        return Err(usage("the shader code is not SPIR-V (bad magic number or too short)"));
     }
     if !push_constant_bytes.is_multiple_of(4) {
-        return Err(usage(format!(
-            "push-constant size {push_constant_bytes} is not a multiple of 4"
-        )));
+        return Err(usage(format!("push-constant size {push_constant_bytes} is not a multiple of 4")));
     }
     if push_constant_bytes > info.max_push_constants_size {
         return Err(GpuError::TooLarge {
@@ -216,9 +187,7 @@ fn check_args(
     for (i, e) in spec.entries.iter().enumerate() {
         let id = e.constant_id;
         if spec.entries[..i].iter().any(|o| o.constant_id == id) {
-            return Err(usage(format!(
-                "specialization constant_id {id} given twice"
-            )));
+            return Err(usage(format!("specialization constant_id {id} given twice")));
         }
     }
     Ok(())
@@ -250,14 +219,7 @@ impl ComputePipeline {
         parts.set_layout = vk::DescriptorSetLayout::null();
         parts.layout = vk::PipelineLayout::null();
         drop(parts);
-        Ok(ComputePipeline {
-            shared,
-            set_layout,
-            layout,
-            pipeline,
-            n_storage_buffers,
-            push_constant_bytes,
-        })
+        Ok(ComputePipeline { shared, set_layout, layout, pipeline, n_storage_buffers, push_constant_bytes })
     }
 
     pub fn n_storage_buffers(&self) -> u32 {
@@ -275,11 +237,6 @@ impl Drop for ComputePipeline {
     fn drop(&mut self) {
         // SAFETY: dispatch::run waits for completion, so the pipeline is idle.
         unsafe { self.shared.device.destroy_pipeline(self.pipeline, None) };
-        destroy_parts(
-            &self.shared.device,
-            self.set_layout,
-            self.layout,
-            vk::ShaderModule::null(),
-        );
+        destroy_parts(&self.shared.device, self.set_layout, self.layout, vk::ShaderModule::null());
     }
 }

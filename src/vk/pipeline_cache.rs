@@ -27,10 +27,7 @@ pub(crate) fn create_pipeline_cache(
     props: &vk::PhysicalDeviceProperties,
     path: Option<&Path>,
 ) -> Result<vk::PipelineCache, GpuError> {
-    let data = path
-        .and_then(|p| std::fs::read(p).ok())
-        .filter(|d| pipeline_cache_matches(d, props))
-        .unwrap_or_default();
+    let data = path.and_then(|p| std::fs::read(p).ok()).filter(|d| pipeline_cache_matches(d, props)).unwrap_or_default();
     let create = |bytes: &[u8]| {
         let ci = vk::PipelineCacheCreateInfo::default().initial_data(bytes);
         // SAFETY: valid device; data was checked against this device's header.
@@ -40,9 +37,6 @@ pub(crate) fn create_pipeline_cache(
         Ok(c) => Ok(c),
         // A driver may still reject a file with a matching header: start empty.
         Err(_) if !data.is_empty() => create(&[]).vk("vkCreatePipelineCache"),
-        Err(e) => Err(GpuError::Vulkan {
-            call: "vkCreatePipelineCache",
-            result: e,
-        }),
+        Err(e) => Err(GpuError::Vulkan { call: "vkCreatePipelineCache", result: e }),
     }
 }

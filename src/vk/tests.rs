@@ -55,15 +55,9 @@ pub(crate) struct TempDir(pub PathBuf);
 impl TempDir {
     pub fn new(tag: &str) -> TempDir {
         static N: AtomicU32 = AtomicU32::new(0);
-        let nanos = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .unwrap()
-            .subsec_nanos();
-        let p = std::env::temp_dir().join(format!(
-            "shadelab-gpu-{tag}-{}-{nanos}-{}",
-            std::process::id(),
-            N.fetch_add(1, Ordering::Relaxed)
-        ));
+        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap().subsec_nanos();
+        let p =
+            std::env::temp_dir().join(format!("shadelab-gpu-{tag}-{}-{nanos}-{}", std::process::id(), N.fetch_add(1, Ordering::Relaxed)));
         std::fs::create_dir_all(&p).unwrap();
         TempDir(p)
     }
@@ -76,21 +70,14 @@ impl Drop for TempDir {
 
 /// Default context (lavapipe pinned), Mesa's shader cache off so tests never touch $HOME.
 fn context(validation: Validation) -> GpuContext {
-    context_with(ContextOptions {
-        validation,
-        ..Default::default()
-    })
+    context_with(ContextOptions { validation, ..Default::default() })
 }
 
 fn context_with(opts: ContextOptions) -> GpuContext {
     let lock = vulkan_env_lock();
     std::env::set_var("MESA_SHADER_CACHE_DISABLE", "true");
     let ctx = GpuContext::new_with_env_lock(&opts, &lock).expect("lavapipe context");
-    assert!(
-        ctx.info().is_cpu,
-        "tests expect lavapipe, got {:?}",
-        ctx.info()
-    );
+    assert!(ctx.info().is_cpu, "tests expect lavapipe, got {:?}", ctx.info());
     ctx
 }
 
@@ -100,10 +87,7 @@ fn compile_main() -> Vec<u32> {
 }
 
 fn push(offset: f32, count: u32) -> Vec<u8> {
-    [offset.to_bits(), count]
-        .iter()
-        .flat_map(|w| w.to_le_bytes())
-        .collect()
+    [offset.to_bits(), count].iter().flat_map(|w| w.to_le_bytes()).collect()
 }
 
 fn groups(count: u32) -> [u32; 3] {
@@ -126,10 +110,7 @@ fn run_scale(ctx: &GpuContext, pipe: &ComputePipeline) {
         BufferRange::new(buf, (start * 4) as u64, (len * 4) as u64)
     }
     let d = |start: usize, len: usize| Dispatch {
-        bindings: vec![
-            chunk(&input, start, len).read_only(),
-            chunk(&out, start, len),
-        ],
+        bindings: vec![chunk(&input, start, len).read_only(), chunk(&out, start, len)],
         push: push(1.5, len as u32),
         groups: groups(len as u32),
     };
@@ -141,23 +122,12 @@ fn run_scale(ctx: &GpuContext, pipe: &ComputePipeline) {
         assert_eq!(y, x * 2.0 + 1.5, "element {i}");
     }
     // Offsetted readback agrees with the full one.
-    assert_eq!(
-        out.read_at::<f32>((split * 4) as u64, 3).unwrap(),
-        ys[split..split + 3]
-    );
+    assert_eq!(out.read_at::<f32>((split * 4) as u64, 3).unwrap(), ys[split..split + 3]);
 
     // Pass 2 reads what pass 1 writes: one barrier between them.
     let whole = BufferRange::whole;
-    let p1 = Dispatch {
-        bindings: vec![whole(&input), whole(&out)],
-        push: push(0.5, n as u32),
-        groups: groups(n as u32),
-    };
-    let p2 = Dispatch {
-        bindings: vec![whole(&out), whole(&out2)],
-        push: push(0.5, n as u32),
-        groups: groups(n as u32),
-    };
+    let p1 = Dispatch { bindings: vec![whole(&input), whole(&out)], push: push(0.5, n as u32), groups: groups(n as u32) };
+    let p2 = Dispatch { bindings: vec![whole(&out), whole(&out2)], push: push(0.5, n as u32), groups: groups(n as u32) };
     let t = run(ctx, pipe, &[p1, p2]).unwrap();
     assert_eq!(t.barriers, 1);
     let zs: Vec<f32> = out2.read(n).unwrap();
@@ -181,60 +151,25 @@ fn dispatch_rejects_misuse() {
     let pipe = ComputePipeline::new(&ctx, &compile_main(), 2, 8, &[(0, LOCAL)]).unwrap();
     let a = Buffer::new(&ctx, 4096, "a").unwrap();
     let b = Buffer::new(&ctx, 4096, "b").unwrap();
-    let ok = || Dispatch {
-        bindings: vec![BufferRange::whole(&a), BufferRange::whole(&b)],
-        push: push(0.0, 1),
-        groups: [1, 1, 1],
-    };
+    let ok = || Dispatch { bindings: vec![BufferRange::whole(&a), BufferRange::whole(&b)], push: push(0.0, 1), groups: [1, 1, 1] };
     let err = |d: Dispatch| run(&ctx, &pipe, &[d]).unwrap_err().to_string();
 
     let align = ctx.info().min_storage_buffer_offset_alignment;
     if align > 1 {
-        let e = err(Dispatch {
-            bindings: vec![BufferRange::new(&a, 1, 16), BufferRange::whole(&b)],
-            ..ok()
-        });
+        let e = err(Dispatch { bindings: vec![BufferRange::new(&a, 1, 16), BufferRange::whole(&b)], ..ok() });
         assert!(e.contains("minStorageBufferOffsetAlignment"), "{e}");
     }
-    let e = err(Dispatch {
-        push: vec![0; 4],
-        ..ok()
-    });
+    let e = err(Dispatch { push: vec![0; 4], ..ok() });
     assert!(e.contains("push"), "{e}");
-    let e = err(Dispatch {
-        bindings: vec![BufferRange::whole(&a)],
-        ..ok()
-    });
+    let e = err(Dispatch { bindings: vec![BufferRange::whole(&a)], ..ok() });
     assert!(e.contains("binds 1 buffers"), "{e}");
-    let e = err(Dispatch {
-        bindings: vec![BufferRange::new(&a, 0, 8192), BufferRange::whole(&b)],
-        ..ok()
-    });
+    let e = err(Dispatch { bindings: vec![BufferRange::new(&a, 0, 8192), BufferRange::whole(&b)], ..ok() });
     assert!(e.contains("outside"), "{e}");
     let max = ctx.info().max_compute_workgroup_count[0];
-    assert!(matches!(
-        run(
-            &ctx,
-            &pipe,
-            &[Dispatch {
-                groups: [max + 1, 1, 1],
-                ..ok()
-            }]
-        ),
-        Err(GpuError::TooLarge { .. })
-    ));
-    assert!(matches!(
-        Buffer::new(&ctx, 0, "empty"),
-        Err(GpuError::Usage { .. })
-    ));
-    assert!(matches!(
-        ComputePipeline::new(&ctx, &[1, 2, 3, 4, 5], 2, 8, &[]),
-        Err(GpuError::Usage { .. })
-    ));
-    assert!(matches!(
-        ComputePipeline::new(&ctx, &compile_main(), 2, 6, &[]),
-        Err(GpuError::Usage { .. })
-    ));
+    assert!(matches!(run(&ctx, &pipe, &[Dispatch { groups: [max + 1, 1, 1], ..ok() }]), Err(GpuError::TooLarge { .. })));
+    assert!(matches!(Buffer::new(&ctx, 0, "empty"), Err(GpuError::Usage { .. })));
+    assert!(matches!(ComputePipeline::new(&ctx, &[1, 2, 3, 4, 5], 2, 8, &[]), Err(GpuError::Usage { .. })));
+    assert!(matches!(ComputePipeline::new(&ctx, &compile_main(), 2, 6, &[]), Err(GpuError::Usage { .. })));
     // Nothing invalid reached the driver.
     let msgs = ctx.take_validation_messages();
     assert!(msgs.is_empty(), "validation messages: {msgs:#?}");
@@ -246,26 +181,18 @@ fn spirv_disk_cache_hits_and_survives_corruption() {
     let sc = ShaderCompiler::new(SOURCES, Some(dir.0.clone())).unwrap();
     let first = sc.compile("double.comp", &scale_define()).unwrap();
     let second = sc.compile("double.comp", &scale_define()).unwrap();
-    eprintln!(
-        "shaderc compile {:.1} ms, cache hit {:.3} ms",
-        first.compile_ms, second.compile_ms
-    );
+    eprintln!("shaderc compile {:.1} ms, cache hit {:.3} ms", first.compile_ms, second.compile_ms);
     assert!(!first.from_cache && second.from_cache);
     assert_eq!(first.spirv, second.spirv);
     assert_eq!(first.spirv[0], compile::SPIRV_MAGIC);
 
     // A different define is a different entry.
-    let other = sc
-        .compile("double.comp", &[("SCALE".into(), "3.0".into())])
-        .unwrap();
+    let other = sc.compile("double.comp", &[("SCALE".into(), "3.0".into())]).unwrap();
     assert!(!other.from_cache);
     assert_ne!(other.spirv, first.spirv);
 
     // Corrupt files are recompiled (and rewritten), never used.
-    let file = dir.0.join(format!(
-        "{}.spv",
-        sc.cache_key("double.comp", MAIN, &scale_define())
-    ));
+    let file = dir.0.join(format!("{}.spv", sc.cache_key("double.comp", MAIN, &scale_define())));
     for junk in [vec![1u8, 2, 3], vec![0u8; 64]] {
         std::fs::write(&file, junk).unwrap();
         let again = sc.compile("double.comp", &scale_define()).unwrap();
@@ -286,16 +213,9 @@ fn spirv_disk_cache_hits_and_survives_corruption() {
         assert_eq!(again.spirv, first.spirv);
         assert_eq!(std::fs::read(&file).unwrap(), good, "the entry is rewritten");
     }
-    assert!(
-        sc.compile("double.comp", &scale_define())
-            .unwrap()
-            .from_cache
-    );
+    assert!(sc.compile("double.comp", &scale_define()).unwrap().from_cache);
     // Only finished files remain (no temporaries).
-    let names: Vec<String> = std::fs::read_dir(&dir.0)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .collect();
+    let names: Vec<String> = std::fs::read_dir(&dir.0).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     assert!(names.iter().all(|n| n.ends_with(".spv")), "{names:?}");
 }
 
@@ -303,11 +223,7 @@ fn spirv_disk_cache_hits_and_survives_corruption() {
 fn compile_error_names_the_included_file_and_line() {
     let sc = ShaderCompiler::new(SOURCES, None).unwrap();
     match sc.compile("broken.comp", &[]) {
-        Err(GpuError::Compile {
-            file,
-            line,
-            message,
-        }) => {
+        Err(GpuError::Compile { file, line, message }) => {
             assert_eq!(file, "common/broken.glsl");
             assert_eq!(line, 3);
             assert!(message.contains("undefined_thing"), "{message}");
@@ -316,10 +232,7 @@ fn compile_error_names_the_included_file_and_line() {
     }
     // A missing include and a missing entry are compile errors too, with a clear text.
     let e = sc.compile("nosuch.comp", &[]).unwrap_err().to_string();
-    assert!(
-        e.contains("nosuch.comp") && e.contains("double.comp"),
-        "{e}"
-    );
+    assert!(e.contains("nosuch.comp") && e.contains("double.comp"), "{e}");
     // Without the define SCALE is undeclared: the error is in the helper, line 2.
     match sc.compile("double.comp", &[]) {
         Err(GpuError::Compile { file, line, .. }) => {
@@ -337,25 +250,17 @@ fn f64_shader_when_supported() {
         return;
     }
     let sc = ShaderCompiler::new(SOURCES, None).unwrap();
-    let pipe =
-        ComputePipeline::new(&ctx, &sc.compile("f64.comp", &[]).unwrap().spirv, 1, 4, &[]).unwrap();
+    let pipe = ComputePipeline::new(&ctx, &sc.compile("f64.comp", &[]).unwrap().spirv, 1, 4, &[]).unwrap();
     let n = 257usize;
     let v: Vec<f64> = (0..n).map(|i| 1.0 / 3.0 + i as f64 * 1e-3).collect();
     let mut buf = Buffer::new(&ctx, (n * 8) as u64, "f64").unwrap();
     buf.write(&v).unwrap();
-    let d = Dispatch {
-        bindings: vec![BufferRange::whole(&buf)],
-        push: (n as u32).to_le_bytes().to_vec(),
-        groups: groups(n as u32),
-    };
+    let d = Dispatch { bindings: vec![BufferRange::whole(&buf)], push: (n as u32).to_le_bytes().to_vec(), groups: groups(n as u32) };
     run(&ctx, &pipe, &[d]).unwrap();
     let got: Vec<f64> = buf.read(n).unwrap();
     for (i, (&x, &g)) in v.iter().zip(&got).enumerate() {
         let want = x * x / 3.0;
-        assert!(
-            (g - want).abs() <= want * 2.0 * f64::EPSILON,
-            "element {i}: {g} vs {want}"
-        );
+        assert!((g - want).abs() <= want * 2.0 * f64::EPSILON, "element {i}: {g} vs {want}");
     }
     assert!(ctx.take_validation_messages().is_empty());
 }
@@ -369,9 +274,7 @@ fn validation_messenger_reports_errors() {
     }
     let dev = ctx.ash_device();
     // A zero-size buffer violates VUID-VkBufferCreateInfo-size-00912; lavapipe tolerates it.
-    let info = ash::vk::BufferCreateInfo::default()
-        .size(0)
-        .usage(ash::vk::BufferUsageFlags::STORAGE_BUFFER);
+    let info = ash::vk::BufferCreateInfo::default().size(0).usage(ash::vk::BufferUsageFlags::STORAGE_BUFFER);
     // SAFETY: the handle, if any, is destroyed right away.
     unsafe {
         if let Ok(b) = dev.create_buffer(&info, None) {
@@ -391,11 +294,7 @@ fn raii_any_drop_order_without_leaks() {
     let mut a = Buffer::new(&ctx, 256, "a").unwrap();
     let b = Buffer::new(&ctx, 256, "b").unwrap();
     a.write(&[1.0f32; 64]).unwrap();
-    let d = Dispatch {
-        bindings: vec![BufferRange::whole(&a), BufferRange::whole(&b)],
-        push: push(1.0, 64),
-        groups: [1, 1, 1],
-    };
+    let d = Dispatch { bindings: vec![BufferRange::whole(&a), BufferRange::whole(&b)], push: push(1.0, 64), groups: [1, 1, 1] };
     run(&ctx, &pipe, &[d]).unwrap();
     // Context first: buffers and pipeline keep the device alive and stay usable.
     drop(ctx);
@@ -414,10 +313,7 @@ fn raii_any_drop_order_without_leaks() {
 fn pipeline_cache_file_round_trip() {
     let dir = TempDir::new("plcache");
     let path = dir.0.join("sub/pipelines.bin");
-    let opts = ContextOptions {
-        pipeline_cache: Some(path.clone()),
-        ..Default::default()
-    };
+    let opts = ContextOptions { pipeline_cache: Some(path.clone()), ..Default::default() };
     {
         let ctx = context_with(opts.clone());
         let _p = ComputePipeline::new(&ctx, &compile_main(), 2, 8, &[(0, LOCAL)]).unwrap();
@@ -470,49 +366,27 @@ fn no_driver_and_no_such_device_errors() {
         let e = r.expect_err("no driver must fail");
         assert!(matches!(e, GpuError::NoDriver { .. }), "{e:?}");
         let text = e.to_string();
-        for needle in [
-            "mesa-vulkan-drivers",
-            "--device cpu",
-            "/nonexistent/icd.json",
-        ] {
+        for needle in ["mesa-vulkan-drivers", "--device cpu", "/nonexistent/icd.json"] {
             assert!(text.contains(needle), "{needle:?} missing in: {text}");
         }
     }
     let lock = vulkan_env_lock();
-    let opts = ContextOptions {
-        gpu: Some("nosuchdevice".into()),
-        ..Default::default()
-    };
+    let opts = ContextOptions { gpu: Some("nosuchdevice".into()), ..Default::default() };
     let lvp_index = match GpuContext::new_with_env_lock(&opts, &lock) {
         Err(GpuError::NoSuchDevice { wanted, available }) => {
             assert_eq!(wanted, "nosuchdevice");
-            assert!(
-                available
-                    .iter()
-                    .any(|d| d.to_lowercase().contains("llvmpipe")),
-                "{available:?}"
-            );
+            assert!(available.iter().any(|d| d.to_lowercase().contains("llvmpipe")), "{available:?}");
             assert!(available[0].starts_with("0: "), "{available:?}");
-            let text = GpuError::NoSuchDevice {
-                wanted,
-                available: available.clone(),
-            }
-            .to_string();
+            let text = GpuError::NoSuchDevice { wanted, available: available.clone() }.to_string();
             assert!(text.contains("llvmpipe"), "{text}");
-            available
-                .iter()
-                .position(|d| d.contains("llvmpipe"))
-                .unwrap()
+            available.iter().position(|d| d.contains("llvmpipe")).unwrap()
         }
         other => panic!("expected NoSuchDevice, got {other:?}"),
     };
     // Selecting by name substring (any case) and by index both work.
     drop(lock);
     for wanted in ["LLVMPIPE".to_string(), lvp_index.to_string()] {
-        let ctx = context_with(ContextOptions {
-            gpu: Some(wanted),
-            ..Default::default()
-        });
+        let ctx = context_with(ContextOptions { gpu: Some(wanted), ..Default::default() });
         assert!(ctx.info().is_cpu);
     }
 }
@@ -523,10 +397,7 @@ fn device_info_and_timings() {
     let ctx = context(Validation::Off);
     let wall = t.elapsed().as_secs_f64() * 1e3;
     let i = ctx.info();
-    eprintln!(
-        "instance+device creation {:.1} ms (wall {wall:.1} ms): {i:#?}",
-        ctx.creation_ms()
-    );
+    eprintln!("instance+device creation {:.1} ms (wall {wall:.1} ms): {i:#?}", ctx.creation_ms());
     assert!(i.subgroup_size >= 1 && i.max_storage_buffer_range > 0);
     assert!(i.min_storage_buffer_offset_alignment.is_power_of_two());
     assert!(i.max_compute_workgroup_count[0] > 0 && i.max_push_constants_size >= 128);
@@ -542,17 +413,10 @@ fn leaked_objects_are_reported_at_device_destruction() {
         eprintln!("skipping: VK_LAYER_KHRONOS_validation is not installed");
         return;
     };
-    let info = ash::vk::BufferCreateInfo::default()
-        .size(64)
-        .usage(ash::vk::BufferUsageFlags::STORAGE_BUFFER);
+    let info = ash::vk::BufferCreateInfo::default().size(64).usage(ash::vk::BufferUsageFlags::STORAGE_BUFFER);
     // SAFETY: deliberately leaked; the driver reclaims it with the device.
     let _leak = unsafe { ctx.ash_device().create_buffer(&info, None) }.unwrap();
     drop(ctx);
     let msgs = sink.lock().unwrap();
-    assert!(
-        msgs.iter()
-            .any(|m| m.contains("VkBuffer") || m.contains("BUFFER")),
-        "{msgs:#?}"
-    );
+    assert!(msgs.iter().any(|m| m.contains("VkBuffer") || m.contains("BUFFER")), "{msgs:#?}");
 }
-

@@ -16,7 +16,10 @@ pub fn seed_dir() -> Option<PathBuf> {
         eprintln!("note: seed data not found at {}; test skipped (SHADELAB_SEED_OPTIONAL=1)", dir.display());
         return None;
     }
-    panic!("seed data not found at {} (put shared/ beside the project, set SHADELAB_SEED_DIR, or SHADELAB_SEED_OPTIONAL=1 to skip)", dir.display());
+    panic!(
+        "seed data not found at {} (put shared/ beside the project, set SHADELAB_SEED_DIR, or SHADELAB_SEED_OPTIONAL=1 to skip)",
+        dir.display()
+    );
 }
 
 /// The six seed tests: (name, scene file, reference image, pixels the f64 reference differs
@@ -103,15 +106,8 @@ pub fn scratch_dir(name: &str) -> PathBuf {
 
 /// Runs the shadelab binary; returns (exit code, stdout, stderr).
 pub fn shadelab(args: &[&str]) -> (i32, String, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
-        .args(args)
-        .output()
-        .expect("run shadelab");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).output().expect("run shadelab");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 
 /// A lavapipe context with the Khronos validation layer on where it is installed; the test
@@ -143,7 +139,8 @@ pub fn all_scenes() -> Vec<PathBuf> {
         v.extend(SEED_TESTS.iter().map(|(_, s, _, _)| dir.join("scenes").join(s)));
     }
     let demo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
-    let mut d: Vec<PathBuf> = std::fs::read_dir(demo).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
+    let mut d: Vec<PathBuf> =
+        std::fs::read_dir(demo).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "toml")).collect();
     d.sort();
     v.extend(d);
     v

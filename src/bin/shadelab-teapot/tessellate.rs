@@ -46,12 +46,7 @@ pub fn obj_header(segments: usize) -> String {
 fn bernstein(t: f64) -> ([f64; 4], [f64; 4]) {
     let s = 1.0 - t;
     let b = [s * s * s, 3.0 * t * s * s, 3.0 * t * t * s, t * t * t];
-    let db = [
-        -3.0 * s * s,
-        3.0 * s * s - 6.0 * t * s,
-        6.0 * t * s - 3.0 * t * t,
-        3.0 * t * t,
-    ];
+    let db = [-3.0 * s * s, 3.0 * s * s - 6.0 * t * s, 6.0 * t * s - 3.0 * t * t, 3.0 * t * t];
     (b, db)
 }
 
@@ -90,9 +85,7 @@ impl Patch {
         }
         let nudge = |t: f64| t.clamp(DEGENERATE_NUDGE, 1.0 - DEGENERATE_NUDGE);
         let (_, du, dv) = self.eval(nudge(u), nudge(v));
-        du.cross(dv)
-            .try_normalize()
-            .expect("teapot patch is degenerate even off its edges")
+        du.cross(dv).try_normalize().expect("teapot patch is degenerate even off its edges")
     }
 }
 
@@ -113,12 +106,7 @@ impl Welder {
     const CELL: f64 = 1e-6;
 
     fn new() -> Self {
-        Welder {
-            cells: HashMap::new(),
-            positions: Vec::new(),
-            first_normals: Vec::new(),
-            normal_sums: Vec::new(),
-        }
+        Welder { cells: HashMap::new(), positions: Vec::new(), first_normals: Vec::new(), normal_sums: Vec::new() }
     }
 
     fn cell(p: DVec3) -> [i64; 3] {
@@ -136,9 +124,7 @@ impl Welder {
                     };
                     for &i in list {
                         let k = i as usize;
-                        if self.positions[k].distance(p) <= WELD_DISTANCE
-                            && self.first_normals[k].dot(n) >= WELD_NORMAL_COS
-                        {
+                        if self.positions[k].distance(p) <= WELD_DISTANCE && self.first_normals[k].dot(n) >= WELD_NORMAL_COS {
                             // Lowest index wins, independent of cell visiting order.
                             found = Some(found.map_or(i, |f| f.min(i)));
                         }
@@ -166,16 +152,8 @@ fn to_y_up(p: DVec3) -> DVec3 {
 
 /// Centre and scale mapping the rotated patch surface to the output frame.
 fn placement() -> (DVec3, f64) {
-    const NEIGHBOURS: [(f64, f64); 8] = [
-        (-1.0, -1.0),
-        (-1.0, 0.0),
-        (-1.0, 1.0),
-        (0.0, -1.0),
-        (0.0, 1.0),
-        (1.0, -1.0),
-        (1.0, 0.0),
-        (1.0, 1.0),
-    ];
+    const NEIGHBOURS: [(f64, f64); 8] =
+        [(-1.0, -1.0), (-1.0, 0.0), (-1.0, 1.0), (0.0, -1.0), (0.0, 1.0), (1.0, -1.0), (1.0, 0.0), (1.0, 1.0)];
     let patches: Vec<Patch> = (0..PATCHES.len()).map(Patch::new).collect();
     let point = |k: usize, u: f64, v: f64| to_y_up(patches[k].eval(u, v).0);
     // Coarse grid search for the six extremes (patch, u, v)...
@@ -262,15 +240,8 @@ pub fn tessellate(segments: usize) -> TeapotMesh {
 
     let (centre, scale) = placement();
     TeapotMesh {
-        positions: pos
-            .iter()
-            .map(|&p| ((to_y_up(p) - centre) * scale).to_array())
-            .collect(),
-        normals: welder
-            .normal_sums
-            .iter()
-            .map(|&s| to_y_up(s.normalize()).to_array())
-            .collect(),
+        positions: pos.iter().map(|&p| ((to_y_up(p) - centre) * scale).to_array()).collect(),
+        normals: welder.normal_sums.iter().map(|&s| to_y_up(s.normalize()).to_array()).collect(),
         triangles,
     }
 }
@@ -288,18 +259,11 @@ pub fn to_obj(mesh: &TeapotMesh, header: &str) -> String {
             s
         }
     }
-    let mut out = String::with_capacity(
-        mesh.positions.len() * 64 + mesh.triangles.len() * 40 + header.len() + 64,
-    );
+    let mut out = String::with_capacity(mesh.positions.len() * 64 + mesh.triangles.len() * 40 + header.len() + 64);
     for line in header.lines() {
         let _ = writeln!(out, "# {line}");
     }
-    let _ = writeln!(
-        out,
-        "# {} vertices, {} triangles",
-        mesh.positions.len(),
-        mesh.triangles.len()
-    );
+    let _ = writeln!(out, "# {} vertices, {} triangles", mesh.positions.len(), mesh.triangles.len());
     for p in &mesh.positions {
         let _ = writeln!(out, "v {} {} {}", num(p[0]), num(p[1]), num(p[2]));
     }
@@ -383,35 +347,21 @@ mod tests {
         // extremes are patch corners, so the mesh hits them exactly.
         let scale = (hi.y - lo.y) / 3.15;
         assert!((hi.z - lo.z - 4.0 * scale).abs() < 1e-12, "{lo} {hi}");
-        assert!(
-            (lo.y + hi.y).abs() < 1e-12 && (lo.z + hi.z).abs() < 1e-12,
-            "{lo} {hi}"
-        );
+        assert!((lo.y + hi.y).abs() < 1e-12 && (lo.z + hi.z).abs() < 1e-12, "{lo} {hi}");
     }
 
     #[test]
     fn apex_and_bottom_centre_normals_are_axial() {
         let mesh = tessellate(8);
-        let by_height =
-            |i: &usize, j: &usize| mesh.positions[*i][1].total_cmp(&mesh.positions[*j][1]);
+        let by_height = |i: &usize, j: &usize| mesh.positions[*i][1].total_cmp(&mesh.positions[*j][1]);
         let top = (0..mesh.positions.len()).max_by(by_height).unwrap();
         let bottom = (0..mesh.positions.len()).min_by(by_height).unwrap();
         let (pt, pb) = (v(mesh.positions[top]), v(mesh.positions[bottom]));
         // Both lie on the vertical axis of revolution, which carries the teapot's only
         // degenerate (collapsed) patch edges.
-        assert!(
-            (pt.x - pb.x).abs() < 1e-12 && (pt.z - pb.z).abs() < 1e-12,
-            "{pt} {pb}"
-        );
-        assert!(
-            pt.z.abs() < 1e-12,
-            "the teapot is mirror-symmetric about z = 0"
-        );
-        assert!(
-            v(mesh.normals[top]).dot(DVec3::Y) > 1.0 - 1e-9,
-            "{:?}",
-            mesh.normals[top]
-        );
+        assert!((pt.x - pb.x).abs() < 1e-12 && (pt.z - pb.z).abs() < 1e-12, "{pt} {pb}");
+        assert!(pt.z.abs() < 1e-12, "the teapot is mirror-symmetric about z = 0");
+        assert!(v(mesh.normals[top]).dot(DVec3::Y) > 1.0 - 1e-9, "{:?}", mesh.normals[top]);
         assert!(v(mesh.normals[bottom]).dot(DVec3::NEG_Y) > 1.0 - 1e-9);
     }
 
@@ -441,10 +391,7 @@ mod tests {
             let uses = edge_uses(&mesh);
             // Consistent orientation: each directed edge at most once.
             assert!(uses.values().all(|&k| k == 1), "segments={n}");
-            let boundary = uses
-                .keys()
-                .filter(|&&(a, b)| !uses.contains_key(&(b, a)))
-                .count();
+            let boundary = uses.keys().filter(|&&(a, b)| !uses.contains_key(&(b, a))).count();
             // Openings: pot rim (4n), lid rim (4n), both ends of handle and spout (4 x 2n).
             assert_eq!(boundary, 16 * n, "segments={n}");
         }
@@ -462,10 +409,7 @@ mod tests {
                 (b - a).cross(c - a).dot(avg) <= 0.0
             })
             .count();
-        assert!(
-            disagree * 1000 <= mesh.triangles.len(),
-            "{disagree} triangles disagree"
-        );
+        assert!(disagree * 1000 <= mesh.triangles.len(), "{disagree} triangles disagree");
     }
 
     #[test]
@@ -482,29 +426,19 @@ mod tests {
         }
         for t in &mesh.triangles {
             for w in [t[1], t[2]] {
-                let (ra, rb) = (
-                    root(&mut parent, t[0] as usize),
-                    root(&mut parent, w as usize),
-                );
+                let (ra, rb) = (root(&mut parent, t[0] as usize), root(&mut parent, w as usize));
                 parent[ra.max(rb)] = ra.min(rb);
             }
         }
         let mut parts: HashMap<usize, Vec<[u32; 3]>> = HashMap::new();
         for t in &mesh.triangles {
-            parts
-                .entry(root(&mut parent, t[0] as usize))
-                .or_default()
-                .push(*t);
+            parts.entry(root(&mut parent, t[0] as usize)).or_default().push(*t);
         }
         assert_eq!(parts.len(), 4);
         for tris in parts.values() {
             // Volume about the part's own centroid: positive iff the open shell faces out.
             let ids: Vec<u32> = tris.iter().flatten().copied().collect();
-            let c = ids
-                .iter()
-                .map(|&i| v(mesh.positions[i as usize]))
-                .sum::<DVec3>()
-                / ids.len() as f64;
+            let c = ids.iter().map(|&i| v(mesh.positions[i as usize])).sum::<DVec3>() / ids.len() as f64;
             let vol: f64 = tris
                 .iter()
                 .map(|t| {
@@ -512,11 +446,7 @@ mod tests {
                     a.dot(b.cross(d)) / 6.0
                 })
                 .sum();
-            assert!(
-                vol > 0.0,
-                "part with {} triangles has volume {vol}",
-                tris.len()
-            );
+            assert!(vol > 0.0, "part with {} triangles has volume {vol}", tris.len());
         }
     }
 
@@ -525,10 +455,7 @@ mod tests {
         let coarse = signed_volume(&tessellate(8));
         let reference = signed_volume(&tessellate(48));
         assert!(reference > 0.0);
-        assert!(
-            (coarse - reference).abs() < 0.1 * reference,
-            "{coarse} vs {reference}"
-        );
+        assert!((coarse - reference).abs() < 0.1 * reference, "{coarse} vs {reference}");
         // Finer meshes approach the reference from below (chords cut inside convex parts).
         let medium = signed_volume(&tessellate(12));
         assert!((medium - reference).abs() < (coarse - reference).abs());
@@ -548,14 +475,8 @@ mod tests {
         assert_eq!(count("#"), 2);
         assert!(!obj.contains("-0.000000"));
         let last = mesh.triangles.last().unwrap().map(|i| i + 1);
-        assert_eq!(
-            *lines.last().unwrap(),
-            format!("f {0}//{0} {1}//{1} {2}//{2}", last[0], last[1], last[2])
-        );
-        for l in lines
-            .iter()
-            .filter(|l| l.starts_with("v ") || l.starts_with("vn "))
-        {
+        assert_eq!(*lines.last().unwrap(), format!("f {0}//{0} {1}//{1} {2}//{2}", last[0], last[1], last[2]));
+        for l in lines.iter().filter(|l| l.starts_with("v ") || l.starts_with("vn ")) {
             let nums: Vec<f64> = l.split(' ').skip(1).map(|x| x.parse().unwrap()).collect();
             assert_eq!(nums.len(), 3, "{l}");
         }
