@@ -1,7 +1,7 @@
 //! Error metrics of a result against the f64 reference, and the per-pixel heatmap.
-use crate::font::draw_text;
 use crate::gbuffer::{save_as, GBuffer};
 use crate::output::{Quantize, Radiance};
+use crate::report::font::draw_text;
 use crate::Result;
 use glam::DVec3;
 use image::{Rgb, RgbImage};
@@ -179,7 +179,9 @@ pub fn write_heatmap(path: &Path, got: &Radiance, reference: &Radiance, gb: &GBu
             img.put_pixel(x, y, Rgb([255, 255, 255]));
         }
         let label = format!("{}", LOG_MIN as i32 + d as i32);
-        let lx = x.saturating_sub(crate::font::text_width(&label, s) / 2).min(bw.saturating_sub(crate::font::text_width(&label, s)));
+        let lx = x
+            .saturating_sub(crate::report::font::text_width(&label, s) / 2)
+            .min(bw.saturating_sub(crate::report::font::text_width(&label, s)));
         draw_text(&mut img, lx, h + 23, &label, s, [255, 255, 255]);
     }
     let caption = format!("log10 relative error against f64 (exact or below 1e{} at the left end, nan/inf red)", LOG_MIN as i32);

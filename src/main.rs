@@ -526,7 +526,7 @@ fn bench(args: BenchArgs) -> Result<()> {
         let bar = indicatif::ProgressBar::new(n as u64);
         let rows = shadelab::bench::switches(&shader, &scenes, size, p, runs, &bar)?;
         bar.finish_and_clear();
-        let md = shadelab::bench::switches_markdown(&rows, size, p);
+        let md = shadelab::report::bench::switches_markdown(&rows, size, p);
         println!("{md}");
         if let Some(j) = &json {
             write_atomic(j, serde_json::to_string_pretty(&rows)?.as_bytes())?;
@@ -547,7 +547,7 @@ fn bench(args: BenchArgs) -> Result<()> {
     bar.set_message("fresh-process renders, one process against one per scene");
     (r.processes, r.batch) = shadelab::bench::process_costs(&cfg.scenes, runs.max(11), gpu.name.as_deref())?;
     bar.finish_and_clear();
-    let md = shadelab::bench::markdown(&r);
+    let md = shadelab::report::bench::markdown(&r);
     println!("{md}");
     let text = serde_json::to_string_pretty(&r)?;
     if let Some(j) = &json {
@@ -557,7 +557,7 @@ fn bench(args: BenchArgs) -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         write_atomic(&dir.join("report.md"), md.as_bytes())?;
         write_atomic(&dir.join("report.json"), text.as_bytes())?;
-        shadelab::bench::plot(&r, &dir.join("runtime-vs-error.png"))?;
+        shadelab::report::bench::plot(&r, &dir.join("runtime-vs-error.png"))?;
         println!("report in {}", dir.display());
     }
     Ok(())
@@ -583,8 +583,8 @@ fn stress(args: StressArgs) -> Result<()> {
     }
     if let Some(dir) = &report {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        let plots = shadelab::stress::write_plots(&r, dir)?;
-        write_atomic(&dir.join("accuracy.md"), shadelab::stress::markdown(&r, &plots).as_bytes())?;
+        let plots = shadelab::report::stress::write_plots(&r, dir)?;
+        write_atomic(&dir.join("accuracy.md"), shadelab::report::stress::markdown(&r, &plots).as_bytes())?;
         eprintln!("report in {}", dir.join("accuracy.md").display());
     }
     if !json {

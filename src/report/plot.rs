@@ -1,6 +1,6 @@
 //! Log-log scatter plots as PNG (run time against error), with the Pareto front marked.
-use crate::font::{draw_text, text_width};
 use crate::gbuffer::save_as;
+use crate::report::font::{draw_text, text_width};
 use crate::Result;
 use image::{Rgb, RgbImage};
 use std::path::Path;

@@ -1,0 +1,101 @@
+//! The benchmark's report: report.md, switches.md and the run-time-against-error plot.
+use crate::bench::{Report, SwitchRow};
+use crate::precision::Precision;
+use crate::Result;
+
+/// The report as markdown tables.
+pub fn markdown(r: &Report) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let d = &r.device;
+    let _ = writeln!(
+        s,
+        "Measured {} on {}; device {} ({}, driver {}), streaming copy {:.1} GB/s. Times are medians in ms.\n",
+        r.date, r.machine, d.name, d.device_type, d.driver, r.stream_gbps
+    );
+    let _ = writeln!(s, "| scene | size | covered | raster | cpu f64 | precision | gpu pass | min..max | copy floor | pass/copy | memcpy | pass/memcpy | upload | readback | warm frame | end to end | cpu/gpu | max rel err | max abs err |");
+    let _ = writeln!(s, "|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
+    for c in &r.cells {
+        for g in &c.gpu {
+            let _ = writeln!(
+                s,
+                "| {} | {}x{} | {} | {:.2} | {:.2} | {} | {:.2} | {:.2}..{:.2} | {:.2} | {:.1} | {:.2} | {:.1} | {:.2} | {:.2} | {:.1} | {:.1} | {:.1} | {:.2e} | {:.2e} |",
+                c.scene, c.width, c.height, c.covered, c.raster_ms.median, c.cpu_f64_ms.median, g.precision,
+                g.gpu_ms.median, g.gpu_ms.min, g.gpu_ms.max, g.copy_floor_ms.median, g.gpu_ms.median / g.copy_floor_ms.median,
+                g.memcpy_ms.median, g.gpu_ms.median / g.memcpy_ms.median,
+                g.upload_ms.median, g.readback_ms.median, g.frame_ms.median, g.end_to_end_ms.median, c.cpu_f64_ms.median / g.gpu_ms.median,
+                g.metrics.overall.max_rel_significant, g.metrics.overall.max_abs
+            );
+        }
+    }
+    if !r.processes.is_empty() {
+        let _ = writeln!(s, "\nFresh-process `shadelab render` at each scene's own size (whole-process wall time, warm SPIR-V and Mesa shader caches, medians of {} runs):\n", r.processes[0].gpu_ms.runs);
+        let _ = writeln!(s, "| scene | gpu render | min..max | --device cpu | min..max | cpu/gpu |");
+        let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
+        for p in &r.processes {
+            let _ = writeln!(
+                s,
+                "| {} | {:.1} | {:.1}..{:.1} | {:.1} | {:.1}..{:.1} | {:.2} |",
+                p.scene,
+                p.gpu_ms.median,
+                p.gpu_ms.min,
+                p.gpu_ms.max,
+                p.cpu_ms.median,
+                p.cpu_ms.min,
+                p.cpu_ms.max,
+                p.cpu_ms.median / p.gpu_ms.median
+            );
+        }
+    }
+    if let Some(b) = &r.batch {
+        let _ = writeln!(s, "\n`shadelab render` of {} scenes at their own sizes, whole-process wall time, medians: one process {:.1} ms ({:.1} ms per scene), one process per scene {:.1} ms ({:.1} ms per scene, x{:.2}).", b.scenes.len(), b.one_process_ms.median, b.per_scene_ms(), b.separate_processes_ms.median, b.per_process_ms(), b.per_process_ms() / b.per_scene_ms());
+    }
+    let _ = writeln!(s, "\ncopy floor: the same pass with a shader that only loads each texel and stores it back; memcpy: the same bytes (texels in, radiance out) copied on the host, all cores; warm frame: raster + upload + pass + readback with compiled pipelines; end to end: shader (SPIR-V cached) + pipelines + upload + pass + readback.");
+    s
+}
+
+/// The run-time-against-error plot: one point per GPU cell (pass time per covered pixel, so
+/// that scenes and sizes compare; max relative error), coloured by precision, the Pareto front
+/// marked.
+pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
+    use crate::report::plot::{scatter, series_color, Point};
+    let points: Vec<Point> = r
+        .cells
+        .iter()
+        .flat_map(|c| c.gpu.iter().map(move |g| (c.covered, g)))
+        .map(|(covered, g)| Point {
+            // f64 results are often exact: draw them at the floor of the error axis.
+            x: g.metrics.overall.max_rel_significant.max(1e-17),
+            y: g.gpu_ms.median * 1e6 / covered.max(1) as f64,
+            color: series_color(g.precision),
+        })
+        .collect();
+    // The driver, not just the device name: lavapipe's name is the same on every Mesa.
+    let title = format!("gpu pass time vs max rel error - {} - {}", r.device.driver, r.date);
+    // Only the precisions that were measured.
+    let measured = |p: &str| r.cells.iter().any(|c| c.gpu.iter().any(|g| g.precision == p));
+    let legend: Vec<(&str, [u8; 3])> = ["f16", "f32", "f64"].into_iter().filter(|&p| measured(p)).map(|p| (p, series_color(p))).collect();
+    scatter(path, &title, "max relative error (ref >= 1e-3)", "gpu pass ns per pixel", &points, &legend)
+}
+
+pub fn switches_markdown(rows: &[SwitchRow], size: (u32, u32), p: Precision) -> String {
+    use std::fmt::Write;
+    let mut s = format!("Skip switches at {}x{}, {}; medians in ms, ratios against the all-on baseline of the same scene in the same run. Cache rows time a fresh context: device, shader, pipelines, upload, pass, readback.\n\n", size.0, size.1, p.name());
+    s.push_str("| scene | variant | gpu pass | x baseline | end to end | x baseline | max rel err | max abs err |\n|---|---|---:|---:|---:|---:|---:|---:|\n");
+    for r in rows {
+        let g = if r.gpu_ms.runs > 0 { format!("{:.2}", r.gpu_ms.median) } else { "-".into() };
+        let gr = if r.gpu_ratio.is_finite() { format!("{:.2}", r.gpu_ratio) } else { "-".into() };
+        let err = |x: f64| if x.is_finite() { format!("{x:.2e}") } else { "-".into() };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {g} | {gr} | {:.2} | {:.2} | {} | {} |",
+            r.scene,
+            r.variant,
+            r.end_to_end_ms.median,
+            r.end_to_end_ratio,
+            err(r.max_rel),
+            err(r.max_abs)
+        );
+    }
+    s
+}
