@@ -259,26 +259,43 @@ impl RawScene {
                 other => return Err(src.error(c.span(), format!("convention: expected \"seed\" or \"exact\", got \"{other}\""))),
             },
         };
-        let side = |key: &str, v: &Spanned<i64>| -> Result<u32> {
-            let x = *v.get_ref();
-            if x < 1 || x > MAX_IMAGE_SIDE as i64 {
-                return Err(src.error(v.span(), format!("image.{key}: expected 1..={MAX_IMAGE_SIDE} pixels, got {x}")));
-            }
-            Ok(x as u32)
-        };
-        let width = side("width", &self.image.width)?;
-        let height = side("height", &self.image.height)?;
+        let width = image_side(src, "width", &self.image.width)?;
+        let height = image_side(src, "height", &self.image.height)?;
+        let camera = self.camera.validate(src, width, height)?;
+        let lights = self.lights.iter().enumerate().map(|(i, l)| l.validate(src, i)).collect::<Result<_>>()?;
+        let mut materials = Vec::new();
+        let mut index = BTreeMap::new();
+        for (name, m) in &self.materials {
+            index.insert(name.clone(), materials.len());
+            materials.push(Material { name: name.clone(), shading: material(src, name, m.get_ref(), m.span())? });
+        }
+        if self.objects.is_empty() {
+            return Err(src.error(0..0, "the scene has no [[objects]]: nothing to render"));
+        }
+        let objects = self.objects.iter().enumerate().map(|(i, o)| o.get_ref().validate(src, i, &index)).collect::<Result<_>>()?;
+        Ok(Scene { path: src.path.to_path_buf(), convention, width, height, camera, lights, objects, materials })
+    }
+}
 
-        let c = &self.camera;
-        let eye = coord3(src, "camera.eye", &c.eye)?;
-        let target = coord3(src, "camera.target", &c.target)?;
-        let up = finite3(src, "camera.up", &c.up)?;
+fn image_side(src: &Source, key: &str, v: &Spanned<i64>) -> Result<u32> {
+    let x = *v.get_ref();
+    if x < 1 || x > MAX_IMAGE_SIDE as i64 {
+        return Err(src.error(v.span(), format!("image.{key}: expected 1..={MAX_IMAGE_SIDE} pixels, got {x}")));
+    }
+    Ok(x as u32)
+}
+
+impl RawCamera {
+    fn validate(&self, src: &Source, width: u32, height: u32) -> Result<Camera> {
+        let eye = coord3(src, "camera.eye", &self.eye)?;
+        let target = coord3(src, "camera.target", &self.target)?;
+        let up = finite3(src, "camera.up", &self.up)?;
         let f = target - eye;
         if f.length() < 1e-12 {
-            return Err(src.error(c.target.span(), "camera.target: must differ from camera.eye"));
+            return Err(src.error(self.target.span(), "camera.target: must differ from camera.eye"));
         }
         if f.normalize().cross(up).length() < 1e-9 {
-            return Err(src.error(c.up.span(), "camera.up: must not be zero or parallel to the view direction"));
+            return Err(src.error(self.up.span(), "camera.up: must not be zero or parallel to the view direction"));
         }
         let pair = |key: &str, v: &Option<V2>, default: [f64; 2], positive: bool| -> Result<[f64; 2]> {
             let Some(v) = v else { return Ok(default) };
@@ -289,78 +306,69 @@ impl RawScene {
             }
             Ok(a)
         };
-        let camera = Camera {
+        Ok(Camera {
             eye,
             target,
             up,
-            focal: pair("focal_px", &c.focal_px, [width as f64, height as f64], true)?,
-            principal: pair("principal_px", &c.principal_px, [width as f64 / 2.0, height as f64 / 2.0], false)?,
+            focal: pair("focal_px", &self.focal_px, [width as f64, height as f64], true)?,
+            principal: pair("principal_px", &self.principal_px, [width as f64 / 2.0, height as f64 / 2.0], false)?,
+        })
+    }
+}
+
+impl RawLight {
+    fn validate(&self, src: &Source, i: usize) -> Result<Light> {
+        Ok(Light {
+            position: coord3(src, &format!("lights[{i}].position"), &self.position)?,
+            color: color3(src, &format!("lights[{i}].color"), &self.color)?,
+            ambient: match &self.ambient {
+                Some(a) => color3(src, &format!("lights[{i}].ambient"), a)?,
+                None => DVec3::ZERO,
+            },
+        })
+    }
+}
+
+impl RawObject {
+    /// Object `i`, its material looked up in `index` (name -> position).
+    fn validate(&self, src: &Source, i: usize, index: &BTreeMap<String, usize>) -> Result<Object> {
+        let material = *index.get(self.material.get_ref()).ok_or_else(|| {
+            let known: Vec<_> = index.keys().map(String::as_str).collect();
+            src.error(
+                self.material.span(),
+                format!(
+                    "objects[{i}].material: no material \"{}\" (defined: {})",
+                    self.material.get_ref(),
+                    if known.is_empty() { "none".to_string() } else { known.join(", ") }
+                ),
+            )
+        })?;
+        let transform = Transform {
+            translate: match &self.translate {
+                Some(t) => coord3(src, &format!("objects[{i}].translate"), t)?,
+                None => DVec3::ZERO,
+            },
+            scale: match &self.scale {
+                Some(s) => scalar(
+                    src,
+                    &format!("objects[{i}].scale"),
+                    s,
+                    |x| (1e-6..=1e6).contains(&x),
+                    "in 1e-6..=1e6 (positions must stay finite in f32)",
+                )?,
+                None => 1.0,
+            },
+            rotate_y_deg: match &self.rotate_y {
+                Some(r) => scalar(src, &format!("objects[{i}].rotate_y"), r, |_| true, "(degrees)")?,
+                None => 0.0,
+            },
         };
-
-        let mut lights = Vec::new();
-        for (i, l) in self.lights.iter().enumerate() {
-            lights.push(Light {
-                position: coord3(src, &format!("lights[{i}].position"), &l.position)?,
-                color: color3(src, &format!("lights[{i}].color"), &l.color)?,
-                ambient: match &l.ambient {
-                    Some(a) => color3(src, &format!("lights[{i}].ambient"), a)?,
-                    None => DVec3::ZERO,
-                },
-            });
-        }
-
-        let mut materials = Vec::new();
-        let mut index = BTreeMap::new();
-        for (name, m) in &self.materials {
-            index.insert(name.clone(), materials.len());
-            materials.push(Material { name: name.clone(), shading: material(src, name, m.get_ref(), m.span())? });
-        }
-
-        if self.objects.is_empty() {
-            return Err(src.error(0..0, "the scene has no [[objects]]: nothing to render"));
-        }
+        let origin = match src.error(self.mesh.span(), String::new()) {
+            Error::Scene { line, col, .. } => format!("{}:{line}:{col}: objects[{i}].mesh", src.path.display()),
+            _ => format!("objects[{i}].mesh"),
+        };
         let dir = src.path.parent().unwrap_or(Path::new("."));
-        let mut objects = Vec::new();
-        for (i, o) in self.objects.iter().enumerate() {
-            let o = o.get_ref();
-            let material = *index.get(o.material.get_ref()).ok_or_else(|| {
-                let known: Vec<_> = index.keys().map(String::as_str).collect();
-                src.error(
-                    o.material.span(),
-                    format!(
-                        "objects[{i}].material: no material \"{}\" (defined: {})",
-                        o.material.get_ref(),
-                        if known.is_empty() { "none".to_string() } else { known.join(", ") }
-                    ),
-                )
-            })?;
-            let transform = Transform {
-                translate: match &o.translate {
-                    Some(t) => coord3(src, &format!("objects[{i}].translate"), t)?,
-                    None => DVec3::ZERO,
-                },
-                scale: match &o.scale {
-                    Some(s) => scalar(
-                        src,
-                        &format!("objects[{i}].scale"),
-                        s,
-                        |x| (1e-6..=1e6).contains(&x),
-                        "in 1e-6..=1e6 (positions must stay finite in f32)",
-                    )?,
-                    None => 1.0,
-                },
-                rotate_y_deg: match &o.rotate_y {
-                    Some(r) => scalar(src, &format!("objects[{i}].rotate_y"), r, |_| true, "(degrees)")?,
-                    None => 0.0,
-                },
-            };
-            let origin = match src.error(o.mesh.span(), String::new()) {
-                Error::Scene { line, col, .. } => format!("{}:{line}:{col}: objects[{i}].mesh", src.path.display()),
-                _ => format!("objects[{i}].mesh"),
-            };
-            objects.push(Object { mesh: dir.join(o.mesh.get_ref()), mesh_origin: origin, material, transform });
-        }
-        Ok(Scene { path: src.path.to_path_buf(), convention, width, height, camera, lights, objects, materials })
+        Ok(Object { mesh: dir.join(self.mesh.get_ref()), mesh_origin: origin, material, transform })
     }
 }
 

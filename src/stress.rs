@@ -89,15 +89,18 @@ fn scale_of(i: &Instance, keys: &[&str]) -> f64 {
 }
 
 /// The BRDFs of the energy tables (reciprocity, directional albedo): each subject's base and
-/// its declared `energy` variants, with every colour set to 1.
-pub fn energy_brdfs() -> Vec<(String, Brdf)> {
+/// its declared `energy` variants, with every colour set to 1. Each comes with a short label
+/// (the subject, and what the variant changes) and its scalar parameters in full.
+pub fn energy_brdfs() -> Vec<(String, String, Brdf)> {
     let mut v = Vec::new();
     for (m, s) in stress_subjects().filter(|(m, _)| m.role == Role::Brdf) {
         for extra in std::iter::once(&[][..]).chain(s.energy.iter().copied()) {
             let mut set: Vec<(&str, &[f64])> = s.base.iter().chain(extra.iter()).copied().collect();
             set.extend(m.params.iter().filter(|p| p.kind == Kind::Color).map(|p| (p.key, &[1.0; 3][..])));
             let b = Instance::with(m, &set);
-            v.push((describe(s.id, &b), b));
+            let changes: Vec<String> = extra.iter().map(|(k, x)| format!("{k}={}", x[0])).collect();
+            let label = if changes.is_empty() { s.id.to_string() } else { format!("{} {}", s.id, changes.join(" ")) };
+            v.push((label, describe(s.id, &b), b));
         }
     }
     v
@@ -504,6 +507,8 @@ pub struct StressReport {
     pub reciprocity: Vec<(String, f64)>,
     /// (brdf, [(theta_l degrees, directional albedo)]), CPU f64, albedo 1.
     pub directional_albedo: Vec<(String, Vec<(f64, f64)>)>,
+    /// (brdf label, its scalar parameters): what the two tables above evaluated.
+    pub energy_params: Vec<(String, String)>,
     /// (precision, [(m, max rel error over well-conditioned sweep samples)]), Cook-Torrance.
     pub error_vs_roughness: Vec<(String, Vec<(f64, f64)>)>,
 }
@@ -536,10 +541,11 @@ pub fn run_suite(
     bar.inc(1);
     let brdfs = energy_brdfs();
     let upper: Vec<Sample> = samples.iter().filter(|s| s.family == Family::Random).take(200_000).copied().collect();
-    let reciprocity = brdfs.iter().map(|(n, b)| (n.to_string(), self::reciprocity(b, &upper))).collect();
+    let reciprocity = brdfs.iter().map(|(n, _, b)| (n.to_string(), self::reciprocity(b, &upper))).collect();
+    let energy_params = brdfs.iter().map(|(n, p, _)| (n.to_string(), p.to_string())).collect();
     let angles = [0.0, 15.0, 30.0, 45.0, 60.0, 70.0, 80.0, 85.0, 89.0];
     let directional_albedo =
-        brdfs.iter().map(|(n, b)| (n.to_string(), angles.iter().map(|&a| (a, directional_albedo(b, a))).collect())).collect();
+        brdfs.iter().map(|(n, _, b)| (n.to_string(), angles.iter().map(|&a| (a, directional_albedo(b, a))).collect())).collect();
     let sweep: Vec<Sample> = samples.iter().filter(|s| s.family == Family::Sweep).copied().collect();
     let mut error_vs_roughness = Vec::new();
     for &p in precisions.iter().filter(|&&p| p != Precision::F64) {
@@ -568,6 +574,7 @@ pub fn run_suite(
         hazards,
         reciprocity,
         directional_albedo,
+        energy_params,
         error_vs_roughness,
     })
 }

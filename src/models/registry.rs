@@ -164,6 +164,21 @@ pub struct Model {
     pub frame: bool,
     pub guards: &'static [&'static Guard],
     pub stress: &'static [Stress],
+    /// The formula as its source writes it, where the model has one.
+    pub reference: Option<Reference>,
+}
+
+/// A model's source formula transcribed literally (the same operations in the same order, in
+/// f64): the independent check of the twin, which may compute the same function in another
+/// form (tests/references.rs holds the twin and the device to it).
+#[derive(Debug)]
+pub struct Reference {
+    /// The source: a file of BRDF Explorer's (in ../shared/brdf-explorer/).
+    pub file: &'static str,
+    /// (scene key, the file's parameter name): the declared defaults must be the file's.
+    pub names: &'static [(&'static str, &'static str)],
+    /// f(declared values, [L, V, N, X, Y]).
+    pub formula: fn(&[f64], &[DVec3; 5]) -> DVec3,
 }
 
 /// Parameters the GPU function takes instead of the declared ones: their kinds and the map.

@@ -87,12 +87,17 @@ pub fn markdown(r: &StressReport, plots: &[(&str, &str)]) -> String {
             writeln!(s, "| {} | {} | {} | {} | {} | {} | {} |", h.hazard, h.convention, h.precision, h.pixels, h.nan, h.inf, e(h.max_rel));
     }
     let _ = writeln!(s, "\n## Helmholtz reciprocity (CPU f64, max |f(V,L) - f(L,V)| / max(|f|, 1e-3), upper hemisphere)\n");
+    let _ = writeln!(s, "The BRDFs of this table and the next, all colours 1:\n");
+    for (n, p) in &r.energy_params {
+        let _ = writeln!(s, "- {n}: {p}");
+    }
+    let _ = writeln!(s);
     let _ = writeln!(s, "| BRDF | max asymmetry |");
     let _ = writeln!(s, "|---|---:|");
     for (n, v) in &r.reciprocity {
         let _ = writeln!(s, "| {n} | {} |", e(*v));
     }
-    let _ = writeln!(s, "\nLambert and both Oren-Nayar forms are reciprocal to rounding. The sheet's Cook-Torrance divides by <V,N> alone (the microfacet form divides by <L,N><V,N>), so f(V,L)/f(L,V) = <L,N>/<V,N>: it is not reciprocal, and the table shows by how much.\n");
+    let _ = writeln!(s, "\nLambert, both Oren-Nayar forms, GGX and Disney are reciprocal to rounding. The sheet's Cook-Torrance divides by <V,N> alone (the microfacet form divides by <L,N><V,N>), so f(V,L)/f(L,V) = <L,N>/<V,N>: it is not reciprocal, and the table shows by how much.\n");
     let _ = writeln!(s, "## Directional albedo (integral of getRadiance cos(theta_v) over the view hemisphere, albedo 1)\n");
     let _ = write!(s, "| BRDF |");
     let angles: Vec<f64> = r.directional_albedo.first().map(|(_, v)| v.iter().map(|p| p.0).collect()).unwrap_or_default();
@@ -141,7 +146,21 @@ pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'sta
         &series,
         true,
     )?;
-    let palette = [[40, 110, 220], [230, 120, 30], [200, 30, 30], [30, 160, 70], [120, 60, 160], [90, 90, 90]];
+    // Twelve distinguishable colours (Paul Tol's muted and bright schemes): one per BRDF.
+    let palette = [
+        [51, 34, 136],
+        [136, 204, 238],
+        [68, 170, 153],
+        [17, 119, 51],
+        [153, 153, 51],
+        [221, 204, 119],
+        [204, 102, 119],
+        [136, 34, 85],
+        [170, 68, 153],
+        [238, 102, 51],
+        [0, 119, 187],
+        [90, 90, 90],
+    ];
     let series: Vec<_> =
         r.directional_albedo.iter().zip(palette.iter().cycle()).map(|((n, pts), c)| (n.clone(), *c, pts.clone())).collect();
     lines(

@@ -61,6 +61,7 @@ pub static MODEL: Model = Model {
         energy: &[&[("denominator", &[4.0])]],
         bounds: (1e-5, 0.15),
     }],
+    reference: None,
 };
 
 /// The packed values, typed (declaration order).

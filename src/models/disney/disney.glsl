@@ -26,7 +26,8 @@ CVEC3 disney(CVEC3 diffuse_color, CVEC3 sheen_color, CVEC3 spec0, REAL subsurfac
     // A zero L or V (NORMALIZE_MIN_LEN fired) lights nothing.
     if (nl < REAL(0) || nv < REAL(0) || g.l == VEC3(0) || g.v == VEC3(0)) return CVEC3(0);
     VEC3 h = VEC3(safe_normalize(GEOM_VEC3(g.l + g.v)));
-    REAL nh = dot(g.n, h), lh = dot(g.l, h);
+    // <L,H> = |L+V| / 2 for unit L and V (no cancellation as L -> -V, reciprocal).
+    REAL nh = dot(g.n, h), lh = REAL(0.5) * length(g.l + g.v);
     REAL fl = disney_schlick(nl), fv = disney_schlick(nv);
     REAL fd90 = REAL(0.5) + REAL(2) * lh * lh * roughness;
     REAL fd = mix(REAL(1), fd90, fl) * mix(REAL(1), fd90, fv);

@@ -6,9 +6,11 @@
 //! on the host in f64 (`derived`); the GPU receives them as constants.
 use super::geometry::Geometry;
 use super::guards::{fired, safe_normalize};
-use super::registry::{cast, Derive, Guard, Kind, Model, Param, Role, Stress, MAX_COLOR};
+use super::registry::{cast, Derive, Guard, Kind, Model, Param, Reference, Role, Stress, MAX_COLOR};
 use glam::DVec3;
 use std::f64::consts::PI;
+
+mod reference;
 
 /// ss = 1.25 (Fss (1/(<N,L> + <N,V>) - 0.5) + 0.5) grows without bound as both directions reach
 /// the horizon: the sum is held at this value (the file gives Inf, or NaN through its mix).
@@ -77,9 +79,26 @@ pub static MODEL: Model = Model {
             ("weights=1e6", &[("base_color", &[1e6; 3]), ("specular", &[1e6]), ("sheen", &[1e6]), ("clearcoat", &[1e6])]),
         ],
         scale_keys: &["base_color", "specular", "sheen", "clearcoat"],
-        energy: &[&[("metallic", &[0.0]), ("subsurface", &[0.0]), ("anisotropic", &[0.0]), ("sheen", &[0.0]), ("clearcoat", &[0.0]), ("roughness", &[0.5])]],
+        energy: &[&[("metallic", &[0.0]), ("clearcoat", &[0.0]), ("sheen", &[0.0])]],
         bounds: (2e-6, 0.1),
     }],
+    reference: Some(Reference {
+        file: "disney.brdf",
+        names: &[
+            ("base_color", "baseColor"),
+            ("metallic", "metallic"),
+            ("subsurface", "subsurface"),
+            ("specular", "specular"),
+            ("roughness", "roughness"),
+            ("specular_tint", "specularTint"),
+            ("anisotropic", "anisotropic"),
+            ("sheen", "sheen"),
+            ("sheen_tint", "sheenTint"),
+            ("clearcoat", "clearcoat"),
+            ("clearcoat_gloss", "clearcoatGloss"),
+        ],
+        formula: |v, d| reference::disney(cast(v), d),
+    }),
 };
 
 /// The packed values, typed (declaration order).
@@ -198,7 +217,8 @@ pub fn get_radiance(d: &Derived, g: &Geometry) -> DVec3 {
         return DVec3::ZERO;
     }
     let h = safe_normalize(g.l + g.v);
-    let (nh, lh) = (g.n.dot(h), g.l.dot(h));
+    // <L,H> = |L+V| / 2 for unit L and V: no cancellation as L -> -V, and reciprocal.
+    let (nh, lh) = (g.n.dot(h), 0.5 * (g.l + g.v).length());
     let (fl, fv) = (schlick(nl), schlick(nv));
     let fd90 = 0.5 + 2.0 * lh * lh * d.roughness;
     let fd = mix(1.0, fd90, fl) * mix(1.0, fd90, fv);

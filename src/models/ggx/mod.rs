@@ -6,9 +6,11 @@
 //! accurate and finite where the file's are not (see the comments).
 use super::geometry::Geometry;
 use super::guards::safe_normalize;
-use super::registry::{cast, Derive, Kind, Model, Param, Role, Stress, MAX_COLOR};
+use super::registry::{cast, Derive, Kind, Model, Param, Reference, Role, Stress, MAX_COLOR};
 use glam::DVec3;
 use std::f64::consts::PI;
+
+mod reference;
 
 const WEIGHT: &str = "radiance must stay finite in f32";
 
@@ -50,6 +52,11 @@ pub static MODEL: Model = Model {
         energy: &[&[("fresnel", &[0.0])], &[("kd", &[0.0]), ("ks", &[1.0]), ("alpha", &[0.1]), ("fresnel", &[0.0])]],
         bounds: (2e-6, 5e-2),
     }],
+    reference: Some(Reference {
+        file: "walter.brdf",
+        names: &[("kd", "Kd"), ("ks", "Ks"), ("alpha", "alphaG"), ("ior", "ior"), ("fresnel", "useFresnel")],
+        formula: |v, d| reference::walter(cast(v), d),
+    }),
 };
 
 /// The packed values, typed (declaration order); `fresnel` is 0 or 1.
@@ -90,11 +97,14 @@ pub fn smith_over_cos(c: f64, a2: f64) -> f64 {
 
 pub fn get_radiance(p: &Ggx, g: &Geometry) -> DVec3 {
     let (nl, nv) = (g.nl, g.nv);
-    if nl < 0.0 || nv < 0.0 {
+    // A zero L or V (a light at the point: NORMALIZE_MIN_LEN fired) lights nothing.
+    if nl < 0.0 || nv < 0.0 || g.l == DVec3::ZERO || g.v == DVec3::ZERO {
         return DVec3::ZERO;
     }
     let h = safe_normalize(g.l + g.v);
-    let (nh, vh) = (g.n.dot(h), g.v.dot(h));
+    // <V,H> = |L+V| / 2 for unit L and V: the dot product's 1 + <L,V> cancels as L -> -V (and
+    // differs from <L,H> in rounding, which made the file's form non-reciprocal there).
+    let (nh, vh) = (g.n.dot(h), 0.5 * (g.l + g.v).length());
     let a2 = p.alpha * p.alpha;
     // <N,H>^2 (a2 - 1) + 1 = |N x H|^2 + <N,H>^2 a2: no cancellation as <N,H> -> 1. It is 0
     // only where H is (L = -V on the horizon: NORMALIZE_MIN_LEN fired), and D is 0 there.

@@ -30,6 +30,7 @@ pub static MODEL: Model = Model {
         energy: &[],
         bounds: (2e-7, 1e-3),
     }],
+    reference: None,
 };
 
 /// The renderer with the sheet's scalar albedo.

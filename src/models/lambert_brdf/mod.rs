@@ -23,6 +23,7 @@ pub static MODEL: Model = Model {
         // The albedo is a colour: f32 in f16 mode too (see glsl/prelude.glsl).
         bounds: (1e-7, 1e-7),
     }],
+    reference: None,
 };
 
 /// The BRDF with this albedo.

@@ -41,6 +41,7 @@ pub static MODEL: Model = Model {
         energy: &[],
         bounds: (1e-6, 5e-3),
     }],
+    reference: None,
 };
 
 /// The packed values, typed (declaration order).
