@@ -75,6 +75,26 @@ double dot_of_difference(dvec3 a, dvec3 p, dvec3 n) {
 }
 #endif
 
+// Twin of Geometry::upper_half: false where <N,L> or <N,V> < 0 or L or V is zero (the model
+// returns 0); else H, <N,H>, |N x H|^2 and <V,H> = <L,H> = |L+V| / 2 (no cancellation as
+// L -> -V, reciprocal).
+struct Half {
+    VEC3 h;
+    REAL nh;
+    REAL s2;
+    REAL vh;
+};
+
+bool upper_half(Geometry g, out Half f) {
+    if (g.nl < REAL(0) || g.nv < REAL(0) || g.l == VEC3(0) || g.v == VEC3(0)) return false;
+    f.h = VEC3(safe_normalize(GEOM_VEC3(g.l + g.v)));
+    f.nh = dot(g.n, f.h);
+    VEC3 nxh = cross(g.n, f.h);
+    f.s2 = dot(nxh, nxh);
+    f.vh = REAL(0.5) * length(g.l + g.v);
+    return true;
+}
+
 // Twin of tangent_frame in src/models/geometry.rs: Frisvad's frame, a = 1/(1+z) written as
 // (1-z)/(x^2+y^2) below the equator (no cancellation); fixed within FRAME_R2_MIN of N = -Z.
 void tangent_frame(GEOM_VEC3 n, out GEOM_VEC3 x, out GEOM_VEC3 y) {

@@ -59,6 +59,31 @@ impl Geometry {
     }
 }
 
+/// The half vector of a microfacet model and what it needs of it.
+#[derive(Clone, Copy, Debug)]
+pub struct Half {
+    pub h: DVec3,
+    /// <N,H>, and |N x H|^2 = 1 - <N,H>^2 without the cancellation as <N,H> -> 1.
+    pub nh: f64,
+    pub s2: f64,
+    /// <V,H> = <L,H> = |L+V| / 2 for unit L and V: no cancellation as L -> -V (where
+    /// 1 + <L,V> does), and the same value for both (reciprocal).
+    pub vh: f64,
+}
+
+impl Geometry {
+    /// Both directions in the upper hemisphere (<N,L> and <N,V> >= 0, as BRDF Explorer's
+    /// files require) and neither zero (a light at the point: NORMALIZE_MIN_LEN fired): the
+    /// half vector; None where the model returns 0.
+    pub fn upper_half(&self) -> Option<Half> {
+        if self.nl < 0.0 || self.nv < 0.0 || self.l == DVec3::ZERO || self.v == DVec3::ZERO {
+            return None;
+        }
+        let h = safe_normalize(self.l + self.v);
+        Some(Half { h, nh: self.n.dot(h), s2: self.n.cross(h).length_squared(), vh: 0.5 * (self.l + self.v).length() })
+    }
+}
+
 /// The tangent frame of a unit normal: Frisvad's (2012) construction
 /// X = (1 - x^2 a, -x y a, -x), Y = (-x y a, 1 - y^2 a, -y) with a = 1/(1+z). It is continuous
 /// on the whole sphere but at N = -Z (a continuous tangent field must vanish somewhere: the

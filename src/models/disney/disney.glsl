@@ -23,11 +23,10 @@ REAL disney_smith(REAL c, REAL a) {
 CVEC3 disney(CVEC3 diffuse_color, CVEC3 sheen_color, CVEC3 spec0, REAL subsurface, REAL roughness,
              CREAL ax, CREAL ay, CREAL clearcoat, CREAL gtr1_a2, CREAL gtr1_norm, CREAL gtr2_norm, Geometry g) {
     REAL nl = g.nl, nv = g.nv;
-    // A zero L or V (NORMALIZE_MIN_LEN fired) lights nothing.
-    if (nl < REAL(0) || nv < REAL(0) || g.l == VEC3(0) || g.v == VEC3(0)) return CVEC3(0);
-    VEC3 h = VEC3(safe_normalize(GEOM_VEC3(g.l + g.v)));
-    // <L,H> = |L+V| / 2 for unit L and V (no cancellation as L -> -V, reciprocal).
-    REAL nh = dot(g.n, h), lh = REAL(0.5) * length(g.l + g.v);
+    Half hf;
+    if (!upper_half(g, hf)) return CVEC3(0);
+    VEC3 h = hf.h;
+    REAL nh = hf.nh, lh = hf.vh;
     REAL fl = disney_schlick(nl), fv = disney_schlick(nv);
     REAL fd90 = REAL(0.5) + REAL(2) * lh * lh * roughness;
     REAL fd = mix(REAL(1), fd90, fl) * mix(REAL(1), fd90, fv);
@@ -49,8 +48,7 @@ CVEC3 disney(CVEC3 diffuse_color, CVEC3 sheen_color, CVEC3 spec0, REAL subsurfac
     CVEC3 fs = spec0 * (CREAL(1) - fh) + CVEC3(fh);
     CREAL gs = disney_smith_aniso(nl, dot(g.l, g.x), dot(g.l, g.y), ax, ay) * disney_smith_aniso(nv, dot(g.v, g.x), dot(g.v, g.y), ax, ay);
     // GTR1: t = 1 + (a^2 - 1) <N,H>^2 = |N x H|^2 + a^2 <N,H>^2.
-    VEC3 nxh = cross(g.n, h);
-    CREAL t = CREAL(dot(nxh, nxh)) + gtr1_a2 * CREAL(nh * nh);
+    CREAL t = CREAL(hf.s2) + gtr1_a2 * CREAL(nh * nh);
     CREAL dr = t > CREAL(0) ? gtr1_norm / t : CREAL(0);
     CREAL fr = CREAL(0.04) * (CREAL(1) - fh) + fh;
     CREAL gr = CREAL(disney_smith(nl, REAL(0.0625)) * disney_smith(nv, REAL(0.0625)));

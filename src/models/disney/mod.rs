@@ -4,8 +4,8 @@
 //! GTR1 clearcoat lobe. 0 where <N,L> < 0 or <N,V> < 0. The terms that depend on the
 //! parameters only (the linear colour, tint, F0, alphas, the lobes' normalisations) are folded
 //! on the host in f64 (`derived`); the GPU receives them as constants.
-use super::geometry::Geometry;
-use super::guards::{fired, safe_normalize};
+use super::geometry::{Geometry, Half};
+use super::guards::fired;
 use super::registry::{cast, Derive, Guard, Kind, Model, Param, Reference, Role, Stress, MAX_COLOR};
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -211,14 +211,9 @@ pub fn smith(c: f64, a: f64) -> f64 {
 
 pub fn get_radiance(d: &Derived, g: &Geometry) -> DVec3 {
     let (nl, nv) = (g.nl, g.nv);
-    // A zero L or V (a light at the point: NORMALIZE_MIN_LEN fired) lights nothing; the file
-    // assumes unit vectors and divides by 0 in the shadowing terms there.
-    if nl < 0.0 || nv < 0.0 || g.l == DVec3::ZERO || g.v == DVec3::ZERO {
-        return DVec3::ZERO;
-    }
-    let h = safe_normalize(g.l + g.v);
-    // <L,H> = |L+V| / 2 for unit L and V: no cancellation as L -> -V, and reciprocal.
-    let (nh, lh) = (g.n.dot(h), 0.5 * (g.l + g.v).length());
+    // (A zero L or V lights nothing: the file assumes unit vectors and divides by 0 in the
+    // shadowing terms there.)
+    let Some(Half { h, nh, s2, vh: lh }) = g.upper_half() else { return DVec3::ZERO };
     let (fl, fv) = (schlick(nl), schlick(nv));
     let fd90 = 0.5 + 2.0 * lh * lh * d.roughness;
     let fd = mix(1.0, fd90, fl) * mix(1.0, fd90, fv);
@@ -241,7 +236,7 @@ pub fn get_radiance(d: &Derived, g: &Geometry) -> DVec3 {
     let fs = mix3(d.spec0, DVec3::ONE, fh);
     let gs = smith_aniso(nl, g.l.dot(g.x), g.l.dot(g.y), d.ax, d.ay) * smith_aniso(nv, g.v.dot(g.x), g.v.dot(g.y), d.ax, d.ay);
     // GTR1: (a^2 - 1) / (pi ln a^2 t), t = 1 + (a^2 - 1) <N,H>^2 = |N x H|^2 + a^2 <N,H>^2.
-    let t = g.n.cross(h).length_squared() + d.gtr1_a2 * nh * nh;
+    let t = s2 + d.gtr1_a2 * nh * nh;
     let dr = if t > 0.0 { d.gtr1_norm / t } else { 0.0 };
     let fr = mix(0.04, 1.0, fh);
     let gr = smith(nl, 0.0625) * smith(nv, 0.0625);

@@ -19,17 +19,14 @@ REAL ggx_fresnel(REAL c, REAL ior) {
 
 CVEC3 ggx(CREAL kd_pi, CREAL ks, CREAL a2, CREAL a2_pi, REAL ior, int use_fresnel, Geometry g) {
     REAL nl = g.nl, nv = g.nv;
-    // A zero L or V (NORMALIZE_MIN_LEN fired) lights nothing.
-    if (nl < REAL(0) || nv < REAL(0) || g.l == VEC3(0) || g.v == VEC3(0)) return CVEC3(0);
-    VEC3 h = VEC3(safe_normalize(GEOM_VEC3(g.l + g.v)));
-    // <V,H> = |L+V| / 2 for unit L and V (no cancellation as L -> -V, reciprocal).
-    REAL nh = dot(g.n, h), vh = REAL(0.5) * length(g.l + g.v);
-    VEC3 nxh = cross(g.n, h);
+    Half f;
+    if (!upper_half(g, f)) return CVEC3(0);
+    REAL nh = f.nh, vh = f.vh;
     // <N,H>^2 (a2 - 1) + 1 as |N x H|^2 + <N,H>^2 a2 (no cancellation as <N,H> -> 1); 0 only
     // where H is (NORMALIZE_MIN_LEN fired), D = 0 there.
-    CREAL t = CREAL(dot(nxh, nxh)) + CREAL(nh * nh) * a2;
+    CREAL t = CREAL(f.s2) + CREAL(nh * nh) * a2;
     CREAL d = t > CREAL(0) ? a2_pi / (t * t) : CREAL(0);
-    REAL f = use_fresnel != 0 ? ggx_fresnel(vh, ior) : REAL(1);
-    CREAL spec = ks * d * CREAL(f) * ggx_smith_over_cos(nl, a2) * ggx_smith_over_cos(nv, a2);
+    REAL fr = use_fresnel != 0 ? ggx_fresnel(vh, ior) : REAL(1);
+    CREAL spec = ks * d * CREAL(fr) * ggx_smith_over_cos(nl, a2) * ggx_smith_over_cos(nv, a2);
     return CVEC3(kd_pi + spec);
 }

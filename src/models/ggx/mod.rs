@@ -4,8 +4,7 @@
 //! G1(c) = 2 / (1 + sqrt(1 + alpha^2 (1 - c^2) / c^2)) and F the full dielectric Fresnel term
 //! (1 when `fresnel` is off). Written in forms equal to the file's in exact arithmetic that stay
 //! accurate and finite where the file's are not (see the comments).
-use super::geometry::Geometry;
-use super::guards::safe_normalize;
+use super::geometry::{Geometry, Half};
 use super::registry::{cast, Derive, Kind, Model, Param, Reference, Role, Stress, MAX_COLOR};
 use glam::DVec3;
 use std::f64::consts::PI;
@@ -97,18 +96,11 @@ pub fn smith_over_cos(c: f64, a2: f64) -> f64 {
 
 pub fn get_radiance(p: &Ggx, g: &Geometry) -> DVec3 {
     let (nl, nv) = (g.nl, g.nv);
-    // A zero L or V (a light at the point: NORMALIZE_MIN_LEN fired) lights nothing.
-    if nl < 0.0 || nv < 0.0 || g.l == DVec3::ZERO || g.v == DVec3::ZERO {
-        return DVec3::ZERO;
-    }
-    let h = safe_normalize(g.l + g.v);
-    // <V,H> = |L+V| / 2 for unit L and V: the dot product's 1 + <L,V> cancels as L -> -V (and
-    // differs from <L,H> in rounding, which made the file's form non-reciprocal there).
-    let (nh, vh) = (g.n.dot(h), 0.5 * (g.l + g.v).length());
+    let Some(Half { nh, s2, vh, .. }) = g.upper_half() else { return DVec3::ZERO };
     let a2 = p.alpha * p.alpha;
     // <N,H>^2 (a2 - 1) + 1 = |N x H|^2 + <N,H>^2 a2: no cancellation as <N,H> -> 1. It is 0
     // only where H is (L = -V on the horizon: NORMALIZE_MIN_LEN fired), and D is 0 there.
-    let t = g.n.cross(h).length_squared() + nh * nh * a2;
+    let t = s2 + nh * nh * a2;
     let d = if t > 0.0 { a2 / (PI * t * t) } else { 0.0 };
     let f = if p.fresnel != 0.0 { fresnel(vh, p.ior) } else { 1.0 };
     let spec = p.ks * d * f * smith_over_cos(nl, a2) * smith_over_cos(nv, a2);
