@@ -123,7 +123,11 @@ impl GpuShader {
         }
     }
 
-    fn require(&self, p: Precision) -> Result<(), GpuError> {
+    pub(crate) fn compiler(&self) -> &ShaderCompiler {
+        &self.compiler
+    }
+
+    pub(crate) fn require(&self, p: Precision) -> Result<(), GpuError> {
         if self.supports(p) {
             return Ok(());
         }

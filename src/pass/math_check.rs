@@ -1,0 +1,62 @@
+//! The f64 elementary functions of glsl/math_f64.glsl evaluated on the device, one call per
+//! argument pair: how tests/math_f64.rs measures them against Rust's f64 functions.
+use super::shade::GpuShader;
+use crate::vk::{run, Buffer, BufferRange, ComputePipeline, Dispatch, GpuError};
+
+/// The functions, by the names `eval_f64_math` takes, and their GLSL calls on (a.x, a.y).
+pub const FUNCTIONS: &[(&str, &str)] = &[
+    ("exp", "exp_d(a.x)"),
+    ("log", "log_d(a.x)"),
+    ("pow", "pow_d(a.x, a.y)"),
+    ("sin", "sin_d(a.x)"),
+    ("cos", "cos_d(a.x)"),
+    ("tan", "tan_d(a.x)"),
+    ("asin", "asin_d(a.x)"),
+    ("acos", "acos_d(a.x)"),
+    ("atan", "atan_d(a.x)"),
+    ("atan2", "atan2_d(a.x, a.y)"),
+];
+
+const ENTRY: &str = "#version 450
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) readonly buffer Args { dvec2 args[]; };
+layout(std430, binding = 1) writeonly buffer Results { double results[]; };
+layout(push_constant) uniform Push { uint count; } pc;
+#include \"math_f64.glsl\"
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.count) return;
+    dvec2 a = args[i];
+    results[i] = CALL;
+}
+";
+
+impl GpuShader {
+    /// `function` (a name of FUNCTIONS) at each argument pair (the second is used by pow and
+    /// atan2 only), on the device in f64.
+    pub fn eval_f64_math(&self, function: &str, args: &[[f64; 2]]) -> Result<Vec<f64>, GpuError> {
+        self.require(crate::precision::Precision::F64)?;
+        let call = FUNCTIONS
+            .iter()
+            .find(|f| f.0 == function)
+            .map(|f| f.1)
+            .ok_or_else(|| crate::vk::error::usage(format!("no f64 function {function}")))?;
+        if args.is_empty() {
+            return Ok(Vec::new());
+        }
+        let spirv = self.compiler().compile_source("math_f64.comp", ENTRY, &[("CALL".into(), call.into())])?.spirv;
+        let pipeline = ComputePipeline::new(&self.ctx, &spirv, 2, 4, crate::vk::pipeline::Specialization::new())?;
+        let mut input = Buffer::new(&self.ctx, (args.len() * 16) as u64, "math args")?;
+        input.write(args)?;
+        let output = Buffer::new(&self.ctx, (args.len() * 8) as u64, "math results")?;
+        let count = args.len() as u32;
+        let dispatch = Dispatch {
+            bindings: vec![BufferRange::whole(&input).read_only(), BufferRange::whole(&output)],
+            push: count.to_le_bytes().to_vec(),
+            groups: [count.div_ceil(64), 1, 1],
+        };
+        run(&self.ctx, &pipeline, &[dispatch])?;
+        self.check_validation()?;
+        output.read(args.len())
+    }
+}
