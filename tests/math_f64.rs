@@ -56,7 +56,7 @@ fn inputs(name: &str) -> Vec<[f64; 2]> {
             "pow" => {
                 // Bases over the whole range with exponents that keep |y log x| near the
                 // representable range, plus integer exponents of negative bases.
-                let negative = rng.next_u64() % 8 == 0;
+                let negative = rng.next_u64().is_multiple_of(8);
                 let x = any(&mut rng, -1022, 1023, negative);
                 let lim = 750.0 / x.abs().ln().abs().max(1e-300);
                 let mut y = (rng.uniform() * 2.0 - 1.0) * lim.min(1e6);
