@@ -14,7 +14,7 @@ export SHADELAB_SYSTEM_MESA
 TEST_ENV := SHADELAB_VALIDATION=1 MESA_SHADER_CACHE_DISABLE=true \
             SHADELAB_CACHE_DIR=$(CURDIR)/target/spirv-cache-test
 
-.PHONY: all deps mesa build demo test bench accuracy fuzz clippy fmt clean
+.PHONY: all deps mesa build demo test bench accuracy explorer fuzz clippy fmt clean
 
 all: build
 
@@ -60,6 +60,10 @@ bench: build mesa
 # The stress suite over 10^6 random direction pairs per case: regenerates docs/accuracy.md.
 accuracy: build mesa
 	env $(MESA_ENV) ./target/release/shadelab stress --samples 1000000 --report docs
+
+# The lab on BRDF Explorer's 40 files (../shared/brdf-explorer): regenerates docs/explorer/.
+explorer: build mesa
+	env $(MESA_ENV) ./target/release/shadelab stress ../shared/brdf-explorer/*.brdf --samples 1000000 --report docs/explorer
 
 # Fuzz the file readers (scene, BRDF, OBJ, SPIR-V cache entries) for FUZZ_SECONDS each; needs
 # the nightly toolchain and installs cargo-fuzz when absent. Not part of `make test`, which

@@ -414,3 +414,24 @@ MATH_D_VEC1(acos_d)
 MATH_D_VEC1(atan_d)
 MATH_D_VEC2(pow_d)
 MATH_D_VEC2(atan2_d)
+
+// The rest of GLSL's float functions that have no double form, for BRDF Explorer files.
+double exp2_d(double x) { return pow_d(2.0lf, x); }
+double log2_d(double x) { return log_d(x) * LOG2E; }
+double sinh_d(double x) { return abs(x) < 1e-8lf ? x : 0.5lf * (exp_d(x) - exp_d(-x)); }
+double cosh_d(double x) { return 0.5lf * (exp_d(x) + exp_d(-x)); }
+double tanh_d(double x) {
+    if (abs(x) > 20.0lf) return sign(x);
+    if (abs(x) < 1e-8lf) return x;
+    precise double e = exp_d(2.0lf * x);
+    return (e - 1.0lf) / (e + 1.0lf);
+}
+double radians_d(double x) { return x * (PI_HI / 180.0lf); }
+double degrees_d(double x) { return x * (180.0lf / PI_HI); }
+MATH_D_VEC1(exp2_d)
+MATH_D_VEC1(log2_d)
+MATH_D_VEC1(sinh_d)
+MATH_D_VEC1(cosh_d)
+MATH_D_VEC1(tanh_d)
+MATH_D_VEC1(radians_d)
+MATH_D_VEC1(degrees_d)

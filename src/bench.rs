@@ -69,6 +69,9 @@ pub struct GpuCell {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct SceneCell {
+    /// What the errors are against: the CPU twins (cpu-f64) or, for BRDF Explorer files, the
+    /// device's f64 (gpu-f64; cpu_f64_ms is then that render's time).
+    pub reference: &'static str,
     pub scene: String,
     pub models: Vec<String>,
     pub width: u32,
@@ -160,7 +163,13 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
             let scene = base.resized(w, h);
             progress.set_message(format!("{} {w}x{h}", path.file_name().unwrap_or_default().to_string_lossy()));
             let (raster_ms, gb) = time(cfg.runs, false, || Ok(rasterize(&scene, &meshes)))?;
-            let (cpu_f64_ms, reference) = time(cfg.runs, false, || Ok(crate::cpu::render(&scene, &gb)))?;
+            // The f64 reference: the CPU twins, or the device's f64 where a model has none.
+            let twin = crate::cpu::missing_twin(&scene).is_none();
+            let (cpu_f64_ms, reference) = if twin {
+                time(cfg.runs, false, || Ok(crate::cpu::render(&scene, &gb)))?
+            } else {
+                time(cfg.runs, false, || Ok(gpu.render(&scene, &gb, Precision::F64)?.0))?
+            };
             let covered = gb.covered_count();
             let q = Quantize::for_convention(scene.convention, false);
             let mut gcells = Vec::new();
@@ -207,6 +216,7 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
             cells.push(SceneCell {
                 scene: path.file_name().unwrap_or_default().to_string_lossy().into_owned(),
                 models: scene.model_names(),
+                reference: if twin { "cpu-f64" } else { "gpu-f64" },
                 width: w,
                 height: h,
                 covered,

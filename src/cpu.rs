@@ -3,6 +3,7 @@
 use crate::gbuffer::GBuffer;
 use crate::models::{shade_light, Convention, Lit, Shading, Surface};
 use crate::output::Radiance;
+use crate::models::Model;
 use crate::scene::{Light, Scene};
 use glam::DVec3;
 use glam::Vec3;
@@ -27,4 +28,10 @@ pub fn render(scene: &Scene, gb: &GBuffer) -> Radiance {
 pub fn shade(shading: &Shading, lights: &[Light], convention: Convention, eye: DVec3, s: &Surface) -> DVec3 {
     let view = s.view(convention, eye);
     lights.iter().map(|light| shade_light(shading, &Lit { color: light.color, ambient: light.ambient }, &view.light(light.position))).sum()
+}
+
+/// The first model the scene's objects use that has no f64 CPU twin (a BRDF Explorer file):
+/// such a scene's reference is the device's f64 render.
+pub fn missing_twin(scene: &Scene) -> Option<&'static Model> {
+    scene.objects.iter().flat_map(|o| scene.materials[o.material].shading.instances()).map(|i| i.model).find(|m| !m.has_cpu_twin())
 }

@@ -16,6 +16,9 @@ pub enum Error {
     Image { path: PathBuf, message: String },
     #[error("not enough memory for {what}: {bytes} bytes ({:.2} GiB) are not to be had", *bytes as f64 / (1u64 << 30) as f64)]
     OutOfMemory { what: String, bytes: usize },
+    /// The CPU path of a scene whose model has no f64 twin.
+    #[error("{}: {model} has no f64 CPU twin: render it on the device (--device gpu); its reference is the device's f64 result", scene.display())]
+    NoCpuTwin { scene: PathBuf, model: String },
     #[error(transparent)]
     Gpu(#[from] crate::vk::GpuError),
 }

@@ -5,6 +5,7 @@ pub mod bench;
 pub mod compare;
 pub mod cpu;
 pub mod error;
+pub mod explorer;
 pub mod fsutil;
 pub mod gbuffer;
 

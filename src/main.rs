@@ -152,6 +152,9 @@ struct BenchArgs {
 
 #[derive(clap::Args)]
 struct StressArgs {
+    /// BRDF Explorer files (.brdf) to report on instead of the built-in models: compiles or
+    /// not, NaN/Inf, f32/f16 error against the device's f64, reciprocity, albedo.
+    files: Vec<PathBuf>,
     /// One model (default: all), by its stress id: lambert, phong, lambert-brdf,
     /// cook-torrance, oren-nayar, oren-nayar-azimuth, ... (`shadelab models` lists them).
     #[arg(long)]
@@ -412,7 +415,11 @@ fn diff(args: DiffArgs) -> Result<()> {
     let (shader, prepared) = rayon::join(|| gpu.open(), || prepare(&scene));
     let (shader, p) = (shader?, prepared?);
     let (got, _) = shader.render(&p.scene, &p.gbuffer, precision)?;
-    let reference = shadelab::cpu::render(&p.scene, &p.gbuffer);
+    // Models without a CPU twin (BRDF Explorer files) are held to the device's f64 result.
+    let (reference, reference_name) = match shadelab::cpu::missing_twin(&p.scene) {
+        None => (shadelab::cpu::render(&p.scene, &p.gbuffer), "cpu-f64"),
+        Some(_) => (shader.render(&p.scene, &p.gbuffer, Precision::F64)?.0, "gpu-f64"),
+    };
     let q = Quantize::for_convention(p.scene.convention, false);
     let m = shadelab::compare::compare(&got, &reference, &p.gbuffer, q);
     if let Some(h) = &heatmap {
@@ -420,12 +427,12 @@ fn diff(args: DiffArgs) -> Result<()> {
     }
     if json {
         let out = serde_json::json!({
-            "scene": scene, "device": shader.ctx.info().name, "precision": precision.name(),
+            "scene": scene, "device": shader.ctx.info().name, "precision": precision.name(), "reference": reference_name,
             "metrics": m,
         });
         println!("{out}");
     } else {
-        print_metrics(&format!("{} ({}) vs cpu-f64", precision.name(), shader.ctx.info().name), &m);
+        print_metrics(&format!("{} ({}) vs {reference_name}", precision.name(), shader.ctx.info().name), &m);
     }
     let (nan, inf) = (m.overall.nan, m.overall.inf);
     if nan + inf > 0 {
@@ -479,7 +486,14 @@ fn eval(args: EvalArgs) -> Result<()> {
         _ => shadelab::models::geometry::tangent_frame(n),
     };
     let g = shadelab::models::Geometry::with_frame(v, l, n, x, y);
-    let mut rows = vec![("cpu-f64".to_string(), b.eval(&shadelab::models::Lit::NONE, &g))];
+    let twin = b.model.has_cpu_twin();
+    if !twin && cpu_only {
+        bail!("{} (model = \"explorer\") has no CPU twin: its reference is the device's f64 evaluation (drop --cpu-only)", b.model.summary);
+    }
+    let mut rows = Vec::new();
+    if twin {
+        rows.push(("cpu-f64".to_string(), b.eval(&shadelab::models::Lit::NONE, &g)));
+    }
     if !cpu_only {
         let shader = gpu.open()?;
         for p in Precision::ALL {
@@ -490,7 +504,8 @@ fn eval(args: EvalArgs) -> Result<()> {
         }
     }
     if json {
-        let mut out = serde_json::json!({ "l": l.to_array(), "v": v.to_array(), "n": n.to_array(), "x": x.to_array(), "y": y.to_array() });
+        let reference = if twin { "cpu-f64" } else { "gpu-f64" };
+        let mut out = serde_json::json!({ "l": l.to_array(), "v": v.to_array(), "n": n.to_array(), "x": x.to_array(), "y": y.to_array(), "reference": reference });
         for (k, r) in &rows {
             out[k] = serde_json::json!(r.to_array());
         }
@@ -498,6 +513,9 @@ fn eval(args: EvalArgs) -> Result<()> {
     } else {
         let show = |d: DVec3| format!("[{}, {}, {}]", d.x, d.y, d.z);
         println!("L = {}\nV = {}\nN = {}\nX = {}\nY = {}", show(l), show(v), show(n), show(x), show(y));
+        if !twin {
+            println!("reference: gpu-f64 ({} has no CPU twin; f16 and f32 compare against the device's f64)", b.model.summary);
+        }
         println!("{:<8} {:>24} {:>24} {:>24}", "path", "r", "g", "b");
         for (k, r) in &rows {
             println!("{k:<8} {:>24.17e} {:>24.17e} {:>24.17e}", r.x, r.y, r.z);
@@ -563,8 +581,33 @@ fn bench(args: BenchArgs) -> Result<()> {
     Ok(())
 }
 
+/// `stress FILE.brdf ...`: the BRDF Explorer folder report.
+fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, json: bool, report: Option<&std::path::Path>) -> Result<()> {
+    let shader = gpu.open()?;
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+    let r = shadelab::explorer::stress::run(&shader, files, samples, seed, &bar)?;
+    bar.finish_and_clear();
+    let md = shadelab::report::explorer::markdown(&r);
+    if json {
+        println!("{}", serde_json::to_string(&r)?);
+    } else {
+        println!("{md}");
+    }
+    if let Some(dir) = report {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        write_atomic(&dir.join("report.md"), md.as_bytes())?;
+        write_atomic(&dir.join("report.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
+        eprintln!("report in {}", dir.join("report.md").display());
+    }
+    Ok(())
+}
+
 fn stress(args: StressArgs) -> Result<()> {
-    let StressArgs { model, precision, samples, seed, gpu, json, report } = args;
+    let StressArgs { files, model, precision, samples, seed, gpu, json, report } = args;
+    if !files.is_empty() {
+        return stress_files(&files, samples, seed, &gpu, json, report.as_deref());
+    }
     let models: Vec<&str> = match &model {
         Some(m) if shadelab::stress::models().contains(&m.as_str()) => vec![m.as_str()],
         Some(m) => bail!("unknown model \"{m}\" (expected one of {})", shadelab::stress::models().join(", ")),

@@ -141,6 +141,9 @@ pub fn instance(src: &Source, prefix: &str, t: &Table, span: Range<usize>, role:
     let selector = if role == Role::Brdf { "model" } else { "shading" };
     let expected = models::names(role);
     let (name, name_span) = t.string(src, prefix, selector, &span, &expected)?;
+    if role == Role::Brdf && name == "explorer" {
+        return explorer_instance(src, prefix, t, span);
+    }
     let model = models::find(role, &name).ok_or_else(|| {
         let what = if role == Role::Brdf { "model" } else { "shading" };
         src.error(name_span, format!("{prefix}.{selector}: unknown {what} \"{name}\" (expected {expected})"))
@@ -157,6 +160,40 @@ pub fn instance(src: &Source, prefix: &str, t: &Table, span: Range<usize>, role:
                 Some(d) => values.extend_from_slice(d),
                 None => return Err(src.error(span.clone(), format!("missing key `{key}` ({})", p.doc))),
             },
+        }
+    }
+    Ok(Instance::new(model, values))
+}
+
+/// `model = "explorer"`: `file` (a BRDF Explorer file, relative to this one) and the file's
+/// parameters overridden in a `params` table.
+fn explorer_instance(src: &Source, prefix: &str, t: &Table, span: Range<usize>) -> Result<Instance> {
+    t.only(src, &format!("model = \"explorer\" ({prefix})"), &["model", "file", "params"])?;
+    let (file, _) = t.string(src, prefix, "file", &span, "a .brdf file of BRDF Explorer's, relative to this file")?;
+    let path = src.path.parent().unwrap_or(Path::new(".")).join(&file);
+    let model = crate::explorer::model::model(crate::explorer::file::BrdfFile::load(&path)?);
+    let empty = Table::default();
+    let params = match t.get("params") {
+        None => &empty,
+        Some(v) => match v.get_ref() {
+            Val::Table(p) => p,
+            other => return Err(src.error(v.span(), format!("{prefix}.params: expected a table of the file's parameters, got {}", other.what()))),
+        },
+    };
+    let names = model.keys();
+    for (k, _) in &params.0 {
+        if !names.contains(&k.get_ref().as_str()) {
+            return Err(src.error(
+                k.span(),
+                format!("{prefix}.params.{}: {} has no parameter `{}` (its parameters: {})", k.get_ref(), path.display(), k.get_ref(), names.join(", ")),
+            ));
+        }
+    }
+    let mut values = Vec::with_capacity(model.width());
+    for p in model.params {
+        match params.get(p.key) {
+            Some(v) => values.extend(value(src, &format!("{prefix}.params.{}", p.key), p, v)?),
+            None => values.extend_from_slice(p.default.unwrap_or(&[0.0, 0.0, 0.0][..p.kind.width()])),
         }
     }
     Ok(Instance::new(model, values))
@@ -184,6 +221,15 @@ fn value(src: &Source, key: &str, p: &Param, v: &Spanned<Val>) -> Result<Vec<f64
             Ok(c.to_vec())
         }
         (Kind::Color, other) => Err(err(format!("expected [r, g, b], got {}", other.what()))),
+        (Kind::Range | Kind::Shape, Val::Num(x)) if p.soft && x.is_finite() && !p.accepts(*x) => {
+            // A slider range: BRDF Explorer stops there, a user may go on.
+            let at = match src.error(v.span(), String::new()) {
+                crate::error::Error::Scene { file, line, col, .. } => format!("{}:{line}:{col}", file.display()),
+                _ => String::new(),
+            };
+            eprintln!("warning: {at}: {key}: {} is outside the file's range {}..={} (BRDF Explorer's slider stops there)", num(*x), short(p.min), short(p.max));
+            Ok(vec![*x])
+        }
         (Kind::Range | Kind::Shape, Val::Num(x)) => {
             if !p.accepts(*x) {
                 return Err(err(format!("expected a finite number {}, got {}", p.interval(), num(*x))));

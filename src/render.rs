@@ -120,6 +120,9 @@ pub fn cpu(job: &Job, out: Output) -> Result<Stages> {
     let t0 = Instant::now();
     let scene = Scene::load(&job.scene)?;
     check_outputs(job, &scene)?;
+    if let Some(m) = crate::cpu::missing_twin(&scene) {
+        return Err(crate::error::Error::NoCpuTwin { scene: job.scene.clone(), model: m.summary.to_string() });
+    }
     let p = prepare_scene(scene)?;
     let mut s = Stages { load_ms: p.load_ms, raster_ms: p.raster_ms, ready_ms: ms(t0), ..Stages::default() };
     let t = Instant::now();

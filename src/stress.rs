@@ -142,7 +142,7 @@ fn f32_exact(d: DVec3) -> DVec3 {
     d.as_vec3().as_dvec3()
 }
 
-fn dir(theta_cos: f64, phi: f64) -> DVec3 {
+pub fn dir(theta_cos: f64, phi: f64) -> DVec3 {
     let s = (1.0 - theta_cos * theta_cos).max(0.0).sqrt();
     DVec3::new(s * phi.cos(), s * phi.sin(), theta_cos)
 }

@@ -53,11 +53,13 @@ pub struct Param {
     pub why: &'static str,
     /// What the value is, for "missing key" messages and the model table.
     pub doc: &'static str,
+    /// Outside [min, max] is a warning, not an error (a BRDF Explorer file's slider range).
+    pub soft: bool,
 }
 
 impl Param {
     pub const fn new(key: &'static str, kind: Kind, min: f64, max: f64, why: &'static str, doc: &'static str) -> Param {
-        Param { key, kind, default: None, min, max, zero: false, why, doc }
+        Param { key, kind, default: None, min, max, zero: false, why, doc, soft: false }
     }
     /// A colour within 0..=MAX_COLOR.
     pub const fn color(key: &'static str, doc: &'static str) -> Param {
@@ -166,6 +168,9 @@ pub struct Model {
     pub stress: &'static [Stress],
     /// The formula as its source writes it, where the model has one.
     pub reference: Option<Reference>,
+    /// A BRDF Explorer file: its GLSL is the model (translated per precision), and there is no
+    /// f64 CPU twin: the device's f64 result is its reference.
+    pub snippet: Option<&'static crate::explorer::file::BrdfFile>,
 }
 
 /// A model's source formula transcribed literally (the same operations in the same order, in
@@ -237,6 +242,10 @@ impl Model {
             v[at..at + x.len()].copy_from_slice(x);
         }
         v
+    }
+    /// Has an f64 CPU twin (every built-in model; not a BRDF Explorer file).
+    pub fn has_cpu_twin(&self) -> bool {
+        self.snippet.is_none()
     }
     pub fn keys(&self) -> Vec<&'static str> {
         self.params.iter().map(|p| p.key).collect()

@@ -162,11 +162,15 @@ struct Gen {
     early_exit: bool,
     /// Some model reads the tangent frame.
     frame: bool,
+    precision: Precision,
+    /// The functions made from BRDF Explorer files (after the scene constants).
+    snippets: String,
+    explorers: usize,
 }
 
 impl Gen {
-    fn new(early_exit: bool) -> Gen {
-        Gen { params: Vec::new(), used: BTreeSet::new(), early_exit, frame: false }
+    fn new(early_exit: bool, precision: Precision) -> Gen {
+        Gen { params: Vec::new(), used: BTreeSet::new(), early_exit, frame: false, precision, snippets: String::new(), explorers: 0 }
     }
 }
 
@@ -196,6 +200,15 @@ impl Gen {
     /// values as literals), then `tail` (the geometry, and a renderer's light).
     fn call(&mut self, i: &Instance, tail: &str) -> String {
         let m = i.model;
+        if let Some(file) = m.snippet {
+            // Every value a scene constant (bools too: the file reads them as expressions).
+            let first = self.push(&i.values);
+            let name = format!("explorer{}", self.explorers);
+            self.explorers += 1;
+            self.frame = true;
+            self.snippets.push_str(&crate::explorer::translate::function(file, &name, first, self.precision));
+            return format!("{name}(g)");
+        }
         self.used.insert(m.glsl.0);
         self.frame |= m.frame;
         let values = m.gpu_values(&i.values);
@@ -286,6 +299,7 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bo
     for p in Precision::ALL {
         let _ = writeln!(src, "#define PRECISION_{} {}", p.name().to_uppercase(), (p == precision) as i32);
     }
+    src.push_str("#extension GL_GOOGLE_cpp_style_line_directive : enable\n");
     let _ = writeln!(src, "#define SEED {}", seed as i32);
     let _ = writeln!(src, "#define LIGHT_COUNT {lights}");
     let _ = writeln!(src, "#define EVAL_ENTRY {}", eval as i32);
@@ -326,7 +340,10 @@ pub fn bounded_cost(scene: &Scene, mut o: PassOptions) -> PassOptions {
     // Unrolled lights repeat every term once per light; a light loop holds each term once.
     let lights = scene.lights.len();
     let copies = if lights <= o.max_unrolled_lights { lights.max(1) } else { 1 };
-    if terms * copies > MAX_SPECIALISED_TERMS {
+    // BRDF Explorer files exist only as per-scene code: the generic interpreter knows the
+    // registry's models.
+    let explorer = used.iter().any(|&m| scene.materials[m].shading.instances().iter().any(|i| i.model.snippet.is_some()));
+    if terms * copies > MAX_SPECIALISED_TERMS && !explorer {
         o.specialize = false;
     }
     o.normalized()
@@ -346,11 +363,14 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
 }
 
 pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> ShaderPlan {
-    let o = bounded_cost(scene, o.normalized());
+    let mut o = bounded_cost(scene, o.normalized());
+    if !o.specialize && scene.materials.iter().any(|m| m.shading.instances().iter().any(|i| i.model.snippet.is_some())) {
+        o.specialize = true; // (see bounded_cost)
+    }
     if !o.specialize {
         return generate_generic(scene, precision, &o);
     }
-    let mut g = Gen::new(o.early_exit);
+    let mut g = Gen::new(o.early_exit, precision);
     g.push3(scene.camera.eye);
     for l in &scene.lights {
         g.push3(l.position);
@@ -373,6 +393,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
     let _ = writeln!(src, "#define PHONG_AMBIENT {}", ambient as i32);
     includes(&mut src, &g.used);
     let spec_params = declare_constants(&mut src, &g.params, &names, o.constants, precision);
+    src.push_str(&g.snippets);
     src.push_str("\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
     src.push_str("\nCVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
     let _ = writeln!(src, "    CVEC3 acc = CVEC3(0);\n    View w = make_view(p, raw_n, {});", g3(0));
@@ -540,7 +561,7 @@ pub enum EvalTarget {
 
 /// Generates the point-evaluation shader of `target`: one result per (V, L, N) sample.
 pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
-    let mut g = Gen::new(true);
+    let mut g = Gen::new(true, precision);
     let body = match target {
         EvalTarget::Brdf(b) => format!("    return {};", g.brdf_term(b)),
         EvalTarget::Material { shading, color, ambient } => {
@@ -558,6 +579,7 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
     includes(&mut src, &g.used);
     let names: Vec<usize> = (0..g.params.len()).collect();
     let spec_params = declare_constants(&mut src, &g.params, &names, o.constants, precision);
+    src.push_str(&g.snippets);
     let _ = write!(src, "\nCVEC3 eval_target(Geometry g) {{\n{body}\n}}\n\n#include \"eval_main.glsl\"\n");
     ShaderPlan { source: src, params: g.params, spec_params, models: g.used.into_iter().collect(), materials: vec![0], options: o }
 }

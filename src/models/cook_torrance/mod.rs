@@ -62,6 +62,7 @@ pub static MODEL: Model = Model {
         bounds: (1e-5, 0.15),
     }],
     reference: None,
+    snippet: None,
 };
 
 /// The packed values, typed (declaration order).

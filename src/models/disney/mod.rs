@@ -99,6 +99,7 @@ pub static MODEL: Model = Model {
         ],
         formula: |v, d| reference::disney(cast(v), d),
     }),
+    snippet: None,
 };
 
 /// The packed values, typed (declaration order).

@@ -56,6 +56,7 @@ pub static MODEL: Model = Model {
         names: &[("kd", "Kd"), ("ks", "Ks"), ("alpha", "alphaG"), ("ior", "ior"), ("fresnel", "useFresnel")],
         formula: |v, d| reference::walter(cast(v), d),
     }),
+    snippet: None,
 };
 
 /// The packed values, typed (declaration order); `fresnel` is 0 or 1.

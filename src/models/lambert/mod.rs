@@ -31,6 +31,7 @@ pub static MODEL: Model = Model {
         bounds: (2e-7, 1e-3),
     }],
     reference: None,
+    snippet: None,
 };
 
 /// The renderer with the sheet's scalar albedo.

@@ -24,6 +24,7 @@ pub static MODEL: Model = Model {
         bounds: (1e-7, 1e-7),
     }],
     reference: None,
+    snippet: None,
 };
 
 /// The BRDF with this albedo.

@@ -54,6 +54,7 @@ pub static MODEL: Model = Model {
         Stress { id: "oren-nayar-azimuth", base: &[("albedo", &[0.7; 3]), ("sigma2", &[0.1]), ("phi", &[1.0])], cases: CASES, scale_keys: &["albedo"], energy: &[&[("sigma2", &[1.0])]], bounds: (1e-6, 4e-3) },
     ],
     reference: None,
+    snippet: None,
 };
 
 /// The values of `phi`.

@@ -42,6 +42,7 @@ pub static MODEL: Model = Model {
         bounds: (1e-6, 5e-3),
     }],
     reference: None,
+    snippet: None,
 };
 
 /// The packed values, typed (declaration order).

@@ -1,0 +1,183 @@
+//! The lab on BRDF Explorer's files: per file, whether it parses and compiles at each precision
+//! (and why not), NaN/Inf at the singular and random configurations, the worst f32 and f16
+//! error against the device's f64 (the reference of a model without a CPU twin), Helmholtz
+//! reciprocity and the directional albedo (a white furnace; above 1 the BRDF gains energy).
+use super::file::BrdfFile;
+use super::model::{model, DIAGNOSTIC};
+use crate::models::Instance;
+use crate::pass::shadergen::EvalTarget;
+use crate::pass::GpuShader;
+use crate::precision::Precision;
+use crate::stress::{dir, samples, well_conditioned, Family, Sample};
+use glam::DVec3;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// NaN and Inf outputs of one precision over one family of inputs.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Bad {
+    pub nan: usize,
+    pub inf: usize,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct PrecisionRow {
+    pub precision: &'static str,
+    pub singular: Bad,
+    pub random: Bad,
+    /// Largest relative error against f64 where both directions are well above the horizon
+    /// (stress::well_conditioned) and f64 is finite; floor 1e-3 x the largest |f64| there.
+    pub wc_max_rel: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FileRow {
+    pub file: String,
+    /// "ok", "diagnostic view" (BRDF Explorer's angle, vector and comparison displays), or
+    /// why it does not parse or compile.
+    pub status: String,
+    pub compiles: bool,
+    pub precisions: Vec<PrecisionRow>,
+    /// max |f(V,L) - f(L,V)| / max(|f|, 1e-3 x the largest |f|), f64, upper hemisphere.
+    pub reciprocity: Option<f64>,
+    /// Directional albedo (largest channel) at 0, 30, 60, 80 and 89 degrees, f64; None where
+    /// the BRDF is not finite over the view hemisphere.
+    pub albedo: Vec<(f64, Option<f64>)>,
+    pub max_albedo: Option<f64>,
+    /// Where the f64 result is first NaN or Inf: the input and its cosines.
+    pub first_nonfinite: Option<String>,
+}
+
+/// Albedo above this is reported as a gain: the quadrature's own error is below 1e-4 for a
+/// Lambertian (tested), so 1e-3 is clear of it.
+pub const ALBEDO_GAIN: f64 = 1.001;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct FolderReport {
+    pub date: String,
+    pub machine: String,
+    pub device: crate::vk::DeviceInfo,
+    pub random_samples: usize,
+    pub seed: u64,
+    pub rows: Vec<FileRow>,
+}
+
+const ANGLES: [f64; 5] = [0.0, 30.0, 60.0, 80.0, 89.0];
+
+/// The report over `files` at the file's default parameters.
+pub fn run(gpu: &GpuShader, files: &[PathBuf], random: usize, seed: u64, bar: &indicatif::ProgressBar) -> crate::Result<FolderReport> {
+    let set = samples(random, seed);
+    bar.set_length(files.len() as u64);
+    let mut rows = Vec::new();
+    for path in files {
+        let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+        bar.set_message(name.clone());
+        rows.push(file_row(gpu, path, &name, &set));
+        bar.inc(1);
+    }
+    Ok(FolderReport {
+        date: crate::bench::today(),
+        machine: crate::bench::machine_description(),
+        device: gpu.ctx.info().clone(),
+        random_samples: random,
+        seed,
+        rows,
+    })
+}
+
+fn failed(name: &str, status: String) -> FileRow {
+    FileRow { file: name.to_string(), status, compiles: false, precisions: Vec::new(), reciprocity: None, albedo: Vec::new(), max_albedo: None, first_nonfinite: None }
+}
+
+fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample]) -> FileRow {
+    let file = match BrdfFile::load(path) {
+        Ok(f) => f,
+        Err(e) => return failed(name, format!("does not parse: {e}")),
+    };
+    let m = model(file);
+    let b = Instance::new(m, m.defaults().unwrap_or_default());
+    let target = EvalTarget::Brdf(b.clone());
+    let triples: Vec<[DVec3; 3]> = set.iter().map(|s| [s.v, s.l, s.n]).collect();
+    let eval = |p: Precision, t: &[[DVec3; 3]]| gpu.eval_points(&target, t, p).map(|r| r.into_iter().map(|(v, _)| v).collect::<Vec<_>>());
+    let reference = match eval(Precision::F64, &triples) {
+        Ok(r) => r,
+        Err(e) => return failed(name, format!("does not compile at f64: {e}")),
+    };
+    let scale = set.iter().zip(&reference).filter(|(s, r)| well_conditioned(s) && r.is_finite()).map(|(_, r)| r.abs().max_element()).fold(0.0, f64::max);
+    let floor = 1e-3 * if scale > 0.0 { scale } else { 1.0 };
+    let mut precisions = Vec::new();
+    let mut status = if DIAGNOSTIC.contains(&name) { "diagnostic view".to_string() } else { "ok".to_string() };
+    for p in [Precision::F64, Precision::F32, Precision::F16] {
+        if !gpu.supports(p) {
+            continue;
+        }
+        let got = if p == Precision::F64 {
+            reference.clone()
+        } else {
+            match eval(p, &triples) {
+                Ok(r) => r,
+                Err(e) => {
+                    status = format!("does not compile at {}: {e}", p.name());
+                    continue;
+                }
+            }
+        };
+        let mut row = PrecisionRow { precision: p.name(), singular: Bad::default(), random: Bad::default(), wc_max_rel: 0.0 };
+        for (s, g) in set.iter().zip(&got) {
+            let bad = match s.family {
+                Family::Singular => &mut row.singular,
+                Family::Random => &mut row.random,
+                Family::Sweep => continue,
+            };
+            bad.nan += g.is_nan() as usize;
+            bad.inf += g.to_array().iter().any(|c| c.is_infinite()) as usize;
+        }
+        for ((s, g), w) in set.iter().zip(&got).zip(&reference) {
+            if well_conditioned(s) && w.is_finite() {
+                let e = (0..3).map(|c| (g[c] - w[c]).abs() / w[c].abs().max(floor)).fold(0.0, f64::max);
+                row.wc_max_rel = row.wc_max_rel.max(if e.is_nan() { f64::INFINITY } else { e });
+            }
+        }
+        precisions.push(row);
+    }
+    // Reciprocity over the upper-hemisphere random pairs, f64.
+    let upper: Vec<&Sample> = set.iter().filter(|s| s.family == Family::Random && s.l.z > 0.0 && s.v.z > 0.0).take(100_000).collect();
+    let swapped: Vec<[DVec3; 3]> = upper.iter().map(|s| [s.l, s.v, s.n]).collect();
+    let straight: Vec<[DVec3; 3]> = upper.iter().map(|s| [s.v, s.l, s.n]).collect();
+    let reciprocity = match (eval(Precision::F64, &straight), eval(Precision::F64, &swapped)) {
+        (Ok(a), Ok(r)) => Some(
+            a.iter()
+                .zip(&r)
+                .filter(|(a, r)| a.is_finite() && r.is_finite())
+                .map(|(a, r)| (*a - *r).abs().max_element() / a.abs().max_element().max(r.abs().max_element()).max(floor))
+                .fold(0.0, f64::max),
+        ),
+        _ => None,
+    };
+    let albedo: Vec<(f64, Option<f64>)> = ANGLES.iter().map(|&a| (a, directional_albedo(&eval, a))).collect();
+    let max_albedo = albedo.iter().filter_map(|a| a.1).reduce(f64::max);
+    let first_nonfinite = set.iter().zip(&reference).find(|(_, r)| !r.is_finite()).map(|(s, r)| {
+        format!("{:?}: <N,L> = {:.3e}, <N,V> = {:.3e}, |L+V| = {:.3e} -> {:e}", s.family, s.l.dot(s.n), s.v.dot(s.n), (s.l + s.v).length(), r.x)
+    });
+    FileRow { file: name.to_string(), status, compiles: true, precisions, reciprocity, albedo, max_albedo, first_nonfinite }
+}
+
+/// The integral of f cos(theta_v) over the view hemisphere (midpoint rule, 90 x 180), light at
+/// `theta_l_deg`, N = +z, f64 on the device; the largest channel. None where f is not finite.
+fn directional_albedo(eval: &dyn Fn(Precision, &[[DVec3; 3]]) -> Result<Vec<DVec3>, crate::vk::GpuError>, theta_l_deg: f64) -> Option<f64> {
+    let (nt, np) = (90, 180);
+    let l = dir(theta_l_deg.to_radians().cos(), 0.0);
+    let (dt, dp) = (std::f64::consts::FRAC_PI_2 / nt as f64, std::f64::consts::TAU / np as f64);
+    let mut triples = Vec::with_capacity(nt * np);
+    let mut weights = Vec::with_capacity(nt * np);
+    for i in 0..nt {
+        let t = (i as f64 + 0.5) * dt;
+        for j in 0..np {
+            triples.push([dir(t.cos(), (j as f64 + 0.5) * dp), l, DVec3::Z]);
+            weights.push(t.cos() * t.sin() * dt * dp);
+        }
+    }
+    let f = eval(Precision::F64, &triples).ok()?;
+    let sum: DVec3 = f.iter().zip(&weights).map(|(v, w)| *v * *w).sum();
+    sum.is_finite().then(|| sum.max_element())
+}
