@@ -585,7 +585,10 @@ fn bench(args: BenchArgs) -> Result<()> {
 fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, json: bool, report: Option<&std::path::Path>) -> Result<()> {
     let shader = gpu.open()?;
     let bar = indicatif::ProgressBar::new(0);
-    bar.set_style(indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
     let r = shadelab::explorer::stress::run(&shader, files, samples, seed, &bar)?;
     bar.finish_and_clear();
     let md = shadelab::report::explorer::markdown(&r);

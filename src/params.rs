@@ -177,7 +177,9 @@ fn explorer_instance(src: &Source, prefix: &str, t: &Table, span: Range<usize>) 
         None => &empty,
         Some(v) => match v.get_ref() {
             Val::Table(p) => p,
-            other => return Err(src.error(v.span(), format!("{prefix}.params: expected a table of the file's parameters, got {}", other.what()))),
+            other => {
+                return Err(src.error(v.span(), format!("{prefix}.params: expected a table of the file's parameters, got {}", other.what())))
+            }
         },
     };
     let names = model.keys();
@@ -185,7 +187,13 @@ fn explorer_instance(src: &Source, prefix: &str, t: &Table, span: Range<usize>) 
         if !names.contains(&k.get_ref().as_str()) {
             return Err(src.error(
                 k.span(),
-                format!("{prefix}.params.{}: {} has no parameter `{}` (its parameters: {})", k.get_ref(), path.display(), k.get_ref(), names.join(", ")),
+                format!(
+                    "{prefix}.params.{}: {} has no parameter `{}` (its parameters: {})",
+                    k.get_ref(),
+                    path.display(),
+                    k.get_ref(),
+                    names.join(", ")
+                ),
             ));
         }
     }
@@ -227,7 +235,12 @@ fn value(src: &Source, key: &str, p: &Param, v: &Spanned<Val>) -> Result<Vec<f64
                 crate::error::Error::Scene { file, line, col, .. } => format!("{}:{line}:{col}", file.display()),
                 _ => String::new(),
             };
-            eprintln!("warning: {at}: {key}: {} is outside the file's range {}..={} (BRDF Explorer's slider stops there)", num(*x), short(p.min), short(p.max));
+            eprintln!(
+                "warning: {at}: {key}: {} is outside the file's range {}..={} (BRDF Explorer's slider stops there)",
+                num(*x),
+                short(p.min),
+                short(p.max)
+            );
             Ok(vec![*x])
         }
         (Kind::Range | Kind::Shape, Val::Num(x)) => {

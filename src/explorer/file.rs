@@ -129,7 +129,8 @@ fn parse_param(t: &str) -> std::result::Result<(String, ParamKind), String> {
     let w: Vec<&str> = t.split_whitespace().collect();
     let num = |s: &str| s.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| format!("`{s}` is not a finite number"));
     let name = |s: &str| {
-        if s.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_') && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        if s.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_') && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+        {
             Ok(s.to_string())
         } else {
             Err(format!("`{s}` is not a GLSL identifier"))
@@ -153,7 +154,13 @@ fn parse_param(t: &str) -> std::result::Result<(String, ParamKind), String> {
         }
         (Some("color"), 5) => Ok((name(w[1])?, ParamKind::Color { default: [num(w[2])?, num(w[3])?, num(w[4])?] })),
         (Some(k @ ("float" | "bool" | "color")), n) => {
-            let want = if k == "bool" { "bool NAME DEFAULT" } else if k == "float" { "float NAME MIN MAX DEFAULT" } else { "color NAME R G B" };
+            let want = if k == "bool" {
+                "bool NAME DEFAULT"
+            } else if k == "float" {
+                "float NAME MIN MAX DEFAULT"
+            } else {
+                "color NAME R G B"
+            };
             Err(format!("expected `{want}`, got {n} fields"))
         }
         _ => Err(format!("unknown parameter line \"{t}\" (expected float, bool or color)")),

@@ -86,7 +86,16 @@ pub fn run(gpu: &GpuShader, files: &[PathBuf], random: usize, seed: u64, bar: &i
 }
 
 fn failed(name: &str, status: String) -> FileRow {
-    FileRow { file: name.to_string(), status, compiles: false, precisions: Vec::new(), reciprocity: None, albedo: Vec::new(), max_albedo: None, first_nonfinite: None }
+    FileRow {
+        file: name.to_string(),
+        status,
+        compiles: false,
+        precisions: Vec::new(),
+        reciprocity: None,
+        albedo: Vec::new(),
+        max_albedo: None,
+        first_nonfinite: None,
+    }
 }
 
 fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample]) -> FileRow {
@@ -103,7 +112,12 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
         Ok(r) => r,
         Err(e) => return failed(name, format!("does not compile at f64: {e}")),
     };
-    let scale = set.iter().zip(&reference).filter(|(s, r)| well_conditioned(s) && r.is_finite()).map(|(_, r)| r.abs().max_element()).fold(0.0, f64::max);
+    let scale = set
+        .iter()
+        .zip(&reference)
+        .filter(|(s, r)| well_conditioned(s) && r.is_finite())
+        .map(|(_, r)| r.abs().max_element())
+        .fold(0.0, f64::max);
     let floor = 1e-3 * if scale > 0.0 { scale } else { 1.0 };
     let mut precisions = Vec::new();
     let mut status = if DIAGNOSTIC.contains(&name) { "diagnostic view".to_string() } else { "ok".to_string() };
@@ -157,14 +171,24 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
     let albedo: Vec<(f64, Option<f64>)> = ANGLES.iter().map(|&a| (a, directional_albedo(&eval, a))).collect();
     let max_albedo = albedo.iter().filter_map(|a| a.1).reduce(f64::max);
     let first_nonfinite = set.iter().zip(&reference).find(|(_, r)| !r.is_finite()).map(|(s, r)| {
-        format!("{:?}: <N,L> = {:.3e}, <N,V> = {:.3e}, |L+V| = {:.3e} -> {:e}", s.family, s.l.dot(s.n), s.v.dot(s.n), (s.l + s.v).length(), r.x)
+        format!(
+            "{:?}: <N,L> = {:.3e}, <N,V> = {:.3e}, |L+V| = {:.3e} -> {:e}",
+            s.family,
+            s.l.dot(s.n),
+            s.v.dot(s.n),
+            (s.l + s.v).length(),
+            r.x
+        )
     });
     FileRow { file: name.to_string(), status, compiles: true, precisions, reciprocity, albedo, max_albedo, first_nonfinite }
 }
 
 /// The integral of f cos(theta_v) over the view hemisphere (midpoint rule, 90 x 180), light at
 /// `theta_l_deg`, N = +z, f64 on the device; the largest channel. None where f is not finite.
-fn directional_albedo(eval: &dyn Fn(Precision, &[[DVec3; 3]]) -> Result<Vec<DVec3>, crate::vk::GpuError>, theta_l_deg: f64) -> Option<f64> {
+/// A device evaluation of the file's BRDF at (V, L, N) triples.
+type Eval<'a> = dyn Fn(Precision, &[[DVec3; 3]]) -> Result<Vec<DVec3>, crate::vk::GpuError> + 'a;
+
+fn directional_albedo(eval: &Eval, theta_l_deg: f64) -> Option<f64> {
     let (nt, np) = (90, 180);
     let l = dir(theta_l_deg.to_radians().cos(), 0.0);
     let (dt, dp) = (std::f64::consts::FRAC_PI_2 / nt as f64, std::f64::consts::TAU / np as f64);

@@ -40,7 +40,8 @@ pub fn strip_comments(s: &str) -> String {
 pub fn top_level_names(code: &str) -> Vec<String> {
     static DECL: OnceLock<Regex> = OnceLock::new();
     let decl = DECL.get_or_init(|| {
-        Regex::new(r"(?:^|[;}\s])(?:const\s+)?(?:float|double|int|uint|bool|[dbiu]?vec[234]|mat[234]|void)\s+([A-Za-z_]\w*)\s*[(=;\[]").unwrap()
+        Regex::new(r"(?:^|[;}\s])(?:const\s+)?(?:float|double|int|uint|bool|[dbiu]?vec[234]|mat[234]|void)\s+([A-Za-z_]\w*)\s*[(=;\[]")
+            .unwrap()
     });
     let mut depth = 0i32;
     let mut top = String::new();
@@ -77,7 +78,8 @@ pub fn promote(code: &str, p: Precision) -> String {
     static LIT: OnceLock<Regex> = OnceLock::new();
     static FUNCS: OnceLock<Regex> = OnceLock::new();
     let types = TYPES.get_or_init(|| Regex::new(r"\b(float|vec[234]|mat[234])\b").unwrap());
-    let lit = LIT.get_or_init(|| Regex::new(r"(^|[^\w.])(\d+\.\d*(?:[eE][+-]?\d+)?|\.\d+(?:[eE][+-]?\d+)?|\d+[eE][+-]?\d+|\d+)([fFuU]?)").unwrap());
+    let lit = LIT
+        .get_or_init(|| Regex::new(r"(^|[^\w.])(\d+\.\d*(?:[eE][+-]?\d+)?|\.\d+(?:[eE][+-]?\d+)?|\d+[eE][+-]?\d+|\d+)([fFuU]?)").unwrap());
     let f64 = p == Precision::F64;
     let code = types.replace_all(code, |c: &regex::Captures| {
         let t = &c[1];
@@ -106,7 +108,8 @@ pub fn promote(code: &str, p: Precision) -> String {
     if !f64 {
         return code.into_owned();
     }
-    let funcs = FUNCS.get_or_init(|| Regex::new(r"\b(exp|log|pow|sin|cos|tan|asin|acos|exp2|log2|sinh|cosh|tanh|radians|degrees)\s*\(").unwrap());
+    let funcs =
+        FUNCS.get_or_init(|| Regex::new(r"\b(exp|log|pow|sin|cos|tan|asin|acos|exp2|log2|sinh|cosh|tanh|radians|degrees)\s*\(").unwrap());
     let code = funcs.replace_all(&code, "${1}_d(");
     rename_atan(&code)
 }
@@ -186,7 +189,10 @@ pub fn function(file: &BrdfFile, name: &str, first: usize, p: Precision) -> Stri
     for n in names.iter().chain(file.params.iter().map(|p| &p.name)) {
         let _ = writeln!(s, "#undef {n}");
     }
-    let _ = writeln!(s, "CVEC3 {name}(Geometry g) {{\n{sets}    return CVEC3({name}_BRDF({vt}(g.l), {vt}(g.v), {vt}(g.n), {vt}(g.x), {vt}(g.y)));\n}}");
+    let _ = writeln!(
+        s,
+        "CVEC3 {name}(Geometry g) {{\n{sets}    return CVEC3({name}_BRDF({vt}(g.l), {vt}(g.v), {vt}(g.n), {vt}(g.x), {vt}(g.y)));\n}}"
+    );
     s
 }
 

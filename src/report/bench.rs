@@ -16,11 +16,13 @@ pub fn markdown(r: &Report) -> String {
     let _ = writeln!(s, "| scene | size | covered | raster | cpu f64 | precision | gpu pass | min..max | copy floor | pass/copy | memcpy | pass/memcpy | upload | readback | warm frame | end to end | cpu/gpu | max rel err | max abs err |");
     let _ = writeln!(s, "|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|");
     for c in &r.cells {
+        // A scene of BRDF Explorer files has no CPU twin: its "cpu f64" is the device's f64.
+        let scene = if c.reference == "gpu-f64" { format!("{} (reference: device f64)", c.scene) } else { c.scene.clone() };
         for g in &c.gpu {
             let _ = writeln!(
                 s,
                 "| {} | {}x{} | {} | {:.2} | {:.2} | {} | {:.2} | {:.2}..{:.2} | {:.2} | {:.1} | {:.2} | {:.1} | {:.2} | {:.2} | {:.1} | {:.1} | {:.1} | {:.2e} | {:.2e} |",
-                c.scene, c.width, c.height, c.covered, c.raster_ms.median, c.cpu_f64_ms.median, g.precision,
+                scene, c.width, c.height, c.covered, c.raster_ms.median, c.cpu_f64_ms.median, g.precision,
                 g.gpu_ms.median, g.gpu_ms.min, g.gpu_ms.max, g.copy_floor_ms.median, g.gpu_ms.median / g.copy_floor_ms.median,
                 g.memcpy_ms.median, g.gpu_ms.median / g.memcpy_ms.median,
                 g.upload_ms.median, g.readback_ms.median, g.frame_ms.median, g.end_to_end_ms.median, c.cpu_f64_ms.median / g.gpu_ms.median,
