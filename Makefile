@@ -68,7 +68,7 @@ explorer: build mesa
 # Fuzz the file readers (scene, BRDF, OBJ, SPIR-V cache entries) for FUZZ_SECONDS each; needs
 # the nightly toolchain and installs cargo-fuzz when absent. Not part of `make test`, which
 # replays the committed corpus and crash reproducers (tests/fuzz_corpus.rs).
-FUZZ_TARGETS := scene brdf obj spirv_cache
+FUZZ_TARGETS := scene brdf obj spirv_cache explorer_file
 FUZZ_SECONDS ?= 30
 fuzz:
 	@command -v cargo-fuzz >/dev/null || $(CARGO) install cargo-fuzz --locked

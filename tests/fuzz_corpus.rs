@@ -59,3 +59,16 @@ fn spirv_cache_inputs_are_accepted_only_whole() {
         }
     });
 }
+
+#[test]
+fn explorer_file_inputs_parse_and_translate_or_fail_cleanly() {
+    replay("explorer_file", |_, data| {
+        if let Ok(text) = std::str::from_utf8(data) {
+            if let Ok(f) = shadelab::explorer::file::BrdfFile::parse(text, Path::new("fuzz.brdf")) {
+                for p in shadelab::precision::Precision::ALL {
+                    let _ = shadelab::explorer::translate::function(&f, "explorer0", 0, p);
+                }
+            }
+        }
+    });
+}
