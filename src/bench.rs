@@ -103,7 +103,8 @@ pub struct Report {
 pub struct ProcessCost {
     pub scene: String,
     pub gpu_ms: Timing,
-    pub cpu_ms: Timing,
+    /// None where a model of the scene has no CPU twin (BRDF Explorer files).
+    pub cpu_ms: Option<Timing>,
 }
 
 /// Whole-process wall times of `shadelab render` (device start, caches, load, raster, shading,
@@ -267,13 +268,16 @@ pub fn process_costs(scenes: &[PathBuf], runs: usize, gpu: Option<&str>) -> Resu
             let args =
                 |device: &str| -> Vec<std::ffi::OsString> { vec![p.into(), "-o".into(), png.clone(), "--device".into(), device.into()] };
             let (on_gpu, on_cpu) = (args("gpu"), args("cpu"));
+            let twin = crate::cpu::missing_twin(&Scene::load(p)?).is_none();
             render(&on_gpu)?; // warm: SPIR-V and Mesa shader caches
             let (mut g, mut c) = (Vec::new(), Vec::new());
             for _ in 0..runs.max(1) {
                 g.push(render(&on_gpu)?);
-                c.push(render(&on_cpu)?);
+                if twin {
+                    c.push(render(&on_cpu)?);
+                }
             }
-            costs.push(ProcessCost { scene: p.display().to_string(), gpu_ms: Timing::of(g), cpu_ms: Timing::of(c) });
+            costs.push(ProcessCost { scene: p.display().to_string(), gpu_ms: Timing::of(g), cpu_ms: twin.then(|| Timing::of(c)) });
         }
         let mut stems = std::collections::BTreeSet::new();
         let distinct: Vec<&PathBuf> = scenes.iter().filter(|p| stems.insert(p.file_stem().map(|s| s.to_os_string()))).collect();

@@ -18,24 +18,7 @@ fn explorer_dir() -> PathBuf {
 fn eval_json(toml: &str, dir: &std::path::Path, tag: &str, d: [DVec3; 5]) -> serde_json::Value {
     let path = dir.join(format!("{tag}.toml"));
     std::fs::write(&path, toml).unwrap();
-    let arg = |v: DVec3| format!("{},{},{}", v.x, v.y, v.z);
-    let (code, out, err) = shadelab(&[
-        "eval",
-        path.to_str().unwrap(),
-        "--json",
-        "--l",
-        &arg(d[0]),
-        "--v",
-        &arg(d[1]),
-        "--n",
-        &arg(d[2]),
-        "--x",
-        &arg(d[3]),
-        "--y",
-        &arg(d[4]),
-    ]);
-    assert_eq!(code, 0, "{err}");
-    serde_json::from_str(out.trim()).unwrap()
+    eval_json_at(&path, d)
 }
 
 fn col(j: &serde_json::Value, key: &str) -> DVec3 {

@@ -106,25 +106,7 @@ fn eval_json_agrees_with_the_source_formulas() {
         let path = dir.join(format!("b{k}.toml"));
         std::fs::write(&path, brdf_toml(&b)).unwrap();
         for d in directions(4, 10 + k as u64) {
-            let arg = |v: DVec3| format!("{},{},{}", v.x, v.y, v.z);
-            let args = [
-                "eval",
-                path.to_str().unwrap(),
-                "--json",
-                "--l",
-                &arg(d[0]),
-                "--v",
-                &arg(d[1]),
-                "--n",
-                &arg(d[2]),
-                "--x",
-                &arg(d[3]),
-                "--y",
-                &arg(d[4]),
-            ];
-            let (code, out, err) = shadelab(&args);
-            assert_eq!(code, 0, "{err}");
-            let j: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+            let j = eval_json_at(&path, d);
             let vec = |key: &str| DVec3::from_slice(&j[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>());
             // The reference at the directions eval used (it normalizes what it is given).
             let want = reference(&b, &[vec("l"), vec("v"), vec("n"), vec("x"), vec("y")]);

@@ -35,18 +35,11 @@ pub fn markdown(r: &Report) -> String {
         let _ = writeln!(s, "| scene | gpu render | min..max | --device cpu | min..max | cpu/gpu |");
         let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
         for p in &r.processes {
-            let _ = writeln!(
-                s,
-                "| {} | {:.1} | {:.1}..{:.1} | {:.1} | {:.1}..{:.1} | {:.2} |",
-                p.scene,
-                p.gpu_ms.median,
-                p.gpu_ms.min,
-                p.gpu_ms.max,
-                p.cpu_ms.median,
-                p.cpu_ms.min,
-                p.cpu_ms.max,
-                p.cpu_ms.median / p.gpu_ms.median
-            );
+            let cpu = match &p.cpu_ms {
+                Some(c) => format!("{:.1} | {:.1}..{:.1} | {:.2}", c.median, c.min, c.max, c.median / p.gpu_ms.median),
+                None => "no CPU twin | - | -".to_string(),
+            };
+            let _ = writeln!(s, "| {} | {:.1} | {:.1}..{:.1} | {cpu} |", p.scene, p.gpu_ms.median, p.gpu_ms.min, p.gpu_ms.max);
         }
     }
     if let Some(b) = &r.batch {

@@ -145,3 +145,12 @@ pub fn all_scenes() -> Vec<PathBuf> {
     v.extend(d);
     v
 }
+
+/// `shadelab eval FILE --json` at (L, V, N, X, Y), parsed.
+pub fn eval_json_at(path: &std::path::Path, d: [glam::DVec3; 5]) -> serde_json::Value {
+    let arg = |v: glam::DVec3| format!("{},{},{}", v.x, v.y, v.z);
+    let (l, v, n, x, y) = (arg(d[0]), arg(d[1]), arg(d[2]), arg(d[3]), arg(d[4]));
+    let (code, out, err) = shadelab(&["eval", path.to_str().unwrap(), "--json", "--l", &l, "--v", &v, "--n", &n, "--x", &x, "--y", &y]);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(out.trim()).unwrap()
+}
