@@ -63,12 +63,73 @@ fn remove_stale_temps(path: &Path) {
     }
 }
 
-/// Outputs written all or nothing: `write` streams each into a temporary sibling, `commit`
-/// renames them all into place; a batch dropped without `commit` (an error on the way)
-/// removes its temporaries, so the previous files stay as they were.
+/// Where an output goes, the Unix way: `-` is stdout; a regular file (or a new one) is replaced
+/// atomically; an existing symlink is followed (its target is replaced, the link stays); a
+/// FIFO or device is written through, never replaced.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Dest {
+    Replace(PathBuf),
+    Through(PathBuf),
+    Stdout,
+}
+
+/// The destination of an output path.
+pub fn destination(path: &Path) -> std::io::Result<Dest> {
+    use std::io::{Error, ErrorKind};
+    if path.as_os_str() == "-" {
+        return Ok(Dest::Stdout);
+    }
+    let meta = match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == ErrorKind::NotFound => return Ok(Dest::Replace(path.to_path_buf())),
+        Err(e) => return Err(e),
+        Ok(m) => m,
+    };
+    let (path, meta) = if meta.file_type().is_symlink() {
+        match std::fs::canonicalize(path) {
+            Ok(target) => {
+                let m = std::fs::metadata(&target)?;
+                (target, m)
+            }
+            // A dangling link: create what it points to.
+            Err(e) if e.kind() == ErrorKind::NotFound => {
+                let link = std::fs::read_link(path)?;
+                let target = if link.is_absolute() { link } else { path.parent().unwrap_or(Path::new(".")).join(link) };
+                return Ok(Dest::Replace(target));
+            }
+            Err(e) => return Err(e),
+        }
+    } else {
+        (path.to_path_buf(), meta)
+    };
+    let kind = meta.file_type();
+    if kind.is_file() {
+        return Ok(Dest::Replace(path));
+    }
+    if kind.is_dir() {
+        return Err(Error::new(ErrorKind::InvalidInput, "is a directory, not a file to write"));
+    }
+    {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_socket() {
+            return Err(Error::new(ErrorKind::InvalidInput, "is a socket; shadelab writes files, FIFOs, devices or - (stdout)"));
+        }
+    }
+    Ok(Dest::Through(path))
+}
+
+/// `-` or an existing FIFO or device (after links): a stream, which has no extension to say
+/// the format and is written through.
+pub fn is_stream(path: &Path) -> bool {
+    matches!(destination(path), Ok(Dest::Stdout | Dest::Through(_)))
+}
+
+/// Outputs written all or nothing: `write` streams each into a temporary (a sibling of the
+/// file it replaces; in the temporary directory for a stream), `commit` puts them all in
+/// place (fsync and rename; streams copied through); a batch dropped without `commit` (an
+/// error on the way) removes its temporaries, so the previous files stay as they were.
 #[derive(Default)]
 pub struct Batch {
-    staged: Vec<(PathBuf, PathBuf)>,
+    staged: Vec<(PathBuf, Dest)>,
 }
 
 impl Batch {
@@ -78,21 +139,40 @@ impl Batch {
 
     /// Writes `path`'s content into its temporary through `write`. The parent must exist.
     pub fn write(&mut self, path: &Path, write: impl FnOnce(&mut File) -> std::io::Result<()>) -> std::io::Result<()> {
-        remove_stale_temps(path);
-        let tmp = temp_name(path);
+        let dest = destination(path)?;
+        let tmp = match &dest {
+            Dest::Replace(p) => {
+                remove_stale_temps(p);
+                temp_name(p)
+            }
+            Dest::Through(_) | Dest::Stdout => temp_name(&std::env::temp_dir().join("shadelab-output")),
+        };
         pending().push(tmp.clone());
         let written = File::create(&tmp).and_then(|mut f| write(&mut f).and_then(|_| f.flush()));
-        self.staged.push((tmp, path.to_path_buf()));
+        self.staged.push((tmp, dest));
         written
     }
 
-    /// Renames every temporary over its file, in order.
+    /// Puts every output in place, in order: a file is synced and renamed over its target, a
+    /// stream gets the bytes copied through.
     pub fn commit(mut self) -> std::io::Result<()> {
-        for (tmp, path) in std::mem::take(&mut self.staged) {
-            std::fs::rename(&tmp, &path).inspect_err(|_| {
+        for (tmp, dest) in std::mem::take(&mut self.staged) {
+            let placed = match &dest {
+                Dest::Replace(path) => File::open(&tmp).and_then(|f| f.sync_all()).and_then(|_| std::fs::rename(&tmp, path)),
+                Dest::Through(path) => File::open(&tmp).and_then(|mut src| {
+                    let mut out = std::fs::OpenOptions::new().write(true).open(path)?;
+                    std::io::copy(&mut src, &mut out).and_then(|_| out.flush())
+                }),
+                Dest::Stdout => File::open(&tmp).and_then(|mut src| {
+                    let mut out = std::io::stdout().lock();
+                    std::io::copy(&mut src, &mut out).and_then(|_| out.flush())
+                }),
+            };
+            if !matches!(dest, Dest::Replace(_)) || placed.is_err() {
                 let _ = std::fs::remove_file(&tmp);
-            })?;
+            }
             pending().retain(|p| *p != tmp);
+            placed?;
         }
         Ok(())
     }

@@ -157,6 +157,15 @@ pub fn image_format(path: &Path) -> Result<image::ImageFormat> {
     }
 }
 
+/// The format of an output: by extension, or `default` for a stream (`-`, a FIFO, a device),
+/// which has none to go by.
+pub fn output_format(path: &Path, default: image::ImageFormat) -> Result<image::ImageFormat> {
+    if path.extension().is_none() && crate::fsutil::is_stream(path) {
+        return Ok(default);
+    }
+    image_format(path)
+}
+
 /// Encodes `img` in the format of `path`'s extension, streamed to a temporary file that is
 /// renamed into place (`fsutil::write_atomic_with`).
 pub fn save_as<P, C>(path: &Path, img: &ImageBuffer<P, C>) -> Result<()>
@@ -177,7 +186,9 @@ where
     [P::Subpixel]: image::EncodableLayout,
     C: std::ops::Deref<Target = [P::Subpixel]>,
 {
-    let format = image_format(path)?;
+    // A stream has no extension: 8-bit images go as PNG, float ones as EXR.
+    let default = if std::mem::size_of::<P::Subpixel>() == 1 { image::ImageFormat::Png } else { image::ImageFormat::OpenExr };
+    let format = output_format(path, default)?;
     let mut encode_error = None;
     batch
         .write(path, |f| {

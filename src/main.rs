@@ -270,15 +270,19 @@ fn print_metrics(title: &str, m: &shadelab::compare::Metrics) {
 /// <stem>.png (and <stem>.exr) into the named directories. Refuses unwritable formats and
 /// clashing names before any work is done.
 fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>) -> Result<Vec<shadelab::render::Job>> {
-    use shadelab::gbuffer::image_format;
+    use image::ImageFormat::{OpenExr, Png};
+    use shadelab::gbuffer::{image_format, output_format};
     if let [scene] = scenes {
         let png = output.unwrap_or_else(|| PathBuf::from("out.png"));
-        if !matches!(image_format(&png), Ok(image::ImageFormat::Png)) {
-            bail!("{}: the 8-bit output is written as PNG; name it *.png", png.display());
+        if !matches!(output_format(&png, Png), Ok(Png)) {
+            bail!("{}: the 8-bit output is written as PNG; name it *.png (or - for stdout)", png.display());
         }
         if let Some(e) = &exr {
-            if !matches!(image_format(e), Ok(image::ImageFormat::OpenExr)) {
-                bail!("{}: --exr needs a *.exr file name", e.display());
+            if !matches!(output_format(e, OpenExr), Ok(OpenExr)) {
+                bail!("{}: --exr needs a *.exr file name (or - for stdout)", e.display());
+            }
+            if shadelab::fsutil::destination(e).ok() == shadelab::fsutil::destination(&png).ok() {
+                bail!("-o and --exr name the same destination {}", e.display());
             }
         }
         return Ok(vec![shadelab::render::Job { scene: scene.clone(), png, exr }]);
