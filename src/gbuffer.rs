@@ -179,7 +179,53 @@ where
     batch.commit().map_err(|e| Error::io(path, e))
 }
 
+/// An 8-bit image as PNG through the `png` crate, with `tag`'s colour chunk. Fast deflate
+/// with adaptive filters: a 1080p render in a few ms instead of ~40 (the default level), at a
+/// file about 20 % larger.
+pub fn encode_png(
+    w: impl std::io::Write,
+    width: u32,
+    height: u32,
+    color: png::ColorType,
+    bytes: &[u8],
+    tag: crate::output::PngTag,
+) -> std::result::Result<(), png::EncodingError> {
+    let mut enc = png::Encoder::new(w, width, height);
+    enc.set_color(color);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    enc.set_filter(png::Filter::Adaptive);
+    match tag {
+        crate::output::PngTag::Untagged => {}
+        crate::output::PngTag::Srgb => enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual),
+        crate::output::PngTag::Linear => enc.set_source_gamma(png::ScaledFloat::new(1.0)),
+    }
+    let mut writer = enc.write_header()?;
+    writer.write_image_data(bytes)?;
+    writer.finish()
+}
+
+/// A render's PNG into `batch`, tagged as `tag` says.
+pub fn save_png_in(batch: &mut crate::fsutil::Batch, path: &Path, img: &image::RgbImage, tag: crate::output::PngTag) -> Result<()> {
+    output_format(path, image::ImageFormat::Png)?;
+    let mut encode_error = None;
+    batch
+        .write(path, |f| {
+            let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
+            encode_png(&mut w, img.width(), img.height(), png::ColorType::Rgb, img.as_raw(), tag).map_err(|e| {
+                encode_error = Some(e.to_string());
+                std::io::Error::other(e.to_string())
+            })?;
+            std::io::Write::flush(&mut w)
+        })
+        .map_err(|e| match encode_error {
+            Some(message) => Error::Image { path: path.to_path_buf(), message },
+            None => Error::io(path, e),
+        })
+}
+
 /// Encodes `img` into `batch` (renamed into place with the batch's other files on commit).
+/// 8-bit images are pictures (previews, plots, heatmaps): PNG tagged sRGB.
 pub fn save_in<P, C>(batch: &mut crate::fsutil::Batch, path: &Path, img: &ImageBuffer<P, C>) -> Result<()>
 where
     P: image::Pixel + image::PixelWithColorType,
@@ -194,12 +240,14 @@ where
         .write(path, |f| {
             let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
             let encoded = if format == image::ImageFormat::Png {
-                // Fast deflate with adaptive filters: a 1080p render in a few ms instead of ~40
-                // (the default level), at a file about 20 % larger.
-                use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+                let color = match P::COLOR_TYPE {
+                    image::ExtendedColorType::L8 => png::ColorType::Grayscale,
+                    image::ExtendedColorType::Rgba8 => png::ColorType::Rgba,
+                    _ => png::ColorType::Rgb,
+                };
                 let (w_px, h_px) = img.dimensions();
-                let enc = PngEncoder::new_with_quality(&mut w, CompressionType::Fast, FilterType::Adaptive);
-                image::ImageEncoder::write_image(enc, image::EncodableLayout::as_bytes(&**img), w_px, h_px, P::COLOR_TYPE)
+                encode_png(&mut w, w_px, h_px, color, image::EncodableLayout::as_bytes(&**img), crate::output::PngTag::Srgb)
+                    .map_err(|e| image::ImageError::IoError(std::io::Error::other(e.to_string())))
             } else {
                 img.write_to(&mut w, format)
             };

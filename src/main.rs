@@ -61,9 +61,12 @@ struct RenderArgs {
     /// The EXR (one scene) or the directory for them (several scenes).
     #[arg(long)]
     exr: Option<PathBuf>,
-    /// Exact convention only: encode the PNG with the sRGB curve instead of linear.
-    #[arg(long)]
+    /// Exact convention only: the PNG sRGB-encoded with an sRGB chunk (the default there).
+    #[arg(long, conflicts_with = "linear")]
     srgb: bool,
+    /// Exact convention only: the PNG's values linear, tagged gAMA 1.0.
+    #[arg(long)]
+    linear: bool,
     /// Print timings of each stage to stderr.
     #[arg(long)]
     timings: bool,
@@ -346,9 +349,9 @@ fn run(cli: Cli) -> Result<()> {
 }
 
 fn render(args: RenderArgs) -> Result<()> {
-    let RenderArgs { scenes, device, gpu, precision, output, exr, srgb, timings } = args;
+    let RenderArgs { scenes, device, gpu, precision, output, exr, srgb, linear, timings } = args;
     let jobs = render_jobs(&scenes, output, exr)?;
-    let out = shadelab::render::Output { srgb };
+    let out = shadelab::render::Output { srgb, linear };
     let t0 = Instant::now();
     // Several scenes: a progress bar (on a terminal only; hidden otherwise).
     let bar = if jobs.len() > 1 { indicatif::ProgressBar::new(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };

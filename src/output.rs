@@ -30,6 +30,32 @@ pub enum Quantize {
     Srgb,
 }
 
+/// How a render's PNG is encoded and tagged (the `png` chunk that tells a viewer).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PngTag {
+    /// No colour chunk: the seed convention's floor(255 v), byte for byte the framework's.
+    Untagged,
+    /// sRGB-encoded values with an sRGB chunk (the exact convention's default).
+    Srgb,
+    /// Linear values with gAMA 1.0 (`--linear`).
+    Linear,
+}
+
+/// The PNG encoding of a render: the convention's, with `--srgb` or `--linear` where they
+/// apply (the exact convention); on the seed convention either flag is an error.
+pub fn png_encoding(c: Convention, srgb: bool, linear: bool) -> std::result::Result<(Quantize, PngTag), String> {
+    match (c, srgb, linear) {
+        (Convention::Seed, false, false) => Ok((Quantize::Floor, PngTag::Untagged)),
+        (Convention::Seed, ..) => Err(format!(
+            "--{} applies to the exact convention; a seed-convention scene is written as the framework writes it (untagged floor(255 v))",
+            if srgb { "srgb" } else { "linear" }
+        )),
+        (Convention::Exact, true, true) => Err("--srgb and --linear exclude each other".into()),
+        (Convention::Exact, _, true) => Ok((Quantize::Round, PngTag::Linear)),
+        (Convention::Exact, _, false) => Ok((Quantize::Srgb, PngTag::Srgb)),
+    }
+}
+
 impl Quantize {
     pub fn for_convention(c: Convention, srgb: bool) -> Quantize {
         match (c, srgb) {
@@ -100,8 +126,8 @@ impl Radiance {
     }
 
     /// The PNG into a batch of outputs renamed together.
-    pub fn write_png_in(&self, batch: &mut crate::fsutil::Batch, path: &Path, q: Quantize) -> Result<()> {
-        crate::gbuffer::save_in(batch, path, &self.to_rgb8(q))
+    pub fn write_png_in(&self, batch: &mut crate::fsutil::Batch, path: &Path, q: Quantize, tag: PngTag) -> Result<()> {
+        crate::gbuffer::save_png_in(batch, path, &self.to_rgb8(q), tag)
     }
 
     /// The EXR, RGBA f32 linear radiance with A = coverage, into a batch of outputs renamed

@@ -101,13 +101,24 @@ fn ms(t: Instant) -> f64 {
 #[derive(Clone, Copy, Debug)]
 pub struct Output {
     pub srgb: bool,
+    pub linear: bool,
+}
+
+impl Output {
+    /// This output's PNG encoding for a scene of convention `c` (an error where a flag does
+    /// not apply to it).
+    pub fn png(&self, job: &Job, c: crate::scene::Convention) -> crate::error::Result<(Quantize, crate::output::PngTag)> {
+        crate::output::png_encoding(c, self.srgb, self.linear)
+            .map_err(|m| crate::error::Error::io(&job.scene, std::io::Error::new(std::io::ErrorKind::InvalidInput, m)))
+    }
 }
 
 /// The job's PNG and EXR, renamed into place together (neither is replaced if either fails).
 fn write(job: &Job, p: &Prepared, radiance: &Radiance, out: Output) -> Result<f64> {
     let t = Instant::now();
     let mut batch = crate::fsutil::Batch::new();
-    radiance.write_png_in(&mut batch, &job.png, Quantize::for_convention(p.scene.convention, out.srgb))?;
+    let (q, tag) = out.png(job, p.scene.convention)?;
+    radiance.write_png_in(&mut batch, &job.png, q, tag)?;
     if let Some(exr) = &job.exr {
         radiance.write_exr_in(&mut batch, exr)?;
     }
@@ -200,7 +211,7 @@ pub fn gpu(
 fn shade_and_write(gpu: &GpuShader, sp: &ScenePipelines, job: &Job, p: &Prepared, out: Output, s: &mut Stages) -> anyhow::Result<()> {
     let mut pass = gpu.upload(sp, &p.scene, &p.gbuffer)?;
     pass.dispatch()?;
-    let q = Quantize::for_convention(p.scene.convention, out.srgb);
+    let (q, tag) = out.png(job, p.scene.convention)?;
     enum Read {
         Png(image::RgbImage),
         Radiance(Radiance),
@@ -223,7 +234,9 @@ fn shade_and_write(gpu: &GpuShader, sp: &ScenePipelines, job: &Job, p: &Prepared
     s.write_ms = match read {
         Read::Png(img) => {
             let t = Instant::now();
-            crate::gbuffer::save_as(&job.png, &img)?;
+            let mut batch = crate::fsutil::Batch::new();
+            crate::gbuffer::save_png_in(&mut batch, &job.png, &img, tag)?;
+            batch.commit().map_err(|e| crate::error::Error::io(&job.png, e))?;
             ms(t)
         }
         Read::Radiance(r) => write(job, p, &r, out)?,

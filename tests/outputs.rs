@@ -97,3 +97,60 @@ fn a_directory_is_refused() {
     assert_eq!(code, 1);
     assert!(err.contains("is a directory"), "{err}");
 }
+
+/// The chunk types of a PNG file, in order.
+fn chunks(png: &[u8]) -> Vec<(String, Vec<u8>)> {
+    assert!(png.starts_with(PNG));
+    let mut v = Vec::new();
+    let mut i = 8;
+    while i + 8 <= png.len() {
+        let n = u32::from_be_bytes(png[i..i + 4].try_into().unwrap()) as usize;
+        let kind = String::from_utf8_lossy(&png[i + 4..i + 8]).into_owned();
+        v.push((kind, png[i + 8..i + 8 + n].to_vec()));
+        i += 12 + n;
+    }
+    v
+}
+
+fn render_args(args: &[&str]) -> (i32, String) {
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab")).args(args).output().unwrap();
+    (run.status.code().unwrap_or(-1), String::from_utf8_lossy(&run.stderr).into_owned())
+}
+
+/// Exact convention: sRGB-encoded with an sRGB chunk by default, linear with gAMA 1.0 under
+/// --linear; seed convention: the framework's untagged bytes, and either flag is an error.
+#[test]
+fn pngs_carry_the_chunk_of_their_encoding() {
+    let dir = scratch_dir("out-chunks");
+    let exact = scene();
+    let names = |p: &Path| chunks(&std::fs::read(p).unwrap()).into_iter().map(|c| c.0).collect::<Vec<_>>();
+    let srgb = dir.join("srgb.png");
+    let (code, err) = render_args(&["render", &exact, "--device", "cpu", "-o", srgb.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(names(&srgb).contains(&"sRGB".to_string()), "{:?}", names(&srgb));
+    let linear = dir.join("linear.png");
+    let (code, err) = render_args(&["render", &exact, "--device", "cpu", "--linear", "-o", linear.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let c = chunks(&std::fs::read(&linear).unwrap());
+    let gama = c.iter().find(|c| c.0 == "gAMA").expect("a gAMA chunk");
+    assert_eq!(u32::from_be_bytes(gama.1[..4].try_into().unwrap()), 100_000, "gamma 1.0");
+    assert!(!c.iter().any(|c| c.0 == "sRGB"));
+    // The sRGB file is brighter where the linear one is dark: the curve was applied.
+    let (a, b) = (image::open(&srgb).unwrap().to_rgb8(), image::open(&linear).unwrap().to_rgb8());
+    let mid = a.pixels().zip(b.pixels()).find(|(_, l)| l[1] > 20 && l[1] < 200).expect("a mid-tone pixel");
+    assert!(mid.0[1] > mid.1[1], "{:?} vs {:?}", mid.0, mid.1);
+    if let Some(seed) = seed_dir() {
+        let s = seed.join("scenes/lambert-renderer.toml");
+        let out = dir.join("seed.png");
+        let (code, err) = render_args(&["render", s.to_str().unwrap(), "--device", "cpu", "-o", out.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        assert!(!names(&out).iter().any(|n| n == "sRGB" || n == "gAMA" || n == "iCCP"), "{:?}", names(&out));
+        for flag in ["--srgb", "--linear"] {
+            let (code, err) =
+                render_args(&["render", s.to_str().unwrap(), "--device", "cpu", flag, "-o", dir.join("x.png").to_str().unwrap()]);
+            assert_eq!(code, 1, "{flag} on a seed scene");
+            assert!(err.contains("applies to the exact convention"), "{err}");
+            assert!(!dir.join("x.png").exists());
+        }
+    }
+}
