@@ -91,6 +91,71 @@ impl GBuffer {
         written
     }
 
+    /// The whole G-buffer as one multi-channel EXR (scanline, ZIP): P.X P.Y P.Z (world
+    /// position), N.X N.Y N.Z (the raw interpolated normal), Z (camera depth, +inf where
+    /// uncovered), materialId (u32, 0xFFFFFFFF where uncovered), A (coverage, half), with
+    /// the camera (worldToCamera; the projection and convention as text attributes).
+    pub fn write_exr(&self, path: &Path, scene: &crate::scene::Scene) -> Result<()> {
+        use exr::prelude::FlatSamples;
+        // Nine 4-byte planes and a half one.
+        crate::alloc::check_frame_fits(self.width, self.height, 38, "the G-buffer EXR's channels")?;
+        let n = self.pixel_count();
+        let plane = |what: &str, fill: f32| -> Result<Vec<f32>> {
+            let mut v: Vec<f32> = crate::alloc::zeroed_or_error(n, what)?;
+            if fill != 0.0 {
+                v.iter_mut().for_each(|x| *x = fill);
+            }
+            Ok(v)
+        };
+        let mut f: Vec<Vec<f32>> = Vec::new();
+        for name in ["P.X", "P.Y", "P.Z", "N.X", "N.Y", "N.Z"] {
+            f.push(plane(name, 0.0)?);
+        }
+        let mut z = plane("Z", f32::INFINITY)?;
+        let mut id = vec![NO_MATERIAL; n];
+        let mut a = vec![exr::prelude::f16::ZERO; n];
+        for (&i, t) in self.index.iter().zip(&self.texels) {
+            let i = i as usize;
+            for c in 0..3 {
+                f[c][i] = t.position[c];
+                f[3 + c][i] = t.normal[c];
+            }
+            z[i] = t.depth;
+            id[i] = t.material;
+            a[i] = exr::prelude::f16::ONE;
+        }
+        let names = ["P.X", "P.Y", "P.Z", "N.X", "N.Y", "N.Z"];
+        let mut channels: Vec<crate::exrfile::Chan> =
+            names.iter().zip(f).map(|(name, v)| crate::exrfile::Chan { name, samples: FlatSamples::F32(v) }).collect();
+        channels.push(crate::exrfile::Chan { name: "Z", samples: FlatSamples::F32(z) });
+        channels.push(crate::exrfile::Chan { name: "materialId", samples: FlatSamples::U32(id) });
+        channels.push(crate::exrfile::Chan { name: "A", samples: FlatSamples::F16(a) });
+        let c = &scene.camera;
+        let convention = if scene.convention == crate::scene::Convention::Seed { "seed" } else { "exact" };
+        let projection = match scene.convention {
+            crate::scene::Convention::Seed => {
+                "seed: sx = cx + fx x_c/z_c, sy = cy + fy y_c/z_c (row 0 at the top, mirrored), pixels sampled at integer coordinates"
+            }
+            crate::scene::Convention::Exact => "exact pinhole: sx = cx + fx x_c/(-z_c), sy = cy - fy y_c/(-z_c), pixel centres at +0.5",
+        };
+        let attrs = crate::exrfile::Attributes {
+            world_to_camera: Some(crate::exrfile::world_to_camera(c)),
+            world_to_ndc: None,
+            text: vec![
+                ("convention", convention.to_string()),
+                ("projection", projection.to_string()),
+                ("focalPx", format!("{} {}", c.focal[0], c.focal[1])),
+                ("principalPx", format!("{} {}", c.principal[0], c.principal[1])),
+                ("precision", "f32 (rasterized in f64)".to_string()),
+                ("device", "shadelab CPU rasterizer".to_string()),
+                ("materials", scene.materials.iter().enumerate().map(|(i, m)| format!("{i}={}", m.name)).collect::<Vec<_>>().join(" ")),
+            ],
+        };
+        let mut batch = crate::fsutil::Batch::new();
+        crate::exrfile::write_in(&mut batch, path, self.width, self.height, channels, attrs)?;
+        batch.commit().map_err(|e| Error::io(path, e))
+    }
+
     /// The six files of the dump, renamed into place together.
     fn write_files(&self, dir: &Path) -> Result<()> {
         let mut batch = crate::fsutil::Batch::new();
@@ -99,7 +164,14 @@ impl GBuffer {
             px.copy_from_slice(&[t.position[0], t.position[1], t.position[2], 1.0])
         })?;
         self.save_frame::<Rgb<f32>>(b, dir, "normal.exr", |t, px| px.copy_from_slice(&t.normal))?;
-        self.save_frame::<Rgb<f32>>(b, dir, "depth.exr", |t, px| px.copy_from_slice(&[t.depth; 3]))?;
+        // Depth once (not as three equal channels): a Z channel, +inf where uncovered.
+        let mut z: Vec<f32> = crate::alloc::zeroed_or_error(self.pixel_count(), "depth.exr")?;
+        z.iter_mut().for_each(|x| *x = f32::INFINITY);
+        for (&i, t) in self.index.iter().zip(&self.texels) {
+            z[i as usize] = t.depth;
+        }
+        let chan = vec![crate::exrfile::Chan { name: "Z", samples: exr::prelude::FlatSamples::F32(z) }];
+        crate::exrfile::write_in(b, &dir.join("depth.exr"), self.width, self.height, chan, Default::default())?;
         self.save_frame::<Rgb<u8>>(b, dir, "normal.png", |t, px| {
             px.copy_from_slice(&t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8))
         })?;
@@ -235,22 +307,30 @@ where
     // A stream has no extension: 8-bit images go as PNG, float ones as EXR.
     let default = if std::mem::size_of::<P::Subpixel>() == 1 { image::ImageFormat::Png } else { image::ImageFormat::OpenExr };
     let format = output_format(path, default)?;
+    // Float frames go through the exr crate (scanline, ZIP): R G B (A), or Y.
+    if format == image::ImageFormat::OpenExr {
+        let bytes = image::EncodableLayout::as_bytes(&**img);
+        let floats: &[f32] =
+            bytemuck::try_cast_slice(bytes).map_err(|_| Error::Image { path: path.to_path_buf(), message: "EXR frames are f32".into() })?;
+        let names: &[&'static str] = match P::CHANNEL_COUNT {
+            1 => &["Y"],
+            3 => &["R", "G", "B"],
+            _ => &["R", "G", "B", "A"],
+        };
+        let (w, h) = img.dimensions();
+        return crate::exrfile::write_in(batch, path, w, h, crate::exrfile::planar(names, floats), Default::default());
+    }
     let mut encode_error = None;
     batch
         .write(path, |f| {
             let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-            let encoded = if format == image::ImageFormat::Png {
-                let color = match P::COLOR_TYPE {
-                    image::ExtendedColorType::L8 => png::ColorType::Grayscale,
-                    image::ExtendedColorType::Rgba8 => png::ColorType::Rgba,
-                    _ => png::ColorType::Rgb,
-                };
-                let (w_px, h_px) = img.dimensions();
-                encode_png(&mut w, w_px, h_px, color, image::EncodableLayout::as_bytes(&**img), crate::output::PngTag::Srgb)
-                    .map_err(|e| image::ImageError::IoError(std::io::Error::other(e.to_string())))
-            } else {
-                img.write_to(&mut w, format)
+            let color = match P::COLOR_TYPE {
+                image::ExtendedColorType::L8 => png::ColorType::Grayscale,
+                image::ExtendedColorType::Rgba8 => png::ColorType::Rgba,
+                _ => png::ColorType::Rgb,
             };
+            let (w_px, h_px) = img.dimensions();
+            let encoded = encode_png(&mut w, w_px, h_px, color, image::EncodableLayout::as_bytes(&**img), crate::output::PngTag::Srgb);
             encoded.map_err(|e| {
                 let io = std::io::Error::other(e.to_string());
                 encode_error = Some(e.to_string());

@@ -6,6 +6,7 @@ pub mod compare;
 pub mod cpu;
 pub mod error;
 pub mod explorer;
+pub mod exrfile;
 pub mod fsutil;
 pub mod gbuffer;
 

@@ -74,7 +74,10 @@ struct RenderArgs {
 
 #[derive(clap::Args)]
 struct GbufferArgs {
+    /// The scene file (TOML).
     scene: PathBuf,
+    /// FILE.exr: one multi-channel EXR (P, N, Z, materialId, A and the camera); a directory:
+    /// position.exr, normal.exr, depth.exr and PNG previews.
     #[arg(short, long)]
     output: PathBuf,
 }
@@ -407,7 +410,11 @@ fn render(args: RenderArgs) -> Result<()> {
 fn gbuffer(args: GbufferArgs) -> Result<()> {
     let GbufferArgs { scene, output } = args;
     let prepared = prepare(&scene)?;
-    prepared.gbuffer.write_dir(&output)?;
+    if shadelab::gbuffer::image_format(&output).ok() == Some(image::ImageFormat::OpenExr) || output.as_os_str() == "-" {
+        prepared.gbuffer.write_exr(&output, &prepared.scene)?;
+    } else {
+        prepared.gbuffer.write_dir(&output)?;
+    }
     println!("{}: {} of {} pixels covered", output.display(), prepared.gbuffer.covered_count(), prepared.gbuffer.pixel_count());
     Ok(())
 }

@@ -133,7 +133,15 @@ impl Radiance {
     /// The EXR, RGBA f32 linear radiance with A = coverage, into a batch of outputs renamed
     /// together.
     pub fn write_exr_in(&self, batch: &mut crate::fsutil::Batch, path: &Path) -> Result<()> {
-        crate::gbuffer::save_in(batch, path, &self.to_rgba32f())
+        let img = self.to_rgba32f();
+        crate::exrfile::write_in(
+            batch,
+            path,
+            self.width,
+            self.height,
+            crate::exrfile::planar(&["R", "G", "B", "A"], img.as_raw()),
+            Default::default(),
+        )
     }
 
     fn to_rgba32f(&self) -> ImageBuffer<Rgba<f32>, Vec<f32>> {

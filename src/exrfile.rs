@@ -1,0 +1,86 @@
+//! OpenEXR files through the `exr` crate: scanline blocks with ZIP compression (what FLIP,
+//! oiiotool and Nuke read everywhere), float or half per channel as fits, named channels
+//! (R G B A; P.X P.Y P.Z N.X N.Y N.Z Z materialId for the G-buffer) and header attributes.
+use crate::error::{Error, Result};
+use exr::prelude::*;
+use std::path::Path;
+
+/// One channel of a whole frame, row-major from the top.
+pub struct Chan {
+    pub name: &'static str,
+    pub samples: FlatSamples,
+}
+
+/// Header attributes of a file (names as OpenEXR spells them).
+#[derive(Default)]
+pub struct Attributes {
+    pub world_to_camera: Option<[f32; 16]>,
+    pub world_to_ndc: Option<[f32; 16]>,
+    /// Other named text attributes (convention, precision, device, ...).
+    pub text: Vec<(&'static str, String)>,
+}
+
+/// `channels` (each width x height samples) as one EXR into `batch`.
+pub fn write_in(
+    batch: &mut crate::fsutil::Batch,
+    path: &Path,
+    width: u32,
+    height: u32,
+    channels: Vec<Chan>,
+    attrs: Attributes,
+) -> Result<()> {
+    crate::gbuffer::output_format(path, image::ImageFormat::OpenExr)?;
+    let size = (width as usize, height as usize);
+    let list: Vec<AnyChannel<FlatSamples>> = channels.into_iter().map(|c| AnyChannel::new(c.name, c.samples)).collect();
+    let mut la = LayerAttributes {
+        software_name: Some(Text::from(concat!("shadelab ", env!("CARGO_PKG_VERSION")))),
+        world_to_camera: attrs.world_to_camera,
+        world_to_normalized_device: attrs.world_to_ndc,
+        ..Default::default()
+    };
+    for (k, v) in attrs.text {
+        la.other.insert(Text::from(k), AttributeValue::Text(Text::from(v.as_str())));
+    }
+    let layer = Layer::new(size, la, Encoding::SMALL_LOSSLESS, AnyChannels::sort(list.into_iter().collect()));
+    let image = Image::from_layer(layer);
+    let mut failure = None;
+    batch
+        .write(path, |f| {
+            image.write().to_buffered(std::io::BufWriter::with_capacity(1 << 20, f)).map_err(|e| {
+                failure = Some(e.to_string());
+                std::io::Error::other(e.to_string())
+            })
+        })
+        .map_err(|e| match failure {
+            Some(message) => Error::Image { path: path.to_path_buf(), message },
+            None => Error::io(path, e),
+        })
+}
+
+/// Interleaved f32 pixels of `n` channels as separate F32 channels named `names`.
+pub fn planar(names: &[&'static str], interleaved: &[f32]) -> Vec<Chan> {
+    let n = names.len();
+    names
+        .iter()
+        .enumerate()
+        .map(|(c, name)| Chan { name, samples: FlatSamples::F32(interleaved.iter().skip(c).step_by(n).copied().collect()) })
+        .collect()
+}
+
+/// worldToCamera in OpenEXR's (Imath's) row-vector convention: p_camera = p_world M, camera
+/// looking down -z with x right and y up (the exact convention's camera frame).
+pub fn world_to_camera(c: &crate::scene::Camera) -> [f32; 16] {
+    let f = (c.target - c.eye).normalize();
+    let r = f.cross(c.up).normalize();
+    let u = r.cross(f);
+    let (z, t) = (-f, c.eye);
+    // Rows of the column-vector matrix are r, u, z; Imath stores the transpose.
+    let m = [[r.x, u.x, z.x, 0.0], [r.y, u.y, z.y, 0.0], [r.z, u.z, z.z, 0.0], [-r.dot(t), -u.dot(t), -z.dot(t), 1.0]];
+    let mut out = [0.0f32; 16];
+    for (i, row) in m.iter().enumerate() {
+        for (j, v) in row.iter().enumerate() {
+            out[4 * i + j] = *v as f32;
+        }
+    }
+    out
+}

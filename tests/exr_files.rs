@@ -1,0 +1,78 @@
+//! The EXR files shadelab writes, read back with the exr crate: scanline blocks with ZIP
+//! compression; the render's R G B A; the G-buffer's one multi-channel file (P, N, Z,
+//! materialId, A) whose values are the G-buffer's and whose header carries the camera.
+mod common;
+use common::*;
+use exr::prelude::*;
+use std::path::PathBuf;
+
+fn scene(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("assets/scenes").join(name)
+}
+
+fn read(path: &std::path::Path) -> FlatImage {
+    read_all_flat_layers_from_file(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+#[test]
+fn the_render_exr_is_scanline_zip_rgba() {
+    let dir = scratch_dir("exr-render");
+    let (png, exr) = (dir.join("r.png"), dir.join("r.exr"));
+    let (code, _, err) = shadelab(&[
+        "render",
+        scene("lambert.toml").to_str().unwrap(),
+        "--device",
+        "cpu",
+        "-o",
+        png.to_str().unwrap(),
+        "--exr",
+        exr.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let img = read(&exr);
+    let layer = &img.layer_data[0];
+    let names: Vec<String> = layer.channel_data.list.iter().map(|c| c.name.to_string()).collect();
+    assert_eq!(names, ["A", "B", "G", "R"]);
+    assert_eq!(layer.encoding.compression, Compression::ZIP16);
+    assert_eq!(layer.encoding.blocks, Blocks::ScanLines);
+    // A is coverage: some 1, some 0.
+    let a: Vec<f32> = layer.channel_data.list[0].sample_data.values_as_f32().collect();
+    assert!(a.contains(&1.0) && a.contains(&0.0));
+}
+
+#[test]
+fn the_gbuffer_exr_holds_every_channel_and_the_camera() {
+    let dir = scratch_dir("exr-gbuffer");
+    let out = dir.join("gb.exr");
+    let path = scene("two-lights.toml");
+    let (code, _, err) = shadelab(&["gbuffer", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let img = read(&out);
+    let layer = &img.layer_data[0];
+    let chan = |n: &str| layer.channel_data.list.iter().find(|c| c.name.to_string() == n).unwrap_or_else(|| panic!("no channel {n}"));
+    let attrs = &layer.attributes;
+    assert!(attrs.world_to_camera.is_some(), "worldToCamera");
+    assert!(attrs.software_name.as_ref().is_some_and(|s| s.to_string().starts_with("shadelab")));
+    for key in ["convention", "projection", "focalPx", "principalPx", "precision", "device"] {
+        assert!(attrs.other.contains_key(&Text::from(key)), "attribute {key}");
+    }
+    // The values are the G-buffer's.
+    let p = shadelab::pipeline::prepare(&path).unwrap();
+    let g = &p.gbuffer;
+    let f = |n: &str| chan(n).sample_data.values_as_f32().collect::<Vec<f32>>();
+    let (px, nz, z, a) = (f("P.X"), f("N.Z"), f("Z"), f("A"));
+    let ids: Vec<u32> = match &chan("materialId").sample_data {
+        FlatSamples::U32(v) => v.clone(),
+        other => panic!("materialId is {other:?}"),
+    };
+    assert_eq!(a.iter().filter(|&&x| x == 1.0).count(), g.covered_count());
+    for (&i, t) in g.index.iter().zip(&g.texels) {
+        let i = i as usize;
+        assert_eq!((px[i], nz[i], z[i], ids[i], a[i]), (t.position[0], t.normal[2], t.depth, t.material, 1.0));
+    }
+    // worldToCamera maps the eye to the origin (Imath's row-vector convention).
+    let m = attrs.world_to_camera.unwrap();
+    let e = p.scene.camera.eye.as_vec3();
+    let o: Vec<f32> = (0..3).map(|j| e.x * m[j] + e.y * m[4 + j] + e.z * m[8 + j] + m[12 + j]).collect();
+    assert!(o.iter().all(|c| c.abs() < 1e-4), "{o:?}");
+}
