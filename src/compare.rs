@@ -94,8 +94,13 @@ fn stats(pairs: &mut [(f64, f64)]) -> ChannelStats {
 /// Compares `got` with `reference` over the covered pixels of `gb`.
 pub fn compare(got: &Radiance, reference: &Radiance, gb: &GBuffer, q: Quantize) -> Metrics {
     assert!(got.values.len() == gb.covered_count() && reference.values.len() == gb.covered_count(), "radiance of another G-buffer");
-    let covered = 0..gb.covered_count();
-    let channel = |c: usize| -> Vec<(f64, f64)> { covered.clone().map(|i| (got.values[i][c], reference.values[i][c])).collect() };
+    compare_values(&got.values, &reference.values, q)
+}
+
+/// The metrics of two equally long lists of pixels.
+pub fn compare_values(got: &[DVec3], reference: &[DVec3], q: Quantize) -> Metrics {
+    let covered = 0..got.len().min(reference.len());
+    let channel = |c: usize| -> Vec<(f64, f64)> { covered.clone().map(|i| (got[i][c], reference[i][c])).collect() };
     let (mut r, mut g, mut b) = (channel(0), channel(1), channel(2));
     let mut all: Vec<(f64, f64)> = r.iter().chain(&g).chain(&b).copied().collect();
     let mut m = Metrics {
@@ -107,7 +112,7 @@ pub fn compare(got: &Radiance, reference: &Radiance, gb: &GBuffer, q: Quantize) 
         ..Metrics::default()
     };
     for i in covered {
-        let d = (0..3).map(|c| q.apply(got.values[i][c]).abs_diff(q.apply(reference.values[i][c]))).max().unwrap_or(0);
+        let d = (0..3).map(|c| q.apply(got[i][c]).abs_diff(q.apply(reference[i][c]))).max().unwrap_or(0);
         m.mismatches_8bit += (d > 0) as usize;
         m.max_diff_8bit = m.max_diff_8bit.max(d);
     }

@@ -9,6 +9,7 @@ pub mod explorer;
 pub mod exrfile;
 pub mod fsutil;
 pub mod gbuffer;
+pub mod images;
 
 pub mod mesh;
 pub mod models;

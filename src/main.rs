@@ -39,6 +39,10 @@ enum Command {
     Bench(BenchArgs),
     /// Stress every model at every precision: sweeps, singular inputs, extremes, random.
     Stress(StressArgs),
+    /// Compare any two images (PNG or EXR): the metrics of diff plus MSE, relMSE, PSNR and
+    /// FLIP; idiff's thresholds and exit codes (0 pass, 1 warn, 2 fail, 3 size mismatch, 4
+    /// unreadable).
+    Compare(CompareArgs),
     /// List the lighting models, their keys and the guards (from the model registry).
     Models(ModelsArgs),
 }
@@ -183,6 +187,35 @@ struct StressArgs {
 }
 
 #[derive(clap::Args)]
+struct CompareArgs {
+    /// The reference image (PNG or EXR).
+    reference: PathBuf,
+    /// The image under test (PNG or EXR), the same size.
+    test: PathBuf,
+    /// A pixel fails where its largest channel error exceeds this (idiff's -fail).
+    #[arg(long, default_value_t = 1e-6, value_parser = parse_threshold)]
+    fail: f64,
+    /// A pixel warns where its largest channel error exceeds this (idiff's -warn).
+    #[arg(long, default_value_t = f64::INFINITY, value_parser = parse_threshold)]
+    warn: f64,
+    /// The comparison fails where more than this percentage of pixels fail (idiff's -failpercent).
+    #[arg(long, default_value_t = 0.0, value_parser = parse_threshold)]
+    fail_percent: f64,
+    /// The comparison warns where more than this percentage of pixels warn.
+    #[arg(long, default_value_t = 0.0, value_parser = parse_threshold)]
+    warn_percent: f64,
+    /// Write the per-pixel absolute error as an EXR.
+    #[arg(long)]
+    error_map: Option<PathBuf>,
+    /// Write the FLIP error map (magma) as a PNG.
+    #[arg(long)]
+    flip: Option<PathBuf>,
+    /// Print the result as one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(clap::Args)]
 struct ModelsArgs {
     /// The README's tables as markdown instead.
     #[arg(long)]
@@ -226,6 +259,13 @@ fn parse_tolerance(s: &str) -> Result<f64, String> {
         return Err(format!("{s}: the tolerance must be a finite number > 0"));
     }
     Ok(t)
+}
+
+fn parse_threshold(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x >= 0.0 && !x.is_nan() => Ok(x),
+        _ => Err(format!("expected a number >= 0, got {s}")),
+    }
 }
 
 fn parse_size(s: &str) -> Result<(u32, u32), String> {
@@ -345,6 +385,7 @@ fn run(cli: Cli) -> Result<()> {
         Command::Gbuffer(a) => gbuffer(a),
         Command::Diff(a) => diff(a),
         Command::Models(a) => models(a),
+        Command::Compare(a) => compare(a),
         Command::Eval(a) => eval(a),
         Command::Bench(a) => bench(a),
         Command::Stress(a) => stress(a),
@@ -454,10 +495,41 @@ fn diff(args: DiffArgs) -> Result<()> {
     }
     if let Some(tol) = tolerance {
         if m.overall.max_rel > tol {
-            bail!("largest relative error {:.3e} exceeds the tolerance {tol:e}", m.overall.max_rel);
+            // A threshold exceeded is a result, not an error: idiff's exit status 2 ("fail"),
+            // as `compare` has it; errors exit 1.
+            eprintln!("fail: largest relative error {:.3e} exceeds the tolerance {tol:e}", m.overall.max_rel);
+            std::process::exit(2);
         }
     }
     Ok(())
+}
+
+fn compare(args: CompareArgs) -> Result<()> {
+    let CompareArgs { reference, test, fail, warn, fail_percent, warn_percent, error_map, flip, json } = args;
+    let t = shadelab::images::Thresholds { fail, warn, fail_percent, warn_percent };
+    let (c, flip_map) = match shadelab::images::compare_files(&reference, &test, t) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(e.exit_code());
+        }
+    };
+    if let Some(p) = &error_map {
+        shadelab::images::error_map(&reference, &test, p)?;
+    }
+    if let Some(p) = &flip {
+        let mut batch = shadelab::fsutil::Batch::new();
+        shadelab::gbuffer::save_png_in(&mut batch, p, &flip_map, shadelab::output::PngTag::Srgb)?;
+        batch.commit().with_context(|| format!("writing {}", p.display()))?;
+    }
+    if json {
+        println!("{}", serde_json::to_string(&c)?);
+    } else {
+        print_metrics(&format!("{} against {} ({}x{})", test.display(), reference.display(), c.width, c.height), &c.metrics);
+        println!("MSE {:.3e}  relMSE {:.3e}  PSNR {:.2} dB  FLIP {:.4}", c.mse, c.rel_mse, c.psnr_db, c.flip_mean);
+        println!("{} pixels over --fail {:e}, {} over --warn {:e}: {:?}", c.failing_pixels, t.fail, c.warning_pixels, t.warn, c.verdict);
+    }
+    std::process::exit(c.verdict.exit_code());
 }
 
 fn models(args: ModelsArgs) -> Result<()> {

@@ -48,9 +48,9 @@ fn diff_reports_metrics_json_heatmap_and_tolerance() {
     assert_eq!(v["metrics"]["overall"]["nan"], 0);
     let h = image::open(&heat).unwrap();
     assert!(h.height() > 480, "heatmap has a colour bar below the image");
-    // f16 misses a 1e-6 tolerance: exit status 1 and a message.
+    // f16 misses a 1e-6 tolerance: exit status 2 (idiff's "fail"; errors are 1) and a message.
     let (code, _, err) = shadelab(&["diff", &scene("cook-torrance.toml"), "--precision", "f16", "--tolerance", "1e-6"]);
-    assert_eq!(code, 1);
+    assert_eq!(code, 2);
     assert!(err.contains("exceeds the tolerance"), "{err}");
     let (code, out, _) = shadelab(&["diff", &scene("cook-torrance.toml"), "--precision", "f64", "--tolerance", "1e-12"]);
     assert_eq!(code, 0, "{out}");
