@@ -52,6 +52,7 @@ struct RenderArgs {
     /// Scene files (TOML).
     #[arg(required = true, num_args = 1..)]
     scenes: Vec<PathBuf>,
+    /// Shade on the Vulkan device (gpu) or with the f64 reference (cpu).
     #[arg(long, value_enum, default_value = "gpu")]
     device: Device,
     #[command(flatten)]
@@ -88,9 +89,11 @@ struct GbufferArgs {
 
 #[derive(clap::Args)]
 struct DiffArgs {
+    /// The scene file (TOML).
     scene: PathBuf,
     #[command(flatten)]
     gpu: GpuArgs,
+    /// The device's working precision, compared against the f64 reference.
     #[arg(long, value_enum, default_value = "f32")]
     precision: Precision,
     /// Per-pixel relative error map (log scale, with a colour bar).
@@ -99,8 +102,8 @@ struct DiffArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     json: bool,
-    /// Exit with status 1 when the largest relative error exceeds this (a finite number
-    /// > 0). NaN or Inf in either result always fails.
+    /// Exit with status 2 (idiff's "fail") when the largest relative error exceeds this (a
+    /// finite number > 0). NaN or Inf in either result always fails.
     #[arg(long, value_parser = parse_tolerance)]
     tolerance: Option<f64>,
 }
@@ -143,6 +146,7 @@ struct BenchArgs {
     /// Resolutions as WxH, comma separated.
     #[arg(long, default_value = "500x480,1920x1080,3840x2160", value_delimiter = ',', value_parser = parse_size)]
     sizes: Vec<(u32, u32)>,
+    /// Working precisions to measure, comma separated.
     #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
     precision: Vec<Precision>,
     /// Timed runs per measurement (medians are reported), 1..=1000.
@@ -169,11 +173,13 @@ struct StressArgs {
     /// cook-torrance, oren-nayar, oren-nayar-azimuth, ... (`shadelab models` lists them).
     #[arg(long)]
     model: Option<String>,
+    /// Working precisions to check against f64, comma separated.
     #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
     precision: Vec<Precision>,
     /// Seeded random direction pairs per case, 1..=10000000 (about 150 bytes each).
     #[arg(long, default_value_t = 1_000_000, value_parser = bounded::<1, 10_000_000>)]
     samples: usize,
+    /// Seed of the random direction pairs (the report names it; the same seed, the same inputs).
     #[arg(long, default_value_t = 1)]
     seed: u64,
     #[command(flatten)]
@@ -662,7 +668,7 @@ fn bench(args: BenchArgs) -> Result<()> {
         write_atomic(&dir.join("report.md"), md.as_bytes())?;
         write_atomic(&dir.join("report.json"), text.as_bytes())?;
         shadelab::report::bench::plot(&r, &dir.join("runtime-vs-error.png"))?;
-        println!("report in {}", dir.display());
+        eprintln!("report in {}", dir.display());
     }
     Ok(())
 }
@@ -740,6 +746,21 @@ fn stress(args: StressArgs) -> Result<()> {
     let bad: usize = r.rows.iter().map(|x| x.nan + x.inf).sum::<usize>() + r.hazards.iter().map(|h| h.nan + h.inf).sum::<usize>();
     if bad > 0 {
         bail!("{bad} outputs were NaN or Inf");
+    }
+    // A documented bound exceeded is a result, not an error: exit 2, as compare's "fail".
+    let over: Vec<String> = r
+        .rows
+        .iter()
+        .filter_map(|row| {
+            let p = Precision::from_name(row.precision)?;
+            let b = shadelab::stress::bound(row.model, p);
+            (row.params == "default" && row.wc_max_rel > b)
+                .then(|| format!("{} {}: {:.3e} > {b:e}", row.model, row.precision, row.wc_max_rel))
+        })
+        .collect();
+    if !over.is_empty() {
+        eprintln!("fail: error bounds exceeded (well-conditioned region, default parameters):\n  {}", over.join("\n  "));
+        std::process::exit(2);
     }
     Ok(())
 }
