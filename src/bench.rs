@@ -69,6 +69,8 @@ pub struct GpuCell {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct SceneCell {
+    /// The scene file as given (the key: two scenes of the same name stay apart).
+    pub path: String,
     /// What the errors are against: the CPU twins (cpu-f64) or, for BRDF Explorer files, the
     /// device's f64 (gpu-f64; cpu_f64_ms is then that render's time).
     pub reference: &'static str,
@@ -238,6 +240,7 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
             }
             cells.push(SceneCell {
                 scene: path.file_name().unwrap_or_default().to_string_lossy().into_owned(),
+                path: path.display().to_string(),
                 models: scene.model_names(),
                 reference: if twin { "cpu-f64" } else { "gpu-f64" },
                 width: w,

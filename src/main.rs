@@ -45,6 +45,10 @@ enum Command {
     Compare(CompareArgs),
     /// List the lighting models, their keys and the guards (from the model registry).
     Models(ModelsArgs),
+    /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to stdout.
+    Completions(CompletionsArgs),
+    /// Print the man page (roff) to stdout: `shadelab man > shadelab.1`.
+    Man,
 }
 
 #[derive(clap::Args)]
@@ -222,6 +226,12 @@ struct CompareArgs {
 }
 
 #[derive(clap::Args)]
+struct CompletionsArgs {
+    /// The shell to complete for.
+    shell: clap_complete::Shell,
+}
+
+#[derive(clap::Args)]
 struct ModelsArgs {
     /// The README's tables as markdown instead.
     #[arg(long)]
@@ -392,6 +402,14 @@ fn run(cli: Cli) -> Result<()> {
         Command::Diff(a) => diff(a),
         Command::Models(a) => models(a),
         Command::Compare(a) => compare(a),
+        Command::Completions(a) => {
+            clap_complete::generate(a.shell, &mut <Cli as clap::CommandFactory>::command(), "shadelab", &mut std::io::stdout());
+            Ok(())
+        }
+        Command::Man => {
+            clap_mangen::Man::new(<Cli as clap::CommandFactory>::command()).render(&mut std::io::stdout())?;
+            Ok(())
+        }
         Command::Eval(a) => eval(a),
         Command::Bench(a) => bench(a),
         Command::Stress(a) => stress(a),

@@ -285,3 +285,15 @@ fn readme_model_tables_are_the_registrys() {
         assert!(out.contains(m.summary), "{} missing", m.id);
     }
 }
+
+#[test]
+fn completions_and_man_page_are_generated() {
+    let (code, out, err) = shadelab(&["completions", "bash"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("_shadelab()") && out.contains("compare"), "a bash completion naming the subcommands");
+    let (code, out, err) = shadelab(&["man"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains(".TH shadelab 1") && out.contains("render"), "a roff man page");
+    let (code, _, _) = shadelab(&["completions", "tcsh"]);
+    assert_eq!(code, 2, "an unknown shell is a usage error");
+}

@@ -37,6 +37,39 @@ impl std::fmt::Debug for ShaderCompiler {
     }
 }
 
+/// The SPIR-V cache's size cap: `$SHADELAB_CACHE_MAX_MB` MiB, default 64 (about 2,000
+/// entries of ours).
+pub fn cache_cap_bytes() -> u64 {
+    std::env::var("SHADELAB_CACHE_MAX_MB").ok().and_then(|v| v.parse::<u64>().ok()).unwrap_or(64) << 20
+}
+
+/// Removes the least recently used `*.spv` entries of `dir` until they total at most `cap`
+/// bytes.
+pub fn prune(dir: &Path, cap: u64) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let mut files: Vec<(std::time::SystemTime, u64, PathBuf)> = entries
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "spv"))
+        .filter_map(|e| {
+            let m = e.metadata().ok()?;
+            Some((m.modified().ok()?, m.len(), e.path()))
+        })
+        .collect();
+    let mut total: u64 = files.iter().map(|f| f.1).sum();
+    if total <= cap {
+        return;
+    }
+    files.sort();
+    for (_, len, path) in files {
+        if total <= cap {
+            break;
+        }
+        if std::fs::remove_file(&path).is_ok() {
+            total -= len;
+        }
+    }
+}
+
 /// `a/b/../c.glsl` -> `a/c.glsl`, so relative includes match table keys.
 fn normalize(path: &str) -> String {
     let mut parts: Vec<&str> = Vec::new();
@@ -137,17 +170,20 @@ impl ShaderCompiler {
         Ok(ShaderCompiler { compiler, sources, cache_dir })
     }
 
-    /// `$SHADELAB_CACHE_DIR` (empty or "off" disables), else `$XDG_CACHE_HOME/shadelab/spirv`,
-    /// else `$HOME/.cache/shadelab/spirv`, else none.
+    /// `$SHADELAB_CACHE_DIR` (empty or "off" disables), else the platform's cache directory
+    /// (the `directories` crate: `$XDG_CACHE_HOME/shadelab/spirv` or
+    /// `~/.cache/shadelab/spirv` on Linux), else `<temp>/shadelab-<uid>/spirv` where the
+    /// platform has none.
     pub fn default_cache_dir() -> Option<PathBuf> {
-        let var = |k: &str| std::env::var_os(k).filter(|v| !v.is_empty());
         if let Some(v) = std::env::var_os("SHADELAB_CACHE_DIR") {
             return (!v.is_empty() && v != "off").then(|| PathBuf::from(v));
         }
-        if let Some(x) = var("XDG_CACHE_HOME") {
-            return Some(PathBuf::from(x).join("shadelab/spirv"));
+        if let Some(d) = directories::ProjectDirs::from("", "", "shadelab") {
+            return Some(d.cache_dir().join("spirv"));
         }
-        var("HOME").map(|h| PathBuf::from(h).join(".cache/shadelab/spirv"))
+        // SAFETY: getuid has no failure mode.
+        let uid = unsafe { libc::getuid() };
+        Some(std::env::temp_dir().join(format!("shadelab-{uid}")).join("spirv"))
     }
 
     pub fn cache_dir(&self) -> Option<&Path> {
@@ -210,7 +246,12 @@ impl ShaderCompiler {
             // A damaged entry is discarded and rewritten below (the cache heals itself).
             if let Ok(bytes) = std::fs::read(p) {
                 match decode_entry(&key, &bytes) {
-                    Some(spirv) => return Ok(Compiled { spirv, from_cache: true, compile_ms: ms(start) }),
+                    Some(spirv) => {
+                        // Marks the entry used (least-recently-used eviction goes by mtime:
+                        // atime is often not kept).
+                        let _ = std::fs::File::options().append(true).open(p).and_then(|f| f.set_modified(std::time::SystemTime::now()));
+                        return Ok(Compiled { spirv, from_cache: true, compile_ms: ms(start) });
+                    }
                     None => {
                         let _ = std::fs::remove_file(p);
                     }
@@ -252,7 +293,11 @@ impl ShaderCompiler {
         let spirv = artifact.as_binary().to_vec();
         if let Some(p) = &cache_file {
             // Best effort: a read-only cache must not fail the compile.
-            let _ = write_atomic_in_new_dirs(p, &encode_entry(&key, artifact.as_binary_u8()));
+            if write_atomic_in_new_dirs(p, &encode_entry(&key, artifact.as_binary_u8())).is_ok() {
+                if let Some(dir) = p.parent() {
+                    prune(dir, cache_cap_bytes());
+                }
+            }
         }
         Ok(Compiled { spirv, from_cache: false, compile_ms: ms(start) })
     }
@@ -307,5 +352,24 @@ mod unit {
         let mut ok = SPIRV_MAGIC.to_le_bytes().to_vec();
         ok.extend([0u8; 16]);
         assert_eq!(decode_spirv(&ok).unwrap()[0], SPIRV_MAGIC);
+    }
+
+    #[test]
+    fn the_cache_keeps_its_newest_entries_under_the_cap() {
+        let dir = std::env::temp_dir().join(format!("shadelab-prune-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let t0 = std::time::SystemTime::now() - std::time::Duration::from_secs(1000);
+        for i in 0..10u64 {
+            let p = dir.join(format!("{i}.spv"));
+            std::fs::write(&p, vec![0u8; 1000]).unwrap();
+            std::fs::File::options().append(true).open(&p).unwrap().set_modified(t0 + std::time::Duration::from_secs(i)).unwrap();
+        }
+        std::fs::write(dir.join("other.bin"), vec![0u8; 5000]).unwrap(); // not an entry: kept
+        super::prune(&dir, 4500);
+        let mut left: Vec<String> =
+            std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+        left.sort();
+        assert_eq!(left, ["6.spv", "7.spv", "8.spv", "9.spv", "other.bin"]);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
