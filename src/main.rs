@@ -15,6 +15,27 @@ use std::time::Instant;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// No progress bars and no status lines on stderr (results, warnings and errors stay).
+    #[arg(short, long, global = true)]
+    quiet: bool,
+}
+
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// A human status line, on stderr unless --quiet.
+fn note(line: impl std::fmt::Display) {
+    if !QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        eprintln!("{line}");
+    }
+}
+
+/// A progress bar of `n` steps, hidden under --quiet.
+fn progress(n: u64) -> indicatif::ProgressBar {
+    if QUIET.load(std::sync::atomic::Ordering::Relaxed) {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(n)
+    }
 }
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
@@ -143,7 +164,7 @@ struct EvalArgs {
 
 #[derive(clap::Args)]
 struct BenchArgs {
-    /// Scene files (default: assets/scenes/*.toml).
+    /// Scene files (default: the project's assets/scenes, built into the binary).
     scenes: Vec<PathBuf>,
     #[command(flatten)]
     gpu: GpuArgs,
@@ -396,6 +417,7 @@ fn main() {
 }
 
 fn run(cli: Cli) -> Result<()> {
+    QUIET.store(cli.quiet, std::sync::atomic::Ordering::Relaxed);
     match cli.command {
         Command::Render(a) => render(a),
         Command::Gbuffer(a) => gbuffer(a),
@@ -422,7 +444,7 @@ fn render(args: RenderArgs) -> Result<()> {
     let out = shadelab::render::Output { srgb, linear };
     let t0 = Instant::now();
     // Several scenes: a progress bar (on a terminal only; hidden otherwise).
-    let bar = if jobs.len() > 1 { indicatif::ProgressBar::new(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };
+    let bar = if jobs.len() > 1 { progress(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} scenes, {elapsed} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
@@ -467,7 +489,7 @@ fn render(args: RenderArgs) -> Result<()> {
     bar.finish_and_clear();
     if timings && jobs.len() > 1 {
         let total = t0.elapsed().as_secs_f64() * 1e3;
-        eprintln!("{} scenes in {total:.1} ms ({:.1} ms per scene)", jobs.len(), total / jobs.len() as f64);
+        note(format!("{} scenes in {total:.1} ms ({:.1} ms per scene)", jobs.len(), total / jobs.len() as f64));
     }
     Ok(())
 }
@@ -480,7 +502,7 @@ fn gbuffer(args: GbufferArgs) -> Result<()> {
     } else {
         prepared.gbuffer.write_dir(&output)?;
     }
-    println!("{}: {} of {} pixels covered", output.display(), prepared.gbuffer.covered_count(), prepared.gbuffer.pixel_count());
+    note(format!("{}: {} of {} pixels covered", output.display(), prepared.gbuffer.covered_count(), prepared.gbuffer.pixel_count()));
     Ok(())
 }
 
@@ -636,22 +658,14 @@ fn eval(args: EvalArgs) -> Result<()> {
 
 fn bench(args: BenchArgs) -> Result<()> {
     let BenchArgs { scenes, gpu, sizes, precision, runs, json, report, switches } = args;
-    let scenes = if scenes.is_empty() {
-        let mut v: Vec<PathBuf> = std::fs::read_dir("assets/scenes")
-            .context("no scenes given and no assets/scenes here")?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-            .collect();
-        v.sort();
-        v
-    } else {
-        scenes
-    };
+    // Without scene arguments: the project's scenes, built into the binary.
+    let builtin = if scenes.is_empty() { Some(shadelab::bench::BuiltinScenes::write()?) } else { None };
+    let scenes = builtin.as_ref().map_or(scenes, |b| b.scenes.clone());
     let shader = gpu.open()?;
     if switches {
         let (size, p) = (sizes[0], precision[0]);
         let n = scenes.len() * (shadelab::bench::switch_variants().len() + 3);
-        let bar = indicatif::ProgressBar::new(n as u64);
+        let bar = progress(n as u64);
         let rows = shadelab::bench::switches(&shader, &scenes, size, p, runs, &bar)?;
         bar.finish_and_clear();
         let md = shadelab::report::bench::switches_markdown(&rows, size, p);
@@ -666,7 +680,7 @@ fn bench(args: BenchArgs) -> Result<()> {
         return Ok(());
     }
     let cfg = shadelab::bench::BenchConfig { scenes, resolutions: sizes, precisions: precision, runs };
-    let bar = indicatif::ProgressBar::new((cfg.scenes.len() * cfg.resolutions.len() * cfg.precisions.len()) as u64);
+    let bar = progress((cfg.scenes.len() * cfg.resolutions.len() * cfg.precisions.len()) as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cells, {elapsed} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
@@ -686,7 +700,7 @@ fn bench(args: BenchArgs) -> Result<()> {
         write_atomic(&dir.join("report.md"), md.as_bytes())?;
         write_atomic(&dir.join("report.json"), text.as_bytes())?;
         shadelab::report::bench::plot(&r, &dir.join("runtime-vs-error.png"))?;
-        eprintln!("report in {}", dir.display());
+        note(format!("report in {}", dir.display()));
     }
     Ok(())
 }
@@ -694,7 +708,7 @@ fn bench(args: BenchArgs) -> Result<()> {
 /// `stress FILE.brdf ...`: the BRDF Explorer folder report.
 fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, json: bool, report: Option<&std::path::Path>) -> Result<()> {
     let shader = gpu.open()?;
-    let bar = indicatif::ProgressBar::new(0);
+    let bar = progress(0);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
@@ -711,7 +725,7 @@ fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, jso
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         write_atomic(&dir.join("report.md"), md.as_bytes())?;
         write_atomic(&dir.join("report.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
-        eprintln!("report in {}", dir.join("report.md").display());
+        note(format!("report in {}", dir.join("report.md").display()));
     }
     Ok(())
 }
@@ -727,7 +741,7 @@ fn stress(args: StressArgs) -> Result<()> {
         None => shadelab::stress::models(),
     };
     let shader = gpu.open()?;
-    let bar = indicatif::ProgressBar::new(0);
+    let bar = progress(0);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
@@ -741,7 +755,7 @@ fn stress(args: StressArgs) -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         let plots = shadelab::report::stress::write_plots(&r, dir)?;
         write_atomic(&dir.join("accuracy.md"), shadelab::report::stress::markdown(&r, &plots).as_bytes())?;
-        eprintln!("report in {}", dir.join("accuracy.md").display());
+        note(format!("report in {}", dir.join("accuracy.md").display()));
     }
     if !json {
         println!(

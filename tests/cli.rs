@@ -30,7 +30,11 @@ fn gbuffer_command_writes_the_dump() {
     let dir = scratch_dir("cli-gbuffer");
     let (code, out, err) = shadelab(&["gbuffer", &scene("two-lights.toml"), "-o", dir.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("pixels covered"), "{out}");
+    // The status line is a human message: stderr, and gone under --quiet.
+    assert!(err.contains("pixels covered") && out.is_empty(), "{out} / {err}");
+    let (code, out, err) = shadelab(&["gbuffer", &scene("two-lights.toml"), "-o", dir.to_str().unwrap(), "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.is_empty() && err.is_empty(), "{out} / {err}");
     for f in ["position.exr", "normal.exr", "depth.exr", "normal.png", "depth.png", "coverage.png"] {
         assert!(dir.join(f).is_file(), "{f}");
     }
