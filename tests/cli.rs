@@ -179,15 +179,6 @@ fn sized_scene(dir: &std::path::Path, name: &str, w: u32, h: u32) -> std::path::
     path
 }
 
-fn temporaries(dir: &std::path::Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains(".tmp."))
-        .collect()
-}
-
 #[test]
 fn a_failed_exr_write_replaces_neither_output() {
     let dir = scratch_dir("cli-all-or-nothing");

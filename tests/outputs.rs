@@ -21,15 +21,6 @@ fn render(out: &Path) -> (i32, Vec<u8>, String) {
     (run.status.code().unwrap_or(-1), run.stdout, String::from_utf8_lossy(&run.stderr).into_owned())
 }
 
-fn leftovers(dir: &Path) -> Vec<String> {
-    std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains(".tmp."))
-        .collect()
-}
-
 #[test]
 fn a_regular_file_is_replaced_and_no_temporary_stays() {
     let dir = scratch_dir("out-regular");
@@ -38,7 +29,7 @@ fn a_regular_file_is_replaced_and_no_temporary_stays() {
     let (code, _, err) = render(&out);
     assert_eq!(code, 0, "{err}");
     assert!(std::fs::read(&out).unwrap().starts_with(PNG));
-    assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
+    assert!(temporaries(&dir).is_empty(), "{:?}", temporaries(&dir));
 }
 
 #[test]
@@ -67,7 +58,7 @@ fn a_symlink_is_followed_and_kept() {
     assert_eq!(code, 0, "{err}");
     assert!(std::fs::symlink_metadata(&dangling).unwrap().file_type().is_symlink());
     assert!(std::fs::read(dir.join("made.png")).unwrap().starts_with(PNG));
-    assert!(leftovers(&dir).is_empty());
+    assert!(temporaries(&dir).is_empty());
 }
 
 #[test]

@@ -154,3 +154,13 @@ pub fn eval_json_at(path: &std::path::Path, d: [glam::DVec3; 5]) -> serde_json::
     assert_eq!(code, 0, "{err}");
     serde_json::from_str(out.trim()).unwrap()
 }
+
+/// Names in `dir` that look like shadelab's temporaries (`NAME.tmp.PID.N`).
+pub fn temporaries(dir: &std::path::Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp."))
+        .collect()
+}
