@@ -136,6 +136,7 @@ pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'sta
         "max rel err",
         &series,
         false,
+        None,
     )?;
     let series: Vec<_> = r.error_vs_roughness.iter().map(|(p, pts)| (format!("cook-torrance {p}"), series_color(p), pts.clone())).collect();
     lines(
@@ -145,6 +146,7 @@ pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'sta
         "max rel err",
         &series,
         true,
+        None,
     )?;
     // Twelve distinguishable colours (Paul Tol's muted and bright schemes): one per BRDF.
     let palette = [
@@ -165,11 +167,12 @@ pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'sta
         r.directional_albedo.iter().zip(palette.iter().cycle()).map(|((n, pts), c)| (n.clone(), *c, pts.clone())).collect();
     lines(
         &dir.join("directional-albedo.png"),
-        "directional albedo vs incidence (albedo 1; >1 reflects more than it receives)",
+        "directional albedo vs incidence, colours 1 (above the line: more out than in)",
         "theta_l degrees",
         "albedo",
         &series,
         false,
+        Some((1.0, "albedo = 1")),
     )?;
     Ok(vec![
         ("error against light angle", "accuracy-vs-angle.png"),
