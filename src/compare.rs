@@ -133,9 +133,24 @@ pub fn pixel_error(got: DVec3, want: DVec3) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Heatmap range: log10 of the relative error from LOG_MIN to LOG_MAX.
-const LOG_MIN: f64 = -9.0;
-const LOG_MAX: f64 = 0.0;
+/// The heatmap's range in log10 of the relative error: from the decade of the smallest
+/// non-zero error (no lower than -17, below f64's resolution) to that of the largest (at
+/// least one decade), so that f64's 1e-16 and f32's 1e-7 are both told apart from exact zero.
+fn log_range(errors: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for e in errors.filter(|e| e.is_finite() && *e > 0.0) {
+        lo = lo.min(e);
+        hi = hi.max(e);
+    }
+    if !lo.is_finite() {
+        return (-9.0, 0.0);
+    }
+    let lo = lo.log10().floor().max(-17.0);
+    (lo, hi.log10().ceil().max(lo + 1.0))
+}
+
+/// The colour of an exact zero: apart from the ramp.
+const EXACT: [u8; 3] = [90, 90, 90];
 
 /// A perceptually ordered colour ramp (viridis, sampled at 5 stops).
 fn ramp(t: f64) -> [u8; 3] {
@@ -154,17 +169,19 @@ fn ramp(t: f64) -> [u8; 3] {
 /// the scale, background black, NaN/Inf red), a colour bar with its decades below.
 pub fn write_heatmap(path: &Path, got: &Radiance, reference: &Radiance, gb: &GBuffer) -> Result<()> {
     let (w, h) = (gb.width, gb.height);
-    // Labels scale with the image so that they stay legible on a large one.
-    let s = (w.max(200) / 400).clamp(1, 4);
+    // Labels scale with the image: at least 10 px tall, larger on a large one.
+    let s = (w.max(200) / 250).clamp(2, 4);
     let bar_h = 31 + 10 * s;
     let mut img = RgbImage::new(w.max(200), h + bar_h);
-    for (k, &i) in gb.index.iter().enumerate() {
-        let e = pixel_error(got.values[k], reference.values[k]);
-        let c = if !e.is_finite() || !got.values[k].is_finite() {
+    let errors: Vec<f64> = (0..gb.index.len()).map(|k| pixel_error(got.values[k], reference.values[k])).collect();
+    let (log_min, log_max) = log_range(errors.iter().copied());
+    for (&i, (&e, g)) in gb.index.iter().zip(errors.iter().zip(&got.values)) {
+        let c = if !e.is_finite() || !g.is_finite() {
             [255, 0, 0]
+        } else if e == 0.0 {
+            EXACT
         } else {
-            let l = if e > 0.0 { e.log10() } else { LOG_MIN };
-            ramp((l - LOG_MIN) / (LOG_MAX - LOG_MIN))
+            ramp((e.log10() - log_min) / (log_max - log_min))
         };
         img.put_pixel(i % w, i / w, Rgb(c));
     }
@@ -177,26 +194,40 @@ pub fn write_heatmap(path: &Path, got: &Radiance, reference: &Radiance, gb: &GBu
             img.put_pixel(x, y, Rgb(c));
         }
     }
-    let decades = (LOG_MAX - LOG_MIN) as u32;
+    let decades = (log_max - log_min) as u32;
+    // Every decade ticked; labelled as often as the labels fit.
+    let every =
+        (1..=decades).find(|k| (x1 - x0) / (decades / k).max(1) > crate::report::font::text_width("-17", s) + 8).unwrap_or(decades.max(1));
     for d in 0..=decades {
-        let x = x0 + (x1 - x0 - 1) * d / decades;
+        let x = x0 + (x1 - x0 - 1) * d / decades.max(1);
         for y in h + 16..h + 20 {
             img.put_pixel(x, y, Rgb([255, 255, 255]));
         }
-        let label = format!("{}", LOG_MIN as i32 + d as i32);
+        if d % every != 0 {
+            continue;
+        }
+        let label = format!("{}", log_min as i32 + d as i32);
         let lx = x
             .saturating_sub(crate::report::font::text_width(&label, s) / 2)
             .min(bw.saturating_sub(crate::report::font::text_width(&label, s)));
         draw_text(&mut img, lx, h + 23, &label, s, [255, 255, 255]);
     }
-    let caption = format!("log10 relative error against f64 (exact or below 1e{} at the left end, nan/inf red)", LOG_MIN as i32);
-    draw_text(&mut img, x0, h + 27 + 5 * s, &caption, s, [255, 255, 255]);
+    let caption = "log10 relative error against f64 (exact 0 grey, nan/inf red)";
+    draw_text(&mut img, x0, h + 27 + 5 * s, caption, s, [255, 255, 255]);
     save_as(path, &img)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_heatmap_range_follows_the_errors() {
+        assert_eq!(log_range([0.0, 4e-16, 3e-7].into_iter()), (-16.0, -6.0));
+        assert_eq!(log_range([0.0, 1e-30].into_iter()), (-17.0, -16.0));
+        assert_eq!(log_range([0.0, f64::NAN].into_iter()), (-9.0, 0.0));
+        assert_eq!(log_range([2e-3].into_iter()), (-3.0, -2.0));
+    }
 
     #[test]
     fn ulp_distance_counts_representable_steps() {
