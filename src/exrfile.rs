@@ -57,6 +57,13 @@ pub fn write_in(
         })
 }
 
+/// `write_in` on its own: the file alone, put in place.
+pub fn write(path: &Path, width: u32, height: u32, channels: Vec<Chan>, attrs: Attributes) -> Result<()> {
+    let mut batch = crate::fsutil::Batch::new();
+    write_in(&mut batch, path, width, height, channels, attrs)?;
+    batch.commit().map_err(|e| Error::io(path, e))
+}
+
 /// Interleaved f32 pixels of `n` channels as separate F32 channels named `names`.
 pub fn planar(names: &[&'static str], interleaved: &[f32]) -> Vec<Chan> {
     let n = names.len();

@@ -151,9 +151,7 @@ impl GBuffer {
                 ("materials", scene.materials.iter().enumerate().map(|(i, m)| format!("{i}={}", m.name)).collect::<Vec<_>>().join(" ")),
             ],
         };
-        let mut batch = crate::fsutil::Batch::new();
-        crate::exrfile::write_in(&mut batch, path, self.width, self.height, channels, attrs)?;
-        batch.commit().map_err(|e| Error::io(path, e))
+        crate::exrfile::write(path, self.width, self.height, channels, attrs)
     }
 
     /// The six files of the dump, renamed into place together.

@@ -103,8 +103,15 @@ pub struct Comparison {
     pub verdict: Verdict,
 }
 
-/// Compares `test` against `reference`; the FLIP error image (magma) comes along when asked.
-pub fn compare_files(reference: &Path, test: &Path, t: Thresholds) -> Result<(Comparison, image::RgbImage), CompareError> {
+/// What `compare_files` gives besides the figures: the FLIP error image (magma), and the
+/// per-pixel absolute error (R G B, interleaved) where asked for.
+pub struct Maps {
+    pub flip: image::RgbImage,
+    pub abs_error: Option<Vec<f32>>,
+}
+
+/// Compares `test` against `reference` (each file read once).
+pub fn compare_files(reference: &Path, test: &Path, t: Thresholds, keep_error: bool) -> Result<(Comparison, Maps), CompareError> {
     let (r, g) = (read(reference)?, read(test)?);
     if (r.width, r.height) != (g.width, g.height) {
         return Err(CompareError::SizeMismatch {
@@ -138,6 +145,7 @@ pub fn compare_files(reference: &Path, test: &Path, t: Thresholds) -> Result<(Co
     let flip_mean = nv_flip::FlipPool::from_image(&flip).mean() as f64;
     let map = flip.apply_color_lut(&nv_flip::magma_lut());
     let map = image::RgbImage::from_raw(r.width, r.height, map.to_vec()).expect("3 bytes per pixel");
+    let abs_error = keep_error.then(|| g.pixels.iter().zip(&r.pixels).flat_map(|(a, b)| (*a - *b).abs().as_vec3().to_array()).collect());
     let pct = |k: usize| 100.0 * k as f64 / n;
     let verdict = if pct(failing) > t.fail_percent {
         Verdict::Fail
@@ -161,17 +169,10 @@ pub fn compare_files(reference: &Path, test: &Path, t: Thresholds) -> Result<(Co
         thresholds: t,
         verdict,
     };
-    Ok((c, map))
+    Ok((c, Maps { flip: map, abs_error }))
 }
 
-/// The per-pixel absolute error (test - reference), as an EXR (R G B).
-pub fn error_map(reference: &Path, test: &Path, out: &Path) -> crate::Result<()> {
-    let (r, g) = (
-        read(reference).map_err(|e| crate::Error::Image { path: reference.into(), message: e.to_string() })?,
-        read(test).map_err(|e| crate::Error::Image { path: test.into(), message: e.to_string() })?,
-    );
-    let data: Vec<f32> = g.pixels.iter().zip(&r.pixels).flat_map(|(a, b)| (*a - *b).abs().as_vec3().to_array()).collect();
-    let mut batch = crate::fsutil::Batch::new();
-    crate::exrfile::write_in(&mut batch, out, r.width, r.height, crate::exrfile::planar(&["R", "G", "B"], &data), Default::default())?;
-    batch.commit().map_err(|e| crate::Error::io(out, e))
+/// The per-pixel absolute error (`Maps::abs_error`) as an EXR (R G B).
+pub fn write_error_map(out: &Path, width: u32, height: u32, abs_error: &[f32]) -> crate::Result<()> {
+    crate::exrfile::write(out, width, height, crate::exrfile::planar(&["R", "G", "B"], abs_error), Default::default())
 }

@@ -553,20 +553,18 @@ fn diff(args: DiffArgs) -> Result<()> {
 fn compare(args: CompareArgs) -> Result<()> {
     let CompareArgs { reference, test, fail, warn, fail_percent, warn_percent, error_map, flip, json } = args;
     let t = shadelab::images::Thresholds { fail, warn, fail_percent, warn_percent };
-    let (c, flip_map) = match shadelab::images::compare_files(&reference, &test, t) {
+    let (c, maps) = match shadelab::images::compare_files(&reference, &test, t, error_map.is_some()) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
             std::process::exit(e.exit_code());
         }
     };
-    if let Some(p) = &error_map {
-        shadelab::images::error_map(&reference, &test, p)?;
+    if let (Some(p), Some(e)) = (&error_map, &maps.abs_error) {
+        shadelab::images::write_error_map(p, c.width, c.height, e)?;
     }
     if let Some(p) = &flip {
-        let mut batch = shadelab::fsutil::Batch::new();
-        shadelab::gbuffer::save_png_in(&mut batch, p, &flip_map, shadelab::output::PngTag::Srgb)?;
-        batch.commit().with_context(|| format!("writing {}", p.display()))?;
+        shadelab::gbuffer::save_as(p, &maps.flip)?;
     }
     if json {
         println!("{}", serde_json::to_string(&c)?);

@@ -3,6 +3,7 @@
 //! with file:line:key messages.
 use crate::error::Error;
 use crate::error::Result;
+use crate::models::registry::short;
 use crate::models::{self, Instance, Kind, Model, Param, Role};
 use glam::DVec3;
 use serde::Deserialize;
@@ -272,22 +273,12 @@ fn quoted(names: &[&str]) -> String {
     models::or_list(&names.iter().map(|n| format!("\"{n}\"")).collect::<Vec<_>>())
 }
 
-fn short(x: f64) -> String {
-    models::registry::short(x)
-}
-
 /// A model's declared keys, for `Model` users that print them.
 pub fn describe(m: &Model) -> Vec<String> {
     m.params
         .iter()
         .map(|p| {
-            let default = match (p.default, p.kind) {
-                (None, _) => "required".to_string(),
-                (Some(d), Kind::Enum(names)) => format!("default \"{}\"", names[d[0] as usize]),
-                (Some(d), Kind::Bool) => format!("default {}", d[0] != 0.0),
-                (Some(d), Kind::Color) => format!("default {}", show3(DVec3::from_slice(d))),
-                (Some(d), _) => format!("default {}", num(d[0])),
-            };
+            let default = p.default_text().map_or_else(|| "required".into(), |d| format!("default {d}"));
             let range = match p.kind {
                 Kind::Enum(names) => quoted(names),
                 Kind::Bool => "true/false".into(),

@@ -494,13 +494,37 @@ fn inf3(v: DVec3) -> bool {
     v.to_array().iter().any(|c| c.is_infinite())
 }
 
+/// When, where and on what inputs a suite ran (the stress suite, the BRDF Explorer report).
 #[derive(Clone, Debug, Serialize)]
-pub struct StressReport {
+pub struct RunInfo {
     pub date: String,
     pub machine: String,
     pub device: crate::vk::DeviceInfo,
     pub random_samples: usize,
     pub seed: u64,
+}
+
+impl RunInfo {
+    pub fn now(gpu: &GpuShader, random_samples: usize, seed: u64) -> RunInfo {
+        RunInfo {
+            date: crate::bench::today(),
+            machine: crate::bench::machine_description(),
+            device: gpu.ctx.info().clone(),
+            random_samples,
+            seed,
+        }
+    }
+
+    /// "on DATE, MACHINE; device NAME (driver D). Seed S." for a report's first line.
+    pub fn line(&self) -> String {
+        format!("on {}, {}; device {} (driver {}). Seed {}.", self.date, self.machine, self.device.name, self.device.driver, self.seed)
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct StressReport {
+    #[serde(flatten)]
+    pub run: RunInfo,
     pub rows: Vec<Row>,
     pub hazards: Vec<HazardRow>,
     /// (brdf, max relative asymmetry) over upper-hemisphere samples, CPU f64.
@@ -565,11 +589,7 @@ pub fn run_suite(
         error_vs_roughness.push((p.name().to_string(), pts));
     }
     Ok(StressReport {
-        date: crate::bench::today(),
-        machine: crate::bench::machine_description(),
-        device: gpu.ctx.info().clone(),
-        random_samples: random,
-        seed,
+        run: RunInfo::now(gpu, random, seed),
         rows,
         hazards,
         reciprocity,

@@ -54,11 +54,8 @@ pub const ALBEDO_GAIN: f64 = 1.001;
 
 #[derive(Clone, Debug, Serialize)]
 pub struct FolderReport {
-    pub date: String,
-    pub machine: String,
-    pub device: crate::vk::DeviceInfo,
-    pub random_samples: usize,
-    pub seed: u64,
+    #[serde(flatten)]
+    pub run: crate::stress::RunInfo,
     pub rows: Vec<FileRow>,
 }
 
@@ -75,14 +72,7 @@ pub fn run(gpu: &GpuShader, files: &[PathBuf], random: usize, seed: u64, bar: &i
         rows.push(file_row(gpu, path, &name, &set));
         bar.inc(1);
     }
-    Ok(FolderReport {
-        date: crate::bench::today(),
-        machine: crate::bench::machine_description(),
-        device: gpu.ctx.info().clone(),
-        random_samples: random,
-        seed,
-        rows,
-    })
+    Ok(FolderReport { run: crate::stress::RunInfo::now(gpu, random, seed), rows })
 }
 
 fn failed(name: &str, status: String) -> FileRow {
@@ -104,8 +94,7 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
         Err(e) => return failed(name, format!("does not parse: {e}")),
     };
     let m = model(file);
-    let b = Instance::new(m, m.defaults().unwrap_or_default());
-    let target = EvalTarget::Brdf(b.clone());
+    let target = EvalTarget::Brdf(Instance::new(m, m.defaults().unwrap_or_default()));
     let triples: Vec<[DVec3; 3]> = set.iter().map(|s| [s.v, s.l, s.n]).collect();
     let eval = |p: Precision, t: &[[DVec3; 3]]| gpu.eval_points(&target, t, p).map(|r| r.into_iter().map(|(v, _)| v).collect::<Vec<_>>());
     let reference = match eval(Precision::F64, &triples) {
@@ -125,11 +114,15 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
         if !gpu.supports(p) {
             continue;
         }
-        let got = if p == Precision::F64 {
-            reference.clone()
+        let evaluated;
+        let got: &[DVec3] = if p == Precision::F64 {
+            &reference
         } else {
             match eval(p, &triples) {
-                Ok(r) => r,
+                Ok(r) => {
+                    evaluated = r;
+                    &evaluated
+                }
                 Err(e) => {
                     status = format!("does not compile at {}: {e}", p.name());
                     continue;
@@ -137,7 +130,7 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
             }
         };
         let mut row = PrecisionRow { precision: p.name(), singular: Bad::default(), random: Bad::default(), wc_max_rel: 0.0 };
-        for (s, g) in set.iter().zip(&got) {
+        for (s, g) in set.iter().zip(got) {
             let bad = match s.family {
                 Family::Singular => &mut row.singular,
                 Family::Random => &mut row.random,
@@ -146,7 +139,7 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
             bad.nan += g.is_nan() as usize;
             bad.inf += g.to_array().iter().any(|c| c.is_infinite()) as usize;
         }
-        for ((s, g), w) in set.iter().zip(&got).zip(&reference) {
+        for ((s, g), w) in set.iter().zip(got).zip(&reference) {
             if well_conditioned(s) && w.is_finite() {
                 let e = (0..3).map(|c| (g[c] - w[c]).abs() / w[c].abs().max(floor)).fold(0.0, f64::max);
                 row.wc_max_rel = row.wc_max_rel.max(if e.is_nan() { f64::INFINITY } else { e });
@@ -154,19 +147,22 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
         }
         precisions.push(row);
     }
-    // Reciprocity over the upper-hemisphere random pairs, f64.
-    let upper: Vec<&Sample> = set.iter().filter(|s| s.family == Family::Random && s.l.z > 0.0 && s.v.z > 0.0).take(100_000).collect();
-    let swapped: Vec<[DVec3; 3]> = upper.iter().map(|s| [s.l, s.v, s.n]).collect();
-    let straight: Vec<[DVec3; 3]> = upper.iter().map(|s| [s.v, s.l, s.n]).collect();
-    let reciprocity = match (eval(Precision::F64, &straight), eval(Precision::F64, &swapped)) {
-        (Ok(a), Ok(r)) => Some(
-            a.iter()
+    // Reciprocity over the upper-hemisphere random pairs, f64: f(V,L) is the reference already
+    // evaluated, only f(L,V) is new.
+    let upper: Vec<usize> =
+        (0..set.len()).filter(|&i| set[i].family == Family::Random && set[i].l.z > 0.0 && set[i].v.z > 0.0).take(100_000).collect();
+    let swapped: Vec<[DVec3; 3]> = upper.iter().map(|&i| [set[i].l, set[i].v, set[i].n]).collect();
+    let reciprocity = match eval(Precision::F64, &swapped) {
+        Ok(r) => Some(
+            upper
+                .iter()
+                .map(|&i| &reference[i])
                 .zip(&r)
                 .filter(|(a, r)| a.is_finite() && r.is_finite())
                 .map(|(a, r)| (*a - *r).abs().max_element() / a.abs().max_element().max(r.abs().max_element()).max(floor))
                 .fold(0.0, f64::max),
         ),
-        _ => None,
+        Err(_) => None,
     };
     let albedo: Vec<(f64, Option<f64>)> = ANGLES.iter().map(|&a| (a, directional_albedo(&eval, a))).collect();
     let max_albedo = albedo.iter().filter_map(|a| a.1).reduce(f64::max);

@@ -84,6 +84,18 @@ impl Param {
     pub fn accepts(&self, x: f64) -> bool {
         x.is_finite() && ((self.zero && x == 0.0) || (self.min..=self.max).contains(&x))
     }
+    /// The default as a scene file writes it ("polar", true, [0.82, 0.67, 0.16], 4); None
+    /// where the key is required.
+    pub fn default_text(&self) -> Option<String> {
+        let d = self.default?;
+        Some(match self.kind {
+            Kind::Enum(names) => format!("\"{}\"", names[d[0] as usize]),
+            Kind::Bool => (d[0] != 0.0).to_string(),
+            Kind::Color => format!("[{}, {}, {}]", d[0], d[1], d[2]),
+            _ => d[0].to_string(),
+        })
+    }
+
     /// "in 1e-4..=100 (the Beckmann m; ...)", as messages and the README print it.
     pub fn interval(&self) -> String {
         let zero = if self.zero { "0 or " } else { "" };

@@ -30,13 +30,7 @@ pub fn markdown() -> String {
                 Kind::Bool => ("bool", "true or false (0/1)".to_string()),
                 Kind::Int => ("integer", String::new()),
             };
-            let default = match (p.default, p.kind) {
-                (None, _) => "required".to_string(),
-                (Some(d), Kind::Enum(names)) => format!("\"{}\"", names[d[0] as usize]),
-                (Some(d), Kind::Bool) => (d[0] != 0.0).to_string(),
-                (Some(d), Kind::Color) => format!("[{}, {}, {}]", d[0], d[1], d[2]),
-                (Some(d), _) => d[0].to_string(),
-            };
+            let default = p.default_text().unwrap_or_else(|| "required".into());
             let _ = writeln!(s, "| {} | `{}` | {kind} | {default} | {} | {} |", m.id, p.key, accepted.replace('|', "\\|"), p.doc);
         }
     }

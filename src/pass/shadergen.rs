@@ -340,11 +340,14 @@ pub fn bounded_cost(scene: &Scene, mut o: PassOptions) -> PassOptions {
     // Unrolled lights repeat every term once per light; a light loop holds each term once.
     let lights = scene.lights.len();
     let copies = if lights <= o.max_unrolled_lights { lights.max(1) } else { 1 };
-    // BRDF Explorer files exist only as per-scene code: the generic interpreter knows the
-    // registry's models.
-    let explorer = used.iter().any(|&m| scene.materials[m].shading.instances().iter().any(|i| i.model.snippet.is_some()));
-    if terms * copies > MAX_SPECIALISED_TERMS && !explorer {
+    if terms * copies > MAX_SPECIALISED_TERMS {
         o.specialize = false;
+    }
+    // BRDF Explorer files exist only as per-scene code: the generic interpreter knows the
+    // registry's models (and its material table holds every material, used or not), so a
+    // scene with one is specialised even where the caller switched that off.
+    if scene.materials.iter().any(|m| m.shading.instances().iter().any(|i| i.model.snippet.is_some())) {
+        o.specialize = true;
     }
     o.normalized()
 }
@@ -363,10 +366,7 @@ pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
 }
 
 pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> ShaderPlan {
-    let mut o = bounded_cost(scene, o.normalized());
-    if !o.specialize && scene.materials.iter().any(|m| m.shading.instances().iter().any(|i| i.model.snippet.is_some())) {
-        o.specialize = true; // (see bounded_cost)
-    }
+    let o = bounded_cost(scene, o.normalized());
     if !o.specialize {
         return generate_generic(scene, precision, &o);
     }
