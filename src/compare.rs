@@ -1,10 +1,8 @@
 //! Error metrics of a result against the f64 reference, and the per-pixel heatmap.
-use crate::gbuffer::{save_as, GBuffer};
+use crate::gbuffer::GBuffer;
 use crate::output::{Quantize, Radiance};
-use crate::report::font::draw_text;
 use crate::Result;
 use glam::DVec3;
-use image::{Rgb, RgbImage};
 use serde::Serialize;
 use std::path::Path;
 
@@ -149,72 +147,34 @@ fn log_range(errors: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo, hi.log10().ceil().max(lo + 1.0))
 }
 
-/// The colour of an exact zero: apart from the ramp.
-const EXACT: [u8; 3] = [90, 90, 90];
-
-/// A perceptually ordered colour ramp (viridis, sampled at 5 stops).
-fn ramp(t: f64) -> [u8; 3] {
-    const STOPS: [[f64; 3]; 5] = [[68.0, 1.0, 84.0], [59.0, 82.0, 139.0], [33.0, 145.0, 140.0], [94.0, 201.0, 98.0], [253.0, 231.0, 37.0]];
-    let t = t.clamp(0.0, 1.0) * 4.0;
-    let i = (t.floor() as usize).min(3);
-    let f = t - i as f64;
-    let mut c = [0u8; 3];
-    for k in 0..3 {
-        c[k] = (STOPS[i][k] + (STOPS[i + 1][k] - STOPS[i][k]) * f).round() as u8;
-    }
-    c
-}
-
-/// Writes the heatmap: log10 relative error per covered pixel (exact zero at the bottom of
-/// the scale, background black, NaN/Inf red), a colour bar with its decades below.
+/// Writes the heatmap: log10 relative error per covered pixel (exact zero grey, background
+/// black, NaN/Inf red), the colour bar with its decades below.
 pub fn write_heatmap(path: &Path, got: &Radiance, reference: &Radiance, gb: &GBuffer) -> Result<()> {
+    use crate::report::plot::{heat_image, Axis, ColorBar, Grid, Scale, EXACT_ZERO};
     let (w, h) = (gb.width, gb.height);
-    // Labels scale with the image: at least 10 px tall, larger on a large one.
-    let s = (w.max(200) / 250).clamp(2, 4);
-    let bar_h = 31 + 10 * s;
-    let mut img = RgbImage::new(w.max(200), h + bar_h);
     let errors: Vec<f64> = (0..gb.index.len()).map(|k| pixel_error(got.values[k], reference.values[k])).collect();
-    let (log_min, log_max) = log_range(errors.iter().copied());
+    let (lo, hi) = log_range(errors.iter().copied());
+    let bar = ColorBar {
+        axis: Axis {
+            label: "relative error against f64 (largest channel)".into(),
+            scale: Scale::Log,
+            lo,
+            hi,
+            ticks: (w as usize / 110).clamp(4, 12),
+        },
+        notes: vec!["grey: exactly 0; red: NaN or infinite; black: background".into()],
+    };
+    let mut grid = Grid { width: w, height: h, colors: vec![[0, 0, 0]; (w * h) as usize] };
     for (&i, (&e, g)) in gb.index.iter().zip(errors.iter().zip(&got.values)) {
-        let c = if !e.is_finite() || !g.is_finite() {
+        grid.colors[i as usize] = if !e.is_finite() || !g.is_finite() {
             [255, 0, 0]
         } else if e == 0.0 {
-            EXACT
+            EXACT_ZERO
         } else {
-            ramp((e.log10() - log_min) / (log_max - log_min))
+            bar.color(e.log10())
         };
-        img.put_pixel(i % w, i / w, Rgb(c));
     }
-    // Colour bar: the ramp across the width, a tick and its exponent at each decade.
-    let bw = img.width();
-    let (x0, x1) = (10u32, bw - 10);
-    for x in x0..x1 {
-        let c = ramp((x - x0) as f64 / (x1 - x0 - 1) as f64);
-        for y in h + 4..h + 16 {
-            img.put_pixel(x, y, Rgb(c));
-        }
-    }
-    let decades = (log_max - log_min) as u32;
-    // Every decade ticked; labelled as often as the labels fit.
-    let every =
-        (1..=decades).find(|k| (x1 - x0) / (decades / k).max(1) > crate::report::font::text_width("-17", s) + 8).unwrap_or(decades.max(1));
-    for d in 0..=decades {
-        let x = x0 + (x1 - x0 - 1) * d / decades.max(1);
-        for y in h + 16..h + 20 {
-            img.put_pixel(x, y, Rgb([255, 255, 255]));
-        }
-        if d % every != 0 {
-            continue;
-        }
-        let label = format!("{}", log_min as i32 + d as i32);
-        let lx = x
-            .saturating_sub(crate::report::font::text_width(&label, s) / 2)
-            .min(bw.saturating_sub(crate::report::font::text_width(&label, s)));
-        draw_text(&mut img, lx, h + 23, &label, s, [255, 255, 255]);
-    }
-    let caption = "log10 relative error against f64 (exact 0 grey, nan/inf red)";
-    draw_text(&mut img, x0, h + 27 + 5 * s, caption, s, [255, 255, 255]);
-    save_as(path, &img)
+    heat_image(path, None, &grid, None, &bar)
 }
 
 #[cfg(test)]

@@ -74,20 +74,35 @@ pub fn planar(names: &[&'static str], interleaved: &[f32]) -> Vec<Chan> {
         .collect()
 }
 
-/// worldToCamera in OpenEXR's (Imath's) row-vector convention: p_camera = p_world M, camera
-/// looking down -z with x right and y up (the exact convention's camera frame).
+/// The camera's view matrix (column vectors, f64): camera looking down -z, x right, y up
+/// (the exact convention's camera frame).
+fn view(c: &crate::scene::Camera) -> glam::DMat4 {
+    glam::DMat4::look_at_rh(c.eye, c.target, c.up)
+}
+
+/// A column-vector matrix in Imath's row-vector storage (p' = p M): the transpose, which is
+/// the column-major array read row by row.
+fn imath(m: glam::DMat4) -> [f32; 16] {
+    m.to_cols_array().map(|v| v as f32)
+}
+
+/// worldToCamera in OpenEXR's (Imath's) row-vector convention: p_camera = p_world M.
 pub fn world_to_camera(c: &crate::scene::Camera) -> [f32; 16] {
-    let f = (c.target - c.eye).normalize();
-    let r = f.cross(c.up).normalize();
-    let u = r.cross(f);
-    let (z, t) = (-f, c.eye);
-    // Rows of the column-vector matrix are r, u, z; Imath stores the transpose.
-    let m = [[r.x, u.x, z.x, 0.0], [r.y, u.y, z.y, 0.0], [r.z, u.z, z.z, 0.0], [-r.dot(t), -u.dot(t), -z.dot(t), 1.0]];
-    let mut out = [0.0f32; 16];
-    for (i, row) in m.iter().enumerate() {
-        for (j, v) in row.iter().enumerate() {
-            out[4 * i + j] = *v as f32;
-        }
-    }
-    out
+    imath(view(c))
+}
+
+/// worldToNDC for the exact convention's pinhole on a `width` x `height` image, Imath's
+/// storage: after the divide by w (the depth -z_c), x and y run from -1 at the left and bottom
+/// image edges to 1 at the right and top ones, and z is 1/depth (no near or far plane).
+pub fn world_to_ndc(c: &crate::scene::Camera, width: u32, height: u32) -> [f32; 16] {
+    let (w, h) = (width as f64, height as f64);
+    let ([fx, fy], [cx, cy]) = (c.focal, c.principal);
+    // Rows: sx = cx + fx x/(-z) mapped to 2 sx/w - 1; sy = cy - fy y/(-z) to 1 - 2 sy/h.
+    let p = glam::DMat4::from_cols_array_2d(&[
+        [2.0 * fx / w, 0.0, 0.0, 0.0],
+        [0.0, 2.0 * fy / h, 0.0, 0.0],
+        [1.0 - 2.0 * cx / w, 2.0 * cy / h - 1.0, 0.0, -1.0],
+        [0.0, 0.0, 1.0, 0.0],
+    ]);
+    imath(p * view(c))
 }

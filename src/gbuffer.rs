@@ -94,7 +94,8 @@ impl GBuffer {
     /// The whole G-buffer as one multi-channel EXR (scanline, ZIP): P.X P.Y P.Z (world
     /// position), N.X N.Y N.Z (the raw interpolated normal), Z (camera depth, +inf where
     /// uncovered), materialId (u32, 0xFFFFFFFF where uncovered), A (coverage, half), with
-    /// the camera (worldToCamera; the projection and convention as text attributes).
+    /// the camera (worldToCamera, worldToNDC on the exact convention; the projection and
+    /// convention as text attributes).
     pub fn write_exr(&self, path: &Path, scene: &crate::scene::Scene) -> Result<()> {
         use exr::prelude::FlatSamples;
         // Nine 4-byte planes and a half one.
@@ -140,7 +141,9 @@ impl GBuffer {
         };
         let attrs = crate::exrfile::Attributes {
             world_to_camera: Some(crate::exrfile::world_to_camera(c)),
-            world_to_ndc: None,
+            // The seed's projection is not a pinhole in these terms: its text attribute says it.
+            world_to_ndc: (scene.convention == crate::scene::Convention::Exact)
+                .then(|| crate::exrfile::world_to_ndc(c, self.width, self.height)),
             text: vec![
                 ("convention", convention.to_string()),
                 ("projection", projection.to_string()),

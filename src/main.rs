@@ -570,7 +570,7 @@ fn compare(args: CompareArgs) -> Result<()> {
         println!("{}", serde_json::to_string(&c)?);
     } else {
         print_metrics(&format!("{} against {} ({}x{})", test.display(), reference.display(), c.width, c.height), &c.metrics);
-        println!("MSE {:.3e}  relMSE {:.3e}  PSNR {:.2} dB  FLIP {:.4}", c.mse, c.rel_mse, c.psnr_db, c.flip_mean);
+        println!("MSE {:.3e}  relMSE {:.3e}  PSNR {:.2} dB  FLIP {:.3e}", c.mse, c.rel_mse, c.psnr_db, c.flip_mean);
         println!("{} pixels over --fail {:e}, {} over --warn {:e}: {:?}", c.failing_pixels, t.fail, c.warning_pixels, t.warn, c.verdict);
     }
     std::process::exit(c.verdict.exit_code());

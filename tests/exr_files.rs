@@ -76,3 +76,31 @@ fn the_gbuffer_exr_holds_every_channel_and_the_camera() {
     let o: Vec<f32> = (0..3).map(|j| e.x * m[j] + e.y * m[4 + j] + e.z * m[8 + j] + m[12 + j]).collect();
     assert!(o.iter().all(|c| c.abs() < 1e-4), "{o:?}");
 }
+
+#[test]
+fn world_to_ndc_takes_each_position_to_its_pixel() {
+    let dir = scratch_dir("exr-ndc");
+    let out = dir.join("gb.exr");
+    let path = scene("two-lights.toml");
+    let (code, _, err) = shadelab(&["gbuffer", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let img = read(&out);
+    let layer = &img.layer_data[0];
+    let m = layer.attributes.world_to_normalized_device.expect("worldToNDC on the exact convention");
+    let chan = |n: &str| -> Vec<f32> {
+        layer.channel_data.list.iter().find(|c| c.name.to_string() == n).unwrap().sample_data.values_as_f32().collect()
+    };
+    let (px, py, pz, a) = (chan("P.X"), chan("P.Y"), chan("P.Z"), chan("A"));
+    let (w, h) = (layer.size.0, layer.size.1);
+    let mut checked = 0;
+    for i in (0..w * h).filter(|&i| a[i] == 1.0) {
+        let p = [px[i] as f64, py[i] as f64, pz[i] as f64, 1.0];
+        let q: Vec<f64> = (0..4).map(|j| (0..4).map(|k| p[k] * m[4 * k + j] as f64).sum()).collect();
+        let (sx, sy) = ((q[0] / q[3] + 1.0) / 2.0 * w as f64, (1.0 - q[1] / q[3]) / 2.0 * h as f64);
+        // The pixel centre the texel was sampled at (f32 positions: well within a pixel).
+        let (cx, cy) = ((i % w) as f64 + 0.5, (i / w) as f64 + 0.5);
+        assert!((sx - cx).abs() < 1e-2 && (sy - cy).abs() < 1e-2, "pixel {i}: ({sx}, {sy}) vs ({cx}, {cy})");
+        checked += 1;
+    }
+    assert!(checked > 1000, "{checked} covered pixels");
+}

@@ -49,28 +49,43 @@ pub fn markdown(r: &Report) -> String {
     s
 }
 
-/// The run-time-against-error plot: one point per GPU cell (pass time per covered pixel, so
-/// that scenes and sizes compare; max relative error), coloured by precision, the Pareto front
-/// marked.
+/// The run-time-against-error plot: one panel per scene, one point per GPU cell (pass time
+/// per covered pixel, so that sizes compare; max relative error), coloured by precision, its
+/// marker the size, and the Pareto front of each size.
 pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
-    use crate::report::plot::{scatter, series_color, Point};
-    let points: Vec<Point> = r
-        .cells
-        .iter()
-        .flat_map(|c| c.gpu.iter().map(move |g| (c.covered, g)))
-        .map(|(covered, g)| Point {
-            // f64 results are often exact: draw them at the floor of the error axis.
-            x: g.metrics.overall.max_rel_significant.max(1e-17),
-            y: g.gpu_ms.median * 1e6 / covered.max(1) as f64,
+    use crate::report::plot::{scatter_panels, series_color, Panel, Point};
+    let mut sizes: Vec<(u32, u32)> = r.cells.iter().map(|c| (c.width, c.height)).collect();
+    sizes.sort_by_key(|&(w, h)| w as u64 * h as u64);
+    sizes.dedup();
+    let mut panels: Vec<(String, Panel)> = Vec::new();
+    for c in &r.cells {
+        let group = sizes.iter().position(|&s| s == (c.width, c.height)).unwrap_or(0);
+        let points = c.gpu.iter().map(|g| Point {
+            x: g.metrics.overall.max_rel_significant,
+            y: g.gpu_ms.median * 1e6 / c.covered.max(1) as f64,
             color: series_color(g.precision),
+            group,
+        });
+        match panels.iter_mut().find(|(p, _)| *p == c.path) {
+            Some((_, panel)) => panel.points.extend(points),
+            None => panels.push((c.path.clone(), Panel { title: c.scene.clone(), points: points.collect() })),
+        }
+    }
+    // Scenes of the same file name in two folders: the panel says which.
+    let panels: Vec<Panel> = panels
+        .iter()
+        .map(|(path, p)| {
+            let twin = panels.iter().filter(|(_, q)| q.title == p.title).count() > 1;
+            Panel { title: if twin { path.clone() } else { p.title.clone() }, points: p.points.clone() }
         })
         .collect();
     // The driver, not just the device name: lavapipe's name is the same on every Mesa.
-    let title = format!("gpu pass time vs max rel error - {} - {}", r.device.driver, r.date);
-    // Only the precisions that were measured.
+    let title = format!("GPU pass time against max relative error: {}, {}, {}", r.device.driver, r.machine, r.date);
     let measured = |p: &str| r.cells.iter().any(|c| c.gpu.iter().any(|g| g.precision == p));
-    let legend: Vec<(&str, [u8; 3])> = ["f16", "f32", "f64"].into_iter().filter(|&p| measured(p)).map(|p| (p, series_color(p))).collect();
-    scatter(path, &title, "max relative error (ref >= 1e-3)", "gpu pass ns per pixel", &points, &legend)
+    let colors: Vec<(String, [u8; 3])> =
+        ["f16", "f32", "f64"].into_iter().filter(|&p| measured(p)).map(|p| (p.to_string(), series_color(p))).collect();
+    let groups: Vec<String> = sizes.iter().map(|(w, h)| format!("{w}x{h}")).collect();
+    scatter_panels(path, &title, ("max rel error (ref >= 1e-3)", "ns per covered pixel"), &panels, &groups, &colors)
 }
 
 pub fn switches_markdown(rows: &[SwitchRow], size: (u32, u32), p: Precision) -> String {

@@ -1,7 +1,6 @@
 //! Report writing: markdown tables and plots of the benchmark and the stress suite, and the
-//! plotting and lettering they draw with.
+//! plots they draw (plotters, one embedded font).
 pub mod bench;
 pub mod explorer;
-pub mod font;
 pub mod plot;
 pub mod stress;

@@ -114,7 +114,7 @@ pub fn markdown(r: &StressReport, plots: &[(&str, &str)]) -> String {
 /// The report's plots: error against light angle (Cook-Torrance and Oren-Nayar, default
 /// parameters), error against roughness, directional albedo against incidence.
 pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'static str, &'static str)>> {
-    use crate::report::plot::{lines, series_color};
+    use crate::report::plot::{lines, series_color, LinePlot, Scale, Series, PALETTE};
     let mut series = Vec::new();
     for row in
         r.rows.iter().filter(|x| x.params == "default" && x.precision != "f64" && (x.model == "cook-torrance" || x.model == "oren-nayar"))
@@ -123,53 +123,38 @@ pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'sta
         if row.model == "oren-nayar" {
             c = [c[0] / 2, c[1] / 2, c[2] / 2];
         }
-        series.push((format!("{} {}", row.model, row.precision), c, row.by_theta_l.clone()));
+        series.push(Series::new(format!("{} {}", row.model, row.precision), c, row.by_theta_l.clone()));
     }
-    lines(
-        &dir.join("accuracy-vs-angle.png"),
-        "max rel error vs light angle (sweeps, all view angles)",
-        "theta_l degrees",
-        "max rel err",
-        &series,
-        false,
-        None,
-    )?;
-    let series: Vec<_> = r.error_vs_roughness.iter().map(|(p, pts)| (format!("cook-torrance {p}"), series_color(p), pts.clone())).collect();
-    lines(
-        &dir.join("accuracy-vs-roughness.png"),
-        "cook-torrance max rel error (well-conditioned) vs roughness m",
-        "m",
-        "max rel err",
-        &series,
-        true,
-        None,
-    )?;
-    // Twelve distinguishable colours (Paul Tol's muted and bright schemes): one per BRDF.
-    let palette = [
-        [51, 34, 136],
-        [136, 204, 238],
-        [68, 170, 153],
-        [17, 119, 51],
-        [153, 153, 51],
-        [221, 204, 119],
-        [204, 102, 119],
-        [136, 34, 85],
-        [170, 68, 153],
-        [238, 102, 51],
-        [0, 119, 187],
-        [90, 90, 90],
-    ];
+    fn plot<'a>(
+        title: &'a str,
+        x_label: &'a str,
+        y_label: &'a str,
+        x_scale: Scale,
+        series: &'a [Series],
+        reference: Option<(f64, &'a str)>,
+    ) -> LinePlot<'a> {
+        // Angles run from 0 to 90 degrees; roughness is fitted.
+        let x_range = (x_scale == Scale::Linear).then_some((0.0, 90.0));
+        LinePlot { title, x_label, y_label, x_scale, y_scale: Scale::Log, series, reference, marks: &[], x_range }
+    }
+    let angle =
+        plot("max rel error vs light angle (sweeps, all view angles)", "theta_l (degrees)", "max rel error", Scale::Linear, &series, None);
+    lines(&dir.join("accuracy-vs-angle.png"), &angle)?;
     let series: Vec<_> =
-        r.directional_albedo.iter().zip(palette.iter().cycle()).map(|((n, pts), c)| (n.clone(), *c, pts.clone())).collect();
-    lines(
-        &dir.join("directional-albedo.png"),
-        "directional albedo vs incidence, colours 1 (above the line: more out than in)",
-        "theta_l degrees",
+        r.error_vs_roughness.iter().map(|(p, pts)| Series::new(format!("cook-torrance {p}"), series_color(p), pts.clone())).collect();
+    let rough = plot("cook-torrance max rel error (well-conditioned) vs roughness m", "m", "max rel error", Scale::Log, &series, None);
+    lines(&dir.join("accuracy-vs-roughness.png"), &rough)?;
+    let series: Vec<_> =
+        r.directional_albedo.iter().zip(PALETTE.iter().cycle()).map(|((n, pts), c)| Series::new(n.clone(), *c, pts.clone())).collect();
+    let albedo = plot(
+        "directional albedo vs incidence (above the line: more out than in)",
+        "theta_l (degrees)",
         "albedo",
+        Scale::Linear,
         &series,
-        false,
         Some((1.0, "albedo = 1")),
-    )?;
+    );
+    lines(&dir.join("directional-albedo.png"), &albedo)?;
     Ok(vec![
         ("error against light angle", "accuracy-vs-angle.png"),
         ("error against roughness", "accuracy-vs-roughness.png"),

@@ -1,0 +1,100 @@
+//! Plots as PNG, drawn with plotters: line plots on linear or log axes, scatter panels with
+//! Pareto fronts, polar lobes, and colour-mapped images with a colour bar. One embedded font
+//! (DejaVu Sans), so that a plot looks the same on every machine, fonts installed or not.
+//!
+//! Axes are plain f64 coordinates in plot units (log10 of the value on a log axis) with tick
+//! positions chosen here: round values (1, 2 or 5 times a power of ten) on linear axes,
+//! decades on log axes (with 2 and 5 between them on short ones).
+mod axis;
+mod colorbar;
+mod legend;
+mod lines;
+mod polar;
+mod scatter;
+
+pub use axis::{Axis, Scale};
+pub use colorbar::{heat_image, ramp, ColorBar, Grid, EXACT_ZERO};
+pub use legend::{Entry, Marker};
+pub use lines::{lines, LinePlot, Mark, Series};
+pub use polar::{polar, PolarPlot};
+pub use scatter::{pareto_front, scatter_panels, Panel, Point};
+
+use crate::{Error, Result};
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+use std::path::Path;
+
+/// The font family every plot uses, registered once from the embedded file.
+pub(crate) const FAMILY: &str = "sans-serif";
+static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+
+fn ensure_font() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        // The font is compiled in: it parses, or the build is broken.
+        assert!(plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_ok(), "the embedded DejaVu Sans parses");
+    });
+}
+
+/// A text style of `px` pixels in the plot font.
+pub(crate) fn font(px: f64) -> TextStyle<'static> {
+    (FAMILY, px).into_font().into()
+}
+
+pub(crate) type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// Draws onto a white `w` x `h` canvas with `draw` and writes it as PNG (atomically, sRGB).
+pub(crate) fn render_png(path: &Path, (w, h): (u32, u32), draw: impl FnOnce(&Area) -> Result<()>) -> Result<()> {
+    ensure_font();
+    let mut buf = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        draw(&root).map_err(|e| match e {
+            Error::Image { message, .. } => Error::Image { path: path.to_path_buf(), message },
+            e => e,
+        })?;
+        root.present().map_err(|e| plot_error(path, e))?;
+    }
+    let img = image::RgbImage::from_raw(w, h, buf).expect("the buffer is w*h*3 bytes");
+    crate::gbuffer::save_as(path, &img)
+}
+
+/// A drawing failure (plotters reports them as its own error type).
+pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Debug) -> Error {
+    Error::Image { path: path.to_path_buf(), message: format!("drawing the plot failed: {e:?}") }
+}
+
+/// Inside `render_png`'s closure the path is not known yet; render_png fills it in.
+pub(crate) fn draw_err(e: impl std::fmt::Debug) -> Error {
+    plot_error(Path::new(""), e)
+}
+
+pub(crate) fn rgb(c: [u8; 3]) -> RGBColor {
+    RGBColor(c[0], c[1], c[2])
+}
+
+/// Colour per precision, stable across plots.
+pub fn series_color(name: &str) -> [u8; 3] {
+    match name {
+        "f16" => [230, 120, 30],
+        "f32" => [40, 110, 220],
+        "f64" => [30, 160, 70],
+        _ => [120, 120, 120],
+    }
+}
+
+/// Twelve distinguishable colours (Paul Tol's muted and bright schemes): one per series.
+pub const PALETTE: [[u8; 3]; 12] = [
+    [51, 34, 136],
+    [136, 204, 238],
+    [68, 170, 153],
+    [17, 119, 51],
+    [153, 153, 51],
+    [221, 204, 119],
+    [204, 102, 119],
+    [136, 34, 85],
+    [170, 68, 153],
+    [238, 102, 51],
+    [0, 119, 187],
+    [90, 90, 90],
+];

@@ -1,0 +1,122 @@
+//! Scatter panels on log-log axes, one panel per subject (a scene), shared axes, and the Pareto
+//! front of each group within a panel (a size): the points no other point of the same scene
+//! and size beats in both run time and error.
+use super::legend::{self, draw_marker, Entry, Marker};
+use super::{draw_err, font, render_png, Area, Axis, Scale};
+use crate::Result;
+use plotters::prelude::*;
+use std::path::Path;
+
+#[derive(Clone, Debug)]
+pub struct Point {
+    pub x: f64,
+    pub y: f64,
+    pub color: [u8; 3],
+    /// The group the point's Pareto front is taken in (drawn with this marker).
+    pub group: usize,
+}
+
+pub struct Panel {
+    pub title: String,
+    pub points: Vec<Point>,
+}
+
+/// Indices of the points no other point beats in both x and y (smaller is better).
+pub fn pareto_front(points: &[Point]) -> Vec<usize> {
+    let mut idx: Vec<usize> = (0..points.len()).collect();
+    idx.sort_by(|&a, &b| points[a].x.total_cmp(&points[b].x).then(points[a].y.total_cmp(&points[b].y)));
+    let mut front = Vec::new();
+    let mut best_y = f64::INFINITY;
+    for i in idx {
+        if points[i].y < best_y {
+            best_y = points[i].y;
+            front.push(i);
+        }
+    }
+    front
+}
+
+const PW: u32 = 430;
+const PH: u32 = 330;
+const MARKERS: [Marker; 3] = [Marker::Circle, Marker::Triangle, Marker::Square];
+
+/// Writes the panels in a grid of up to four columns. `groups` names each group (its marker
+/// in the legend), `colors` the colours. An x of exactly 0 is drawn hollow on the left edge.
+pub fn scatter_panels(
+    path: &Path,
+    title: &str,
+    (x_label, y_label): (&str, &str),
+    panels: &[Panel],
+    groups: &[String],
+    colors: &[(String, [u8; 3])],
+) -> Result<()> {
+    let all = || panels.iter().flat_map(|p| p.points.iter());
+    let x = Axis::fit(x_label, Scale::Log, all().map(|p| p.x)).with_ticks(5);
+    let y = Axis::fit(y_label, Scale::Log, all().map(|p| p.y)).with_ticks(6);
+    let cols = panels.len().clamp(1, 4) as u32;
+    let rows = (panels.len() as u32).div_ceil(cols).max(1);
+    let mut entries: Vec<Entry> = colors.iter().map(|(n, c)| Entry { name: n.clone(), color: *c, marker: Marker::Circle }).collect();
+    entries.extend(groups.iter().enumerate().map(|(i, g)| Entry { name: g.clone(), color: [60, 60, 60], marker: MARKERS[i % 3] }));
+    entries.push(Entry { name: "pareto front (per size)".into(), color: [200, 30, 30], marker: Marker::Line });
+    let mut notes = vec![];
+    if all().any(|p| p.x == 0.0) {
+        notes = vec!["hollow, on the left edge:".into(), "error exactly 0".into()];
+    }
+    let lw = legend::width(&entries, &notes);
+    render_png(path, (cols * PW + lw, rows * PH + 50), |root| {
+        let (head, body) = root.split_vertically(50);
+        head.draw(&Text::new(title.to_string(), (16, 14), font(22.0))).map_err(draw_err)?;
+        let (grid, legend_area) = body.split_horizontally(cols * PW);
+        let cells = grid.split_evenly((rows as usize, cols as usize));
+        for (panel, cell) in panels.iter().zip(&cells) {
+            draw_panel(cell, panel, &x, &y)?;
+        }
+        legend::draw(&legend_area, 20, &entries, &notes)
+    })
+}
+
+fn draw_panel(area: &Area, panel: &Panel, x: &Axis, y: &Axis) -> Result<()> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, font(16.0))
+        .margin(8)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x.coord(), y.coord())
+        .map_err(draw_err)?;
+    let (fx, fy) = (|v: &f64| x.label_of(*v), |v: &f64| y.label_of(*v));
+    chart
+        .configure_mesh()
+        .x_desc(&x.label)
+        .y_desc(&y.label)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .label_style(font(13.0))
+        .axis_desc_style(font(13.0))
+        .bold_line_style(RGBColor(220, 220, 220))
+        .light_line_style(RGBColor(243, 243, 243))
+        .draw()
+        .map_err(draw_err)?;
+    let at = |p: &Point| (x.to_plot(p.x).unwrap_or(x.lo), y.to_plot(p.y).unwrap_or(y.lo));
+    let groups = panel.points.iter().map(|p| p.group).max().map_or(0, |g| g + 1);
+    for g in 0..groups {
+        let members: Vec<Point> = panel.points.iter().filter(|p| p.group == g).cloned().collect();
+        let front: Vec<(f64, f64)> = pareto_front(&members).into_iter().map(|i| at(&members[i])).collect();
+        chart.draw_series(LineSeries::new(front, RGBColor(200, 30, 30).stroke_width(1))).map_err(draw_err)?;
+    }
+    for p in &panel.points {
+        draw_marker(chart.plotting_area(), at(p), MARKERS[p.group % 3], p.color, p.x != 0.0, 5)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pareto_front_keeps_only_undominated_points() {
+        let p = |x, y| Point { x, y, color: [0; 3], group: 0 };
+        let pts = [p(1.0, 5.0), p(2.0, 3.0), p(3.0, 4.0), p(0.5, 9.0), p(4.0, 1.0)];
+        assert_eq!(pareto_front(&pts), vec![3, 0, 1, 4]);
+    }
+}
