@@ -14,7 +14,7 @@ export SHADELAB_SYSTEM_MESA
 TEST_ENV := SHADELAB_VALIDATION=1 MESA_SHADER_CACHE_DISABLE=true \
             SHADELAB_CACHE_DIR=$(CURDIR)/target/spirv-cache-test
 
-.PHONY: all deps mesa build demo test bench accuracy explorer fuzz clippy fmt clean
+.PHONY: all deps mesa build demo test bench accuracy explorer views fuzz clippy fmt clean
 
 all: build
 
@@ -41,6 +41,8 @@ demo: build mesa
 	env $(MESA_ENV) ./target/release/shadelab render assets/scenes/demo.toml -o demo.png --exr demo.exr --timings
 	@echo "wrote demo.png and demo.exr"
 
+# The report-page test renders in Debian's headless Chromium.
+test: DEBS += chromium
 test: deps mesa
 	env $(MESA_ENV) $(TEST_ENV) $(CARGO) test --release
 
@@ -64,6 +66,18 @@ accuracy: build mesa
 # The lab on BRDF Explorer's 40 files (../shared/brdf-explorer): regenerates docs/explorer/.
 explorer: build mesa
 	env $(MESA_ENV) ./target/release/shadelab stress ../shared/brdf-explorer/*.brdf --samples 1000000 --report docs/explorer
+
+# The explorer's views of the seed Cook-Torrance against GGX, Oren-Nayar's two phi readings and
+# Disney (built in and BRDF Explorer's file), and the roughness sweep of the seed Cook-Torrance
+# scene against one `render` process per value: regenerates docs/explore/views and docs/sweep.
+SEED_CT = ../shared/seed-framework/scenes/cook-torrance-lambert.toml
+views: build mesa
+	rm -rf docs/explore/views docs/sweep
+	env $(MESA_ENV) ./target/release/shadelab explore assets/brdfs/seed-cook-torrance.toml assets/brdfs/ggx.toml -o docs/explore/views/cook-torrance-ggx
+	env $(MESA_ENV) ./target/release/shadelab explore assets/brdfs/oren-nayar.toml --set phi=polar,azimuth -o docs/explore/views/oren-nayar
+	env $(MESA_ENV) ./target/release/shadelab explore assets/brdfs/disney.toml ../shared/brdf-explorer/disney.brdf -o docs/explore/views/disney
+	env $(MESA_ENV) ./target/release/shadelab sweep $(SEED_CT) --set materials.teapot.brdfs.1.roughness=0.05..0.75:8 \
+	  -o docs/sweep/seed-cook-torrance --vs-processes
 
 # Fuzz the file readers (scene, BRDF, OBJ, SPIR-V cache entries) for FUZZ_SECONDS each; needs
 # the nightly toolchain and installs cargo-fuzz when absent. Not part of `make test`, which

@@ -6,6 +6,9 @@ pub enum Error {
     /// A scene or BRDF file that does not parse or does not validate.
     #[error("{}:{line}:{col}: {message}", file.display())]
     Scene { file: PathBuf, line: usize, col: usize, message: String },
+    /// A `--set` that does not fit the file it is applied to.
+    #[error("{}: {message}", file.display())]
+    Setting { file: PathBuf, message: String },
     #[error("{}: {message}", file.display())]
     Mesh { file: PathBuf, message: String },
     /// (The cause is part of the message, not an error source: anyhow's chain would print it

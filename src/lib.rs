@@ -5,6 +5,7 @@ pub mod bench;
 pub mod compare;
 pub mod cpu;
 pub mod error;
+pub mod explore;
 pub mod explorer;
 pub mod exrfile;
 pub mod fsutil;
@@ -22,7 +23,9 @@ pub mod raster;
 pub mod render;
 pub mod report;
 pub mod scene;
+pub mod setting;
 pub mod stress;
+pub mod sweep;
 pub mod vk;
 
 pub use error::{Error, Result};

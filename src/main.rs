@@ -64,6 +64,13 @@ enum Command {
     /// FLIP; idiff's thresholds and exit codes (0 pass, 1 warn, 2 fail, 3 size mismatch, 4
     /// unreadable).
     Compare(CompareArgs),
+    /// BRDF Explorer's views as files: lobes in the plane of incidence (polar, cartesian,
+    /// log), the theta_h/theta_d image slice, a lit sphere through the shading pass, the
+    /// directional albedo; explore.json, index.md and a self-contained report.html.
+    Explore(ExploreArgs),
+    /// Render one scene for each value of --set (a grid for several) in one process on one
+    /// device: one PNG per value and a labelled contact sheet.
+    Sweep(SweepArgs),
     /// List the lighting models, their keys and the guards (from the model registry).
     Models(ModelsArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to stdout.
@@ -215,6 +222,50 @@ struct StressArgs {
     /// Write accuracy.md and its plots into this directory.
     #[arg(long)]
     report: Option<PathBuf>,
+}
+
+#[derive(clap::Args)]
+struct ExploreArgs {
+    /// BRDFs: [brdf] files as `eval` takes, scenes (each BRDF of their materials), or BRDF
+    /// Explorer .brdf files. Several overlay in one plot each.
+    #[arg(required = true, num_args = 1..)]
+    files: Vec<PathBuf>,
+    /// The output directory.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// KEY=A..B:N, KEY=a,b,c or KEY=x: each value becomes a further subject, overlaid (KEY as
+    /// in the [brdf] table: `roughness`; a scene's full path: materials.NAME.brdfs.1.roughness).
+    #[arg(long = "set", value_parser = shadelab::setting::parse)]
+    set: Vec<shadelab::setting::Setting>,
+    /// Incidence angles of the lobe plots, degrees, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "0,30,60,80")]
+    angles: Vec<f64>,
+    /// Direction to the light of the lit sphere, x,y,z (camera on +z, y up).
+    #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, default_value = "-1,1,1")]
+    light: DVec3,
+    #[command(flatten)]
+    gpu: GpuArgs,
+}
+
+#[derive(clap::Args)]
+struct SweepArgs {
+    /// The scene file (TOML).
+    scene: PathBuf,
+    /// KEY=A..B:N, KEY=a,b,c or KEY=x, KEY a dotted path into the scene file, array entries by
+    /// index (materials.teapot.brdfs.1.roughness). Several --set: every combination.
+    #[arg(long = "set", required = true, value_parser = shadelab::setting::parse)]
+    set: Vec<shadelab::setting::Setting>,
+    /// The output directory: NN.png per value, sheet.png, sweep.json.
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Working precision of the GPU shading.
+    #[arg(long, value_enum, default_value = "f32")]
+    precision: Precision,
+    /// Also time the same renders as one `shadelab render` process each, for comparison.
+    #[arg(long)]
+    vs_processes: bool,
+    #[command(flatten)]
+    gpu: GpuArgs,
 }
 
 #[derive(clap::Args)]
@@ -433,6 +484,8 @@ fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Eval(a) => eval(a),
+        Command::Explore(a) => explore(a),
+        Command::Sweep(a) => sweep(a),
         Command::Bench(a) => bench(a),
         Command::Stress(a) => stress(a),
     }
@@ -698,8 +751,64 @@ fn bench(args: BenchArgs) -> Result<()> {
         write_atomic(&dir.join("report.md"), md.as_bytes())?;
         write_atomic(&dir.join("report.json"), text.as_bytes())?;
         shadelab::report::bench::plot(&r, &dir.join("runtime-vs-error.png"))?;
-        note(format!("report in {}", dir.display()));
+        let page = format!("# shadelab bench\n\n{md}\n![run time against error](runtime-vs-error.png)\n");
+        shadelab::report::html::write(&dir.join("report.html"), "shadelab bench", &page, dir)?;
+        note(format!("report in {} (report.md, report.html)", dir.display()));
     }
+    Ok(())
+}
+
+fn explore(args: ExploreArgs) -> Result<()> {
+    let ExploreArgs { files, output, set, angles, light, gpu } = args;
+    if light.length() == 0.0 || !light.is_finite() {
+        bail!("--light must be a non-zero direction, got {light}");
+    }
+    if let Some(a) = angles.iter().find(|a| !(0.0..90.0).contains(*a)) {
+        bail!("--angles: {a} is not an incidence angle in [0, 90) degrees");
+    }
+    let subjects = shadelab::explore::load_all(&files, &set)?;
+    let shader = gpu.open()?;
+    let bar = progress(0);
+    let opts = shadelab::explore::Options { angles, light, ..Default::default() };
+    let r = shadelab::explore::run(&shader, &subjects, &opts, &output, &bar)?;
+    bar.finish_and_clear();
+    for s in &r.subjects {
+        let peaks: Vec<String> = s.lobes.iter().map(|l| format!("{}:{}", l.theta_i, l.peak_theta_o)).collect();
+        println!("{:<40} {:<8} peak theta_o {}", s.name, s.source, peaks.join(" "));
+    }
+    note(format!("views in {} (index.md, report.html, explore.json)", output.display()));
+    Ok(())
+}
+
+fn sweep(args: SweepArgs) -> Result<()> {
+    let SweepArgs { scene, set, output, precision, vs_processes, gpu } = args;
+    let shader = gpu.open()?;
+    let bar = progress(0);
+    let mut r = shadelab::sweep::run(&shader, &scene, &set, precision, &output, &bar)?;
+    bar.finish_and_clear();
+    if vs_processes {
+        note("timing the same renders as separate processes ...");
+        let exe = std::env::current_exe().context("finding this executable")?;
+        let scratch = output.join("processes");
+        let (median, total) = shadelab::sweep::separate_processes(&exe, &scene, &set, precision, &scratch)?;
+        std::fs::remove_dir_all(&scratch).ok();
+        (r.process_median_ms, r.processes_total_ms) = (Some(median), Some(total));
+    }
+    write_atomic(&output.join("sweep.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
+    for s in &r.steps {
+        println!("{:<40} {:>8.1} ms{}", s.label, s.ms, if s.rasterized { "  (rasterized)" } else { "" });
+    }
+    println!(
+        "{} steps in {:.0} ms: first {:.1} ms, then {:.1} ms per step (median)",
+        r.steps.len(),
+        r.total_ms,
+        r.first_ms,
+        r.step_median_ms
+    );
+    if let (Some(m), Some(t)) = (r.process_median_ms, r.processes_total_ms) {
+        println!("separate `render` processes: {m:.1} ms each (median), {t:.0} ms in all: x{:.2} per step", m / r.step_median_ms);
+    }
+    note(format!("sheet in {}", output.join("sheet.png").display()));
     Ok(())
 }
 
@@ -752,7 +861,9 @@ fn stress(args: StressArgs) -> Result<()> {
     if let Some(dir) = &report {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         let plots = shadelab::report::stress::write_plots(&r, dir)?;
-        write_atomic(&dir.join("accuracy.md"), shadelab::report::stress::markdown(&r, &plots).as_bytes())?;
+        let md = shadelab::report::stress::markdown(&r, &plots);
+        write_atomic(&dir.join("accuracy.md"), md.as_bytes())?;
+        shadelab::report::html::write(&dir.join("accuracy.html"), "shadelab stress", &md, dir)?;
         note(format!("report in {}", dir.join("accuracy.md").display()));
     }
     if !json {

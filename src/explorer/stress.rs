@@ -8,7 +8,7 @@ use crate::models::Instance;
 use crate::pass::shadergen::EvalTarget;
 use crate::pass::GpuShader;
 use crate::precision::Precision;
-use crate::stress::{dir, samples, well_conditioned, Family, Sample};
+use crate::stress::{samples, well_conditioned, Family, Sample};
 use glam::DVec3;
 use serde::Serialize;
 use std::path::PathBuf;
@@ -179,25 +179,16 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
     FileRow { file: name.to_string(), status, compiles: true, precisions, reciprocity, albedo, max_albedo, first_nonfinite }
 }
 
-/// The integral of f cos(theta_v) over the view hemisphere (midpoint rule, 90 x 180), light at
-/// `theta_l_deg`, N = +z, f64 on the device; the largest channel. None where f is not finite.
 /// A device evaluation of the file's BRDF at (V, L, N) triples.
 type Eval<'a> = dyn Fn(Precision, &[[DVec3; 3]]) -> Result<Vec<DVec3>, crate::vk::GpuError> + 'a;
 
+/// The directional albedo (explore's white furnace, f64 on the device), its largest channel;
+/// None where f is not finite.
 fn directional_albedo(eval: &Eval, theta_l_deg: f64) -> Option<f64> {
-    let (nt, np) = (90, 180);
-    let l = dir(theta_l_deg.to_radians().cos(), 0.0);
-    let (dt, dp) = (std::f64::consts::FRAC_PI_2 / nt as f64, std::f64::consts::TAU / np as f64);
-    let mut triples = Vec::with_capacity(nt * np);
-    let mut weights = Vec::with_capacity(nt * np);
-    for i in 0..nt {
-        let t = (i as f64 + 0.5) * dt;
-        for j in 0..np {
-            triples.push([dir(t.cos(), (j as f64 + 0.5) * dp), l, DVec3::Z]);
-            weights.push(t.cos() * t.sin() * dt * dp);
-        }
-    }
-    let f = eval(Precision::F64, &triples).ok()?;
-    let sum: DVec3 = f.iter().zip(&weights).map(|(v, w)| *v * *w).sum();
+    let pairs = |p: &[(DVec3, DVec3)]| -> crate::Result<Vec<DVec3>> {
+        let triples: Vec<[DVec3; 3]> = p.iter().map(|&(v, l)| [v, l, DVec3::Z]).collect();
+        Ok(eval(Precision::F64, &triples)?)
+    };
+    let sum = crate::explore::views::directional_albedo(&pairs, theta_l_deg).ok()?;
     sum.is_finite().then(|| sum.max_element())
 }

@@ -307,6 +307,21 @@ impl GpuShader {
         Ok(ScenePipelines { plan, pipelines, params, precision, timing })
     }
 
+    /// `sp` for `scene`, a scene of the same structure with other values: where the
+    /// generated code and its specialization constants are unchanged (Constants::Buffer keeps
+    /// every value out of the code), only the params buffer is rewritten; else recompiled.
+    /// Returns whether the pipelines were kept.
+    pub fn retarget(&self, sp: ScenePipelines, scene: &Scene) -> Result<(ScenePipelines, bool), GpuError> {
+        let plan = shadergen::generate_with(scene, sp.precision, &sp.plan.options);
+        let same = plan.source == sp.plan.source && plan.spec_params.iter().all(|&i| plan.params[i] == sp.plan.params[i]);
+        if !same {
+            let precision = sp.precision;
+            return Ok((self.compile_plan(plan, precision)?, false));
+        }
+        let params = self.params_buffer(&plan, sp.precision)?;
+        Ok((ScenePipelines { plan, params, ..sp }, true))
+    }
+
     /// One empty dispatch per pipeline: lavapipe finishes compiling a pipeline (or loads it
     /// from Mesa's shader cache) on first use, so a caller can pay that beside other work
     /// (`render` does it while the rasterizer runs).

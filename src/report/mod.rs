@@ -2,5 +2,6 @@
 //! plots they draw (plotters, one embedded font).
 pub mod bench;
 pub mod explorer;
+pub mod html;
 pub mod plot;
 pub mod stress;

@@ -11,6 +11,7 @@ mod legend;
 mod lines;
 mod polar;
 mod scatter;
+mod sheet;
 
 pub use axis::{Axis, Scale};
 pub use colorbar::{heat_image, ramp, ColorBar, Grid, EXACT_ZERO};
@@ -18,6 +19,7 @@ pub use legend::{Entry, Marker};
 pub use lines::{lines, LinePlot, Mark, Series};
 pub use polar::{polar, PolarPlot};
 pub use scatter::{pareto_front, scatter_panels, Panel, Point};
+pub use sheet::contact_sheet;
 
 use crate::{Error, Result};
 use plotters::prelude::*;
@@ -45,8 +47,14 @@ pub(crate) type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift
 
 /// Draws onto a white `w` x `h` canvas with `draw` and writes it as PNG (atomically, sRGB).
 pub(crate) fn render_png(path: &Path, (w, h): (u32, u32), draw: impl FnOnce(&Area) -> Result<()>) -> Result<()> {
+    render_png_on(path, image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255])), draw)
+}
+
+/// `render_png` over the pixels of `base` (a contact sheet's tiles).
+pub(crate) fn render_png_on(path: &Path, base: image::RgbImage, draw: impl FnOnce(&Area) -> Result<()>) -> Result<()> {
     ensure_font();
-    let mut buf = vec![255u8; (w * h * 3) as usize];
+    let (w, h) = base.dimensions();
+    let mut buf = base.into_raw();
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         draw(&root).map_err(|e| match e {

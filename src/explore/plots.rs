@@ -1,0 +1,151 @@
+//! The explore views as PNGs (polar and cartesian lobes, image slices, albedo) and the page
+//! that shows them.
+use super::views::mean;
+use super::{slug, ExploreReport, Options};
+use crate::report::plot::{self, Axis, ColorBar, Grid, LinePlot, Mark, PolarPlot, Scale, Series, EXACT_ZERO, PALETTE};
+use crate::Result;
+use std::path::Path;
+
+fn color(i: usize) -> [u8; 3] {
+    // Tol's palette without its two palest entries, which vanish on white.
+    const PICK: [usize; 10] = [10, 9, 3, 7, 0, 4, 8, 2, 6, 11];
+    PALETTE[PICK[i % PICK.len()]]
+}
+
+/// The lobe series at incidence index `k`, one per subject.
+fn lobe_series(r: &ExploreReport, k: usize) -> Vec<Series> {
+    r.subjects
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let l = &s.lobes[k];
+            Series::curve(
+                s.name.clone(),
+                color(i),
+                l.theta_o.iter().zip(&l.f).map(|(&t, f)| (t, mean(glam::DVec3::from_array(*f)))).collect(),
+            )
+        })
+        .collect()
+}
+
+/// Writes every plot; returns (caption, file) in page order.
+pub fn write(r: &ExploreReport, o: &Options, dir: &Path) -> Result<Vec<(String, String)>> {
+    let mut files = Vec::new();
+    for (k, &a) in o.angles.iter().enumerate() {
+        let series = lobe_series(r, k);
+        let marks = [
+            Mark { at: -a, label: format!("to the light ({a}°)"), color: [200, 120, 0] },
+            Mark { at: a, label: format!("mirror direction ({a}°)"), color: [200, 30, 30] },
+        ];
+        let name = format!("lobe-{a}-polar.png");
+        let title = format!("BRDF in the plane of incidence, light at {a}°");
+        plot::polar(&dir.join(&name), &PolarPlot { title: &title, r_label: "f (mean of r, g, b)", series: &series, marks: &marks })?;
+        files.push((title.clone(), name));
+        for (scale, suffix) in [(Scale::Linear, ""), (Scale::Log, "-log")] {
+            let name = format!("lobe-{a}{suffix}.png");
+            let title = format!("BRDF against outgoing angle, light at {a}°{}", if suffix.is_empty() { "" } else { " (log)" });
+            let p = LinePlot {
+                title: &title,
+                x_label: "theta_o (degrees; negative: the light's side)",
+                y_label: "f (mean of r, g, b)",
+                x_scale: Scale::Linear,
+                y_scale: scale,
+                series: &series,
+                reference: None,
+                marks: &marks[1..],
+                x_range: Some((-90.0, 90.0)),
+            };
+            plot::lines(&dir.join(&name), &p)?;
+            files.push((title, name));
+        }
+    }
+    for s in &r.subjects {
+        let name = format!("slice-{}.png", slug(&s.name));
+        let title = format!("{}: image slice, phi_d = {}°", s.name, s.slice.phi_d);
+        write_slice(&dir.join(&name), &title, s)?;
+        files.push((title, name));
+    }
+    let series: Vec<Series> = r
+        .subjects
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            Series::new(s.name.clone(), color(i), s.albedo.iter().map(|(a, v)| (*a, mean(glam::DVec3::from_array(*v)))).collect())
+        })
+        .collect();
+    let p = LinePlot {
+        title: "directional albedo against incidence (above the line: more out than in)",
+        x_label: "theta_l (degrees)",
+        y_label: "albedo (mean of r, g, b)",
+        x_scale: Scale::Linear,
+        y_scale: Scale::Linear,
+        series: &series,
+        reference: Some((1.0, "albedo = 1")),
+        marks: &[],
+        x_range: Some((0.0, 90.0)),
+    };
+    plot::lines(&dir.join("albedo.png"), &p)?;
+    files.push(("directional albedo".into(), "albedo.png".into()));
+    Ok(files)
+}
+
+/// The slice as log10 f over (theta_h, theta_d), theta_d up; below the horizon black, exact
+/// zeros grey, NaN or Inf red.
+fn write_slice(path: &Path, title: &str, s: &super::SubjectViews) -> Result<()> {
+    let n = s.slice.cells;
+    let vals: Vec<Option<f64>> = s.slice.f.iter().map(|c| c.map(|c| mean(glam::DVec3::from_array(c)))).collect();
+    let positive: Vec<f64> = vals.iter().flatten().copied().filter(|v| v.is_finite() && *v > 0.0).collect();
+    let hi = positive.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let lo = positive.iter().copied().fold(f64::INFINITY, f64::min);
+    let (lo, hi) = if hi.is_finite() { (lo.log10().floor().max(hi.log10().ceil() - 8.0), hi.log10().ceil()) } else { (-1.0, 0.0) };
+    let hi = hi.max(lo + 1.0);
+    let bar = ColorBar {
+        axis: Axis { label: "f (mean of r, g, b), log".into(), scale: Scale::Log, lo, hi, ticks: 8 },
+        notes: vec![
+            "black: L or V below the horizon; grey: exactly 0; red: NaN or infinite;".into(),
+            "values below the bar's range take its darkest colour".into(),
+        ],
+    };
+    let mut grid = Grid { width: n as u32, height: n as u32, colors: vec![[0, 0, 0]; n * n] };
+    for (i, v) in vals.iter().enumerate() {
+        let (row, col) = (i / n, i % n);
+        // Row 0 of the picture is the top: the largest theta_d.
+        let at = (n - 1 - row) * n + col;
+        grid.colors[at] = match v {
+            None => [0, 0, 0],
+            Some(v) if !v.is_finite() => [255, 0, 0],
+            Some(v) if *v <= 0.0 => EXACT_ZERO,
+            Some(v) => bar.color(v.log10()),
+        };
+    }
+    let x = Axis::fixed("theta_h (degrees)", Scale::Linear, 0.0, 90.0).with_ticks(10);
+    let y = Axis::fixed("theta_d (degrees)", Scale::Linear, 0.0, 90.0).with_ticks(10);
+    plot::heat_image(path, Some(title), &grid, Some((&x, &y)), &bar)
+}
+
+/// The page: what was drawn, the spheres, then every plot.
+pub fn markdown(r: &ExploreReport, files: &[(String, String)]) -> String {
+    use std::fmt::Write;
+    let mut s = String::from("# shadelab explore\n\n");
+    let _ = writeln!(s, "Measured {} on {}; device {} (driver {}).\n", r.date, r.machine, r.device.name, r.device.driver);
+    let _ = writeln!(s, "| subject | model | numbers from | lobe peak (theta_o at each incidence) | max albedo |\n|---|---|---|---|---:|");
+    for v in &r.subjects {
+        let peaks: Vec<String> = v.lobes.iter().map(|l| format!("{}°: {}°", l.theta_i, l.peak_theta_o)).collect();
+        let max = v.albedo.iter().map(|(_, a)| mean(glam::DVec3::from_array(*a))).fold(f64::NEG_INFINITY, f64::max);
+        let _ = writeln!(s, "| {} | {} | {} | {} | {max:.3} |", v.name, v.model, v.source, peaks.join(", "));
+    }
+    let l = r.light;
+    let _ = writeln!(
+        s,
+        "\n## Lit spheres\n\nOne white light from ({:.3}, {:.3}, {:.3}), shaded by the shading pass on the device.\n",
+        l[0], l[1], l[2]
+    );
+    for v in &r.subjects {
+        let _ = writeln!(s, "![{} ({})]({})\n", v.name, v.sphere_precision, v.sphere);
+    }
+    let _ = writeln!(s, "## Views\n");
+    for (caption, file) in files {
+        let _ = writeln!(s, "![{caption}]({file})\n");
+    }
+    s
+}

@@ -1,0 +1,183 @@
+//! `shadelab sweep`: one scene rendered for each value of `--set` (a grid for several), in one
+//! process on one device. The G-buffer is rasterized once unless a swept key changes geometry
+//! (anything outside `materials.` and `lights.`); values reach the shader through its params
+//! buffer (Constants::Buffer), so the code is compiled and its pipelines built once, and a
+//! step that changes only values rewrites only that buffer.
+use crate::pass::shade::GpuShader;
+use crate::pass::shade::ScenePipelines;
+use crate::pass::shadergen::{Constants, PassOptions};
+use crate::pipeline::{prepare_scene, Prepared};
+use crate::precision::Precision;
+use crate::scene::Scene;
+use crate::setting::{self, Setting};
+use crate::{Error, Result};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Step {
+    pub label: String,
+    pub file: String,
+    /// Scene edit and parse, raster (when geometry changed), pipelines, upload, pass, readback, in ms.
+    pub ms: f64,
+    pub rasterized: bool,
+    /// The previous step's pipelines served (only the params buffer was rewritten).
+    pub pipelines_kept: bool,
+    pub spirv_from_cache: bool,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SweepReport {
+    pub scene: String,
+    pub precision: &'static str,
+    pub steps: Vec<Step>,
+    /// The first step, which also rasterizes and compiles, in ms.
+    pub first_ms: f64,
+    /// Median of the later steps, in ms.
+    pub step_median_ms: f64,
+    /// The same renders as one `shadelab render` process each (with --vs-processes): the
+    /// median of one such process, and all of them together, in ms.
+    pub process_median_ms: Option<f64>,
+    pub processes_total_ms: Option<f64>,
+    pub total_ms: f64,
+}
+
+/// The scene text for one combination of values, with mesh paths made absolute so that the
+/// text is valid wherever it is written.
+pub fn edited(path: &Path, doc: &toml::Table, combo: &[(String, toml::Value)]) -> Result<String> {
+    let mut d = doc.clone();
+    for (k, v) in combo {
+        setting::apply(&mut d, k, v).map_err(|m| Error::Setting { file: path.to_path_buf(), message: format!("--set {m}") })?;
+    }
+    let base = path.parent().unwrap_or(Path::new("."));
+    if let Some(objs) = d.get_mut("objects").and_then(|o| o.as_array_mut()) {
+        for o in objs.iter_mut().filter_map(|o| o.as_table_mut()) {
+            if let Some(m) = o.get("mesh").and_then(|m| m.as_str()) {
+                let abs = std::path::absolute(base.join(m)).unwrap_or_else(|_| base.join(m));
+                o.insert("mesh".into(), toml::Value::String(abs.display().to_string()));
+            }
+        }
+    }
+    toml::to_string(&d).map_err(|e| Error::Setting { file: path.to_path_buf(), message: e.to_string() })
+}
+
+/// Whether a key can change the G-buffer (camera, image, objects, convention).
+fn changes_geometry(key: &str) -> bool {
+    !(key.starts_with("materials.") || key.starts_with("lights."))
+}
+
+/// Renders every combination; writes `<n>.png` per step and `sheet.png` into `dir`.
+pub fn run(
+    gpu: &GpuShader,
+    path: &Path,
+    sets: &[Setting],
+    precision: Precision,
+    dir: &Path,
+    bar: &indicatif::ProgressBar,
+) -> Result<SweepReport> {
+    let t0 = Instant::now();
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let text = crate::fsutil::read_input_text(path, 1 << 20).map_err(|e| Error::io(path, e))?;
+    let doc: toml::Table = toml::from_str(&text).map_err(|e| Error::Setting { file: path.to_path_buf(), message: e.to_string() })?;
+    let geometry = sets.iter().any(|s| changes_geometry(&s.key));
+    let combos = setting::grid(sets);
+    bar.set_length(combos.len() as u64);
+    let mut prepared: Option<Prepared> = None;
+    // Values in the params buffer, not in the code: one set of pipelines serves every step.
+    let options = PassOptions { constants: Constants::Buffer, ..PassOptions::default() };
+    let mut pipelines: Option<ScenePipelines> = None;
+    let (mut steps, mut tiles) = (Vec::new(), Vec::new());
+    for (k, combo) in combos.iter().enumerate() {
+        let t = Instant::now();
+        let scene = Scene::parse(&edited(path, &doc, combo)?, path)?;
+        let rasterized = geometry || prepared.is_none();
+        if rasterized {
+            prepared = Some(prepare_scene(scene.clone())?);
+        }
+        let p = prepared.as_ref().expect("rasterized above");
+        let (sp, kept) = match pipelines.take() {
+            Some(sp) => gpu.retarget(sp, &scene)?,
+            None => (gpu.compile_scene(&scene, precision, &options)?, false),
+        };
+        let mut pass = gpu.upload(&sp, &scene, &p.gbuffer)?;
+        pass.dispatch()?;
+        let (q, tag) = crate::output::png_encoding(scene.convention, false, false)
+            .map_err(|m| Error::Setting { file: path.to_path_buf(), message: m })?;
+        let img = pass.readback_rgb8(&p.gbuffer, q)?;
+        if pass.timing.nonfinite > 0 {
+            return Err(Error::Setting {
+                file: path.to_path_buf(),
+                message: format!("{} pixels came out NaN or Inf at {}", pass.timing.nonfinite, combo_label(combo)),
+            });
+        }
+        let from_cache = sp.timing.spirv_from_cache;
+        drop(pass);
+        pipelines = Some(sp);
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        let file = format!("{k:02}.png");
+        let mut batch = crate::fsutil::Batch::new();
+        crate::gbuffer::save_png_in(&mut batch, &dir.join(&file), &img, tag)?;
+        batch.commit().map_err(|e| Error::io(dir.join(&file), e))?;
+        let label = combo_label(combo);
+        steps.push(Step { label: label.clone(), file, ms, rasterized, pipelines_kept: kept, spirv_from_cache: from_cache });
+        tiles.push((label, img));
+        bar.inc(1);
+    }
+    let stem = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
+    let title = format!("{stem}: {}", sets.iter().map(|s| s.key.as_str()).collect::<Vec<_>>().join(" x "));
+    let cols = sets.get(1).map_or(4, |s| s.values.len());
+    crate::report::plot::contact_sheet(&dir.join("sheet.png"), &title, &tiles, cols, 320)?;
+    let mut later: Vec<f64> = steps.iter().skip(1).map(|s| s.ms).collect();
+    later.sort_by(f64::total_cmp);
+    Ok(SweepReport {
+        scene: path.display().to_string(),
+        precision: precision.name(),
+        first_ms: steps.first().map_or(0.0, |s| s.ms),
+        step_median_ms: later.get(later.len() / 2).copied().unwrap_or(f64::NAN),
+        steps,
+        process_median_ms: None,
+        processes_total_ms: None,
+        total_ms: t0.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
+fn combo_label(combo: &[(String, toml::Value)]) -> String {
+    combo.iter().map(|(k, v)| format!("{}={}", k.rsplit('.').next().unwrap_or(k), setting::show(v))).collect::<Vec<_>>().join(" ")
+}
+
+/// The same renders, one `shadelab render` process each (the scene texts written to
+/// `scratch`): (median per process, total), in ms.
+pub fn separate_processes(exe: &Path, path: &Path, sets: &[Setting], precision: Precision, scratch: &Path) -> Result<(f64, f64)> {
+    let text = crate::fsutil::read_input_text(path, 1 << 20).map_err(|e| Error::io(path, e))?;
+    let doc: toml::Table = toml::from_str(&text).map_err(|e| Error::Setting { file: path.to_path_buf(), message: e.to_string() })?;
+    std::fs::create_dir_all(scratch).map_err(|e| Error::io(scratch, e))?;
+    let mut files: Vec<PathBuf> = Vec::new();
+    for (k, combo) in setting::grid(sets).iter().enumerate() {
+        let f = scratch.join(format!("step-{k:02}.toml"));
+        std::fs::write(&f, edited(path, &doc, combo)?).map_err(|e| Error::io(&f, e))?;
+        files.push(f);
+    }
+    let t0 = Instant::now();
+    let mut each = Vec::new();
+    for f in &files {
+        let t = Instant::now();
+        let out = std::process::Command::new(exe)
+            .args(["render", "-q", "--precision", precision.name()])
+            .arg(f)
+            .arg("-o")
+            .arg(f.with_extension("png"))
+            .output()
+            .map_err(|e| Error::io(exe, e))?;
+        if !out.status.success() {
+            return Err(Error::Setting {
+                file: f.clone(),
+                message: format!("render failed: {}", String::from_utf8_lossy(&out.stderr).trim()),
+            });
+        }
+        each.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    let total = t0.elapsed().as_secs_f64() * 1e3;
+    each.sort_by(f64::total_cmp);
+    Ok((each[each.len() / 2], total))
+}

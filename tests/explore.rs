@@ -1,0 +1,187 @@
+//! `shadelab explore` and `sweep`: the numbers behind each view checked against stated
+//! properties (the mirror peak of a smooth Cook-Torrance, Lambert's half circle and its
+//! albedo of pi x albedo in the sheet's getRadiance convention, the half/difference change of
+//! variables), the files they write, and the sweep's images against plain renders.
+mod common;
+use common::{scratch_dir, shadelab};
+use glam::DVec3;
+use shadelab::explore::views::{self, Evaluator};
+use shadelab::models::{find, Brdf, Role};
+use std::path::PathBuf;
+
+fn brdf(model: &str, overrides: &[(&str, &[f64])]) -> Brdf {
+    Brdf::with(find(Role::Brdf, model).unwrap(), overrides)
+}
+
+const CPU: Evaluator = Evaluator { gpu: None };
+
+#[test]
+fn a_smooth_cook_torrance_peaks_at_the_mirror_direction() {
+    let ct = |m: f64| brdf("cook-torrance", &[("albedo", &[1.0; 3]), ("roughness", &[m]), ("r0", &[0.2])]);
+    let b = ct(0.01);
+    for theta_i in [0.0, 30.0, 60.0] {
+        let l = views::lobe(&CPU, &b, theta_i, 0.5).unwrap();
+        assert!((l.peak_theta_o - theta_i).abs() <= 0.5, "light at {theta_i}: peak at {}", l.peak_theta_o);
+    }
+    // Rougher, the peak moves off the mirror direction toward grazing (G / <V,N>).
+    let rough = views::lobe(&CPU, &ct(0.4), 60.0, 0.5).unwrap();
+    assert!(rough.peak_theta_o > 62.0, "{}", rough.peak_theta_o);
+}
+
+#[test]
+fn lambert_is_a_half_circle_with_albedo_pi_a() {
+    let a = [0.7, 0.5, 0.3];
+    let b = brdf("lambert", &[("albedo", &a)]);
+    for theta_i in [0.0, 45.0, 80.0] {
+        let l = views::lobe(&CPU, &b, theta_i, 1.0).unwrap();
+        // The same radius at every outgoing angle: a half circle in the polar plot.
+        assert!(l.f.iter().all(|f| *f == a), "light at {theta_i}");
+        assert_eq!(l.peak_theta_o, theta_i, "a flat lobe's peak is reported at the mirror direction");
+    }
+    // The sheet's getRadiance is not divided by pi: its directional albedo is pi * albedo.
+    for (theta, alb) in views::albedo(&CPU, &b, &shadelab::explore::ALBEDO_ANGLES).unwrap() {
+        for c in 0..3 {
+            let want = std::f64::consts::PI * a[c];
+            assert!((alb[c] / want - 1.0).abs() < 1e-3, "theta_l {theta}: channel {c} {} vs {want}", alb[c]);
+        }
+    }
+}
+
+#[test]
+fn the_slice_is_rusinkiewiczs_change_of_variables() {
+    for (th, td, pd) in [(10.0, 20.0, 90.0), (45.0, 5.0, 90.0), (0.0, 60.0, 90.0), (70.0, 30.0, 0.0)] {
+        let (v, l) = views::half_diff(th, td, pd);
+        let h = (v + l).normalize();
+        assert!((v.length() - 1.0).abs() < 1e-12 && (l.length() - 1.0).abs() < 1e-12);
+        assert!((h.dot(DVec3::Z).acos().to_degrees() - th).abs() < 1e-9, "theta_h of ({th}, {td})");
+        assert!((h.dot(l).acos().to_degrees() - td).abs() < 1e-9, "theta_d of ({th}, {td})");
+    }
+    // theta_h = 0: V is L's mirror image.
+    let (v, l) = views::half_diff(0.0, 40.0, 90.0);
+    assert!((v - DVec3::new(-l.x, -l.y, l.z)).length() < 1e-12);
+    let s = views::slice(&CPU, &brdf("lambert", &[("albedo", &[1.0; 3])]), 30, 90.0).unwrap();
+    assert_eq!(s.f.len(), 900);
+    // At phi_d = 90 degrees both directions stay above the horizon.
+    assert!(s.f.iter().all(|c| c.is_some()));
+}
+
+fn write(dir: &std::path::Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn explore_writes_every_view_for_several_subjects() {
+    let dir = scratch_dir("explore-cli");
+    let ct = write(&dir, "ct.toml", "[brdf]\nmodel = \"cook-torrance\"\nalbedo = [0.8, 0.8, 0.8]\nroughness = 0.1\nr0 = 0.2\n");
+    let walter = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/brdf-explorer/walter.brdf");
+    let out = dir.join("views");
+    let args = [
+        "explore",
+        ct.to_str().unwrap(),
+        walter.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--set",
+        "roughness=0.1,0.3",
+        "--angles",
+        "0,45",
+        "-q",
+    ];
+    // walter.brdf has no 'roughness' (its slider is alpha): the error names the file and key.
+    let (code, _, err) = shadelab(&args);
+    assert_ne!(code, 0);
+    assert!(err.contains("walter.brdf") && err.contains("roughness"), "{err}");
+    let (code, stdout, err) =
+        shadelab(&["explore", ct.to_str().unwrap(), "-o", out.to_str().unwrap(), "--set", "roughness=0.1,0.3", "--angles", "0,45", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(stdout.lines().count(), 2, "{stdout}");
+    let (code, _, err) = shadelab(&["explore", walter.to_str().unwrap(), "-o", dir.join("w").to_str().unwrap(), "--angles", "30", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("w/explore.json")).unwrap()).unwrap();
+    assert_eq!(j["subjects"][0]["source"], "gpu-f64", "a BRDF Explorer file is evaluated on the device");
+    let j: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("explore.json")).unwrap()).unwrap();
+    let subjects = j["subjects"].as_array().unwrap();
+    assert_eq!(subjects.len(), 2);
+    assert_eq!(subjects[1]["name"], "ct roughness=0.3");
+    for f in ["lobe-0-polar.png", "lobe-45.png", "lobe-45-log.png", "albedo.png", "slice-ct_roughness_0.1.png", "index.md", "report.html"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    // The lit sphere, light from the upper left: its upper-left quarter is the brighter.
+    let sphere = image::open(out.join(subjects[0]["sphere"].as_str().unwrap())).unwrap().to_luma8();
+    let (w, h) = sphere.dimensions();
+    let quarter = |x0: u32, y0: u32| {
+        (x0..x0 + w / 2).flat_map(|x| (y0..y0 + h / 2).map(move |y| (x, y))).map(|(x, y)| sphere.get_pixel(x, y)[0] as u64).sum::<u64>()
+    };
+    assert!(quarter(0, 0) > 4 * quarter(w / 2, h / 2), "{} vs {}", quarter(0, 0), quarter(w / 2, h / 2));
+}
+
+#[test]
+fn a_sweep_renders_each_value_once_compiled() {
+    let Some(seed) = common::seed_dir() else { return };
+    let scene = seed.join("scenes/cook-torrance-lambert.toml");
+    let dir = scratch_dir("sweep-cli");
+    let out = dir.join("sweep");
+    let key = "materials.teapot.brdfs.1.roughness";
+    let (code, stdout, err) =
+        shadelab(&["sweep", scene.to_str().unwrap(), "--set", &format!("{key}=0.2,0.4,0.6"), "-o", out.to_str().unwrap(), "-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("3 steps"), "{stdout}");
+    let j: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("sweep.json")).unwrap()).unwrap();
+    let steps = j["steps"].as_array().unwrap();
+    assert_eq!(steps.len(), 3);
+    // Rasterized once; the later steps keep the first step's pipelines.
+    assert_eq!(steps.iter().filter(|s| s["rasterized"] == true).count(), 1);
+    assert!(steps[1..].iter().all(|s| s["pipelines_kept"] == true));
+    assert!(out.join("sheet.png").is_file());
+    // The step at the file's own roughness (0.4) is the plain render, within one 8-bit level.
+    let plain = dir.join("plain.png");
+    let (code, _, err) = shadelab(&["render", scene.to_str().unwrap(), "-o", plain.to_str().unwrap(), "-q"]);
+    assert_eq!(code, 0, "{err}");
+    let (a, b) = (image::open(&plain).unwrap().to_rgba8(), image::open(out.join("01.png")).unwrap().to_rgba8());
+    let (max, n) = common::image_diff(&a, &b);
+    assert!(max <= 1, "largest difference {max} levels in {n} pixels");
+    let other = image::open(out.join("00.png")).unwrap().to_rgba8();
+    assert!(common::image_diff(&a, &other).1 > 1000, "another roughness gives another image");
+    // A key that is not in the file: the file and the path walked.
+    let (code, _, err) = shadelab(&["sweep", scene.to_str().unwrap(), "--set", "materials.pot.m=1,2", "-o", out.to_str().unwrap(), "-q"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("cook-torrance-lambert.toml") && err.contains("has no 'pot'"), "{err}");
+}
+
+/// The report page in a real browser: Debian's headless Chromium renders report.html from the
+/// file alone (images embedded) and the screenshot shows the plots' colours and the sphere.
+#[test]
+fn the_report_page_renders_in_headless_chromium() {
+    let chromium = ["chromium", "chromium-browser"]
+        .into_iter()
+        .find(|c| std::process::Command::new(c).arg("--version").output().is_ok_and(|o| o.status.success()));
+    let chromium = chromium.expect("chromium not found: `make test` installs Debian's chromium package (apt-get install chromium)");
+    let dir = scratch_dir("explore-html");
+    let ct = write(&dir, "ct.toml", "[brdf]\nmodel = \"cook-torrance\"\nalbedo = [0.8, 0.8, 0.8]\nroughness = 0.1\nr0 = 0.2\n");
+    let out = dir.join("views");
+    let (code, _, err) = shadelab(&["explore", ct.to_str().unwrap(), "-o", out.to_str().unwrap(), "--angles", "30", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    // Moved away from its PNGs: the page must carry them itself.
+    let page = dir.join("alone.html");
+    std::fs::rename(out.join("report.html"), &page).unwrap();
+    std::fs::remove_dir_all(&out).unwrap();
+    let shot = dir.join("screenshot.png");
+    let o = std::process::Command::new(chromium)
+        .args(["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking"])
+        .args(["--disable-component-update", "--disable-sync", "--hide-scrollbars", "--window-size=1400,1600"])
+        .arg(format!("--user-data-dir={}", dir.join("profile").display()))
+        .arg(format!("--screenshot={}", shot.display()))
+        .arg(format!("file://{}", page.display()))
+        .output()
+        .unwrap();
+    assert!(shot.is_file(), "no screenshot: {}", String::from_utf8_lossy(&o.stderr));
+    println!("screenshot of the report page: {}", shot.display());
+    let img = image::open(&shot).unwrap().to_rgb8();
+    // The first subject's colour (the polar plot's lobe) and near-white sphere pixels.
+    let lobe = img.pixels().filter(|p| p.0 == [0, 119, 187]).count();
+    let bright = img.pixels().filter(|p| p.0.iter().all(|&c| c > 200) && p.0 != [255, 255, 255]).count();
+    assert!(lobe > 200, "{lobe} lobe-coloured pixels");
+    assert!(bright > 50, "{bright} highlight pixels");
+}
