@@ -9,12 +9,12 @@ use crate::pipeline::load_meshes;
 use crate::raster::rasterize;
 use crate::scene::Scene;
 use crate::Result;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Median and spread of repeated timings, in ms.
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 pub struct Timing {
     pub median: f64,
     pub min: f64,
@@ -46,9 +46,9 @@ pub fn time<T>(runs: usize, warm: bool, mut f: impl FnMut() -> Result<T>) -> Res
     Ok((Timing::of(v), last.expect("at least one run")))
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct GpuCell {
-    pub precision: &'static str,
+    pub precision: String,
     /// Timestamps around the dispatches.
     pub gpu_ms: Timing,
     pub upload_ms: Timing,
@@ -67,13 +67,13 @@ pub struct GpuCell {
     pub metrics: Metrics,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SceneCell {
     /// The scene file as given (the key: two scenes of the same name stay apart).
     pub path: String,
     /// What the errors are against: the CPU twins (cpu-f64) or, for BRDF Explorer files, the
     /// device's f64 (gpu-f64; cpu_f64_ms is then that render's time).
-    pub reference: &'static str,
+    pub reference: String,
     pub scene: String,
     pub models: Vec<String>,
     pub width: u32,
@@ -85,7 +85,7 @@ pub struct SceneCell {
     pub gpu: Vec<GpuCell>,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Report {
     pub date: String,
     pub machine: String,
@@ -101,7 +101,7 @@ pub struct Report {
 
 /// Whole-process wall times of one scene's `shadelab render` at its own size (warm SPIR-V
 /// and Mesa shader caches), GPU path and `--device cpu`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct ProcessCost {
     pub scene: String,
     pub gpu_ms: Timing,
@@ -111,7 +111,7 @@ pub struct ProcessCost {
 
 /// Whole-process wall times of `shadelab render` (device start, caches, load, raster, shading,
 /// PNG): every scene in one process against one process per scene, at the scenes' own sizes.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct BatchCost {
     pub scenes: Vec<String>,
     pub one_process_ms: Timing,
@@ -282,7 +282,7 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
                     Ok(pass.readback(&gb)?)
                 })?;
                 gcells.push(GpuCell {
-                    precision: p.name(),
+                    precision: p.name().to_string(),
                     gpu_ms: Timing::of(passes),
                     upload_ms: Timing::of(uploads),
                     readback_ms: Timing::of(readbacks),
@@ -300,7 +300,7 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
                 scene: path.file_name().unwrap_or_default().to_string_lossy().into_owned(),
                 path: path.display().to_string(),
                 models: scene.model_names(),
-                reference: if twin { "cpu-f64" } else { "gpu-f64" },
+                reference: if twin { "cpu-f64" } else { "gpu-f64" }.to_string(),
                 width: w,
                 height: h,
                 covered,

@@ -10,7 +10,7 @@ use std::path::Path;
 pub const REL_FLOOR: f64 = 1e-3;
 
 /// Metrics of one channel (or of all channels together).
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, serde::Deserialize)]
 pub struct ChannelStats {
     pub max_abs: f64,
     /// max |err| / max(|ref|, REL_FLOOR).
@@ -27,7 +27,7 @@ pub struct ChannelStats {
     pub inf: usize,
 }
 
-#[derive(Clone, Debug, Default, Serialize)]
+#[derive(Clone, Debug, Default, Serialize, serde::Deserialize)]
 pub struct Metrics {
     pub pixels: usize,
     pub r: ChannelStats,

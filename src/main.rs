@@ -194,6 +194,10 @@ struct BenchArgs {
     /// switches.md beside it.
     #[arg(long)]
     switches: bool,
+    /// Measure nothing: rebuild report.md, report.html and runtime-vs-error.png in DIR from
+    /// its report.json (after an upgrade of shadelab's reports).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["scenes", "report", "json", "switches"])]
+    replot: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -708,7 +712,16 @@ fn eval(args: EvalArgs) -> Result<()> {
 }
 
 fn bench(args: BenchArgs) -> Result<()> {
-    let BenchArgs { scenes, gpu, sizes, precision, runs, json, report, switches } = args;
+    let BenchArgs { scenes, gpu, sizes, precision, runs, json, report, switches, replot } = args;
+    if let Some(dir) = replot {
+        let path = dir.join("report.json");
+        let text = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
+        let r: shadelab::bench::Report =
+            serde_json::from_slice(&text).with_context(|| format!("{}: not a bench report", path.display()))?;
+        write_bench_report(&r, &dir, &text)?;
+        note(format!("rebuilt the report in {} from report.json", dir.display()));
+        return Ok(());
+    }
     // Without scene arguments: the project's scenes, built into the binary.
     let builtin = if scenes.is_empty() { Some(shadelab::bench::BuiltinScenes::write()?) } else { None };
     let scenes = builtin.as_ref().map_or(scenes, |b| b.scenes.clone());
@@ -748,13 +761,20 @@ fn bench(args: BenchArgs) -> Result<()> {
     }
     if let Some(dir) = &report {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_atomic(&dir.join("report.md"), md.as_bytes())?;
-        write_atomic(&dir.join("report.json"), text.as_bytes())?;
-        shadelab::report::bench::plot(&r, &dir.join("runtime-vs-error.png"))?;
-        let page = format!("# shadelab bench\n\n{md}\n![run time against error](runtime-vs-error.png)\n");
-        shadelab::report::html::write(&dir.join("report.html"), "shadelab bench", &page, dir)?;
+        write_bench_report(&r, dir, text.as_bytes())?;
         note(format!("report in {} (report.md, report.html)", dir.display()));
     }
+    Ok(())
+}
+
+/// report.md, report.json, runtime-vs-error.png and report.html of a bench run into `dir`.
+fn write_bench_report(r: &shadelab::bench::Report, dir: &std::path::Path, json: &[u8]) -> Result<()> {
+    let md = shadelab::report::bench::markdown(r);
+    write_atomic(&dir.join("report.md"), md.as_bytes())?;
+    write_atomic(&dir.join("report.json"), json)?;
+    shadelab::report::bench::plot(r, &dir.join("runtime-vs-error.png"))?;
+    let page = format!("# shadelab bench\n\n{md}\n![run time against error](runtime-vs-error.png)\n");
+    shadelab::report::html::write(&dir.join("report.html"), "shadelab bench", &page, dir)?;
     Ok(())
 }
 

@@ -19,7 +19,8 @@ use std::time::Instant;
 pub struct Step {
     pub label: String,
     pub file: String,
-    /// Scene edit and parse, raster (when geometry changed), pipelines, upload, pass, readback, in ms.
+    /// Raster (when geometry changed), pipelines (or the params buffer), upload, pass,
+    /// readback and the PNG write, in ms (the scene texts are edited and parsed beforehand).
     pub ms: f64,
     pub rasterized: bool,
     /// The previous step's pipelines served (only the params buffer was rewritten).
@@ -88,9 +89,10 @@ pub fn run(
     let options = PassOptions { constants: Constants::Buffer, ..PassOptions::default() };
     let mut pipelines: Option<ScenePipelines> = None;
     let (mut steps, mut tiles) = (Vec::new(), Vec::new());
-    for (k, combo) in combos.iter().enumerate() {
+    // Every value checked before anything is rendered: a bad one fails the sweep whole.
+    let scenes: Vec<Scene> = combos.iter().map(|c| Scene::parse(&edited(path, &doc, c)?, path)).collect::<Result<_>>()?;
+    for (k, (combo, scene)) in combos.iter().zip(scenes).enumerate() {
         let t = Instant::now();
-        let scene = Scene::parse(&edited(path, &doc, combo)?, path)?;
         let rasterized = geometry || prepared.is_none();
         if rasterized {
             prepared = Some(prepare_scene(scene.clone())?);
@@ -114,11 +116,11 @@ pub fn run(
         let from_cache = sp.timing.spirv_from_cache;
         drop(pass);
         pipelines = Some(sp);
-        let ms = t.elapsed().as_secs_f64() * 1e3;
         let file = format!("{k:02}.png");
         let mut batch = crate::fsutil::Batch::new();
         crate::gbuffer::save_png_in(&mut batch, &dir.join(&file), &img, tag)?;
         batch.commit().map_err(|e| Error::io(dir.join(&file), e))?;
+        let ms = t.elapsed().as_secs_f64() * 1e3;
         let label = combo_label(combo);
         steps.push(Step { label: label.clone(), file, ms, rasterized, pipelines_kept: kept, spirv_from_cache: from_cache });
         tiles.push((label, img));

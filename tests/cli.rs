@@ -292,3 +292,24 @@ fn completions_and_man_page_are_generated() {
     let (code, _, _) = shadelab(&["completions", "tcsh"]);
     assert_eq!(code, 2, "an unknown shell is a usage error");
 }
+
+#[test]
+fn a_bench_report_is_rebuilt_from_its_json() {
+    let dir = scratch_dir("cli-bench-replot");
+    let report = dir.join("report");
+    let r = report.to_str().unwrap();
+    let (code, _, err) = shadelab(&["bench", &scene("lambert.toml"), "--sizes", "64x48", "--precision", "f32", "--runs", "1", "--report", r, "-q"]);
+    assert_eq!(code, 0, "{err}");
+    let md = std::fs::read_to_string(report.join("report.md")).unwrap();
+    std::fs::remove_file(report.join("report.md")).unwrap();
+    std::fs::remove_file(report.join("runtime-vs-error.png")).unwrap();
+    let (code, _, err) = shadelab(&["bench", "--replot", r, "-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(std::fs::read_to_string(report.join("report.md")).unwrap(), md, "the same tables from the same numbers");
+    assert!(report.join("runtime-vs-error.png").is_file() && report.join("report.html").is_file());
+    // Without its JSON there is nothing to rebuild from: an error naming the file.
+    std::fs::remove_file(report.join("report.json")).unwrap();
+    let (code, _, err) = shadelab(&["bench", "--replot", r]);
+    assert_ne!(code, 0);
+    assert!(err.contains("report.json"), "{err}");
+}

@@ -144,6 +144,13 @@ fn a_sweep_renders_each_value_once_compiled() {
     assert!(max <= 1, "largest difference {max} levels in {n} pixels");
     let other = image::open(out.join("00.png")).unwrap().to_rgba8();
     assert!(common::image_diff(&a, &other).1 > 1000, "another roughness gives another image");
+    // A value out of bounds, last of three: nothing is rendered or written.
+    let bad = dir.join("bad");
+    let (code, _, err) =
+        shadelab(&["sweep", scene.to_str().unwrap(), "--set", &format!("{key}=0.2,0.3,-1"), "-o", bad.to_str().unwrap(), "-q"]);
+    assert_ne!(code, 0);
+    assert!(err.contains("roughness"), "{err}");
+    assert!(!bad.join("00.png").exists(), "no step rendered before the bad value was found");
     // A key that is not in the file: the file and the path walked.
     let (code, _, err) = shadelab(&["sweep", scene.to_str().unwrap(), "--set", "materials.pot.m=1,2", "-o", out.to_str().unwrap(), "-q"]);
     assert_ne!(code, 0);

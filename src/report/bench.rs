@@ -63,7 +63,7 @@ pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
         let points = c.gpu.iter().map(|g| Point {
             x: g.metrics.overall.max_rel_significant,
             y: g.gpu_ms.median * 1e6 / c.covered.max(1) as f64,
-            color: series_color(g.precision),
+            color: series_color(&g.precision),
             group,
         });
         match panels.iter_mut().find(|(p, _)| *p == c.path) {
@@ -76,7 +76,7 @@ pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
         .iter()
         .map(|(path, p)| {
             let twin = panels.iter().filter(|(_, q)| q.title == p.title).count() > 1;
-            Panel { title: if twin { path.clone() } else { p.title.clone() }, points: p.points.clone() }
+            Panel { title: if twin { short_path(path, 40) } else { p.title.clone() }, points: p.points.clone() }
         })
         .collect();
     // The driver, not just the device name: lavapipe's name is the same on every Mesa.
@@ -86,6 +86,21 @@ pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
         ["f16", "f32", "f64"].into_iter().filter(|&p| measured(p)).map(|p| (p.to_string(), series_color(p))).collect();
     let groups: Vec<String> = sizes.iter().map(|(w, h)| format!("{w}x{h}")).collect();
     scatter_panels(path, &title, ("max rel error (ref >= 1e-3)", "ns per covered pixel"), &panels, &groups, &colors)
+}
+
+/// A path in at most about `n` characters for a panel title: leading `..` dropped, then the
+/// last components that fit, after ".../".
+fn short_path(path: &str, n: usize) -> String {
+    let parts: Vec<&str> = path.split('/').filter(|c| *c != ".." && *c != "." && !c.is_empty()).collect();
+    let mut out = String::new();
+    for c in parts.iter().rev() {
+        let next = if out.is_empty() { c.to_string() } else { format!("{c}/{out}") };
+        if next.len() > n && !out.is_empty() {
+            return format!(".../{out}");
+        }
+        out = next;
+    }
+    out
 }
 
 pub fn switches_markdown(rows: &[SwitchRow], size: (u32, u32), p: Precision) -> String {
@@ -108,4 +123,13 @@ pub fn switches_markdown(rows: &[SwitchRow], size: (u32, u32), p: Precision) -> 
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn panel_titles_keep_the_end_of_a_path() {
+        assert_eq!(super::short_path("../shared/seed-framework/scenes/oren-nayar.toml", 40), ".../seed-framework/scenes/oren-nayar.toml");
+        assert_eq!(super::short_path("assets/scenes/oren-nayar.toml", 40), "assets/scenes/oren-nayar.toml");
+    }
 }

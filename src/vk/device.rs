@@ -11,7 +11,7 @@ use ash::vk;
 use std::ffi::CString;
 
 /// What the selected device is and can do; plain data, cheap to clone and print.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct DeviceInfo {
     pub name: String,
     /// "cpu", "discrete", "integrated", "virtual" or "other".
