@@ -298,7 +298,8 @@ fn a_bench_report_is_rebuilt_from_its_json() {
     let dir = scratch_dir("cli-bench-replot");
     let report = dir.join("report");
     let r = report.to_str().unwrap();
-    let (code, _, err) = shadelab(&["bench", &scene("lambert.toml"), "--sizes", "64x48", "--precision", "f32", "--runs", "1", "--report", r, "-q"]);
+    let (code, _, err) =
+        shadelab(&["bench", &scene("lambert.toml"), "--sizes", "64x48", "--precision", "f32", "--runs", "1", "--report", r, "-q"]);
     assert_eq!(code, 0, "{err}");
     let md = std::fs::read_to_string(report.join("report.md")).unwrap();
     std::fs::remove_file(report.join("report.md")).unwrap();
