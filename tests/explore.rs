@@ -101,6 +101,18 @@ fn explore_writes_every_view_for_several_subjects() {
     assert_eq!(code, 0, "{err}");
     let j: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("w/explore.json")).unwrap()).unwrap();
     assert_eq!(j["subjects"][0]["source"], "gpu-f64", "a BRDF Explorer file is evaluated on the device");
+    // A .brdf file's sliders take --set by their own names; a rougher GGX peaks lower.
+    let w2 = dir.join("w2");
+    let (code, _, err) =
+        shadelab(&["explore", walter.to_str().unwrap(), "-o", w2.to_str().unwrap(), "--angles", "0", "--set", "alphaG=0.1,0.5", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_slice(&std::fs::read(w2.join("explore.json")).unwrap()).unwrap();
+    let peak = |k: usize| -> f64 {
+        let f = j["subjects"][k]["lobes"][0]["f"].as_array().unwrap();
+        f.iter().map(|v| v[1].as_f64().unwrap()).fold(0.0, f64::max)
+    };
+    assert_eq!(j["subjects"][1]["name"], "walter.brdf alphaG=0.5");
+    assert!(peak(0) > 5.0 * peak(1), "{} vs {}", peak(0), peak(1));
     let j: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("explore.json")).unwrap()).unwrap();
     let subjects = j["subjects"].as_array().unwrap();
     assert_eq!(subjects.len(), 2);
@@ -115,6 +127,13 @@ fn explore_writes_every_view_for_several_subjects() {
         (x0..x0 + w / 2).flat_map(|x| (y0..y0 + h / 2).map(move |y| (x, y))).map(|(x, y)| sphere.get_pixel(x, y)[0] as u64).sum::<u64>()
     };
     assert!(quarter(0, 0) > 4 * quarter(w / 2, h / 2), "{} vs {}", quarter(0, 0), quarter(w / 2, h / 2));
+    // A scene: each BRDF of its materials is a subject.
+    let Some(seed) = common::seed_dir() else { return };
+    let s = dir.join("scene");
+    let scene = seed.join("scenes/cook-torrance-lambert.toml");
+    let (code, stdout, err) = shadelab(&["explore", scene.to_str().unwrap(), "-o", s.to_str().unwrap(), "--angles", "0", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("teapot/lambert-brdf") && stdout.contains("teapot/cook-torrance"), "{stdout}");
 }
 
 #[test]
@@ -191,4 +210,18 @@ fn the_report_page_renders_in_headless_chromium() {
     let bright = img.pixels().filter(|p| p.0.iter().all(|&c| c > 200) && p.0 != [255, 255, 255]).count();
     assert!(lobe > 200, "{lobe} lobe-coloured pixels");
     assert!(bright > 50, "{bright} highlight pixels");
+}
+
+#[test]
+fn the_lobe_errors_measure_the_device_precisions() {
+    let gpu = common::lavapipe();
+    let b = brdf("cook-torrance", &[("albedo", &[0.7; 3]), ("roughness", &[0.4]), ("r0", &[0.2]), ("denominator", &[1.0])]);
+    let lobe = views::lobe(&CPU, &b, 30.0, 1.0).unwrap();
+    let errors = views::lobe_errors(&gpu, &b, &lobe).unwrap();
+    let max = |p: &str| errors.iter().find(|e| e.precision == p).unwrap().rel.iter().copied().fold(0.0, f64::max);
+    // f32 near its rounding (the stress suite's bound for this model is 2e-6), f16 near its own
+    // (2^-11 = 4.9e-4 per operation), and f16 clearly the worse.
+    assert!(max("f32") < 1e-5, "f32 {}", max("f32"));
+    assert!(max("f16") < 5e-2 && max("f16") > 10.0 * max("f32"), "f16 {}", max("f16"));
+    common::finish(&gpu);
 }

@@ -13,7 +13,7 @@ use crate::{Error, Result};
 use glam::DVec3;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use views::{Evaluator, Lobe, Slice};
+use views::{Evaluator, Lobe, LobeError, Slice};
 
 /// One BRDF to draw, with the name its plots give it.
 #[derive(Clone, Debug)]
@@ -54,6 +54,8 @@ pub struct SubjectViews {
     /// Where the numbers come from: cpu-f64 (the model's twin) or gpu-f64.
     pub source: &'static str,
     pub lobes: Vec<Lobe>,
+    /// The device's f32 and f16 along each lobe against its f64 values.
+    pub lobe_errors: Vec<LobeError>,
     pub slice: Slice,
     /// (theta_l, albedo per channel).
     pub albedo: Vec<(f64, [f64; 3])>,
@@ -162,6 +164,10 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
     for s in subjects {
         bar.set_message(s.name.clone());
         let lobes = o.angles.iter().map(|&a| views::lobe(&e, &s.brdf, a, o.step)).collect::<Result<Vec<_>>>()?;
+        let mut lobe_errors = Vec::new();
+        for l in &lobes {
+            lobe_errors.extend(views::lobe_errors(gpu, &s.brdf, l)?);
+        }
         let slice = views::slice(&e, &s.brdf, o.cells, 90.0)?;
         let albedo = views::albedo(&e, &s.brdf, &ALBEDO_ANGLES)?;
         let sphere = format!("sphere-{}.png", slug(&s.name));
@@ -171,6 +177,7 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
             model: s.brdf.label(),
             source: e.source(&s.brdf),
             lobes,
+            lobe_errors,
             slice,
             albedo,
             sphere,

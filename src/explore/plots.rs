@@ -28,6 +28,25 @@ fn lobe_series(r: &ExploreReport, k: usize) -> Vec<Series> {
         .collect()
 }
 
+/// The error series at incidence `a`: per subject, f32 as a line and f16 dashed.
+fn error_series(r: &ExploreReport, a: f64) -> Vec<Series> {
+    let mut out = Vec::new();
+    for (i, s) in r.subjects.iter().enumerate() {
+        for e in s.lobe_errors.iter().filter(|e| e.theta_i == a) {
+            let l = s.lobes.iter().find(|l| l.theta_i == a).expect("an error per lobe");
+            // Below f64's resolution is as good as exact: drawn at 1e-17, so the axis shows
+            // the errors that matter.
+            let pts = l.theta_o.iter().zip(&e.rel).map(|(&t, &v)| (t, if v > 0.0 { v.max(1e-17) } else { v })).collect();
+            let mut series = Series::curve(format!("{} {}", s.name, e.precision), color(i), pts);
+            if e.precision == "f16" {
+                series.marker = plot::Marker::Dashed;
+            }
+            out.push(series);
+        }
+    }
+    out
+}
+
 /// Writes every plot; returns (caption, file) in page order.
 pub fn write(r: &ExploreReport, o: &Options, dir: &Path) -> Result<Vec<(String, String)>> {
     let mut files = Vec::new();
@@ -58,6 +77,22 @@ pub fn write(r: &ExploreReport, o: &Options, dir: &Path) -> Result<Vec<(String, 
             plot::lines(&dir.join(&name), &p)?;
             files.push((title, name));
         }
+        let name = format!("lobe-{a}-error.png");
+        let title = format!("f32 and f16 on the device against f64 along the lobe, light at {a}°");
+        let series = error_series(r, a);
+        let p = LinePlot {
+            title: &title,
+            x_label: "theta_o (degrees; negative: the light's side)",
+            y_label: "relative error (floor 1e-3 of the peak; < 1e-17 drawn at 1e-17)",
+            x_scale: Scale::Linear,
+            y_scale: Scale::Log,
+            series: &series,
+            reference: None,
+            marks: &marks[1..],
+            x_range: Some((-90.0, 90.0)),
+        };
+        plot::lines(&dir.join(&name), &p)?;
+        files.push((title, name));
     }
     for s in &r.subjects {
         let name = format!("slice-{}.png", slug(&s.name));
@@ -128,11 +163,29 @@ pub fn markdown(r: &ExploreReport, files: &[(String, String)]) -> String {
     use std::fmt::Write;
     let mut s = String::from("# shadelab explore\n\n");
     let _ = writeln!(s, "Measured {} on {}; device {} (driver {}).\n", r.date, r.machine, r.device.name, r.device.driver);
-    let _ = writeln!(s, "| subject | model | numbers from | lobe peak (theta_o at each incidence) | max albedo |\n|---|---|---|---|---:|");
+    let _ = writeln!(
+        s,
+        "| subject | model | numbers from | lobe peak (theta_o at each incidence) | max albedo | f32 max rel err | f16 max rel err |\n|---|---|---|---|---:|---:|---:|"
+    );
     for v in &r.subjects {
         let peaks: Vec<String> = v.lobes.iter().map(|l| format!("{}°: {}°", l.theta_i, l.peak_theta_o)).collect();
         let max = v.albedo.iter().map(|(_, a)| mean(glam::DVec3::from_array(*a))).fold(f64::NEG_INFINITY, f64::max);
-        let _ = writeln!(s, "| {} | {} | {} | {} | {max:.3} |", v.name, v.model, v.source, peaks.join(", "));
+        let err = |p: &str| {
+            let e = v
+                .lobe_errors
+                .iter()
+                .filter(|e| e.precision == p)
+                .flat_map(|e| e.rel.iter().copied())
+                .filter(|x| !x.is_nan())
+                .fold(f64::NAN, f64::max);
+            if e.is_nan() {
+                "-".to_string()
+            } else {
+                format!("{e:.1e}")
+            }
+        };
+        let _ =
+            writeln!(s, "| {} | {} | {} | {} | {max:.3} | {} | {} |", v.name, v.model, v.source, peaks.join(", "), err("f32"), err("f16"));
     }
     let l = r.light;
     let _ = writeln!(

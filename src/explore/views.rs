@@ -91,6 +91,40 @@ fn peak(theta_i: f64, theta_o: &[f64], f: &[DVec3]) -> f64 {
     best.0
 }
 
+/// What a working precision costs along a lobe: the device's f16 or f32 result against the
+/// lobe's f64 values, relative (largest channel; values below 1e-3 of the lobe's largest are
+/// measured against that floor; NaN or Inf against a finite value is infinite).
+#[derive(Clone, Debug, Serialize)]
+pub struct LobeError {
+    pub precision: &'static str,
+    pub theta_i: f64,
+    pub rel: Vec<f64>,
+}
+
+pub fn lobe_errors(gpu: &GpuShader, b: &Brdf, lobe: &Lobe) -> Result<Vec<LobeError>> {
+    let (x, y, n) = frame();
+    let l = in_plane(-lobe.theta_i);
+    let framed: Vec<[DVec3; 5]> = lobe.theta_o.iter().map(|&t| [in_plane(t), l, n, x, y]).collect();
+    let want: Vec<DVec3> = lobe.f.iter().map(|v| DVec3::from_array(*v)).collect();
+    let scale = want.iter().filter(|v| v.is_finite()).map(|v| v.abs().max_element()).fold(0.0, f64::max);
+    let floor = 1e-3 * if scale > 0.0 { scale } else { 1.0 };
+    let mut out = Vec::new();
+    for p in [Precision::F32, Precision::F16].into_iter().filter(|&p| gpu.supports(p)) {
+        let got = gpu.eval_brdf(b, &framed, p)?;
+        let rel = got
+            .iter()
+            .zip(&want)
+            .map(|(g, w)| match (g.is_finite(), w.is_finite()) {
+                (_, false) => f64::NAN,
+                (false, true) => f64::INFINITY,
+                _ => (0..3).map(|c| (g[c] - w[c]).abs() / w[c].abs().max(floor)).fold(0.0, f64::max),
+            })
+            .collect();
+        out.push(LobeError { precision: p.name(), theta_i: lobe.theta_i, rel });
+    }
+    Ok(out)
+}
+
 /// The image slice: f at (theta_h, theta_d) cell centres, `cells` per side over [0, 90)
 /// degrees, phi_d = 90 degrees. Row r holds theta_d = (r + 0.5) * 90 / cells, column c theta_h.
 /// None where L or V falls below the horizon.
