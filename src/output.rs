@@ -71,10 +71,7 @@ impl Quantize {
         match self {
             Quantize::Floor => floor_u8(v * 255.0),
             Quantize::Round => round_u8(v * 255.0),
-            Quantize::Srgb => {
-                let s = if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };
-                round_u8(s * 255.0)
-            }
+            Quantize::Srgb => srgb_thresholds().partition_point(|&t| t <= v) as u8,
         }
     }
 
@@ -82,6 +79,39 @@ impl Quantize {
     pub fn apply3(self, r: f64, g: f64, b: f64) -> [u8; 3] {
         [self.apply(r), self.apply(g), self.apply(b)]
     }
+}
+
+/// The sRGB encoding of v in [0, 1] as the formula gives it: the transfer curve, then rounded.
+fn srgb_formula(v: f64) -> u8 {
+    let s = if v <= 0.0031308 { 12.92 * v } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 };
+    round_u8(s * 255.0)
+}
+
+/// For each level k in 1..=255 the smallest v in [0, 1] that `srgb_formula` takes to k or
+/// above, found by bisection over the bit patterns of non-negative doubles (ordered as the
+/// values are). The formula is non-decreasing, so the number of thresholds at or below v is
+/// its value, bit for bit: 8 comparisons instead of a pow per channel (a 1080p readback spent
+/// 10 ms of its 13-18 in pow). `tests` check the two agree.
+fn srgb_thresholds() -> &'static [f64; 255] {
+    static T: std::sync::OnceLock<[f64; 255]> = std::sync::OnceLock::new();
+    T.get_or_init(|| {
+        let mut t = [0.0; 255];
+        for (k, slot) in t.iter_mut().enumerate() {
+            let level = k as u8 + 1;
+            let (mut lo, mut hi) = (0u64, 1f64.to_bits());
+            // Invariant: formula(lo) < level <= formula(hi).
+            while hi - lo > 1 {
+                let mid = lo + (hi - lo) / 2;
+                if srgb_formula(f64::from_bits(mid)) >= level {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            *slot = f64::from_bits(hi);
+        }
+        t
+    })
 }
 
 /// Writes (row-major pixel index, quantized triple) pairs into an RGB8 frame (quantizing is
@@ -172,6 +202,28 @@ impl Radiance {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_srgb_table_is_the_formula() {
+        let q = |v: f64| Quantize::Srgb.apply(v);
+        // Every threshold and its neighbours (the places where the two could part).
+        for &t in srgb_thresholds() {
+            for v in [f64::from_bits(t.to_bits() - 1), t, f64::from_bits(t.to_bits() + 1)] {
+                assert_eq!(q(v), srgb_formula(v), "at {v:e}");
+            }
+        }
+        // Every f32 value in [0, 1] that a device writes, on a stride, and a dense f64 grid.
+        let one = 1f32.to_bits();
+        for bits in (0..=one).step_by(97) {
+            let v = f32::from_bits(bits) as f64;
+            assert_eq!(q(v), srgb_formula(v), "f32 {v:e}");
+        }
+        for k in 0..=1_000_000 {
+            let v = k as f64 / 1e6;
+            assert_eq!(q(v), srgb_formula(v), "{v}");
+        }
+        assert_eq!((q(-1.0), q(0.0), q(1.0), q(2.0), q(f64::NAN)), (0, 0, 255, 255, 0));
+    }
 
     #[test]
     fn quantization_matches_floor_and_round_everywhere() {
