@@ -65,8 +65,9 @@ enum Command {
     /// unreadable).
     Compare(CompareArgs),
     /// BRDF Explorer's views as files: lobes in the plane of incidence (polar, cartesian,
-    /// log), the theta_h/theta_d image slice, a lit sphere through the shading pass, the
-    /// directional albedo; explore.json, index.md and a self-contained report.html.
+    /// log), what f32 and f16 cost along them, the theta_h/theta_d image slice, a lit sphere
+    /// through the shading pass, the directional albedo; explore.json, index.md and a
+    /// self-contained report.html.
     Explore(ExploreArgs),
     /// Render one scene for each value of --set (a grid for several) in one process on one
     /// device: one PNG per value and a labelled contact sheet.

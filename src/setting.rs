@@ -105,6 +105,18 @@ pub fn apply(doc: &mut toml::Table, key: &str, v: &toml::Value) -> Result<(), St
     }
 }
 
+/// An error in a file edited by `--set` values: its line and column point into the edited
+/// text, not the user's file, so the values are named instead of a line.
+pub fn blame(e: crate::Error, combo: &[(String, toml::Value)]) -> crate::Error {
+    match e {
+        crate::Error::Scene { file, message, .. } if !combo.is_empty() => {
+            let set: Vec<String> = combo.iter().map(|(k, v)| format!("{k}={}", show(v))).collect();
+            crate::Error::Setting { file, message: format!("with --set {}: {message}", set.join(" --set ")) }
+        }
+        e => e,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -90,7 +90,8 @@ pub fn run(
     let mut pipelines: Option<ScenePipelines> = None;
     let (mut steps, mut tiles) = (Vec::new(), Vec::new());
     // Every value checked before anything is rendered: a bad one fails the sweep whole.
-    let scenes: Vec<Scene> = combos.iter().map(|c| Scene::parse(&edited(path, &doc, c)?, path)).collect::<Result<_>>()?;
+    let scenes: Vec<Scene> =
+        combos.iter().map(|c| Scene::parse(&edited(path, &doc, c)?, path).map_err(|e| setting::blame(e, c))).collect::<Result<_>>()?;
     for (k, (combo, scene)) in combos.iter().zip(scenes).enumerate() {
         let t = Instant::now();
         let rasterized = geometry || prepared.is_none();

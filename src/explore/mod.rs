@@ -110,14 +110,14 @@ pub fn load(path: &Path, sets: &[Setting]) -> Result<Vec<Subject>> {
         }
         let text = toml::to_string(&d).map_err(|e| setting_error(path, e.to_string()))?;
         if scene {
-            let s = crate::scene::Scene::parse(&text, path)?;
+            let s = crate::scene::Scene::parse(&text, path).map_err(|e| setting::blame(e, &combo))?;
             for m in &s.materials {
                 if let Shading::Brdf { brdfs } = &m.shading {
                     out.extend(brdfs.iter().map(|b| Subject { name: format!("{}/{}{label}", m.name, b.label()), brdf: b.clone() }));
                 }
             }
         } else {
-            let brdf = crate::scene::parse_brdf(&text, path)?;
+            let brdf = crate::scene::parse_brdf(&text, path).map_err(|e| setting::blame(e, &combo))?;
             out.push(Subject { name: format!("{stem}{label}"), brdf });
         }
     }
