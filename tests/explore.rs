@@ -24,6 +24,15 @@ fn a_smooth_cook_torrance_peaks_at_the_mirror_direction() {
         assert!((l.peak_theta_o - theta_i).abs() <= 0.5, "light at {theta_i}: peak at {}", l.peak_theta_o);
     }
     // Rougher, the peak moves off the mirror direction toward grazing (G / <V,N>).
+    // The 3D view's plane of incidence (phi = 0 and 180) holds the same values as the lobe.
+    let l2 = views::lobe(&CPU, &b, 30.0, 5.0).unwrap();
+    let l3 = views::lobe3d(&CPU, &b, 30.0, 5.0, 10.0).unwrap();
+    let np = l3.phi.len();
+    for (i, &t) in l3.theta.iter().enumerate() {
+        let plane = l2.theta_o.iter().position(|&o| (o - t).abs() < 1e-9).unwrap();
+        let (a, b) = (l3.f[i * np], l2.f[plane]);
+        assert!((0..3).all(|c| (a[c] - b[c]).abs() <= 1e-12 * b[c].abs().max(1e-300)), "theta {t}: {a:?} vs {b:?}");
+    }
     let rough = views::lobe(&CPU, &ct(0.4), 60.0, 0.5).unwrap();
     assert!(rough.peak_theta_o > 62.0, "{}", rough.peak_theta_o);
 }
@@ -37,6 +46,10 @@ fn lambert_is_a_half_circle_with_albedo_pi_a() {
         // The same radius at every outgoing angle: a half circle in the polar plot.
         assert!(l.f.iter().all(|f| *f == a), "light at {theta_i}");
         assert_eq!(l.peak_theta_o, theta_i, "a flat lobe's peak is reported at the mirror direction");
+        // Over the whole hemisphere too: a half sphere in the 3D view.
+        let l3 = views::lobe3d(&CPU, &b, theta_i, 5.0, 10.0).unwrap();
+        assert_eq!((l3.theta.len(), l3.phi.len(), l3.f.len()), (19, 37, 19 * 37));
+        assert!(l3.f.iter().all(|f| *f == a));
     }
     // The sheet's getRadiance is not divided by pi: its directional albedo is pi * albedo.
     for (theta, alb) in views::albedo(&CPU, &b, &shadelab::explore::ALBEDO_ANGLES).unwrap() {

@@ -13,7 +13,7 @@ use crate::{Error, Result};
 use glam::DVec3;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use views::{Evaluator, Lobe, LobeError, Slice};
+use views::{Evaluator, Lobe, Lobe3d, LobeError, Slice};
 
 /// One BRDF to draw, with the name its plots give it.
 #[derive(Clone, Debug)]
@@ -54,6 +54,8 @@ pub struct SubjectViews {
     /// Where the numbers come from: cpu-f64 (the model's twin) or gpu-f64.
     pub source: &'static str,
     pub lobes: Vec<Lobe>,
+    /// Each lobe over the whole view hemisphere (every 5 degrees of theta, 10 of phi).
+    pub lobes_3d: Vec<Lobe3d>,
     /// The device's f32 and f16 along each lobe against its f64 values.
     pub lobe_errors: Vec<LobeError>,
     pub slice: Slice,
@@ -164,6 +166,7 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
     for s in subjects {
         bar.set_message(s.name.clone());
         let lobes = o.angles.iter().map(|&a| views::lobe(&e, &s.brdf, a, o.step)).collect::<Result<Vec<_>>>()?;
+        let lobes_3d = o.angles.iter().map(|&a| views::lobe3d(&e, &s.brdf, a, 5.0, 10.0)).collect::<Result<Vec<_>>>()?;
         let mut lobe_errors = Vec::new();
         for l in &lobes {
             lobe_errors.extend(views::lobe_errors(gpu, &s.brdf, l)?);
@@ -177,6 +180,7 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
             model: s.brdf.label(),
             source: e.source(&s.brdf),
             lobes,
+            lobes_3d,
             lobe_errors,
             slice,
             albedo,

@@ -77,6 +77,20 @@ pub fn write(r: &ExploreReport, o: &Options, dir: &Path) -> Result<Vec<(String, 
             plot::lines(&dir.join(&name), &p)?;
             files.push((title, name));
         }
+        let name = format!("lobe-{a}-3d.png");
+        let title = format!("BRDF over the view hemisphere, light at {a}°");
+        let surfaces: Vec<plot::Surface> = r
+            .subjects
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                let l = &s.lobes_3d[k];
+                let r = l.f.iter().map(|f| mean(glam::DVec3::from_array(*f))).collect();
+                plot::Surface { name: s.name.clone(), color: color(i), theta: l.theta.clone(), phi: l.phi.clone(), r }
+            })
+            .collect();
+        plot::hemisphere(&dir.join(&name), &title, &surfaces, &marks)?;
+        files.push((title, name));
         let name = format!("lobe-{a}-error.png");
         let title = format!("f32 and f16 on the device against f64 along the lobe, light at {a}°");
         let series = error_series(r, a);

@@ -91,6 +91,32 @@ fn peak(theta_i: f64, theta_o: &[f64], f: &[DVec3]) -> f64 {
     best.0
 }
 
+/// The lobe over the whole view hemisphere (BRDF Explorer's 3D view): f at V(theta, phi) for
+/// light at incidence `theta_i` on the -X side, `f[i * phi.len() + j]`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Lobe3d {
+    pub theta_i: f64,
+    pub theta: Vec<f64>,
+    pub phi: Vec<f64>,
+    pub f: Vec<[f64; 3]>,
+}
+
+pub fn lobe3d(e: &Evaluator, b: &Brdf, theta_i: f64, d_theta: f64, d_phi: f64) -> Result<Lobe3d> {
+    let theta: Vec<f64> = (0..=(90.0 / d_theta).round() as usize).map(|k| k as f64 * d_theta).collect();
+    let phi: Vec<f64> = (0..=(360.0 / d_phi).round() as usize).map(|k| k as f64 * d_phi).collect();
+    let (x, y, n) = frame();
+    let l = in_plane(-theta_i);
+    let mut pairs = Vec::with_capacity(theta.len() * phi.len());
+    for &t in &theta {
+        for &p in &phi {
+            let (t, p) = (t.to_radians(), p.to_radians());
+            pairs.push((x * (t.sin() * p.cos()) + y * (t.sin() * p.sin()) + n * t.cos(), l));
+        }
+    }
+    let f = e.eval(b, &pairs)?.iter().map(|v| v.to_array()).collect();
+    Ok(Lobe3d { theta_i, theta, phi, f })
+}
+
 /// What a working precision costs along a lobe: the device's f16 or f32 result against the
 /// lobe's f64 values, relative (largest channel; values below 1e-3 of the lobe's largest are
 /// measured against that floor; NaN or Inf against a finite value is infinite).

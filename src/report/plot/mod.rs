@@ -7,6 +7,7 @@
 //! decades on log axes (with 2 and 5 between them on short ones).
 mod axis;
 mod colorbar;
+mod hemisphere;
 mod legend;
 mod lines;
 mod polar;
@@ -15,6 +16,7 @@ mod sheet;
 
 pub use axis::{Axis, Scale};
 pub use colorbar::{heat_image, ramp, ColorBar, Grid, EXACT_ZERO};
+pub use hemisphere::{hemisphere, Surface};
 pub use legend::{Entry, Marker};
 pub use lines::{lines, LinePlot, Mark, Series};
 pub use polar::{polar, PolarPlot};
