@@ -208,7 +208,7 @@ pub fn markdown(r: &ExploreReport, files: &[(String, String)]) -> String {
         l[0], l[1], l[2]
     );
     for v in &r.subjects {
-        let _ = writeln!(s, "![{} ({})]({})\n", v.name, v.sphere_precision, v.sphere);
+        let _ = writeln!(s, "![{} ({})]({})\n\n*{}, shaded at {}*\n", v.name, v.sphere_precision, v.sphere, v.name, v.sphere_precision);
     }
     let _ = writeln!(s, "## Views\n");
     for (caption, file) in files {
