@@ -5,7 +5,7 @@ pub mod plots;
 pub mod sphere;
 pub mod views;
 
-use crate::models::{Brdf, Shading};
+use crate::models::{Brdf, Convention, Shading};
 use crate::pass::shade::GpuShader;
 use crate::precision::Precision;
 use crate::setting::{self, Setting};
@@ -156,12 +156,12 @@ pub fn slug(name: &str) -> String {
     name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '.' { c } else { '_' }).collect()
 }
 
-/// Computes every view of every subject and writes the plots, the lit spheres, explore.json,
-/// index.md and report.html into `dir`.
+/// Computes every view of every subject, then writes the plots, the lit spheres, explore.json,
+/// index.md and report.html into `dir` (a subject that fails on the device writes nothing).
 pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: &indicatif::ProgressBar) -> Result<ExploreReport> {
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let e = Evaluator { gpu: Some(gpu) };
     let mut views = Vec::new();
+    let mut spheres = Vec::new();
     bar.set_length(subjects.len() as u64);
     for s in subjects {
         bar.set_message(s.name.clone());
@@ -174,7 +174,8 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
         let slice = views::slice(&e, &s.brdf, o.cells, 90.0)?;
         let albedo = views::albedo(&e, &s.brdf, &ALBEDO_ANGLES)?;
         let sphere = format!("sphere-{}.png", slug(&s.name));
-        let precision = write_sphere(gpu, &s.brdf, o, &dir.join(&sphere))?;
+        let (precision, radiance) = render_sphere(gpu, &s.brdf, o)?;
+        spheres.push((sphere.clone(), radiance));
         views.push(SubjectViews {
             name: s.name.clone(),
             model: s.brdf.label(),
@@ -196,6 +197,13 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
         light: o.light.normalize().to_array(),
         subjects: views,
     };
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let (q, tag) = crate::output::png_encoding(Convention::Exact, false, false).expect("the exact convention's default encoding");
+    let mut batch = crate::fsutil::Batch::new();
+    for (file, radiance) in &spheres {
+        radiance.write_png_in(&mut batch, &dir.join(file), q, tag)?;
+    }
+    batch.commit().map_err(|e| Error::io(dir, e))?;
     let files = plots::write(&report, o, dir)?;
     let json = serde_json::to_string(&report).expect("the report serializes");
     crate::fsutil::write_atomic(&dir.join("explore.json"), json.as_bytes()).map_err(|e| Error::io(dir.join("explore.json"), e))?;
@@ -205,15 +213,11 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
     Ok(report)
 }
 
-/// The lit sphere through the shading pass, at f32 (f64 where f32 is missing), sRGB PNG.
-fn write_sphere(gpu: &GpuShader, b: &Brdf, o: &Options, path: &PathBuf) -> Result<Precision> {
+/// The lit sphere through the shading pass, at f32 (f64 where f32 is missing).
+fn render_sphere(gpu: &GpuShader, b: &Brdf, o: &Options) -> Result<(Precision, crate::output::Radiance)> {
     let scene = sphere::scene(b, o.light, o.sphere_px);
     let gb = sphere::gbuffer(&scene);
     let p = if gpu.supports(Precision::F32) { Precision::F32 } else { Precision::F64 };
     let (radiance, _) = gpu.render(&scene, &gb, p)?;
-    let (q, tag) = crate::output::png_encoding(scene.convention, false, false).expect("the exact convention's default encoding");
-    let mut batch = crate::fsutil::Batch::new();
-    radiance.write_png_in(&mut batch, path, q, tag)?;
-    batch.commit().map_err(|e| Error::io(path, e))?;
-    Ok(p)
+    Ok((p, radiance))
 }
