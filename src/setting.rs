@@ -37,6 +37,25 @@ fn value(s: &str) -> Result<toml::Value, String> {
     }
 }
 
+/// A list split at its top-level commas: `[1, 0, 0],[0, 1, 0]` is two colours, `"a,b"` one string.
+fn top_level_items(spec: &str) -> Vec<&str> {
+    let (mut items, mut depth, mut quoted, mut start) = (Vec::new(), 0i32, false, 0);
+    for (i, c) in spec.char_indices() {
+        match c {
+            '"' => quoted = !quoted,
+            '[' if !quoted => depth += 1,
+            ']' if !quoted => depth -= 1,
+            ',' if !quoted && depth == 0 => {
+                items.push(&spec[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    items.push(&spec[start..]);
+    items
+}
+
 /// Parses `KEY=A..B:N`, `KEY=a,b,c` or `KEY=x`.
 pub fn parse(arg: &str) -> Result<Setting, String> {
     let (key, spec) = arg.split_once('=').ok_or_else(|| format!("--set {arg}: expected KEY=VALUES (KEY=A..B:N, KEY=a,b,c or KEY=x)"))?;
@@ -53,10 +72,8 @@ pub fn parse(arg: &str) -> Result<Setting, String> {
             return Err(format!("--set {arg}: a range takes 2 to 1000 values, got {n}"));
         }
         (0..n).map(|k| toml::Value::Float(a + (b - a) * k as f64 / (n - 1) as f64)).collect()
-    } else if spec.trim_start().starts_with('[') {
-        vec![value(spec).map_err(|e| format!("--set {arg}: {e}"))?]
     } else {
-        spec.split(',').map(|s| value(s).map_err(|e| format!("--set {arg}: {e}"))).collect::<Result<Vec<_>, _>>()?
+        top_level_items(spec).into_iter().map(|s| value(s).map_err(|e| format!("--set {arg}: {e}"))).collect::<Result<Vec<_>, _>>()?
     };
     Ok(Setting { key: key.to_string(), values })
 }
@@ -131,6 +148,10 @@ mod tests {
         assert_eq!(s.values, [toml::Value::String("polar".into()), toml::Value::String("azimuth".into())]);
         let s = parse("albedo=[1, 0, 0]").unwrap();
         assert_eq!(s.values.len(), 1);
+        let s = parse("lights.0.color=[0.7,0.2,0.2],[0.2, 0.7, 0.2]").unwrap();
+        assert_eq!(s.values.len(), 2);
+        assert_eq!(s.values[1].as_array().map(|a| a.len()), Some(3));
+        assert_eq!(parse("name=\"a,b\"").unwrap().values, [toml::Value::String("a,b".into())]);
         assert!(parse("roughness").is_err());
         assert!(parse("a..b=1").is_err());
         assert!(parse("m=0..1:1").is_err());

@@ -176,6 +176,36 @@ fn a_sweep_renders_each_value_once_compiled() {
     assert!(max <= 1, "largest difference {max} levels in {n} pixels");
     let other = image::open(out.join("00.png")).unwrap().to_rgba8();
     assert!(common::image_diff(&a, &other).1 > 1000, "another roughness gives another image");
+    // A grid: two --set, every combination, light colours as lists of arrays.
+    let grid = dir.join("grid");
+    let (code, _, err) = shadelab(&[
+        "sweep",
+        scene.to_str().unwrap(),
+        "--set",
+        &format!("{key}=0.2,0.6"),
+        "--set",
+        "lights.0.color=[0.7, 0.2, 0.2],[0.2, 0.7, 0.2]",
+        "-o",
+        grid.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_slice(&std::fs::read(grid.join("sweep.json")).unwrap()).unwrap();
+    let steps = j["steps"].as_array().unwrap();
+    let labels: Vec<&str> = steps.iter().map(|s| s["label"].as_str().unwrap()).collect();
+    assert_eq!(
+        labels,
+        [
+            "roughness=0.2 color=[0.7, 0.2, 0.2]",
+            "roughness=0.2 color=[0.2, 0.7, 0.2]",
+            "roughness=0.6 color=[0.7, 0.2, 0.2]",
+            "roughness=0.6 color=[0.2, 0.7, 0.2]"
+        ]
+    );
+    assert!(steps[1..].iter().all(|s| s["pipelines_kept"] == true && s["rasterized"] == false), "a light's colour is a value too");
+    let (red, green) = (image::open(grid.join("00.png")).unwrap().to_rgb8(), image::open(grid.join("01.png")).unwrap().to_rgb8());
+    let sum = |img: &image::RgbImage, c: usize| img.pixels().map(|p| p.0[c] as u64).sum::<u64>();
+    assert!(sum(&red, 0) > 2 * sum(&red, 1) && sum(&green, 1) > 2 * sum(&green, 0), "the light colour reached the image");
     // A value out of bounds, last of three: nothing is rendered or written.
     let bad = dir.join("bad");
     let (code, _, err) =
