@@ -803,15 +803,17 @@ fn explore(args: ExploreArgs) -> Result<()> {
 
 fn sweep(args: SweepArgs) -> Result<()> {
     let SweepArgs { scene, set, output, precision, vs_processes, gpu } = args;
+    // Every value checked before the device starts.
+    let plan = shadelab::sweep::Plan::new(&scene, &set)?;
     let shader = gpu.open()?;
     let bar = progress(0);
-    let mut r = shadelab::sweep::run(&shader, &scene, &set, precision, &output, &bar)?;
+    let mut r = shadelab::sweep::run(&shader, &plan, precision, &output, &bar)?;
     bar.finish_and_clear();
     if vs_processes {
         note("timing the same renders as separate processes ...");
         let exe = std::env::current_exe().context("finding this executable")?;
         let scratch = output.join("processes");
-        let (median, total) = shadelab::sweep::separate_processes(&exe, &scene, &set, precision, &scratch)?;
+        let (median, total) = shadelab::sweep::separate_processes(&exe, &plan, precision, &scratch)?;
         std::fs::remove_dir_all(&scratch).ok();
         (r.process_median_ms, r.processes_total_ms) = (Some(median), Some(total));
     }

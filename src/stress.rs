@@ -468,26 +468,11 @@ pub fn reciprocity(b: &Brdf, samples: &[Sample]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// Directional albedo: the integral over the view hemisphere of getRadiance * cos(theta_v),
-/// midpoint rule on a (theta, phi) grid, for light incident at `theta_l_deg` (CPU f64,
-/// green channel of an albedo-1 BRDF is what the caller passes).
+/// Directional albedo of the green channel (the caller passes an albedo-1 BRDF): explore's
+/// white furnace on the CPU twin, on a finer 180 x 360 grid.
 pub fn directional_albedo(b: &Brdf, theta_l_deg: f64) -> f64 {
-    let (nt, np) = (180, 360);
-    let l = dir(theta_l_deg.to_radians().cos(), 0.0);
-    let (dt, dp) = (std::f64::consts::FRAC_PI_2 / nt as f64, std::f64::consts::TAU / np as f64);
-    (0..nt)
-        .into_par_iter()
-        .map(|i| {
-            let t = (i as f64 + 0.5) * dt;
-            let mut sum = 0.0;
-            for j in 0..np {
-                let v = dir(t.cos(), (j as f64 + 0.5) * dp);
-                let f = b.eval(&Lit::NONE, &Geometry::from_directions(v, l, DVec3::Z)).y;
-                sum += f * t.cos() * t.sin() * dt * dp;
-            }
-            sum
-        })
-        .sum()
+    let cpu = crate::explore::views::Evaluator { gpu: None };
+    crate::explore::views::directional_albedo(&|p| cpu.eval(b, p), theta_l_deg, (180, 360)).map_or(f64::NAN, |a| a.y)
 }
 
 fn inf3(v: DVec3) -> bool {

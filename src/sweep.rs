@@ -68,31 +68,42 @@ fn changes_geometry(key: &str) -> bool {
     !(key.starts_with("materials.") || key.starts_with("lights."))
 }
 
+/// A sweep read and checked: the file once, every combination of the settings edited into its
+/// text and parsed, so a bad value fails before anything is rendered.
+pub struct Plan {
+    pub path: PathBuf,
+    pub sets: Vec<Setting>,
+    pub combos: Vec<Vec<(String, toml::Value)>>,
+    /// The scene text of each combination (mesh paths absolute), and its scene.
+    pub texts: Vec<String>,
+    pub scenes: Vec<Scene>,
+}
+
+impl Plan {
+    pub fn new(path: &Path, sets: &[Setting]) -> Result<Plan> {
+        let text = crate::fsutil::read_input_text(path, 1 << 20).map_err(|e| Error::io(path, e))?;
+        let doc: toml::Table = toml::from_str(&text).map_err(|e| Error::Setting { file: path.to_path_buf(), message: e.to_string() })?;
+        let combos = setting::grid(sets);
+        let texts = combos.iter().map(|c| edited(path, &doc, c)).collect::<Result<Vec<_>>>()?;
+        let scenes =
+            texts.iter().zip(&combos).map(|(t, c)| Scene::parse(t, path).map_err(|e| setting::blame(e, c))).collect::<Result<_>>()?;
+        Ok(Plan { path: path.to_path_buf(), sets: sets.to_vec(), combos, texts, scenes })
+    }
+}
+
 /// Renders every combination; writes `<n>.png` per step and `sheet.png` into `dir`.
-pub fn run(
-    gpu: &GpuShader,
-    path: &Path,
-    sets: &[Setting],
-    precision: Precision,
-    dir: &Path,
-    bar: &indicatif::ProgressBar,
-) -> Result<SweepReport> {
+pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: &indicatif::ProgressBar) -> Result<SweepReport> {
     let t0 = Instant::now();
+    let (path, sets) = (plan.path.as_path(), plan.sets.as_slice());
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-    let text = crate::fsutil::read_input_text(path, 1 << 20).map_err(|e| Error::io(path, e))?;
-    let doc: toml::Table = toml::from_str(&text).map_err(|e| Error::Setting { file: path.to_path_buf(), message: e.to_string() })?;
     let geometry = sets.iter().any(|s| changes_geometry(&s.key));
-    let combos = setting::grid(sets);
-    bar.set_length(combos.len() as u64);
+    bar.set_length(plan.combos.len() as u64);
     let mut prepared: Option<Prepared> = None;
     // Values in the params buffer, not in the code: one set of pipelines serves every step.
     let options = PassOptions { constants: Constants::Buffer, ..PassOptions::default() };
     let mut pipelines: Option<ScenePipelines> = None;
     let (mut steps, mut tiles) = (Vec::new(), Vec::new());
-    // Every value checked before anything is rendered: a bad one fails the sweep whole.
-    let scenes: Vec<Scene> =
-        combos.iter().map(|c| Scene::parse(&edited(path, &doc, c)?, path).map_err(|e| setting::blame(e, c))).collect::<Result<_>>()?;
-    for (k, (combo, scene)) in combos.iter().zip(scenes).enumerate() {
+    for (k, (combo, scene)) in plan.combos.iter().zip(&plan.scenes).enumerate() {
         let t = Instant::now();
         let rasterized = geometry || prepared.is_none();
         if rasterized {
@@ -100,10 +111,10 @@ pub fn run(
         }
         let p = prepared.as_ref().expect("rasterized above");
         let (sp, kept) = match pipelines.take() {
-            Some(sp) => gpu.retarget(sp, &scene)?,
-            None => (gpu.compile_scene(&scene, precision, &options)?, false),
+            Some(sp) => gpu.retarget(sp, scene)?,
+            None => (gpu.compile_scene(scene, precision, &options)?, false),
         };
-        let mut pass = gpu.upload(&sp, &scene, &p.gbuffer)?;
+        let mut pass = gpu.upload(&sp, scene, &p.gbuffer)?;
         pass.dispatch()?;
         let (q, tag) = crate::output::png_encoding(scene.convention, false, false)
             .map_err(|m| Error::Setting { file: path.to_path_buf(), message: m })?;
@@ -151,14 +162,12 @@ fn combo_label(combo: &[(String, toml::Value)]) -> String {
 
 /// The same renders, one `shadelab render` process each (the scene texts written to
 /// `scratch`): (median per process, total), in ms.
-pub fn separate_processes(exe: &Path, path: &Path, sets: &[Setting], precision: Precision, scratch: &Path) -> Result<(f64, f64)> {
-    let text = crate::fsutil::read_input_text(path, 1 << 20).map_err(|e| Error::io(path, e))?;
-    let doc: toml::Table = toml::from_str(&text).map_err(|e| Error::Setting { file: path.to_path_buf(), message: e.to_string() })?;
+pub fn separate_processes(exe: &Path, plan: &Plan, precision: Precision, scratch: &Path) -> Result<(f64, f64)> {
     std::fs::create_dir_all(scratch).map_err(|e| Error::io(scratch, e))?;
     let mut files: Vec<PathBuf> = Vec::new();
-    for (k, combo) in setting::grid(sets).iter().enumerate() {
+    for (k, text) in plan.texts.iter().enumerate() {
         let f = scratch.join(format!("step-{k:02}.toml"));
-        std::fs::write(&f, edited(path, &doc, combo)?).map_err(|e| Error::io(&f, e))?;
+        std::fs::write(&f, text).map_err(|e| Error::io(&f, e))?;
         files.push(f);
     }
     let t0 = Instant::now();

@@ -14,6 +14,19 @@ fn read(path: &std::path::Path) -> FlatImage {
     read_all_flat_layers_from_file(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// `gbuffer SCENE -o FILE.exr` of an exact-convention scene (in scratch directory `dir`),
+/// read back.
+fn gbuffer_exr(dir: &str, path: &std::path::Path) -> FlatImage {
+    let out = scratch_dir(dir).join("gb.exr");
+    let (code, _, err) = shadelab(&["gbuffer", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    read(&out)
+}
+
+fn channel<'a>(layer: &'a Layer<AnyChannels<FlatSamples>>, name: &str) -> &'a AnyChannel<FlatSamples> {
+    layer.channel_data.list.iter().find(|c| c.name.to_string() == name).unwrap_or_else(|| panic!("no channel {name}"))
+}
+
 #[test]
 fn the_render_exr_is_scanline_zip_rgba() {
     let dir = scratch_dir("exr-render");
@@ -42,14 +55,10 @@ fn the_render_exr_is_scanline_zip_rgba() {
 
 #[test]
 fn the_gbuffer_exr_holds_every_channel_and_the_camera() {
-    let dir = scratch_dir("exr-gbuffer");
-    let out = dir.join("gb.exr");
     let path = scene("two-lights.toml");
-    let (code, _, err) = shadelab(&["gbuffer", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
-    let img = read(&out);
+    let img = gbuffer_exr("exr-gbuffer", &path);
     let layer = &img.layer_data[0];
-    let chan = |n: &str| layer.channel_data.list.iter().find(|c| c.name.to_string() == n).unwrap_or_else(|| panic!("no channel {n}"));
+    let chan = |n: &str| channel(layer, n);
     let attrs = &layer.attributes;
     assert!(attrs.world_to_camera.is_some(), "worldToCamera");
     assert!(attrs.software_name.as_ref().is_some_and(|s| s.to_string().starts_with("shadelab")));
@@ -79,17 +88,10 @@ fn the_gbuffer_exr_holds_every_channel_and_the_camera() {
 
 #[test]
 fn world_to_ndc_takes_each_position_to_its_pixel() {
-    let dir = scratch_dir("exr-ndc");
-    let out = dir.join("gb.exr");
-    let path = scene("two-lights.toml");
-    let (code, _, err) = shadelab(&["gbuffer", path.to_str().unwrap(), "-o", out.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
-    let img = read(&out);
+    let img = gbuffer_exr("exr-ndc", &scene("two-lights.toml"));
     let layer = &img.layer_data[0];
     let m = layer.attributes.world_to_normalized_device.expect("worldToNDC on the exact convention");
-    let chan = |n: &str| -> Vec<f32> {
-        layer.channel_data.list.iter().find(|c| c.name.to_string() == n).unwrap().sample_data.values_as_f32().collect()
-    };
+    let chan = |n: &str| -> Vec<f32> { channel(layer, n).sample_data.values_as_f32().collect() };
     let (px, py, pz, a) = (chan("P.X"), chan("P.Y"), chan("P.Z"), chan("A"));
     let (w, h) = (layer.size.0, layer.size.1);
     let mut checked = 0;

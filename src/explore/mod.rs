@@ -83,15 +83,16 @@ fn setting_error(path: &Path, message: String) -> Error {
 /// means `brdf.m`, or `brdf.params.m` for a `.brdf` file; a scene's keys are full paths).
 pub fn load(path: &Path, sets: &[Setting]) -> Result<Vec<Subject>> {
     let explorer = path.extension().is_some_and(|e| e == "brdf");
+    // A .brdf file is named with its extension (disney.brdf beside a disney.toml are two
+    // subjects) and read through a `[brdf]` table of its own, its sliders under `params`.
     let (text, stem) = if explorer {
         let abs = std::fs::canonicalize(path).map_err(|e| Error::io(path, e))?;
-        (format!("[brdf]\nmodel = \"explorer\"\nfile = {}\n", toml::Value::String(abs.display().to_string())), abs)
+        let file = toml::Value::String(abs.display().to_string());
+        (format!("[brdf]\nmodel = \"explorer\"\nfile = {file}\n[brdf.params]\n"), path.file_name())
     } else {
-        (crate::fsutil::read_input_text(path, 1 << 20).map_err(|e| Error::io(path, e))?, path.to_path_buf())
+        (crate::fsutil::read_input_text(path, 1 << 20).map_err(|e| Error::io(path, e))?, path.file_stem())
     };
-    // A .brdf file keeps its extension: disney.brdf beside a disney.toml are two subjects.
-    let stem =
-        if explorer { stem.file_name() } else { stem.file_stem() }.map_or_else(|| "brdf".to_string(), |s| s.to_string_lossy().into_owned());
+    let stem = stem.map_or_else(|| "brdf".to_string(), |s| s.to_string_lossy().into_owned());
     let doc: toml::Table = toml::from_str(&text).map_err(|e| setting_error(path, e.to_string()))?;
     let scene = doc.contains_key("materials");
     let mut out = Vec::new();
@@ -104,9 +105,6 @@ pub fn load(path: &Path, sets: &[Setting]) -> Result<Vec<Subject>> {
                 (false, true, false) => format!("brdf.params.{key}"),
                 (false, false, false) => format!("brdf.{key}"),
             };
-            if explorer && !d["brdf"].as_table().is_some_and(|t| t.contains_key("params")) {
-                d["brdf"].as_table_mut().expect("written above").insert("params".into(), toml::Value::Table(Default::default()));
-            }
             setting::apply(&mut d, &full, v).map_err(|m| setting_error(path, format!("--set {m}")))?;
             label.push_str(&format!(" {key}={}", setting::show(v)));
         }

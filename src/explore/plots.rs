@@ -47,66 +47,66 @@ fn error_series(r: &ExploreReport, a: f64) -> Vec<Series> {
     out
 }
 
+/// A plot against the outgoing angle across the plane of incidence, the mirror direction marked.
+fn against_theta_o<'a>(title: &'a str, y_label: &'a str, y_scale: Scale, series: &'a [Series], mirror: &'a [Mark]) -> LinePlot<'a> {
+    LinePlot {
+        title,
+        x_label: "theta_o (degrees; negative: the light's side)",
+        y_label,
+        x_scale: Scale::Linear,
+        y_scale,
+        series,
+        reference: None,
+        marks: mirror,
+        x_range: Some((-90.0, 90.0)),
+    }
+}
+
+/// The plots of incidence angle `a` (the `k`-th): polar, linear, log, 3D and error.
+fn write_angle(r: &ExploreReport, k: usize, a: f64, dir: &Path, files: &mut Vec<(String, String)>) -> Result<()> {
+    let series = lobe_series(r, k);
+    let marks = [
+        Mark { at: -a, label: format!("to the light ({a}°)"), color: [200, 120, 0] },
+        Mark { at: a, label: format!("mirror direction ({a}°)"), color: [200, 30, 30] },
+    ];
+    let name = format!("lobe-{a}-polar.png");
+    let title = format!("BRDF in the plane of incidence, light at {a}°");
+    plot::polar(&dir.join(&name), &PolarPlot { title: &title, r_label: "f (mean of r, g, b)", series: &series, marks: &marks })?;
+    files.push((title, name));
+    for (scale, suffix) in [(Scale::Linear, ""), (Scale::Log, "-log")] {
+        let name = format!("lobe-{a}{suffix}.png");
+        let title = format!("BRDF against outgoing angle, light at {a}°{}", if suffix.is_empty() { "" } else { " (log)" });
+        plot::lines(&dir.join(&name), &against_theta_o(&title, "f (mean of r, g, b)", scale, &series, &marks[1..]))?;
+        files.push((title, name));
+    }
+    let name = format!("lobe-{a}-3d.png");
+    let title = format!("BRDF over the view hemisphere, light at {a}°");
+    let surfaces: Vec<plot::Surface> = r
+        .subjects
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let l = &s.lobes_3d[k];
+            let r = l.f.iter().map(|f| mean(glam::DVec3::from_array(*f))).collect();
+            plot::Surface { name: s.name.clone(), color: color(i), theta: l.theta.clone(), phi: l.phi.clone(), r }
+        })
+        .collect();
+    plot::hemisphere(&dir.join(&name), &title, &surfaces, &marks)?;
+    files.push((title, name));
+    let name = format!("lobe-{a}-error.png");
+    let title = format!("f32 and f16 on the device against f64 along the lobe, light at {a}°");
+    let series = error_series(r, a);
+    let y_label = "relative error (floor 1e-3 of the peak; < 1e-17 drawn at 1e-17)";
+    plot::lines(&dir.join(&name), &against_theta_o(&title, y_label, Scale::Log, &series, &marks[1..]))?;
+    files.push((title, name));
+    Ok(())
+}
+
 /// Writes every plot; returns (caption, file) in page order.
 pub fn write(r: &ExploreReport, o: &Options, dir: &Path) -> Result<Vec<(String, String)>> {
     let mut files = Vec::new();
     for (k, &a) in o.angles.iter().enumerate() {
-        let series = lobe_series(r, k);
-        let marks = [
-            Mark { at: -a, label: format!("to the light ({a}°)"), color: [200, 120, 0] },
-            Mark { at: a, label: format!("mirror direction ({a}°)"), color: [200, 30, 30] },
-        ];
-        let name = format!("lobe-{a}-polar.png");
-        let title = format!("BRDF in the plane of incidence, light at {a}°");
-        plot::polar(&dir.join(&name), &PolarPlot { title: &title, r_label: "f (mean of r, g, b)", series: &series, marks: &marks })?;
-        files.push((title.clone(), name));
-        for (scale, suffix) in [(Scale::Linear, ""), (Scale::Log, "-log")] {
-            let name = format!("lobe-{a}{suffix}.png");
-            let title = format!("BRDF against outgoing angle, light at {a}°{}", if suffix.is_empty() { "" } else { " (log)" });
-            let p = LinePlot {
-                title: &title,
-                x_label: "theta_o (degrees; negative: the light's side)",
-                y_label: "f (mean of r, g, b)",
-                x_scale: Scale::Linear,
-                y_scale: scale,
-                series: &series,
-                reference: None,
-                marks: &marks[1..],
-                x_range: Some((-90.0, 90.0)),
-            };
-            plot::lines(&dir.join(&name), &p)?;
-            files.push((title, name));
-        }
-        let name = format!("lobe-{a}-3d.png");
-        let title = format!("BRDF over the view hemisphere, light at {a}°");
-        let surfaces: Vec<plot::Surface> = r
-            .subjects
-            .iter()
-            .enumerate()
-            .map(|(i, s)| {
-                let l = &s.lobes_3d[k];
-                let r = l.f.iter().map(|f| mean(glam::DVec3::from_array(*f))).collect();
-                plot::Surface { name: s.name.clone(), color: color(i), theta: l.theta.clone(), phi: l.phi.clone(), r }
-            })
-            .collect();
-        plot::hemisphere(&dir.join(&name), &title, &surfaces, &marks)?;
-        files.push((title, name));
-        let name = format!("lobe-{a}-error.png");
-        let title = format!("f32 and f16 on the device against f64 along the lobe, light at {a}°");
-        let series = error_series(r, a);
-        let p = LinePlot {
-            title: &title,
-            x_label: "theta_o (degrees; negative: the light's side)",
-            y_label: "relative error (floor 1e-3 of the peak; < 1e-17 drawn at 1e-17)",
-            x_scale: Scale::Linear,
-            y_scale: Scale::Log,
-            series: &series,
-            reference: None,
-            marks: &marks[1..],
-            x_range: Some((-90.0, 90.0)),
-        };
-        plot::lines(&dir.join(&name), &p)?;
-        files.push((title, name));
+        write_angle(r, k, a, dir, &mut files)?;
     }
     for s in &r.subjects {
         let name = format!("slice-{}.png", slug(&s.name));

@@ -193,14 +193,16 @@ pub fn slice(e: &Evaluator, b: &Brdf, cells: usize, phi_d: f64) -> Result<Slice>
     Ok(Slice { cells, phi_d, f: at.iter().map(|i| i.map(|i| f[i].to_array())).collect() })
 }
 
-/// The integral of f cos(theta_v) over the view hemisphere (midpoint rule on a 90 x 180
-/// theta/phi grid), light at `theta_l_deg`, per channel. A white furnace: above 1 the BRDF
+/// The integral of f cos(theta_v) over the view hemisphere (midpoint rule on a `grid` =
+/// (theta, phi) grid; 90 x 180 for the views), light at `theta_l_deg`, per channel. A white furnace: above 1 the BRDF
 /// reflects more than it receives.
+/// The views' albedo grid (theta x phi cells).
+pub const ALBEDO_GRID: (usize, usize) = (90, 180);
+
 /// A batch evaluation of one BRDF at (V, L) pairs in `frame()`.
 pub type PairEval<'a> = dyn Fn(&[(DVec3, DVec3)]) -> Result<Vec<DVec3>> + 'a;
 
-pub fn directional_albedo(eval: &PairEval, theta_l_deg: f64) -> Result<DVec3> {
-    let (nt, np) = (90, 180);
+pub fn directional_albedo(eval: &PairEval, theta_l_deg: f64, (nt, np): (usize, usize)) -> Result<DVec3> {
     let l = in_plane(-theta_l_deg);
     let (dt, dp) = (std::f64::consts::FRAC_PI_2 / nt as f64, std::f64::consts::TAU / np as f64);
     let (x, y, n) = frame();
@@ -220,5 +222,5 @@ pub fn directional_albedo(eval: &PairEval, theta_l_deg: f64) -> Result<DVec3> {
 
 /// Directional albedo at each of `angles`.
 pub fn albedo(e: &Evaluator, b: &Brdf, angles: &[f64]) -> Result<Vec<(f64, [f64; 3])>> {
-    angles.iter().map(|&a| Ok((a, directional_albedo(&|p| e.eval(b, p), a)?.to_array()))).collect()
+    angles.iter().map(|&a| Ok((a, directional_albedo(&|p| e.eval(b, p), a, ALBEDO_GRID)?.to_array()))).collect()
 }

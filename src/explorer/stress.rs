@@ -189,6 +189,6 @@ fn directional_albedo(eval: &Eval, theta_l_deg: f64) -> Option<f64> {
         let triples: Vec<[DVec3; 3]> = p.iter().map(|&(v, l)| [v, l, DVec3::Z]).collect();
         Ok(eval(Precision::F64, &triples)?)
     };
-    let sum = crate::explore::views::directional_albedo(&pairs, theta_l_deg).ok()?;
+    let sum = crate::explore::views::directional_albedo(&pairs, theta_l_deg, crate::explore::views::ALBEDO_GRID).ok()?;
     sum.is_finite().then(|| sum.max_element())
 }

@@ -57,7 +57,7 @@ pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
     let mut sizes: Vec<(u32, u32)> = r.cells.iter().map(|c| (c.width, c.height)).collect();
     sizes.sort_by_key(|&(w, h)| w as u64 * h as u64);
     sizes.dedup();
-    let mut panels: Vec<(String, Panel)> = Vec::new();
+    let mut panels: Vec<(&str, Panel)> = Vec::new();
     for c in &r.cells {
         let group = sizes.iter().position(|&s| s == (c.width, c.height)).unwrap_or(0);
         let points = c.gpu.iter().map(|g| Point {
@@ -68,17 +68,15 @@ pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
         });
         match panels.iter_mut().find(|(p, _)| *p == c.path) {
             Some((_, panel)) => panel.points.extend(points),
-            None => panels.push((c.path.clone(), Panel { title: c.scene.clone(), points: points.collect() })),
+            None => {
+                // Scenes of the same file name in two folders: the panel says which.
+                let twin = r.cells.iter().any(|o| o.scene == c.scene && o.path != c.path);
+                let title = if twin { short_path(&c.path, 40) } else { c.scene.clone() };
+                panels.push((&c.path, Panel { title, points: points.collect() }));
+            }
         }
     }
-    // Scenes of the same file name in two folders: the panel says which.
-    let panels: Vec<Panel> = panels
-        .iter()
-        .map(|(path, p)| {
-            let twin = panels.iter().filter(|(_, q)| q.title == p.title).count() > 1;
-            Panel { title: if twin { short_path(path, 40) } else { p.title.clone() }, points: p.points.clone() }
-        })
-        .collect();
+    let panels: Vec<Panel> = panels.into_iter().map(|(_, p)| p).collect();
     // The driver, not just the device name: lavapipe's name is the same on every Mesa.
     let title = format!("GPU pass time against max relative error: {}, {}, {}", r.device.driver, r.machine, r.date);
     let measured = |p: &str| r.cells.iter().any(|c| c.gpu.iter().any(|g| g.precision == p));

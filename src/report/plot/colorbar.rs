@@ -1,6 +1,6 @@
 //! Colour-mapped images: a grid of colours (a per-pixel error map, or a function of two
 //! angles on axes), and beneath it the colour bar with its ticks labelled.
-use super::{draw_err, font, render_png, rgb, Area, Axis};
+use super::{axes_chart, draw_err, font, render_png, rgb, Area, AxesStyle, Axis};
 use crate::Result;
 use plotters::prelude::*;
 use std::path::Path;
@@ -83,25 +83,9 @@ fn draw_pixels(area: &Area, grid: &Grid) -> Result<()> {
 }
 
 fn draw_cells(area: &Area, grid: &Grid, x: &Axis, y: &Axis) -> Result<()> {
-    let mut chart = ChartBuilder::on(area)
-        .margin(16)
-        .margin_right(40)
-        .x_label_area_size(50)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x.coord(), y.coord())
-        .map_err(draw_err)?;
-    let (fx, fy) = (|v: &f64| x.label_of(*v), |v: &f64| y.label_of(*v));
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc(&x.label)
-        .y_desc(&y.label)
-        .x_label_formatter(&fx)
-        .y_label_formatter(&fy)
-        .label_style(font(15.0))
-        .axis_desc_style(font(17.0))
-        .draw()
-        .map_err(draw_err)?;
+    let style = AxesStyle { label_px: 15.0, desc_px: 17.0, grid: None };
+    let mut chart =
+        axes_chart(ChartBuilder::on(area).margin(16).margin_right(40).x_label_area_size(50).y_label_area_size(60), x, y, &style)?;
     let (dx, dy) = ((x.hi - x.lo) / grid.width as f64, (y.hi - y.lo) / grid.height as f64);
     let cells = grid.colors.iter().enumerate().map(|(i, c)| {
         let (cx, cy) = ((i as u32 % grid.width) as f64, (i as u32 / grid.width) as f64);

@@ -75,13 +75,6 @@ pub fn hemisphere(path: &Path, title: &str, surfaces: &[Surface], marks: &[Mark]
             }
         }
         legend::draw(&legend_area, 60, &entries, &[])?;
-        let mut y = 60 + 24 * entries.len() as i32 + 16;
-        for m in marks {
-            let c = rgb(m.color);
-            legend_area.draw(&PathElement::new(vec![(6, y + 9), (30, y + 9)], c.stroke_width(2))).map_err(draw_err)?;
-            legend_area.draw(&Text::new(m.label.clone(), (38, y), font(16.0).color(&c))).map_err(draw_err)?;
-            y += 22;
-        }
-        Ok(())
+        legend::draw_marks(&legend_area, 60 + 24 * entries.len() as i32 + 16, marks)
     })
 }

@@ -76,3 +76,16 @@ pub(crate) fn draw(area: &Area, top: i32, entries: &[Entry], notes: &[String]) -
     }
     Ok(())
 }
+
+/// Directions named beside the legend (a polar or 3D plot's light and mirror), as lines of
+/// their colour, from `top`.
+pub(crate) fn draw_marks(area: &Area, top: i32, marks: &[super::Mark]) -> Result<()> {
+    let mut y = top;
+    for m in marks {
+        let c = rgb(m.color);
+        area.draw(&PathElement::new(vec![(6, y + 9), (30, y + 9)], c.stroke_width(2))).map_err(draw_err)?;
+        area.draw(&Text::new(m.label.clone(), (38, y), font(16.0).color(&c))).map_err(draw_err)?;
+        y += 22;
+    }
+    Ok(())
+}

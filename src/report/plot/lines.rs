@@ -1,6 +1,6 @@
 //! Line plots: several series on linear or log axes, a legend beside them, reference lines.
 use super::legend::{self, Entry, Marker};
-use super::{draw_err, font, render_png, rgb, Area, Axis, Scale};
+use super::{axes_chart, draw_err, font, render_png, rgb, Area, AxesStyle, Axis, Scale};
 use crate::Result;
 use plotters::prelude::*;
 use std::path::Path;
@@ -75,26 +75,13 @@ pub fn lines(path: &Path, p: &LinePlot) -> Result<()> {
 }
 
 fn draw_chart(area: &Area, p: &LinePlot, x: &Axis, y: &Axis) -> Result<()> {
-    let mut chart = ChartBuilder::on(area)
-        .caption(p.title, font(22.0))
-        .margin(16)
-        .x_label_area_size(50)
-        .y_label_area_size(80)
-        .build_cartesian_2d(x.coord(), y.coord())
-        .map_err(draw_err)?;
-    let (fx, fy) = (|v: &f64| x.label_of(*v), |v: &f64| y.label_of(*v));
-    chart
-        .configure_mesh()
-        .x_desc(&x.label)
-        .y_desc(&y.label)
-        .x_label_formatter(&fx)
-        .y_label_formatter(&fy)
-        .label_style(font(15.0))
-        .axis_desc_style(font(17.0))
-        .bold_line_style(RGBColor(215, 215, 215))
-        .light_line_style(RGBColor(240, 240, 240))
-        .draw()
-        .map_err(draw_err)?;
+    let style = AxesStyle { label_px: 15.0, desc_px: 17.0, grid: Some((RGBColor(215, 215, 215), RGBColor(240, 240, 240))) };
+    let mut chart = axes_chart(
+        ChartBuilder::on(area).caption(p.title, font(22.0)).margin(16).x_label_area_size(50).y_label_area_size(80),
+        x,
+        y,
+        &style,
+    )?;
     let map = |&(a, b): &(f64, f64)| Some((x.to_plot(a)?, y.to_plot(b)?));
     if let Some((v, _)) = p.reference {
         if let Some(ry) = y.to_plot(v) {

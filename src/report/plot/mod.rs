@@ -47,6 +47,42 @@ pub(crate) fn font(px: f64) -> TextStyle<'static> {
 
 pub(crate) type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 
+/// A chart on two axes of ours (their ticks and labels).
+pub(crate) type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<axis::Ticked, axis::Ticked>>;
+
+/// The look of a chart's axes: label and description sizes, and the grid's bold and light
+/// colours (None: no grid, as over an image).
+pub(crate) struct AxesStyle {
+    pub label_px: f64,
+    pub desc_px: f64,
+    pub grid: Option<(RGBColor, RGBColor)>,
+}
+
+/// Builds the chart of `x` and `y` from `builder` (margins, caption and label areas already
+/// set) and draws its axes: ticks where the axes put them, labels as they write them.
+pub(crate) fn axes_chart<'a, 'b>(
+    builder: &mut ChartBuilder<'a, 'b, BitMapBackend<'b>>,
+    x: &Axis,
+    y: &Axis,
+    style: &AxesStyle,
+) -> Result<Chart<'a, 'b>> {
+    let mut chart = builder.build_cartesian_2d(x.coord(), y.coord()).map_err(draw_err)?;
+    let (fx, fy) = (|v: &f64| x.label_of(*v), |v: &f64| y.label_of(*v));
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(&x.label)
+        .y_desc(&y.label)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .label_style(font(style.label_px))
+        .axis_desc_style(font(style.desc_px));
+    match style.grid {
+        Some((bold, light)) => mesh.bold_line_style(bold).light_line_style(light),
+        None => mesh.disable_mesh(),
+    };
+    mesh.draw().map_err(draw_err)?;
+    Ok(chart)
+}
+
 /// Draws onto a white `w` x `h` canvas with `draw` and writes it as PNG (atomically, sRGB).
 pub(crate) fn render_png(path: &Path, (w, h): (u32, u32), draw: impl FnOnce(&Area) -> Result<()>) -> Result<()> {
     render_png_on(path, image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255])), draw)

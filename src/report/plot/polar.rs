@@ -44,14 +44,7 @@ pub fn polar(path: &Path, p: &PolarPlot) -> Result<()> {
         let (chart_area, legend_area) = body.split_horizontally(W);
         draw_chart(&chart_area, p, r, step)?;
         legend::draw(&legend_area, 10, &entries, &[])?;
-        let mut y = 24 * entries.len() as i32 + 30;
-        for m in p.marks {
-            let c = rgb(m.color);
-            legend_area.draw(&PathElement::new(vec![(6, y + 9), (30, y + 9)], c.stroke_width(2))).map_err(draw_err)?;
-            legend_area.draw(&Text::new(m.label.clone(), (38, y), font(16.0).color(&c))).map_err(draw_err)?;
-            y += 22;
-        }
-        Ok(())
+        legend::draw_marks(&legend_area, 24 * entries.len() as i32 + 30, p.marks)
     })
 }
 

@@ -2,7 +2,7 @@
 //! front of each group within a panel (a size): the points no other point of the same scene
 //! and size beats in both run time and error.
 use super::legend::{self, draw_marker, Entry, Marker};
-use super::{draw_err, font, render_png, Area, Axis, Scale};
+use super::{axes_chart, draw_err, font, render_png, Area, AxesStyle, Axis, Scale};
 use crate::Result;
 use plotters::prelude::*;
 use std::path::Path;
@@ -76,26 +76,13 @@ pub fn scatter_panels(
 }
 
 fn draw_panel(area: &Area, panel: &Panel, x: &Axis, y: &Axis) -> Result<()> {
-    let mut chart = ChartBuilder::on(area)
-        .caption(&panel.title, font(16.0))
-        .margin(8)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(x.coord(), y.coord())
-        .map_err(draw_err)?;
-    let (fx, fy) = (|v: &f64| x.label_of(*v), |v: &f64| y.label_of(*v));
-    chart
-        .configure_mesh()
-        .x_desc(&x.label)
-        .y_desc(&y.label)
-        .x_label_formatter(&fx)
-        .y_label_formatter(&fy)
-        .label_style(font(13.0))
-        .axis_desc_style(font(13.0))
-        .bold_line_style(RGBColor(220, 220, 220))
-        .light_line_style(RGBColor(243, 243, 243))
-        .draw()
-        .map_err(draw_err)?;
+    let style = AxesStyle { label_px: 13.0, desc_px: 13.0, grid: Some((RGBColor(220, 220, 220), RGBColor(243, 243, 243))) };
+    let mut chart = axes_chart(
+        ChartBuilder::on(area).caption(&panel.title, font(16.0)).margin(8).x_label_area_size(40).y_label_area_size(60),
+        x,
+        y,
+        &style,
+    )?;
     let at = |p: &Point| (x.to_plot(p.x).unwrap_or(x.lo), y.to_plot(p.y).unwrap_or(y.lo));
     let groups = panel.points.iter().map(|p| p.group).max().map_or(0, |g| g + 1);
     for g in 0..groups {
