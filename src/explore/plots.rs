@@ -65,10 +65,16 @@ fn against_theta_o<'a>(title: &'a str, y_label: &'a str, y_scale: Scale, series:
 /// The plots of incidence angle `a` (the `k`-th): polar, linear, log, 3D and error.
 fn write_angle(r: &ExploreReport, k: usize, a: f64, dir: &Path, files: &mut Vec<(String, String)>) -> Result<()> {
     let series = lobe_series(r, k);
-    let marks = [
-        Mark { at: -a, label: format!("to the light ({a}°)"), color: [200, 120, 0] },
-        Mark { at: a, label: format!("mirror direction ({a}°)"), color: [200, 30, 30] },
-    ];
+    // At normal incidence the light and the mirror direction are one line: one mark, named so.
+    let marks = if a == 0.0 {
+        vec![Mark { at: 0.0, label: "light and mirror direction (0°)".into(), color: [200, 30, 30] }]
+    } else {
+        vec![
+            Mark { at: -a, label: format!("to the light ({a}°)"), color: [200, 120, 0] },
+            Mark { at: a, label: format!("mirror direction ({a}°)"), color: [200, 30, 30] },
+        ]
+    };
+    let mirror = &marks[marks.len() - 1..];
     let name = format!("lobe-{a}-polar.png");
     let title = format!("BRDF in the plane of incidence, light at {a}°");
     plot::polar(&dir.join(&name), &PolarPlot { title: &title, r_label: "f (mean of r, g, b)", series: &series, marks: &marks })?;
@@ -76,7 +82,7 @@ fn write_angle(r: &ExploreReport, k: usize, a: f64, dir: &Path, files: &mut Vec<
     for (scale, suffix) in [(Scale::Linear, ""), (Scale::Log, "-log")] {
         let name = format!("lobe-{a}{suffix}.png");
         let title = format!("BRDF against outgoing angle, light at {a}°{}", if suffix.is_empty() { "" } else { " (log)" });
-        plot::lines(&dir.join(&name), &against_theta_o(&title, "f (mean of r, g, b)", scale, &series, &marks[1..]))?;
+        plot::lines(&dir.join(&name), &against_theta_o(&title, "f (mean of r, g, b)", scale, &series, mirror))?;
         files.push((title, name));
     }
     let name = format!("lobe-{a}-3d.png");
@@ -97,7 +103,7 @@ fn write_angle(r: &ExploreReport, k: usize, a: f64, dir: &Path, files: &mut Vec<
     let title = format!("f32 and f16 on the device against f64 along the lobe, light at {a}°");
     let series = error_series(r, a);
     let y_label = "relative error (floor 1e-3 of the peak; < 1e-17 drawn at 1e-17)";
-    plot::lines(&dir.join(&name), &against_theta_o(&title, y_label, Scale::Log, &series, &marks[1..]))?;
+    plot::lines(&dir.join(&name), &against_theta_o(&title, y_label, Scale::Log, &series, mirror))?;
     files.push((title, name));
     Ok(())
 }

@@ -58,7 +58,9 @@ pub fn lines(path: &Path, p: &LinePlot) -> Result<()> {
         Some((a, b)) => Axis::fixed(p.x_label, p.x_scale, a, b).with_ticks(10),
         None => Axis::fit(p.x_label, p.x_scale, pts().map(|q| q.0)),
     };
-    let y = Axis::fit(p.y_label, p.y_scale, pts().map(|q| q.1).chain(p.reference.map(|r| r.0))).with_ticks(10);
+    // A reference line gets room above it on a linear axis, so that it is not the frame's edge.
+    let headroom = p.reference.filter(|_| p.y_scale == Scale::Linear).map(|r| r.0 * 1.05);
+    let y = Axis::fit(p.y_label, p.y_scale, pts().map(|q| q.1).chain(p.reference.map(|r| r.0)).chain(headroom)).with_ticks(10);
     let zeros = p.y_scale == Scale::Log && pts().any(|q| q.1 == 0.0);
     let mut entries: Vec<Entry> = p.series.iter().map(|s| Entry { name: s.name.clone(), color: s.color, marker: s.marker }).collect();
     // The reference line is named in the legend, not over the data.
