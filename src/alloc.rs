@@ -68,3 +68,160 @@ pub fn check_frame_fits(width: u32, height: u32, bytes_per_pixel: u64, what: &st
         _ => Ok(()),
     }
 }
+
+/// A zeroed, page-aligned array of plain-old-data items whose mapping is a whole number of
+/// pages: the G-buffer's texels, so that a device can read them in place (host-memory import
+/// wants exactly that) instead of a copy into fresh device memory that page-faults every page.
+/// Like a large calloc, its pages arrive zeroed on first touch.
+pub struct PageVec<T: bytemuck::Pod> {
+    ptr: std::ptr::NonNull<T>,
+    len: usize,
+    /// The mapping's length: `len` items rounded up to whole pages (0 when empty).
+    bytes: usize,
+}
+
+// SAFETY: a PageVec owns its memory exclusively, like a Vec.
+unsafe impl<T: bytemuck::Pod + Send> Send for PageVec<T> {}
+unsafe impl<T: bytemuck::Pod + Sync> Sync for PageVec<T> {}
+
+const PAGE: usize = 4096;
+
+impl<T: bytemuck::Pod> PageVec<T> {
+    /// `n` zeroed items, or None when the memory cannot be had.
+    pub fn try_zeroed(n: usize) -> Option<PageVec<T>> {
+        let size = n.checked_mul(std::mem::size_of::<T>())?;
+        if size == 0 {
+            return Some(PageVec { ptr: std::ptr::NonNull::dangling(), len: n, bytes: 0 });
+        }
+        let bytes = size.checked_next_multiple_of(PAGE)?;
+        let ptr = map_zeroed(bytes)?;
+        Some(PageVec { ptr: ptr.cast(), len: n, bytes })
+    }
+
+    /// `try_zeroed`, or the library's out-of-memory error naming `what`.
+    pub fn zeroed_or_error(n: usize, what: &str) -> crate::Result<PageVec<T>> {
+        Self::try_zeroed(n)
+            .ok_or_else(|| crate::Error::OutOfMemory { what: what.to_string(), bytes: n.saturating_mul(std::mem::size_of::<T>()) })
+    }
+
+    /// A copy of `items`.
+    pub fn from_slice(items: &[T]) -> PageVec<T> {
+        let mut v = Self::try_zeroed(items.len()).unwrap_or_else(|| panic!("out of memory for {} items", items.len()));
+        v.copy_from_slice(items);
+        v
+    }
+
+    /// The whole mapping as bytes: the items, then zeros up to the page boundary (empty when
+    /// there are no items). Page-aligned, a whole number of pages long.
+    pub fn page_bytes(&self) -> &[u8] {
+        if self.bytes == 0 {
+            return &[];
+        }
+        // SAFETY: the mapping is `bytes` long, readable, and initialised (zeroed or items).
+        unsafe { std::slice::from_raw_parts(self.ptr.as_ptr().cast::<u8>(), self.bytes) }
+    }
+}
+
+#[cfg(unix)]
+fn map_zeroed(bytes: usize) -> Option<std::ptr::NonNull<u8>> {
+    // SAFETY: an anonymous private mapping; no file, no fixed address.
+    let p = unsafe {
+        libc::mmap(std::ptr::null_mut(), bytes, libc::PROT_READ | libc::PROT_WRITE, libc::MAP_PRIVATE | libc::MAP_ANONYMOUS, -1, 0)
+    };
+    if p == libc::MAP_FAILED {
+        return None;
+    }
+    std::ptr::NonNull::new(p.cast())
+}
+
+#[cfg(unix)]
+fn unmap(ptr: *mut u8, bytes: usize) {
+    // SAFETY: the mapping of `map_zeroed`, unmapped once.
+    unsafe { libc::munmap(ptr.cast(), bytes) };
+}
+
+#[cfg(not(unix))]
+fn map_zeroed(bytes: usize) -> Option<std::ptr::NonNull<u8>> {
+    let layout = std::alloc::Layout::from_size_align(bytes, PAGE).ok()?;
+    // SAFETY: a non-zero size.
+    std::ptr::NonNull::new(unsafe { std::alloc::alloc_zeroed(layout) })
+}
+
+#[cfg(not(unix))]
+fn unmap(ptr: *mut u8, bytes: usize) {
+    // SAFETY: allocated by `map_zeroed` with this layout.
+    unsafe { std::alloc::dealloc(ptr, std::alloc::Layout::from_size_align_unchecked(bytes, PAGE)) };
+}
+
+impl<T: bytemuck::Pod> Drop for PageVec<T> {
+    fn drop(&mut self) {
+        if self.bytes > 0 {
+            unmap(self.ptr.as_ptr().cast(), self.bytes);
+        }
+    }
+}
+
+impl<T: bytemuck::Pod> std::ops::Deref for PageVec<T> {
+    type Target = [T];
+    fn deref(&self) -> &[T] {
+        // SAFETY: `len` items live at `ptr` (dangling but aligned when there are none).
+        unsafe { std::slice::from_raw_parts(self.ptr.as_ptr(), self.len) }
+    }
+}
+
+impl<T: bytemuck::Pod> std::ops::DerefMut for PageVec<T> {
+    fn deref_mut(&mut self) -> &mut [T] {
+        // SAFETY: as above, and `&mut self` is exclusive.
+        unsafe { std::slice::from_raw_parts_mut(self.ptr.as_ptr(), self.len) }
+    }
+}
+
+impl<T: bytemuck::Pod> Clone for PageVec<T> {
+    fn clone(&self) -> Self {
+        PageVec::from_slice(self)
+    }
+}
+
+impl<T: bytemuck::Pod + std::fmt::Debug> std::fmt::Debug for PageVec<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_list().entries(self.iter()).finish()
+    }
+}
+
+impl<'a, T: bytemuck::Pod> IntoIterator for &'a PageVec<T> {
+    type Item = &'a T;
+    type IntoIter = std::slice::Iter<'a, T>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
+
+impl<T: bytemuck::Pod> FromIterator<T> for PageVec<T> {
+    fn from_iter<I: IntoIterator<Item = T>>(iter: I) -> Self {
+        PageVec::from_slice(&iter.into_iter().collect::<Vec<T>>())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PageVec;
+
+    #[test]
+    fn a_page_vec_is_zeroed_page_aligned_and_whole_pages_long() {
+        for n in [1usize, 127, 128, 129, 100_000] {
+            let mut v = PageVec::<[f32; 8]>::try_zeroed(n).unwrap();
+            assert_eq!(v.len(), n);
+            assert!(v.iter().all(|t| *t == [0.0; 8]));
+            let b = v.page_bytes();
+            assert_eq!(b.as_ptr() as usize % 4096, 0);
+            assert_eq!(b.len() % 4096, 0);
+            assert!(b.len() >= n * 32 && b.len() < n * 32 + 4096);
+            v[n - 1] = [1.0; 8];
+            let c = v.clone();
+            assert_eq!(&c[..], &v[..]);
+            // The padding after the items stays zero.
+            assert!(c.page_bytes()[n * 32..].iter().all(|&x| x == 0));
+        }
+        assert!(PageVec::<u32>::try_zeroed(0).unwrap().page_bytes().is_empty());
+    }
+}

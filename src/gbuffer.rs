@@ -37,8 +37,9 @@ pub struct GBuffer {
     /// Row-major pixel index (row 0 at the top) of each covered texel, ascending; shared with
     /// the radiance images shaded from this G-buffer.
     pub index: Arc<[u32]>,
-    /// The covered texels, in `index` order.
-    pub texels: Vec<Texel>,
+    /// The covered texels, in `index` order; page-aligned so that the shading pass's input
+    /// buffer can be this memory itself.
+    pub texels: crate::alloc::PageVec<Texel>,
 }
 
 impl GBuffer {
@@ -47,7 +48,7 @@ impl GBuffer {
         assert_eq!(dense.len(), width as usize * height as usize, "a dense frame has width x height texels");
         let (index, texels): (Vec<u32>, Vec<Texel>) =
             dense.iter().enumerate().filter(|(_, t)| t.covered()).map(|(i, t)| (i as u32, *t)).unzip();
-        GBuffer { width, height, index: index.into(), texels }
+        GBuffer { width, height, index: index.into(), texels: crate::alloc::PageVec::from_slice(&texels) }
     }
 
     /// The whole frame, uncovered pixels as `Texel::EMPTY` (dumps, tests).

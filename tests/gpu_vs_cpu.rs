@@ -5,7 +5,7 @@ use common::*;
 use glam::DVec3;
 use shadelab::compare::compare;
 use shadelab::output::Quantize;
-use shadelab::pass::shadergen::Precision;
+use shadelab::pass::shadergen::{PassOptions, Precision};
 use shadelab::pipeline::prepare;
 
 /// Bounds this suite holds each precision to (relative error where |ref| >= 1e-3).
@@ -108,6 +108,27 @@ fn an_8k_render_is_split_over_dispatches_and_matches_the_cpu() {
     assert_eq!(m.overall.nan + m.overall.inf, 0);
     assert!(m.overall.max_rel_significant <= 1e-5, "{:.3e}", m.overall.max_rel_significant);
     assert_eq!(m.max_diff_8bit.min(1), m.max_diff_8bit, "8-bit differences of at most 1 level");
+    finish(&gpu);
+}
+
+/// Where the device imports host memory, the pass reads the G-buffer in place instead of a
+/// copy, and shades exactly what a pass over copied texels (compaction off) shades.
+#[test]
+fn the_gbuffer_is_read_in_place_where_the_device_imports_host_memory() {
+    let gpu = lavapipe();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/heavy.toml");
+    let p = shadelab::pipeline::prepare_scene(shadelab::scene::Scene::load(&path).unwrap().resized(320, 180)).unwrap();
+    let mut pass = gpu.prepare(&p.scene, &p.gbuffer, Precision::F32).unwrap();
+    pass.dispatch().unwrap();
+    let in_place = pass.readback(&p.gbuffer).unwrap();
+    assert_eq!(pass.timing.input_in_place, gpu.ctx.info().host_import_alignment > 0);
+    drop(pass);
+    let copied = PassOptions { compact: false, ..Default::default() };
+    let mut pass = gpu.prepare_with(&p.scene, &p.gbuffer, Precision::F32, &copied).unwrap();
+    pass.dispatch().unwrap();
+    assert!(!pass.timing.input_in_place);
+    assert_eq!(pass.readback(&p.gbuffer).unwrap().values, in_place.values);
+    drop(pass);
     finish(&gpu);
 }
 

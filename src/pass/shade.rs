@@ -26,6 +26,8 @@ pub struct GpuTiming {
     pub dispatch_wall_ms: f64,
     pub readback_ms: f64,
     pub chunks: usize,
+    /// The input buffer is the G-buffer's own memory (host-memory import), not a copy.
+    pub input_in_place: bool,
     pub invocations: usize,
     /// Outputs that were NaN or Inf when read back (the numeric contract says none).
     pub nonfinite: usize,
@@ -257,6 +259,21 @@ impl GpuShader {
         Ok(chunks)
     }
 
+    /// The G-buffer's texels as the input buffer itself (host-memory import: no copy into fresh
+    /// device memory, whose first touch page-faults every page), with its output buffer; None
+    /// where the device cannot import them or they need more than one chunk.
+    fn import_texels(&self, gb: &GBuffer, precision: Precision) -> Result<Option<(Buffer, Buffer, u32)>, GpuError> {
+        let n = gb.texels.len();
+        if n == 0 || n > self.chunk_items(std::mem::size_of::<Texel>(), precision.output_bytes()) {
+            return Ok(None);
+        }
+        // SAFETY: the PreparedPass that holds the buffer borrows `gb` (upload's signature), so
+        // the texels outlive it unchanged; the shader's Texels block is readonly.
+        let Some(input) = (unsafe { Buffer::import_host(&self.ctx, gb.texels.page_bytes(), "input") })? else { return Ok(None) };
+        let output = self.buffer((n * precision.output_bytes()) as u64, "radiance")?;
+        Ok(Some((input, output, n as u32)))
+    }
+
     /// A buffer of exactly `size` bytes: a pooled one where there is one, else a new one.
     fn buffer(&self, size: u64, label: &str) -> Result<Buffer, GpuError> {
         let mut pool = self.pool.lock().unwrap_or_else(|p| p.into_inner());
@@ -269,25 +286,26 @@ impl GpuShader {
     /// Keeps `buffers` for later passes, dropping the oldest beyond POOL_BYTES.
     fn recycle(&self, buffers: impl IntoIterator<Item = Buffer>) {
         let mut pool = self.pool.lock().unwrap_or_else(|p| p.into_inner());
-        pool.extend(buffers);
+        // Imported buffers are views of G-buffers that are gone after the pass.
+        pool.extend(buffers.into_iter().filter(|b| !b.is_imported()));
         while pool.iter().map(Buffer::size).sum::<u64>() > POOL_BYTES {
             pool.remove(0);
         }
     }
 
     /// Compiles (or loads) the scene's shader and uploads the covered pixels of `gb`.
-    pub fn prepare(&self, scene: &Scene, gb: &GBuffer, precision: Precision) -> Result<PreparedPass<'_>, GpuError> {
+    pub fn prepare<'a>(&'a self, scene: &Scene, gb: &'a GBuffer, precision: Precision) -> Result<PreparedPass<'a>, GpuError> {
         self.prepare_with(scene, gb, precision, &PassOptions::default())
     }
 
     /// `prepare` with some of the savings switched off (benchmarks measure each).
-    pub fn prepare_with(
-        &self,
+    pub fn prepare_with<'a>(
+        &'a self,
         scene: &Scene,
-        gb: &GBuffer,
+        gb: &'a GBuffer,
         precision: Precision,
         options: &PassOptions,
-    ) -> Result<PreparedPass<'_>, GpuError> {
+    ) -> Result<PreparedPass<'a>, GpuError> {
         let sp = self.compile_scene(scene, precision, options)?;
         self.upload_pass(Pipelines::Owned(Box::new(sp)), scene, gb)
     }
@@ -344,11 +362,12 @@ impl GpuShader {
     }
 
     /// Uploads the covered pixels of `gb` for the scene's compiled pipelines.
-    pub fn upload<'a>(&'a self, sp: &'a ScenePipelines, scene: &Scene, gb: &GBuffer) -> Result<PreparedPass<'a>, GpuError> {
+    /// The pass borrows `gb`: its input buffer may be the texels themselves.
+    pub fn upload<'a>(&'a self, sp: &'a ScenePipelines, scene: &Scene, gb: &'a GBuffer) -> Result<PreparedPass<'a>, GpuError> {
         self.upload_pass(Pipelines::Borrowed(sp), scene, gb)
     }
 
-    fn upload_pass<'a>(&'a self, sp: Pipelines<'a>, scene: &Scene, gb: &GBuffer) -> Result<PreparedPass<'a>, GpuError> {
+    fn upload_pass<'a>(&'a self, sp: Pipelines<'a>, scene: &Scene, gb: &'a GBuffer) -> Result<PreparedPass<'a>, GpuError> {
         let (o, plan, precision) = (sp.plan.options, &sp.plan, sp.precision);
         let mut timing = sp.timing.clone();
         let t = Instant::now();
@@ -380,6 +399,9 @@ impl GpuShader {
                 self.upload_with(bin.len(), 1, precision, |first, dst: &mut [[u32; 4]]| {
                     dst.par_iter_mut().zip(&bin[first..]).for_each(|(d, &i)| *d = pack_texel(&source[i as usize]));
                 })?
+            } else if let Some(chunk) = (identity && o.compact).then(|| self.import_texels(gb, precision)).transpose()?.flatten() {
+                timing.input_in_place = true;
+                vec![chunk]
             } else if identity {
                 self.upload_with(bin.len(), 1, precision, |first, dst: &mut [Texel]| {
                     let src = &source[first..first + dst.len()];

@@ -92,6 +92,7 @@ impl GpuContext {
         let cand = &cand;
         let (device, info, memory_properties) = create_device(&instance, instance_owner.api_version, cand, family)?;
         let debug_utils = instance_owner.debug.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
+        let host_memory = (info.host_import_alignment > 0).then(|| ash::ext::external_memory_host::Device::new(&instance, &device));
         let messages = instance_owner.messages.as_deref().cloned();
         let shared = Arc::new(DeviceInner {
             device,
@@ -99,6 +100,7 @@ impl GpuContext {
             non_coherent_atom_size: info.non_coherent_atom_size,
             max_memory_allocation_size: info.max_memory_allocation_size,
             debug_utils,
+            host_memory,
             _instance: instance_owner,
         });
         let dev = &shared.device;
@@ -165,6 +167,10 @@ impl GpuContext {
         };
         // SAFETY: the cache is internally synchronised.
         let data = unsafe { self.shared.device.get_pipeline_cache_data(self.pipeline_cache) }.vk("vkGetPipelineCacheData")?;
+        // Unchanged (always so on lavapipe, whose cache is a bare header): no write, no fsync.
+        if std::fs::read(path).is_ok_and(|old| old == data) {
+            return Ok(());
+        }
         write_atomic_in_new_dirs(path, &data).map_err(|cause| GpuError::Io {
             what: "cannot write the pipeline cache",
             path: path.clone(),

@@ -44,6 +44,10 @@ pub struct DeviceInfo {
     pub timestamp_valid_bits: u32,
     pub is_cpu: bool,
     pub queue_family: u32,
+    /// VK_EXT_external_memory_host, enabled when offered: host memory aligned to this many
+    /// bytes (minImportedHostPointerAlignment) can back a buffer without a copy; 0 without it.
+    #[serde(default)]
+    pub host_import_alignment: u64,
 }
 
 /// The device and what buffers and pipelines need to know about it. Shared by `Arc`.
@@ -54,6 +58,8 @@ pub(crate) struct DeviceInner {
     pub(crate) max_memory_allocation_size: u64,
     /// Present when VK_EXT_debug_utils is on: names objects for validation messages.
     pub(crate) debug_utils: Option<ash::ext::debug_utils::Device>,
+    /// Present when VK_EXT_external_memory_host is on (DeviceInfo::host_import_alignment > 0).
+    pub(crate) host_memory: Option<ash::ext::external_memory_host::Device>,
     // Declared last: dropped after DeviceInner::drop has destroyed the device.
     pub(crate) _instance: InstanceOwner,
 }
@@ -187,11 +193,19 @@ pub(crate) fn create_device(
     // 1.2 structures (driver properties, shaderFloat16) only where both sides have 1.2.
     let is_12 = api.min(instance_api) >= vk::API_VERSION_1_2;
 
+    // Host memory import: the G-buffer backs the shader's input without a copy.
+    // SAFETY: valid physical device.
+    let extensions = unsafe { instance.enumerate_device_extension_properties(pd) }.unwrap_or_default();
+    let host_import = extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::external_memory_host::NAME));
     let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
     let mut maint3 = vk::PhysicalDeviceMaintenance3Properties::default();
     let mut driver = vk::PhysicalDeviceDriverProperties::default();
+    let mut host_props = vk::PhysicalDeviceExternalMemoryHostPropertiesEXT::default();
     {
         let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup).push_next(&mut maint3);
+        if host_import {
+            p2 = p2.push_next(&mut host_props);
+        }
         if is_12 {
             p2 = p2.push_next(&mut driver);
         }
@@ -221,7 +235,11 @@ pub(crate) fn create_device(
     let mut en_f16 = vk::PhysicalDeviceShaderFloat16Int8Features::default().shader_float16(supports_f16);
     let priorities = [1.0f32];
     let queues = [vk::DeviceQueueCreateInfo::default().queue_family_index(family).queue_priorities(&priorities)];
+    let ext_names = [ash::ext::external_memory_host::NAME.as_ptr()];
     let mut dci = vk::DeviceCreateInfo::default().queue_create_infos(&queues).enabled_features(&enabled_core).push_next(&mut en_storage16);
+    if host_import {
+        dci = dci.enabled_extension_names(&ext_names);
+    }
     if is_12 {
         dci = dci.push_next(&mut en_f16);
     }
@@ -263,6 +281,7 @@ pub(crate) fn create_device(
         timestamp_valid_bits: ts_bits,
         is_cpu: cand.props.device_type == vk::PhysicalDeviceType::CPU,
         queue_family: family,
+        host_import_alignment: if host_import { host_props.min_imported_host_pointer_alignment.max(1) } else { 0 },
     };
     let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
     Ok((device, info, mem))

@@ -21,6 +21,9 @@ pub struct Buffer {
     /// (before CPU reads).
     coherent: bool,
     label: String,
+    /// Backed by host memory the caller owns (`import_host`): never written through, never
+    /// pooled, and its memory outlives the buffer.
+    imported: bool,
 }
 
 // SAFETY: the mapping is plain memory owned by this Buffer; writes need `&mut self`, so Rust's
@@ -108,7 +111,76 @@ impl Buffer {
             shared.memory_properties.memory_types[type_index as usize].property_flags.contains(vk::MemoryPropertyFlags::HOST_COHERENT);
         shared.set_name(buffer, label);
         shared.set_name(memory, label);
-        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string() })
+        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string(), imported: false })
+    }
+
+    /// A read-only storage buffer over `bytes` themselves (VK_EXT_external_memory_host): no
+    /// allocation, no copy, no page faults. None where the device cannot import or `bytes` is
+    /// not aligned to its import granularity (start and length).
+    ///
+    /// # Safety
+    /// `bytes` must stay alive and unchanged until the buffer is dropped, and the device must
+    /// only read it (the caller binds it to a `readonly` shader buffer).
+    pub unsafe fn import_host(ctx: &GpuContext, bytes: &[u8], label: &str) -> Result<Option<Buffer>, GpuError> {
+        let shared = ctx.shared.clone();
+        let align = ctx.info().host_import_alignment;
+        let Some(ext) = shared.host_memory.as_ref() else { return Ok(None) };
+        let (ptr, size) = (bytes.as_ptr(), bytes.len() as u64);
+        if align == 0 || size == 0 || !(ptr as u64).is_multiple_of(align) || !size.is_multiple_of(align) {
+            return Ok(None);
+        }
+        let dev = &shared.device;
+        let handle = vk::ExternalMemoryHandleTypeFlags::HOST_ALLOCATION_EXT;
+        let mut props = vk::MemoryHostPointerPropertiesEXT::default();
+        // SAFETY: the pointer is aligned host memory of `size` bytes (checked above).
+        unsafe { (ext.fp().get_memory_host_pointer_properties_ext)(ext.device(), handle, ptr.cast(), &mut props) }
+            .result()
+            .vk("vkGetMemoryHostPointerPropertiesEXT")?;
+        let mut external = vk::ExternalMemoryBufferCreateInfo::default().handle_types(handle);
+        let info = vk::BufferCreateInfo::default()
+            .size(size)
+            .usage(vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC)
+            .sharing_mode(vk::SharingMode::EXCLUSIVE)
+            .push_next(&mut external);
+        let buffer = unsafe { dev.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
+        let req = unsafe { dev.get_buffer_memory_requirements(buffer) };
+        let Some(type_index) = choose_memory_type(&shared.memory_properties, req.memory_type_bits & props.memory_type_bits) else {
+            unsafe { dev.destroy_buffer(buffer, None) };
+            return Ok(None);
+        };
+        let mut import = vk::ImportMemoryHostPointerInfoEXT::default().handle_type(handle).host_pointer(ptr as *mut std::ffi::c_void);
+        let alloc = vk::MemoryAllocateInfo::default().allocation_size(size).memory_type_index(type_index).push_next(&mut import);
+        let memory = match unsafe { dev.allocate_memory(&alloc, None) } {
+            Ok(m) => m,
+            Err(e) => {
+                unsafe { dev.destroy_buffer(buffer, None) };
+                return Err(GpuError::Vulkan { call: "vkAllocateMemory (host pointer import)", result: e });
+            }
+        };
+        // Mapped like any buffer, so that flushes and reads follow the usual rules.
+        let mapped = unsafe {
+            dev.bind_buffer_memory(buffer, memory, 0).and_then(|_| dev.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()))
+        };
+        let mapped = match mapped {
+            Ok(p) => p as *mut u8,
+            Err(e) => {
+                unsafe {
+                    dev.destroy_buffer(buffer, None);
+                    dev.free_memory(memory, None);
+                }
+                return Err(GpuError::Vulkan { call: "vkBindBufferMemory/vkMapMemory (host pointer import)", result: e });
+            }
+        };
+        let coherent =
+            shared.memory_properties.memory_types[type_index as usize].property_flags.contains(vk::MemoryPropertyFlags::HOST_COHERENT);
+        shared.set_name(buffer, label);
+        shared.set_name(memory, label);
+        Ok(Some(Buffer { shared, buffer, memory, mapped, size, coherent, label: label.to_string(), imported: true }))
+    }
+
+    /// Backed by the caller's host memory (`import_host`).
+    pub fn is_imported(&self) -> bool {
+        self.imported
     }
 
     pub fn size(&self) -> u64 {
@@ -123,6 +195,13 @@ impl Buffer {
 
     pub(crate) fn same_device(&self, shared: &Arc<DeviceInner>) -> bool {
         Arc::ptr_eq(&self.shared, shared)
+    }
+
+    fn check_writable(&self, op: &str) -> Result<(), GpuError> {
+        if self.imported {
+            return Err(usage(format!("{op} of buffer '{}', which is imported host memory (read-only)", self.label)));
+        }
+        Ok(())
     }
 
     fn check_range(&self, offset: u64, len: u64, op: &str) -> Result<(), GpuError> {
@@ -154,6 +233,7 @@ impl Buffer {
     }
 
     pub fn write_bytes(&mut self, offset: u64, bytes: &[u8]) -> Result<(), GpuError> {
+        self.check_writable("write")?;
         self.check_range(offset, bytes.len() as u64, "write")?;
         // SAFETY: range checked; the mapping is valid for `size` bytes and not aliased (&mut).
         unsafe { std::ptr::copy_nonoverlapping(bytes.as_ptr(), self.mapped.add(offset as usize), bytes.len()) };
@@ -163,6 +243,7 @@ impl Buffer {
     /// Fills the whole buffer in place as `[T]` (its size a multiple of `T`'s): no staging
     /// copy, the producer writes straight into the mapping.
     pub fn fill_with<T: Pod>(&mut self, fill: impl FnOnce(&mut [T])) -> Result<(), GpuError> {
+        self.check_writable("fill")?;
         // SAFETY: the mapping is valid for `size` bytes and not aliased (&mut self).
         let bytes = unsafe { std::slice::from_raw_parts_mut(self.mapped, self.size as usize) };
         let items: &mut [T] =

@@ -332,7 +332,21 @@ fn pipeline_cache_file_round_trip() {
         let pipe = ComputePipeline::new(&ctx, &compile_main(), 2, 8, &[(0, LOCAL)]).unwrap();
         run_scale(&ctx, &pipe);
         ctx.save_pipeline_cache().unwrap();
+        // The foreign file was replaced by this device's cache.
+        assert!(pipeline_cache_matches_device(&ctx, &std::fs::read(&path).unwrap()));
+        // An unchanged cache is not written again (the atomic write would be a new inode).
+        use std::os::unix::fs::MetadataExt;
+        let inode = std::fs::metadata(&path).unwrap().ino();
+        if std::fs::read(&path).unwrap() == unsafe { ctx.ash_device().get_pipeline_cache_data(ctx.pipeline_cache) }.unwrap() {
+            ctx.save_pipeline_cache().unwrap();
+            assert_eq!(std::fs::metadata(&path).unwrap().ino(), inode, "an unchanged pipeline cache was rewritten");
+        }
     }
+}
+
+fn pipeline_cache_matches_device(ctx: &GpuContext, data: &[u8]) -> bool {
+    let props = unsafe { ctx.ash_instance().get_physical_device_properties(ctx.physical_device()) };
+    data.len() >= 32 && data[16..32] == props.pipeline_cache_uuid
 }
 
 /// Restores an environment variable when dropped (tests hold the env lock meanwhile).
