@@ -111,6 +111,18 @@ impl<T: bytemuck::Pod> PageVec<T> {
         v
     }
 
+    /// A fresh zeroed PageVec with every page touched now (both cores), so that whoever writes
+    /// the items later takes no page faults: a render does this beside the device's start-up,
+    /// off its critical path.
+    pub fn try_prefaulted(n: usize) -> Option<PageVec<T>> {
+        let v = Self::try_zeroed(n)?;
+        if v.bytes > 0 {
+            // SAFETY: the fresh mapping is `bytes` long, all zeros, and ours alone.
+            prefault_zeroed(unsafe { std::slice::from_raw_parts_mut(v.ptr.as_ptr().cast::<u8>(), v.bytes) });
+        }
+        Some(v)
+    }
+
     /// The whole mapping as bytes: the items, then zeros up to the page boundary (empty when
     /// there are no items). Page-aligned, a whole number of pages long.
     pub fn page_bytes(&self) -> &[u8] {
@@ -120,6 +132,16 @@ impl<T: bytemuck::Pod> PageVec<T> {
         // SAFETY: the mapping is `bytes` long, readable, and initialised (zeroed or items).
         unsafe { std::slice::from_raw_parts(self.ptr.as_ptr().cast::<u8>(), self.bytes) }
     }
+}
+
+/// Writes a zero into every page of `bytes`, which must be all zeros (fresh zeroed memory),
+/// on both cores: the page faults are taken now instead of by whoever writes it later. A write
+/// without a read: reading first would map the shared zero page, and the write would then fault
+/// a second time and shoot down the other core's TLB entry.
+pub fn prefault_zeroed(bytes: &mut [u8]) {
+    use rayon::prelude::*;
+    // SAFETY: a valid, exclusively borrowed byte; volatile so that the store is not elided.
+    bytes.par_chunks_mut(PAGE).for_each(|page| unsafe { std::ptr::write_volatile(page.as_mut_ptr(), 0) });
 }
 
 #[cfg(unix)]

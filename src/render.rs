@@ -8,6 +8,7 @@
 //! too. Later scenes reuse the device, the compiler and the caches.
 use crate::error::Result;
 use crate::output::{Quantize, Radiance};
+use crate::pass::shade::FrameScratch;
 use crate::pass::shadergen::{PassOptions, Precision};
 use crate::pass::{GpuShader, ScenePipelines};
 use crate::pipeline::{prepare_scene, Prepared};
@@ -188,16 +189,22 @@ pub fn gpu(
                 let warm = ms(t);
                 Ok((gpu, device_ms, sp, warm))
             },
-            || prepare_scene(scene.clone()),
+            // Then the memory the pass and the readback will write, prefaulted while the
+            // device side is still busy.
+            || -> anyhow::Result<(Prepared, FrameScratch)> {
+                let p = prepare_scene(scene.clone())?;
+                let scratch = FrameScratch::new(&p.gbuffer, precision)?;
+                Ok((p, scratch))
+            },
         );
         let (gpu, device_ms, sp, warm) = device?;
-        let p = prepared?;
+        let (p, scratch) = prepared?;
         s.load_ms = p.load_ms;
         s.raster_ms = p.raster_ms;
         s.ready_ms = ms(t0);
         s.device_ms = device_ms;
         s.warm_up_ms = Some(warm);
-        shade_and_write(&gpu, &sp, job, &p, out, &mut s)?;
+        shade_and_write(&gpu, &sp, job, &p, scratch, out, &mut s)?;
         let _ = gpu.ctx.save_pipeline_cache();
         s.total_ms = ms(t0);
         done(job, &gpu, &s);
@@ -208,8 +215,16 @@ pub fn gpu(
 
 /// Upload, dispatch, read back with compiled pipelines, write; records the stages. Without an
 /// EXR the PNG is quantized straight from the device's output buffers.
-fn shade_and_write(gpu: &GpuShader, sp: &ScenePipelines, job: &Job, p: &Prepared, out: Output, s: &mut Stages) -> anyhow::Result<()> {
-    let mut pass = gpu.upload(sp, &p.scene, &p.gbuffer)?;
+fn shade_and_write(
+    gpu: &GpuShader,
+    sp: &ScenePipelines,
+    job: &Job,
+    p: &Prepared,
+    scratch: FrameScratch,
+    out: Output,
+    s: &mut Stages,
+) -> anyhow::Result<()> {
+    let mut pass = gpu.upload_into(sp, &p.scene, &p.gbuffer, scratch.output)?;
     pass.dispatch()?;
     let (q, tag) = out.png(job, p.scene.convention)?;
     enum Read {
@@ -217,7 +232,7 @@ fn shade_and_write(gpu: &GpuShader, sp: &ScenePipelines, job: &Job, p: &Prepared
         Radiance(Radiance),
     }
     let read = match job.exr {
-        None => Read::Png(pass.readback_rgb8(&p.gbuffer, q)?),
+        None => Read::Png(pass.readback_rgb8_into(&p.gbuffer, q, scratch.image)?),
         Some(_) => Read::Radiance(pass.readback(&p.gbuffer)?),
     };
     let t = &pass.timing;

@@ -1,5 +1,6 @@
 //! The shading pass on the device: upload the covered pixels of a G-buffer, run the scene's
 //! specialised compute shader, read the radiance back. Also the point evaluations of one BRDF.
+use crate::alloc::PageVec;
 use crate::gbuffer::{GBuffer, Texel};
 use crate::output::{Quantize, Radiance};
 use crate::pass::shadergen::{self, glsl_sources, EvalTarget, PassOptions, Precision, ShaderPlan};
@@ -33,6 +34,33 @@ pub struct GpuTiming {
     pub nonfinite: usize,
     /// The model files the specialised shader compiled in.
     pub models: Vec<&'static str>,
+}
+
+/// Host memory a render's pass and readback will write, allocated and prefaulted beside the
+/// device's start-up (the rasterizer's side is done first): fresh memory page-faults on first
+/// touch, and those faults would otherwise fall inside the pass and the readback.
+pub struct FrameScratch {
+    /// For the radiance outputs (imported as the output buffer where the device can).
+    pub output: PageVec<u8>,
+    /// The zeroed 8-bit RGB image, 3 bytes per pixel.
+    pub image: Vec<u8>,
+}
+
+impl FrameScratch {
+    pub fn new(gb: &GBuffer, precision: Precision) -> Result<FrameScratch, GpuError> {
+        let n = gb.covered_count() * precision.output_bytes();
+        let output =
+            PageVec::try_prefaulted(n).ok_or_else(|| GpuError::OutOfHostMemory { what: "the radiance outputs".into(), bytes: n })?;
+        let mut image = Self::image_bytes(gb)?;
+        crate::alloc::prefault_zeroed(&mut image);
+        Ok(FrameScratch { output, image })
+    }
+
+    fn image_bytes(gb: &GBuffer) -> Result<Vec<u8>, GpuError> {
+        let n = gb.pixel_count() * 3;
+        crate::alloc::try_zeroed_vec(n)
+            .ok_or_else(|| GpuError::OutOfHostMemory { what: format!("the {}x{} image", gb.width, gb.height), bytes: n })
+    }
 }
 
 /// A Vulkan device with its shader compiler: create once, render many.
@@ -262,15 +290,30 @@ impl GpuShader {
     /// The G-buffer's texels as the input buffer itself (host-memory import: no copy into fresh
     /// device memory, whose first touch page-faults every page), with its output buffer; None
     /// where the device cannot import them or they need more than one chunk.
-    fn import_texels(&self, gb: &GBuffer, precision: Precision) -> Result<Option<(Buffer, Buffer, u32)>, GpuError> {
+    /// `scratch`: host memory for the output (prefaulted beside the device's start-up), used
+    /// where it is large enough.
+    fn import_texels(
+        &self,
+        gb: &GBuffer,
+        precision: Precision,
+        scratch: Option<PageVec<u8>>,
+    ) -> Result<Option<(Buffer, Buffer, u32)>, GpuError> {
         let n = gb.texels.len();
         if n == 0 || n > self.chunk_items(std::mem::size_of::<Texel>(), precision.output_bytes()) {
             return Ok(None);
         }
         // SAFETY: the PreparedPass that holds the buffer borrows `gb` (upload's signature), so
         // the texels outlive it unchanged; the shader's Texels block is readonly.
-        let Some(input) = (unsafe { Buffer::import_host(&self.ctx, gb.texels.page_bytes(), "input") })? else { return Ok(None) };
-        let output = self.buffer((n * precision.output_bytes()) as u64, "radiance")?;
+        let used = std::mem::size_of_val(&gb.texels[..]) as u64;
+        let Some(input) = (unsafe { Buffer::import_host(&self.ctx, gb.texels.page_bytes(), used, "input") })? else { return Ok(None) };
+        let out_bytes = (n * precision.output_bytes()) as u64;
+        let output = match scratch.filter(|m| m.len() as u64 >= out_bytes) {
+            Some(mem) => match Buffer::import_owned(&self.ctx, mem, out_bytes, "radiance")? {
+                Ok(b) => b,
+                Err(_) => self.buffer(out_bytes, "radiance")?,
+            },
+            None => self.buffer(out_bytes, "radiance")?,
+        };
         Ok(Some((input, output, n as u32)))
     }
 
@@ -307,7 +350,7 @@ impl GpuShader {
         options: &PassOptions,
     ) -> Result<PreparedPass<'a>, GpuError> {
         let sp = self.compile_scene(scene, precision, options)?;
-        self.upload_pass(Pipelines::Owned(Box::new(sp)), scene, gb)
+        self.upload_pass(Pipelines::Owned(Box::new(sp)), scene, gb, None)
     }
 
     /// The scene's shader (SPIR-V from the cache where it can) and its pipelines, for
@@ -364,10 +407,27 @@ impl GpuShader {
     /// Uploads the covered pixels of `gb` for the scene's compiled pipelines.
     /// The pass borrows `gb`: its input buffer may be the texels themselves.
     pub fn upload<'a>(&'a self, sp: &'a ScenePipelines, scene: &Scene, gb: &'a GBuffer) -> Result<PreparedPass<'a>, GpuError> {
-        self.upload_pass(Pipelines::Borrowed(sp), scene, gb)
+        self.upload_pass(Pipelines::Borrowed(sp), scene, gb, None)
     }
 
-    fn upload_pass<'a>(&'a self, sp: Pipelines<'a>, scene: &Scene, gb: &'a GBuffer) -> Result<PreparedPass<'a>, GpuError> {
+    /// `upload`, the output written into `scratch` where it fits (`output_scratch`).
+    pub fn upload_into<'a>(
+        &'a self,
+        sp: &'a ScenePipelines,
+        scene: &Scene,
+        gb: &'a GBuffer,
+        scratch: PageVec<u8>,
+    ) -> Result<PreparedPass<'a>, GpuError> {
+        self.upload_pass(Pipelines::Borrowed(sp), scene, gb, Some(scratch))
+    }
+
+    fn upload_pass<'a>(
+        &'a self,
+        sp: Pipelines<'a>,
+        scene: &Scene,
+        gb: &'a GBuffer,
+        mut scratch: Option<PageVec<u8>>,
+    ) -> Result<PreparedPass<'a>, GpuError> {
         let (o, plan, precision) = (sp.plan.options, &sp.plan, sp.precision);
         let mut timing = sp.timing.clone();
         let t = Instant::now();
@@ -399,7 +459,9 @@ impl GpuShader {
                 self.upload_with(bin.len(), 1, precision, |first, dst: &mut [[u32; 4]]| {
                     dst.par_iter_mut().zip(&bin[first..]).for_each(|(d, &i)| *d = pack_texel(&source[i as usize]));
                 })?
-            } else if let Some(chunk) = (identity && o.compact).then(|| self.import_texels(gb, precision)).transpose()?.flatten() {
+            } else if let Some(chunk) =
+                (identity && o.compact).then(|| self.import_texels(gb, precision, scratch.take())).transpose()?.flatten()
+            {
                 timing.input_in_place = true;
                 vec![chunk]
             } else if identity {
@@ -575,10 +637,16 @@ impl PreparedPass<'_> {
     /// radiance frame in between (what `render` writes when no EXR is asked for; the same
     /// bytes as `readback` + `Radiance::to_rgb8`).
     pub fn readback_rgb8(&mut self, gb: &GBuffer, q: Quantize) -> Result<image::RgbImage, GpuError> {
+        let bytes = FrameScratch::image_bytes(gb)?;
+        self.readback_rgb8_into(gb, q, bytes)
+    }
+
+    /// `readback_rgb8` into `bytes`: zeroed, 3 per pixel of the frame (FrameScratch::image).
+    pub fn readback_rgb8_into(&mut self, gb: &GBuffer, q: Quantize, mut bytes: Vec<u8>) -> Result<image::RgbImage, GpuError> {
         let t = Instant::now();
-        let n = gb.pixel_count() * 3;
-        let mut bytes: Vec<u8> = crate::alloc::try_zeroed_vec(n)
-            .ok_or_else(|| GpuError::OutOfHostMemory { what: format!("the {}x{} image", gb.width, gb.height), bytes: n })?;
+        if bytes.len() != gb.pixel_count() * 3 {
+            return Err(crate::vk::error_usage(format!("an 8-bit image of {} bytes for a {}x{} frame", bytes.len(), gb.width, gb.height)));
+        }
         let mut at = 0;
         for (_, output, count) in self.groups.iter().flat_map(|g| &g.chunks) {
             let order = &self.order[at..at + *count as usize];

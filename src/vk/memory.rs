@@ -24,6 +24,9 @@ pub struct Buffer {
     /// Backed by host memory the caller owns (`import_host`): never written through, never
     /// pooled, and its memory outlives the buffer.
     imported: bool,
+    /// Host memory this buffer owns (`import_owned`): unmapped after the device memory is
+    /// freed (fields drop after `Drop::drop`).
+    host: Option<crate::alloc::PageVec<u8>>,
 }
 
 // SAFETY: the mapping is plain memory owned by this Buffer; writes need `&mut self`, so Rust's
@@ -111,7 +114,7 @@ impl Buffer {
             shared.memory_properties.memory_types[type_index as usize].property_flags.contains(vk::MemoryPropertyFlags::HOST_COHERENT);
         shared.set_name(buffer, label);
         shared.set_name(memory, label);
-        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string(), imported: false })
+        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string(), imported: false, host: None })
     }
 
     /// A read-only storage buffer over `bytes` themselves (VK_EXT_external_memory_host): no
@@ -121,12 +124,38 @@ impl Buffer {
     /// # Safety
     /// `bytes` must stay alive and unchanged until the buffer is dropped, and the device must
     /// only read it (the caller binds it to a `readonly` shader buffer).
-    pub unsafe fn import_host(ctx: &GpuContext, bytes: &[u8], label: &str) -> Result<Option<Buffer>, GpuError> {
+    pub unsafe fn import_host(ctx: &GpuContext, bytes: &[u8], used: u64, label: &str) -> Result<Option<Buffer>, GpuError> {
+        unsafe { Self::import(ctx, bytes, used, label, true) }
+    }
+
+    /// A storage buffer of `used` bytes over memory it owns from now on (a page-aligned
+    /// `PageVec`, e.g. prefaulted beside the device's start-up); `Err(mem)` hands the memory
+    /// back where the device cannot import it.
+    pub fn import_owned(
+        ctx: &GpuContext,
+        mem: crate::alloc::PageVec<u8>,
+        used: u64,
+        label: &str,
+    ) -> Result<Result<Buffer, crate::alloc::PageVec<u8>>, GpuError> {
+        // SAFETY: the buffer keeps `mem` alive until after its memory is freed, and nothing
+        // else can reach `mem` any more.
+        match unsafe { Self::import(ctx, mem.page_bytes(), used, label, false) }? {
+            Some(mut b) => {
+                b.host = Some(mem);
+                Ok(Ok(b))
+            }
+            None => Ok(Err(mem)),
+        }
+    }
+
+    /// # Safety
+    /// As `import_host`; with `read_only` false the caller also gives up every other access.
+    unsafe fn import(ctx: &GpuContext, bytes: &[u8], used: u64, label: &str, read_only: bool) -> Result<Option<Buffer>, GpuError> {
         let shared = ctx.shared.clone();
         let align = ctx.info().host_import_alignment;
         let Some(ext) = shared.host_memory.as_ref() else { return Ok(None) };
         let (ptr, size) = (bytes.as_ptr(), bytes.len() as u64);
-        if align == 0 || size == 0 || !(ptr as u64).is_multiple_of(align) || !size.is_multiple_of(align) {
+        if align == 0 || used == 0 || used > size || !(ptr as u64).is_multiple_of(align) || !size.is_multiple_of(align) {
             return Ok(None);
         }
         let dev = &shared.device;
@@ -138,8 +167,8 @@ impl Buffer {
             .vk("vkGetMemoryHostPointerPropertiesEXT")?;
         let mut external = vk::ExternalMemoryBufferCreateInfo::default().handle_types(handle);
         let info = vk::BufferCreateInfo::default()
-            .size(size)
-            .usage(vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC)
+            .size(used)
+            .usage(vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST)
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .push_next(&mut external);
         let buffer = unsafe { dev.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
@@ -175,7 +204,7 @@ impl Buffer {
             shared.memory_properties.memory_types[type_index as usize].property_flags.contains(vk::MemoryPropertyFlags::HOST_COHERENT);
         shared.set_name(buffer, label);
         shared.set_name(memory, label);
-        Ok(Some(Buffer { shared, buffer, memory, mapped, size, coherent, label: label.to_string(), imported: true }))
+        Ok(Some(Buffer { shared, buffer, memory, mapped, size: used, coherent, label: label.to_string(), imported: read_only, host: None }))
     }
 
     /// Backed by the caller's host memory (`import_host`).

@@ -25,6 +25,7 @@ pub use compile::{Compiled, ShaderCompiler, SourceTable};
 pub use context::{ContextOptions, GpuContext, Validation};
 pub use device::DeviceInfo;
 pub use dispatch::{run, BufferRange, Dispatch, DispatchTiming};
+pub(crate) use error::usage as error_usage;
 pub use error::GpuError;
 pub use instance::{lavapipe_icd, vulkan_env_lock, SYSTEM_LAVAPIPE_ICDS};
 pub use memory::Buffer;
