@@ -89,13 +89,37 @@ const PAGE: usize = 4096;
 impl<T: bytemuck::Pod> PageVec<T> {
     /// `n` zeroed items, or None when the memory cannot be had.
     pub fn try_zeroed(n: usize) -> Option<PageVec<T>> {
+        let (mut v, fresh) = Self::try_any(n)?;
+        if !fresh {
+            // SAFETY: a recycled mapping, `bytes` long and ours alone.
+            let all = unsafe { std::slice::from_raw_parts_mut(v.ptr.as_ptr().cast::<u8>(), v.bytes) };
+            use rayon::prelude::*;
+            all.par_chunks_mut(1 << 20).for_each(|c| c.fill(0));
+        }
+        v.len = n;
+        Some(v)
+    }
+
+    /// `n` items of unspecified (but valid: T is Pod) contents, for a producer that writes
+    /// every item: a recycled mapping of the same size where one is spare, whose pages are
+    /// already faulted in (a fresh frame's texels fault about 3,300 pages at 1080p), else
+    /// fresh zeroed pages.
+    pub fn try_for_overwrite(n: usize) -> Option<PageVec<T>> {
+        Self::try_any(n).map(|(v, _)| v)
+    }
+
+    /// The mapping for `n` items and whether it is fresh (zeroed, not yet faulted in).
+    fn try_any(n: usize) -> Option<(PageVec<T>, bool)> {
         let size = n.checked_mul(std::mem::size_of::<T>())?;
         if size == 0 {
-            return Some(PageVec { ptr: std::ptr::NonNull::dangling(), len: n, bytes: 0 });
+            return Some((PageVec { ptr: std::ptr::NonNull::dangling(), len: n, bytes: 0 }, true));
         }
         let bytes = size.checked_next_multiple_of(PAGE)?;
+        if let Some(ptr) = spare::take(bytes) {
+            return Some((PageVec { ptr: ptr.cast(), len: n, bytes }, false));
+        }
         let ptr = map_zeroed(bytes)?;
-        Some(PageVec { ptr: ptr.cast(), len: n, bytes })
+        Some((PageVec { ptr: ptr.cast(), len: n, bytes }, true))
     }
 
     /// `try_zeroed`, or the library's out-of-memory error naming `what`.
@@ -114,17 +138,18 @@ impl<T: bytemuck::Pod> PageVec<T> {
     /// A fresh zeroed PageVec with every page touched now (both cores), so that whoever writes
     /// the items later takes no page faults: a render does this beside the device's start-up,
     /// off its critical path.
+    /// `try_for_overwrite` with every page faulted in now.
     pub fn try_prefaulted(n: usize) -> Option<PageVec<T>> {
-        let v = Self::try_zeroed(n)?;
-        if v.bytes > 0 {
+        let (v, fresh) = Self::try_any(n)?;
+        if fresh && v.bytes > 0 {
             // SAFETY: the fresh mapping is `bytes` long, all zeros, and ours alone.
             prefault_zeroed(unsafe { std::slice::from_raw_parts_mut(v.ptr.as_ptr().cast::<u8>(), v.bytes) });
         }
         Some(v)
     }
 
-    /// The whole mapping as bytes: the items, then zeros up to the page boundary (empty when
-    /// there are no items). Page-aligned, a whole number of pages long.
+    /// The whole mapping as bytes: the items, then padding up to the page boundary (empty
+    /// when there are no items). Page-aligned, a whole number of pages long.
     pub fn page_bytes(&self) -> &[u8] {
         if self.bytes == 0 {
             return &[];
@@ -178,7 +203,38 @@ fn unmap(ptr: *mut u8, bytes: usize) {
 impl<T: bytemuck::Pod> Drop for PageVec<T> {
     fn drop(&mut self) {
         if self.bytes > 0 {
-            unmap(self.ptr.as_ptr().cast(), self.bytes);
+            spare::give(self.ptr.cast(), self.bytes);
+        }
+    }
+}
+
+/// Freed mappings kept for the next allocation of the same size (the next frame of a
+/// benchmark, a sweep's next step), so that it takes no page faults; glibc's malloc does the
+/// same for freed large blocks. Bounded: the oldest are unmapped beyond SPARE_BYTES.
+mod spare {
+    use std::ptr::NonNull;
+    use std::sync::Mutex;
+
+    const SPARE_BYTES: usize = 256 << 20;
+
+    struct Mapping(NonNull<u8>, usize);
+    // SAFETY: a mapping nobody else references.
+    unsafe impl Send for Mapping {}
+
+    static SPARE: Mutex<Vec<Mapping>> = Mutex::new(Vec::new());
+
+    pub(super) fn take(bytes: usize) -> Option<NonNull<u8>> {
+        let mut spare = SPARE.lock().unwrap_or_else(|p| p.into_inner());
+        let i = spare.iter().rposition(|m| m.1 == bytes)?;
+        Some(spare.remove(i).0)
+    }
+
+    pub(super) fn give(ptr: NonNull<u8>, bytes: usize) {
+        let mut spare = SPARE.lock().unwrap_or_else(|p| p.into_inner());
+        spare.push(Mapping(ptr, bytes));
+        while spare.iter().map(|m| m.1).sum::<usize>() > SPARE_BYTES {
+            let m = spare.remove(0);
+            super::unmap(m.0.as_ptr(), m.1);
         }
     }
 }
@@ -245,5 +301,21 @@ mod tests {
             assert!(c.page_bytes()[n * 32..].iter().all(|&x| x == 0));
         }
         assert!(PageVec::<u32>::try_zeroed(0).unwrap().page_bytes().is_empty());
+    }
+
+    #[test]
+    fn a_freed_page_vec_serves_the_next_of_its_size_and_zeroed_means_zeroed() {
+        // A size no other test uses, so that the spare mapping is this test's.
+        let n = 777_777;
+        let mut a = PageVec::<u64>::try_zeroed(n).unwrap();
+        a.fill(u64::MAX);
+        let at = a.as_ptr();
+        drop(a);
+        let b = PageVec::<u64>::try_for_overwrite(n).unwrap();
+        assert_eq!(b.as_ptr(), at, "the spare mapping is reused");
+        drop(b);
+        let c = PageVec::<u64>::try_zeroed(n).unwrap();
+        assert_eq!(c.as_ptr(), at);
+        assert!(c.page_bytes().iter().all(|&x| x == 0), "recycled memory is zeroed by try_zeroed");
     }
 }

@@ -121,7 +121,11 @@ pub fn try_rasterize(scene: &Scene, meshes: &[Mesh]) -> crate::Result<GBuffer> {
     // parallel (both cores take the first-touch page faults of the output).
     let covered = counts.iter().sum();
     let mut index: Vec<u32> = crate::alloc::zeroed_or_error(covered, "the G-buffer index")?;
-    let mut texels = crate::alloc::PageVec::<Texel>::zeroed_or_error(covered, &format!("the G-buffer ({covered} covered pixels)"))?;
+    // Every texel is written below (resolve): recycled memory needs no zeroing.
+    let mut texels = crate::alloc::PageVec::<Texel>::try_for_overwrite(covered).ok_or_else(|| crate::Error::OutOfMemory {
+        what: format!("the G-buffer ({covered} covered pixels)"),
+        bytes: covered * std::mem::size_of::<Texel>(),
+    })?;
     let mut parts = Vec::with_capacity(n_bands);
     let (mut rest_i, mut rest_t) = (&mut index[..], &mut texels[..]);
     for (b, &n) in counts.iter().enumerate() {
