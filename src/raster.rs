@@ -165,13 +165,25 @@ fn visibility(tris: &[Tri], band: &[u32], convention: Convention, y_start: i64, 
 /// The texels of the covered pixels of a band, from the winners of its visibility pass, into
 /// `index` and `texels` (exactly the band's covered count long).
 fn resolve(tris: &[Tri], convention: Convention, y_start: usize, w: usize, ids: &[u32], index: &mut [u32], texels: &mut [Texel]) {
-    let winners = ids.iter().enumerate().filter(|(_, &id)| id != NO_TRI);
-    for ((k, &id), (i, texel)) in winners.zip(index.iter_mut().zip(texels.iter_mut())) {
-        let tri = &tris[id as usize - 1];
-        let (x, y) = ((k % w) as i64, (y_start + k / w) as i64);
-        let (z, wt) = tri.sample(convention, x, y).expect("the visibility pass found this pixel inside");
-        *i = (y as usize * w + x as usize) as u32;
-        *texel = tri.texel(z, wt);
+    // Most of a frame is background: blocks of ids that are all 0 are skipped with one
+    // (vectorised) OR instead of a branch per pixel.
+    const BLOCK: usize = 16;
+    let mut out = index.iter_mut().zip(texels.iter_mut());
+    for (r, row) in ids.chunks(w).enumerate() {
+        let y = (y_start + r) as i64;
+        for (b, block) in row.chunks(BLOCK).enumerate() {
+            if block.iter().fold(0, |a, &id| a | id) == NO_TRI {
+                continue;
+            }
+            for (j, &id) in block.iter().enumerate().filter(|(_, &id)| id != NO_TRI) {
+                let x = (b * BLOCK + j) as i64;
+                let tri = &tris[id as usize - 1];
+                let (z, wt) = tri.sample(convention, x, y).expect("the visibility pass found this pixel inside");
+                let (i, texel) = out.next().expect("the band's covered count");
+                *i = (y as usize * w + x as usize) as u32;
+                *texel = tri.texel(z, wt);
+            }
+        }
     }
 }
 
