@@ -268,7 +268,9 @@ pub fn encode_png(
     enc.set_color(color);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_compression(png::Compression::Fast);
-    enc.set_filter(png::Filter::Adaptive);
+    // Paeth: within 2 % of adaptive filtering's size on renders, 20 % faster (1080p heavy render:
+    // 3.1 against 3.9 ms, 201 against 198 KB; examples/png_probe.rs).
+    enc.set_filter(png::Filter::Paeth);
     match tag {
         crate::output::PngTag::Untagged => {}
         crate::output::PngTag::Srgb => enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual),

@@ -651,6 +651,20 @@ impl PreparedPass<'_> {
         for (_, output, count) in self.groups.iter().flat_map(|g| &g.chunks) {
             let order = &self.order[at..at + *count as usize];
             at += *count as usize;
+            // Outputs in texel order (one material, or one pipeline): quantized straight into
+            // the frame, in parallel over bands of rows.
+            if let Some(first) = contiguous(order) {
+                let pix = &gb.index[first..first + order.len()];
+                let w = gb.width as usize;
+                self.timing.nonfinite += if self.sp.precision == Precision::F64 {
+                    output.with_contents(|src: &[[f64; 4]]| quantize_into_frame(&mut bytes, w, pix, src, q, |v| [v[0], v[1], v[2]]))?
+                } else {
+                    output.with_contents(|src: &[[f32; 4]]| {
+                        quantize_into_frame(&mut bytes, w, pix, src, q, |v| [v[0] as f64, v[1] as f64, v[2] as f64])
+                    })?
+                };
+                continue;
+            }
             // Quantized in parallel straight from the mapped outputs, then placed.
             let (quantized, bad): (Vec<[u8; 3]>, usize) = if self.sp.precision == Precision::F64 {
                 output.with_contents(|src: &[[f64; 4]]| quantize_outputs(src, q, |v| [v[0], v[1], v[2]]))?
@@ -710,6 +724,42 @@ impl PreparedPass<'_> {
 }
 
 /// Quantized RGB triples of device outputs, in parallel, and how many were not finite.
+/// The first texel of `order` where it is a run of consecutive texels (first, first + 1, ...).
+fn contiguous(order: &[u32]) -> Option<usize> {
+    let first = *order.first()?;
+    (first != u32::MAX && order.iter().zip(first..).all(|(&o, k)| o == k)).then_some(first as usize)
+}
+
+/// Quantizes `src[k]` into pixel `pix[k]` of the 8-bit RGB `frame` (`pix` ascending, one per
+/// output), in parallel over bands of rows; returns how many outputs were NaN or Inf.
+fn quantize_into_frame<V: Sync>(
+    frame: &mut [u8],
+    w: usize,
+    pix: &[u32],
+    src: &[V],
+    q: Quantize,
+    rgb: impl Fn(&V) -> [f64; 3] + Sync,
+) -> usize {
+    const ROWS: usize = 16;
+    frame
+        .par_chunks_mut(3 * w * ROWS)
+        .enumerate()
+        .map(|(c, band)| {
+            let lo = c * w * ROWS;
+            let hi = lo + band.len() / 3;
+            let (a, b) = (pix.partition_point(|&i| (i as usize) < lo), pix.partition_point(|&i| (i as usize) < hi));
+            let mut bad = 0;
+            for (&i, v) in pix[a..b].iter().zip(&src[a..b]) {
+                let [r, g, bl] = rgb(v);
+                bad += !(r.is_finite() && g.is_finite() && bl.is_finite()) as usize;
+                let o = 3 * (i as usize - lo);
+                band[o..o + 3].copy_from_slice(&q.apply3(r, g, bl));
+            }
+            bad
+        })
+        .sum()
+}
+
 fn quantize_outputs<V: Sync>(src: &[V], q: Quantize, rgb: impl Fn(&V) -> [f64; 3] + Sync) -> (Vec<[u8; 3]>, usize) {
     let out: Vec<([u8; 3], bool)> = src
         .par_iter()
