@@ -90,30 +90,8 @@ impl Buffer {
             });
         };
         let alloc = vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index);
-        let memory = match unsafe { dev.allocate_memory(&alloc, None) } {
-            Ok(m) => m,
-            Err(e) => {
-                unsafe { dev.destroy_buffer(buffer, None) };
-                return Err(GpuError::Vulkan { call: "vkAllocateMemory", result: e });
-            }
-        };
-        let mapped = unsafe {
-            dev.bind_buffer_memory(buffer, memory, 0).and_then(|_| dev.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()))
-        };
-        let mapped = match mapped {
-            Ok(p) => p as *mut u8,
-            Err(e) => {
-                unsafe {
-                    dev.destroy_buffer(buffer, None);
-                    dev.free_memory(memory, None);
-                }
-                return Err(GpuError::Vulkan { call: "vkBindBufferMemory/vkMapMemory", result: e });
-            }
-        };
-        let coherent =
-            shared.memory_properties.memory_types[type_index as usize].property_flags.contains(vk::MemoryPropertyFlags::HOST_COHERENT);
-        shared.set_name(buffer, label);
-        shared.set_name(memory, label);
+        // SAFETY: a valid allocate info for this buffer's requirements.
+        let (memory, mapped, coherent) = unsafe { bind_new_memory(&shared, buffer, &alloc, type_index, label, false) }?;
         Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string(), imported: false, host: None })
     }
 
@@ -179,31 +157,9 @@ impl Buffer {
         };
         let mut import = vk::ImportMemoryHostPointerInfoEXT::default().handle_type(handle).host_pointer(ptr as *mut std::ffi::c_void);
         let alloc = vk::MemoryAllocateInfo::default().allocation_size(size).memory_type_index(type_index).push_next(&mut import);
-        let memory = match unsafe { dev.allocate_memory(&alloc, None) } {
-            Ok(m) => m,
-            Err(e) => {
-                unsafe { dev.destroy_buffer(buffer, None) };
-                return Err(GpuError::Vulkan { call: "vkAllocateMemory (host pointer import)", result: e });
-            }
-        };
         // Mapped like any buffer, so that flushes and reads follow the usual rules.
-        let mapped = unsafe {
-            dev.bind_buffer_memory(buffer, memory, 0).and_then(|_| dev.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()))
-        };
-        let mapped = match mapped {
-            Ok(p) => p as *mut u8,
-            Err(e) => {
-                unsafe {
-                    dev.destroy_buffer(buffer, None);
-                    dev.free_memory(memory, None);
-                }
-                return Err(GpuError::Vulkan { call: "vkBindBufferMemory/vkMapMemory (host pointer import)", result: e });
-            }
-        };
-        let coherent =
-            shared.memory_properties.memory_types[type_index as usize].property_flags.contains(vk::MemoryPropertyFlags::HOST_COHERENT);
-        shared.set_name(buffer, label);
-        shared.set_name(memory, label);
+        // SAFETY: the import info names aligned host memory of `size` bytes (checked above).
+        let (memory, mapped, coherent) = unsafe { bind_new_memory(&shared, buffer, &alloc, type_index, label, true) }?;
         Ok(Some(Buffer { shared, buffer, memory, mapped, size: used, coherent, label: label.to_string(), imported: read_only, host: None }))
     }
 
@@ -322,6 +278,51 @@ impl Buffer {
         self.read_into(offset, &mut v)?;
         Ok(v)
     }
+}
+
+/// Allocates `alloc`'s memory, binds `buffer` to it and maps it whole: (memory, mapping,
+/// coherent). On failure everything, `buffer` included, is destroyed; `import`: the memory
+/// imports host memory (said in the error).
+///
+/// # Safety
+/// `buffer` is a fresh buffer of `shared`'s device and `alloc` valid for it.
+unsafe fn bind_new_memory(
+    shared: &DeviceInner,
+    buffer: vk::Buffer,
+    alloc: &vk::MemoryAllocateInfo,
+    type_index: u32,
+    label: &str,
+    import: bool,
+) -> Result<(vk::DeviceMemory, *mut u8, bool), GpuError> {
+    let dev = &shared.device;
+    let memory = match unsafe { dev.allocate_memory(alloc, None) } {
+        Ok(m) => m,
+        Err(result) => {
+            unsafe { dev.destroy_buffer(buffer, None) };
+            return Err(GpuError::Vulkan {
+                call: if import { "vkAllocateMemory (host pointer import)" } else { "vkAllocateMemory" },
+                result,
+            });
+        }
+    };
+    let mapped = unsafe {
+        dev.bind_buffer_memory(buffer, memory, 0).and_then(|_| dev.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()))
+    };
+    let mapped = match mapped {
+        Ok(p) => p as *mut u8,
+        Err(result) => {
+            unsafe {
+                dev.destroy_buffer(buffer, None);
+                dev.free_memory(memory, None);
+            }
+            return Err(GpuError::Vulkan { call: "vkBindBufferMemory/vkMapMemory", result });
+        }
+    };
+    let coherent =
+        shared.memory_properties.memory_types[type_index as usize].property_flags.contains(vk::MemoryPropertyFlags::HOST_COHERENT);
+    shared.set_name(buffer, label);
+    shared.set_name(memory, label);
+    Ok((memory, mapped, coherent))
 }
 
 impl Drop for Buffer {
