@@ -38,6 +38,8 @@ pub struct Stages {
     pub spirv_from_cache: bool,
     pub pipeline_ms: Option<f64>,
     pub warm_up_ms: Option<f64>,
+    /// Allocating and prefaulting the pass's output and the 8-bit image (beside the device).
+    pub prefault_ms: Option<f64>,
     pub upload_ms: Option<f64>,
     /// The dispatches, from timestamps.
     pub pass_ms: Option<f64>,
@@ -63,6 +65,7 @@ impl Stages {
         opt("compile", self.compile_ms);
         opt("pipeline", self.pipeline_ms);
         opt("warm-up", self.warm_up_ms);
+        opt("prefault", self.prefault_ms);
         opt("upload", self.upload_ms);
         opt("pass", self.pass_ms);
         opt("readback", self.readback_ms);
@@ -191,14 +194,16 @@ pub fn gpu(
             },
             // Then the memory the pass and the readback will write, prefaulted while the
             // device side is still busy.
-            || -> anyhow::Result<(Prepared, FrameScratch)> {
+            || -> anyhow::Result<(Prepared, FrameScratch, f64)> {
                 let p = prepare_scene(scene.clone())?;
+                let t = Instant::now();
                 let scratch = FrameScratch::new(&p.gbuffer, precision)?;
-                Ok((p, scratch))
+                Ok((p, scratch, ms(t)))
             },
         );
         let (gpu, device_ms, sp, warm) = device?;
-        let (p, scratch) = prepared?;
+        let (p, scratch, prefault_ms) = prepared?;
+        s.prefault_ms = Some(prefault_ms);
         s.load_ms = p.load_ms;
         s.raster_ms = p.raster_ms;
         s.ready_ms = ms(t0);
