@@ -197,7 +197,8 @@ pub fn gpu(
             || -> anyhow::Result<(Prepared, FrameScratch, f64)> {
                 let p = prepare_scene(scene.clone())?;
                 let t = Instant::now();
-                let scratch = FrameScratch::new(&p.gbuffer, precision)?;
+                let materials: std::collections::BTreeSet<usize> = p.scene.objects.iter().map(|o| o.material).collect();
+                let scratch = FrameScratch::new(&p.gbuffer, precision, materials.len() == 1, job.exr.is_none())?;
                 Ok((p, scratch, ms(t)))
             },
         );
@@ -237,7 +238,10 @@ fn shade_and_write(
         Radiance(Radiance),
     }
     let read = match job.exr {
-        None => Read::Png(pass.readback_rgb8_into(&p.gbuffer, q, scratch.image)?),
+        None => Read::Png(match scratch.image {
+            Some(bytes) => pass.readback_rgb8_into(&p.gbuffer, q, bytes)?,
+            None => pass.readback_rgb8(&p.gbuffer, q)?,
+        }),
         Some(_) => Read::Radiance(pass.readback(&p.gbuffer)?),
     };
     let t = &pass.timing;

@@ -41,18 +41,27 @@ pub struct GpuTiming {
 /// touch, and those faults would otherwise fall inside the pass and the readback.
 pub struct FrameScratch {
     /// For the radiance outputs (imported as the output buffer where the device can).
-    pub output: PageVec<u8>,
+    pub output: Option<PageVec<u8>>,
     /// The zeroed 8-bit RGB image, 3 bytes per pixel.
-    pub image: Vec<u8>,
+    pub image: Option<Vec<u8>>,
 }
 
 impl FrameScratch {
-    pub fn new(gb: &GBuffer, precision: Precision) -> Result<FrameScratch, GpuError> {
+    /// `output`: the pass will have one output buffer (one material: the outputs of several
+    /// are binned into buffers of their own, and this memory would go unused); `image`: the
+    /// PNG is quantized from the outputs (not via an EXR's radiance).
+    pub fn new(gb: &GBuffer, precision: Precision, output: bool, image: bool) -> Result<FrameScratch, GpuError> {
         let n = gb.covered_count() * precision.output_bytes();
-        let output =
-            PageVec::try_prefaulted(n).ok_or_else(|| GpuError::OutOfHostMemory { what: "the radiance outputs".into(), bytes: n })?;
-        let mut image = Self::image_bytes(gb)?;
-        crate::alloc::prefault_zeroed(&mut image);
+        let output = output
+            .then(|| PageVec::try_prefaulted(n).ok_or_else(|| GpuError::OutOfHostMemory { what: "the radiance outputs".into(), bytes: n }))
+            .transpose()?;
+        let image = image
+            .then(|| {
+                let mut bytes = Self::image_bytes(gb)?;
+                crate::alloc::prefault_zeroed(&mut bytes);
+                Ok::<_, GpuError>(bytes)
+            })
+            .transpose()?;
         Ok(FrameScratch { output, image })
     }
 
@@ -416,9 +425,9 @@ impl GpuShader {
         sp: &'a ScenePipelines,
         scene: &Scene,
         gb: &'a GBuffer,
-        scratch: PageVec<u8>,
+        scratch: Option<PageVec<u8>>,
     ) -> Result<PreparedPass<'a>, GpuError> {
-        self.upload_pass(Pipelines::Borrowed(sp), scene, gb, Some(scratch))
+        self.upload_pass(Pipelines::Borrowed(sp), scene, gb, scratch)
     }
 
     fn upload_pass<'a>(
