@@ -253,9 +253,11 @@ where
     batch.commit().map_err(|e| Error::io(path, e))
 }
 
-/// An 8-bit image as PNG through the `png` crate, with `tag`'s colour chunk. Fast deflate
-/// with adaptive filters: a 1080p render in a few ms instead of ~40 (the default level), at a
-/// file about 20 % larger.
+/// An 8-bit image as PNG through the `png` crate, with `tag`'s colour chunk. Fast deflate: a
+/// 1080p render in a few ms instead of ~40 (the default level), at a file about 20 % larger.
+/// `filter`: Paeth for renders (within 2 % of adaptive filtering's size, 20 % faster: a 1080p
+/// heavy render in 3.1 against 3.9 ms, 201 against 198 KB; examples/png_probe.rs), adaptive
+/// for pictures (plots and previews came out 4 % larger with Paeth).
 pub fn encode_png(
     w: impl std::io::Write,
     width: u32,
@@ -263,14 +265,13 @@ pub fn encode_png(
     color: png::ColorType,
     bytes: &[u8],
     tag: crate::output::PngTag,
+    filter: png::Filter,
 ) -> std::result::Result<(), png::EncodingError> {
     let mut enc = png::Encoder::new(w, width, height);
     enc.set_color(color);
     enc.set_depth(png::BitDepth::Eight);
     enc.set_compression(png::Compression::Fast);
-    // Paeth: within 2 % of adaptive filtering's size on renders, 20 % faster (1080p heavy render:
-    // 3.1 against 3.9 ms, 201 against 198 KB; examples/png_probe.rs).
-    enc.set_filter(png::Filter::Paeth);
+    enc.set_filter(filter);
     match tag {
         crate::output::PngTag::Untagged => {}
         crate::output::PngTag::Srgb => enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual),
@@ -288,7 +289,7 @@ pub fn save_png_in(batch: &mut crate::fsutil::Batch, path: &Path, img: &image::R
     batch
         .write(path, |f| {
             let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-            encode_png(&mut w, img.width(), img.height(), png::ColorType::Rgb, img.as_raw(), tag).map_err(|e| {
+            encode_png(&mut w, img.width(), img.height(), png::ColorType::Rgb, img.as_raw(), tag, png::Filter::Paeth).map_err(|e| {
                 encode_error = Some(e.to_string());
                 std::io::Error::other(e.to_string())
             })?;
@@ -334,7 +335,15 @@ where
                 _ => png::ColorType::Rgb,
             };
             let (w_px, h_px) = img.dimensions();
-            let encoded = encode_png(&mut w, w_px, h_px, color, image::EncodableLayout::as_bytes(&**img), crate::output::PngTag::Srgb);
+            let encoded = encode_png(
+                &mut w,
+                w_px,
+                h_px,
+                color,
+                image::EncodableLayout::as_bytes(&**img),
+                crate::output::PngTag::Srgb,
+                png::Filter::Adaptive,
+            );
             encoded.map_err(|e| {
                 let io = std::io::Error::other(e.to_string());
                 encode_error = Some(e.to_string());
