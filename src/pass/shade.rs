@@ -36,8 +36,8 @@ pub struct GpuTiming {
     pub models: Vec<&'static str>,
 }
 
-/// Host memory a render's pass and readback will write, allocated and prefaulted beside the
-/// device's start-up (the rasterizer's side is done first): fresh memory page-faults on first
+/// Host memory a render's pass and readback will write, allocated and prefaulted on the
+/// rasterizer's side while the device is still starting: fresh memory page-faults on first
 /// touch, and those faults would otherwise fall inside the pass and the readback.
 pub struct FrameScratch {
     /// For the radiance outputs (imported as the output buffer where the device can).
@@ -419,7 +419,7 @@ impl GpuShader {
         self.upload_pass(Pipelines::Borrowed(sp), scene, gb, None)
     }
 
-    /// `upload`, the output written into `scratch` where it fits (`output_scratch`).
+    /// `upload`, the output written into `scratch` where it fits (`FrameScratch::output`).
     pub fn upload_into<'a>(
         &'a self,
         sp: &'a ScenePipelines,
