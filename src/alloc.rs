@@ -122,9 +122,9 @@ impl<T: bytemuck::Pod> PageVec<T> {
         Some((PageVec { ptr: ptr.cast(), len: n, bytes }, true))
     }
 
-    /// `try_zeroed`, or the library's out-of-memory error naming `what`.
-    pub fn zeroed_or_error(n: usize, what: &str) -> crate::Result<PageVec<T>> {
-        Self::try_zeroed(n)
+    /// `try_for_overwrite`, or the library's out-of-memory error naming `what`.
+    pub fn for_overwrite_or_error(n: usize, what: &str) -> crate::Result<PageVec<T>> {
+        Self::try_for_overwrite(n)
             .ok_or_else(|| crate::Error::OutOfMemory { what: what.to_string(), bytes: n.saturating_mul(std::mem::size_of::<T>()) })
     }
 
@@ -135,10 +135,9 @@ impl<T: bytemuck::Pod> PageVec<T> {
         v
     }
 
-    /// A fresh zeroed PageVec with every page touched now (both cores), so that whoever writes
+    /// `try_for_overwrite` with every page faulted in now (both cores), so that whoever writes
     /// the items later takes no page faults: a render does this beside the device's start-up,
     /// off its critical path.
-    /// `try_for_overwrite` with every page faulted in now.
     pub fn try_prefaulted(n: usize) -> Option<PageVec<T>> {
         let (v, fresh) = Self::try_any(n)?;
         if fresh && v.bytes > 0 {
@@ -271,12 +270,6 @@ impl<'a, T: bytemuck::Pod> IntoIterator for &'a PageVec<T> {
     type IntoIter = std::slice::Iter<'a, T>;
     fn into_iter(self) -> Self::IntoIter {
         self.iter()
-    }
-}
-
-impl<T: bytemuck::Pod> FromIterator<T> for PageVec<T> {
-    fn from_iter<I: IntoIterator<Item = T>>(iter: I) -> Self {
-        PageVec::from_slice(&iter.into_iter().collect::<Vec<T>>())
     }
 }
 

@@ -719,7 +719,8 @@ fn bench(args: BenchArgs) -> Result<()> {
         let text = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
         let r: shadelab::bench::Report =
             serde_json::from_slice(&text).with_context(|| format!("{}: not a bench report", path.display()))?;
-        write_bench_report(&r, &dir, &text)?;
+        // report.json stays as it is: it is what the report is rebuilt from.
+        write_bench_report(&r, &dir, &shadelab::report::bench::markdown(&r), None)?;
         note(format!("rebuilt the report in {} from report.json", dir.display()));
         return Ok(());
     }
@@ -762,17 +763,19 @@ fn bench(args: BenchArgs) -> Result<()> {
     }
     if let Some(dir) = &report {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_bench_report(&r, dir, text.as_bytes())?;
+        write_bench_report(&r, dir, &md, Some(text.as_bytes()))?;
         note(format!("report in {} (report.md, report.html)", dir.display()));
     }
     Ok(())
 }
 
-/// report.md, report.json, runtime-vs-error.png and report.html of a bench run into `dir`.
-fn write_bench_report(r: &shadelab::bench::Report, dir: &std::path::Path, json: &[u8]) -> Result<()> {
-    let md = shadelab::report::bench::markdown(r);
+/// report.md (`md`, the report's markdown), report.json (where given), runtime-vs-error.png
+/// and report.html of a bench run into `dir`.
+fn write_bench_report(r: &shadelab::bench::Report, dir: &std::path::Path, md: &str, json: Option<&[u8]>) -> Result<()> {
     write_atomic(&dir.join("report.md"), md.as_bytes())?;
-    write_atomic(&dir.join("report.json"), json)?;
+    if let Some(json) = json {
+        write_atomic(&dir.join("report.json"), json)?;
+    }
     shadelab::report::bench::plot(r, &dir.join("runtime-vs-error.png"))?;
     let page = format!("# shadelab bench\n\n{md}\n![run time against error](runtime-vs-error.png)\n");
     shadelab::report::html::write(&dir.join("report.html"), "shadelab bench", &page, dir)?;

@@ -122,10 +122,7 @@ pub fn try_rasterize(scene: &Scene, meshes: &[Mesh]) -> crate::Result<GBuffer> {
     let covered = counts.iter().sum();
     let mut index: Vec<u32> = crate::alloc::zeroed_or_error(covered, "the G-buffer index")?;
     // Every texel is written below (resolve): recycled memory needs no zeroing.
-    let mut texels = crate::alloc::PageVec::<Texel>::try_for_overwrite(covered).ok_or_else(|| crate::Error::OutOfMemory {
-        what: format!("the G-buffer ({covered} covered pixels)"),
-        bytes: covered * std::mem::size_of::<Texel>(),
-    })?;
+    let mut texels = crate::alloc::PageVec::<Texel>::for_overwrite_or_error(covered, &format!("the G-buffer ({covered} covered pixels)"))?;
     let mut parts = Vec::with_capacity(n_bands);
     let (mut rest_i, mut rest_t) = (&mut index[..], &mut texels[..]);
     for (b, &n) in counts.iter().enumerate() {

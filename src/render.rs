@@ -197,8 +197,7 @@ pub fn gpu(
             || -> anyhow::Result<(Prepared, FrameScratch, f64)> {
                 let p = prepare_scene(scene.clone())?;
                 let t = Instant::now();
-                let materials: std::collections::BTreeSet<usize> = p.scene.objects.iter().map(|o| o.material).collect();
-                let scratch = FrameScratch::new(&p.gbuffer, precision, materials.len() == 1, job.exr.is_none())?;
+                let scratch = FrameScratch::new(&p.gbuffer, &p.scene, precision, job.exr.is_none())?;
                 Ok((p, scratch, ms(t)))
             },
         );

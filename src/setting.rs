@@ -2,7 +2,6 @@
 //! values it takes. KEY is a dotted TOML path, array entries by index
 //! (`materials.teapot.brdfs.1.roughness`); VALUES is `A..B:N` (N values from A to B, ends
 //! included), a list `a,b,c`, or one value. Values are TOML (numbers, `[r, g, b]`, strings).
-use std::fmt;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Setting {
@@ -16,12 +15,6 @@ pub fn show(v: &toml::Value) -> String {
         toml::Value::String(s) => s.clone(),
         toml::Value::Float(f) => format!("{}", (f * 1e9).round() / 1e9),
         other => other.to_string(),
-    }
-}
-
-impl fmt::Display for Setting {
-    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        write!(f, "{}={}", self.key, self.values.iter().map(show).collect::<Vec<_>>().join(","))
     }
 }
 

@@ -25,23 +25,36 @@ pub fn frame() -> (DVec3, DVec3, DVec3) {
 impl Evaluator<'_> {
     pub fn eval(&self, b: &Brdf, pairs: &[(DVec3, DVec3)]) -> Result<Vec<DVec3>> {
         let (x, y, n) = frame();
-        if b.model.has_cpu_twin() {
+        let Some(p) = self.reference(b) else {
             return Ok(pairs.par_iter().map(|&(v, l)| b.eval(&Lit::NONE, &Geometry::with_frame(v, l, n, x, y))).collect());
-        }
+        };
         let gpu = self.gpu.ok_or_else(|| crate::Error::NoCpuTwin { scene: "explore".into(), model: b.model.summary.to_string() })?;
-        let p = if gpu.supports(Precision::F64) { Precision::F64 } else { Precision::F32 };
         let framed: Vec<[DVec3; 5]> = pairs.iter().map(|&(v, l)| [v, l, n, x, y]).collect();
         Ok(gpu.eval_brdf(b, &framed, p)?)
     }
 
+    /// The device precision of the reference values, None where the CPU twin gives them: f64
+    /// where the device has it, else f32.
+    fn reference(&self, b: &Brdf) -> Option<Precision> {
+        if b.model.has_cpu_twin() {
+            return None;
+        }
+        Some(if self.gpu.is_some_and(|g| g.supports(Precision::F64)) { Precision::F64 } else { Precision::F32 })
+    }
+
     /// Where the reference values come from, for reports.
     pub fn source(&self, b: &Brdf) -> &'static str {
-        match (b.model.has_cpu_twin(), self.gpu.is_some_and(|g| g.supports(Precision::F64))) {
-            (true, _) => "cpu-f64",
-            (false, true) => "gpu-f64",
-            (false, false) => "gpu-f32",
+        match self.reference(b) {
+            None => "cpu-f64",
+            Some(Precision::F64) => "gpu-f64",
+            Some(_) => "gpu-f32",
         }
     }
+}
+
+/// The direction at polar angle `t` and azimuth `p` (radians) in the frame (X, Y, N).
+fn hemisphere_direction((x, y, n): (DVec3, DVec3, DVec3), t: f64, p: f64) -> DVec3 {
+    x * (t.sin() * p.cos()) + y * (t.sin() * p.sin()) + n * t.cos()
 }
 
 /// A direction in the frame at polar angle `theta` (degrees, negative: toward -X) in the
@@ -109,8 +122,7 @@ pub fn lobe3d(e: &Evaluator, b: &Brdf, theta_i: f64, d_theta: f64, d_phi: f64) -
     let mut pairs = Vec::with_capacity(theta.len() * phi.len());
     for &t in &theta {
         for &p in &phi {
-            let (t, p) = (t.to_radians(), p.to_radians());
-            pairs.push((x * (t.sin() * p.cos()) + y * (t.sin() * p.sin()) + n * t.cos(), l));
+            pairs.push((hemisphere_direction((x, y, n), t.to_radians(), p.to_radians()), l));
         }
     }
     let f = e.eval(b, &pairs)?.iter().map(|v| v.to_array()).collect();
@@ -212,7 +224,7 @@ pub fn directional_albedo(eval: &PairEval, theta_l_deg: f64, (nt, np): (usize, u
         let t = (i as f64 + 0.5) * dt;
         for j in 0..np {
             let p = (j as f64 + 0.5) * dp;
-            pairs.push((x * (t.sin() * p.cos()) + y * (t.sin() * p.sin()) + n * t.cos(), l));
+            pairs.push((hemisphere_direction((x, y, n), t, p), l));
             weights.push(t.cos() * t.sin() * dt * dp);
         }
     }

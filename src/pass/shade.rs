@@ -47,10 +47,11 @@ pub struct FrameScratch {
 }
 
 impl FrameScratch {
-    /// `output`: the pass will have one output buffer (one material: the outputs of several
-    /// are binned into buffers of their own, and this memory would go unused); `image`: the
-    /// PNG is quantized from the outputs (not via an EXR's radiance).
-    pub fn new(gb: &GBuffer, precision: Precision, output: bool, image: bool) -> Result<FrameScratch, GpuError> {
+    /// The output only where `scene` uses one material (the outputs of several are binned into
+    /// buffers of their own, and this memory would go unused); `image`: the PNG is quantized
+    /// from the outputs (not via an EXR's radiance).
+    pub fn new(gb: &GBuffer, scene: &Scene, precision: Precision, image: bool) -> Result<FrameScratch, GpuError> {
+        let output = shadergen::used_materials(scene).len() == 1;
         let n = gb.covered_count() * precision.output_bytes();
         let output = output
             .then(|| PageVec::try_prefaulted(n).ok_or_else(|| GpuError::OutOfHostMemory { what: "the radiance outputs".into(), bytes: n }))
@@ -464,13 +465,13 @@ impl GpuShader {
             // Gathered straight into the mapped input buffers, in parallel; a bin that is the
             // whole source in order is a plain copy.
             let identity = bin.len() == source.len();
+            // The whole G-buffer in order: the texels themselves, where the device imports them.
+            let imported = if identity && o.compact && !o.packed { self.import_texels(gb, precision, scratch.take())? } else { None };
             let chunks = if o.packed {
                 self.upload_with(bin.len(), 1, precision, |first, dst: &mut [[u32; 4]]| {
                     dst.par_iter_mut().zip(&bin[first..]).for_each(|(d, &i)| *d = pack_texel(&source[i as usize]));
                 })?
-            } else if let Some(chunk) =
-                (identity && o.compact).then(|| self.import_texels(gb, precision, scratch.take())).transpose()?.flatten()
-            {
+            } else if let Some(chunk) = imported {
                 timing.input_in_place = true;
                 vec![chunk]
             } else if identity {
@@ -660,29 +661,13 @@ impl PreparedPass<'_> {
         for (_, output, count) in self.groups.iter().flat_map(|g| &g.chunks) {
             let order = &self.order[at..at + *count as usize];
             at += *count as usize;
-            // Outputs in texel order (one material, or one pipeline): quantized straight into
-            // the frame, in parallel over bands of rows.
-            if let Some(first) = contiguous(order) {
-                let pix = &gb.index[first..first + order.len()];
-                let w = gb.width as usize;
-                self.timing.nonfinite += if self.sp.precision == Precision::F64 {
-                    output.with_contents(|src: &[[f64; 4]]| quantize_into_frame(&mut bytes, w, pix, src, q, |v| [v[0], v[1], v[2]]))?
-                } else {
-                    output.with_contents(|src: &[[f32; 4]]| {
-                        quantize_into_frame(&mut bytes, w, pix, src, q, |v| [v[0] as f64, v[1] as f64, v[2] as f64])
-                    })?
-                };
-                continue;
-            }
-            // Quantized in parallel straight from the mapped outputs, then placed.
-            let (quantized, bad): (Vec<[u8; 3]>, usize) = if self.sp.precision == Precision::F64 {
-                output.with_contents(|src: &[[f64; 4]]| quantize_outputs(src, q, |v| [v[0], v[1], v[2]]))?
+            self.timing.nonfinite += if self.sp.precision == Precision::F64 {
+                output.with_contents(|src: &[[f64; 4]]| quantize_chunk(&mut bytes, gb, order, src, q, |v| [v[0], v[1], v[2]]))?
             } else {
-                output.with_contents(|src: &[[f32; 4]]| quantize_outputs(src, q, |v| [v[0] as f64, v[1] as f64, v[2] as f64]))?
+                output.with_contents(|src: &[[f32; 4]]| {
+                    quantize_chunk(&mut bytes, gb, order, src, q, |v| [v[0] as f64, v[1] as f64, v[2] as f64])
+                })?
             };
-            self.timing.nonfinite += bad;
-            let covered = order.iter().zip(&quantized).filter(|(&k, _)| k != u32::MAX);
-            crate::output::place_rgb8(&mut bytes, covered.map(|(&k, c)| (gb.index[k as usize], c)));
         }
         self.timing.readback_ms = ms(t);
         Ok(image::RgbImage::from_raw(gb.width, gb.height, bytes).expect("3 bytes per pixel"))
@@ -732,7 +717,26 @@ impl PreparedPass<'_> {
     }
 }
 
-/// Quantized RGB triples of device outputs, in parallel, and how many were not finite.
+/// One chunk's outputs (`order`: the texel of each) into the 8-bit `frame`; returns how many
+/// were NaN or Inf. Outputs in texel order (one material, or one pipeline) are quantized
+/// straight into the frame in parallel over bands of rows; others are quantized, then placed.
+fn quantize_chunk<V: Sync>(
+    frame: &mut [u8],
+    gb: &GBuffer,
+    order: &[u32],
+    src: &[V],
+    q: Quantize,
+    rgb: impl Fn(&V) -> [f64; 3] + Sync,
+) -> usize {
+    if let Some(first) = contiguous(order) {
+        return quantize_into_frame(frame, gb.width as usize, &gb.index[first..first + order.len()], src, q, rgb);
+    }
+    let (quantized, bad) = quantize_outputs(src, q, rgb);
+    let covered = order.iter().zip(&quantized).filter(|(&k, _)| k != u32::MAX);
+    crate::output::place_rgb8(frame, covered.map(|(&k, c)| (gb.index[k as usize], c)));
+    bad
+}
+
 /// The first texel of `order` where it is a run of consecutive texels (first, first + 1, ...).
 fn contiguous(order: &[u32]) -> Option<usize> {
     let first = *order.first()?;
@@ -769,6 +773,7 @@ fn quantize_into_frame<V: Sync>(
         .sum()
 }
 
+/// Quantized RGB triples of device outputs, in parallel, and how many were not finite.
 fn quantize_outputs<V: Sync>(src: &[V], q: Quantize, rgb: impl Fn(&V) -> [f64; 3] + Sync) -> (Vec<[u8; 3]>, usize) {
     let out: Vec<([u8; 3], bool)> = src
         .par_iter()

@@ -332,7 +332,7 @@ pub const MAX_SPECIALISED_TERMS: usize = 64;
 
 /// The options a scene of this size gets (see MAX_MATERIAL_PIPELINES).
 pub fn bounded_cost(scene: &Scene, mut o: PassOptions) -> PassOptions {
-    let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
+    let used = used_materials(scene);
     let terms: usize = used.iter().map(|&m| scene.materials[m].shading.instances().len()).sum();
     if used.len() > MAX_MATERIAL_PIPELINES {
         o.material_pipelines = false;
@@ -360,6 +360,11 @@ fn includes(src: &mut String, used: &BTreeSet<&'static str>) {
     }
 }
 
+/// The materials some object uses: only they get code (and pipelines).
+pub fn used_materials(scene: &Scene) -> BTreeSet<usize> {
+    scene.objects.iter().map(|o| o.material).collect()
+}
+
 /// Generates the compute shader that shades `scene`'s G-buffer at `precision`.
 pub fn generate(scene: &Scene, precision: Precision) -> ShaderPlan {
     generate_with(scene, precision, &PassOptions::default())
@@ -379,7 +384,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
     }
     let lights_end = g.params.len();
     // Only materials that some object uses get code.
-    let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
+    let used = used_materials(scene);
     let cases: Vec<(usize, String)> = used.iter().map(|&m| (m, g.material(&scene.materials[m].shading))).collect();
     // Unrolled lights take their values as constants; many lights stay a loop over the buffer
     // (the old way, also what Constants::Buffer measures).
@@ -490,7 +495,7 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
         writeln!(src, "#define MATERIAL_TABLE {table}u\n#define RECORD_STRIDE {stride}u\n#define BRDF_SHADING_CODE {BRDF_SHADING_CODE}");
     src.push_str(&interpreter());
     src.push_str("#include \"generic.glsl\"\n#include \"main.glsl\"\n");
-    let used: BTreeSet<usize> = scene.objects.iter().map(|o| o.material).collect();
+    let used = used_materials(scene);
     let materials = if o.material_pipelines { used.into_iter().collect() } else { vec![0] };
     let models = MODELS.iter().map(|m| m.glsl.0).collect();
     ShaderPlan { source: src, params: p, spec_params: Vec::new(), models, materials, options: *o }

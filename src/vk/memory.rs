@@ -21,12 +21,8 @@ pub struct Buffer {
     /// (before CPU reads).
     coherent: bool,
     label: String,
-    /// Backed by host memory the caller owns (`import_host`): never written through, never
-    /// pooled, and its memory outlives the buffer.
-    imported: bool,
-    /// Host memory this buffer owns (`import_owned`): unmapped after the device memory is
-    /// freed (fields drop after `Drop::drop`).
-    host: Option<crate::alloc::PageVec<u8>>,
+    /// What backs the memory besides the driver's own allocation.
+    host: Host,
 }
 
 // SAFETY: the mapping is plain memory owned by this Buffer; writes need `&mut self`, so Rust's
@@ -34,6 +30,18 @@ pub struct Buffer {
 // borrows the buffer and blocks until the GPU is done.
 unsafe impl Send for Buffer {}
 unsafe impl Sync for Buffer {}
+
+/// Host memory behind an imported buffer.
+enum Host {
+    /// The driver's own allocation.
+    None,
+    /// The caller's memory (`import_host`): never written through, never pooled, and it
+    /// outlives the buffer.
+    Borrowed,
+    /// Memory the buffer owns (`import_owned`): unmapped after the device memory is freed
+    /// (fields drop after `Drop::drop`).
+    Owned(#[allow(dead_code)] crate::alloc::PageVec<u8>),
+}
 
 impl std::fmt::Debug for Buffer {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -92,7 +100,7 @@ impl Buffer {
         let alloc = vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index);
         // SAFETY: a valid allocate info for this buffer's requirements.
         let (memory, mapped, coherent) = unsafe { bind_new_memory(&shared, buffer, &alloc, type_index, label, false) }?;
-        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string(), imported: false, host: None })
+        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string(), host: Host::None })
     }
 
     /// A read-only storage buffer over `bytes` themselves (VK_EXT_external_memory_host): no
@@ -119,7 +127,7 @@ impl Buffer {
         // else can reach `mem` any more.
         match unsafe { Self::import(ctx, mem.page_bytes(), used, label, false) }? {
             Some(mut b) => {
-                b.host = Some(mem);
+                b.host = Host::Owned(mem);
                 Ok(Ok(b))
             }
             None => Ok(Err(mem)),
@@ -160,12 +168,21 @@ impl Buffer {
         // Mapped like any buffer, so that flushes and reads follow the usual rules.
         // SAFETY: the import info names aligned host memory of `size` bytes (checked above).
         let (memory, mapped, coherent) = unsafe { bind_new_memory(&shared, buffer, &alloc, type_index, label, true) }?;
-        Ok(Some(Buffer { shared, buffer, memory, mapped, size: used, coherent, label: label.to_string(), imported: read_only, host: None }))
+        Ok(Some(Buffer {
+            shared,
+            buffer,
+            memory,
+            mapped,
+            size: used,
+            coherent,
+            label: label.to_string(),
+            host: if read_only { Host::Borrowed } else { Host::None },
+        }))
     }
 
     /// Backed by the caller's host memory (`import_host`).
     pub fn is_imported(&self) -> bool {
-        self.imported
+        matches!(self.host, Host::Borrowed)
     }
 
     pub fn size(&self) -> u64 {
@@ -183,7 +200,7 @@ impl Buffer {
     }
 
     fn check_writable(&self, op: &str) -> Result<(), GpuError> {
-        if self.imported {
+        if self.is_imported() {
             return Err(usage(format!("{op} of buffer '{}', which is imported host memory (read-only)", self.label)));
         }
         Ok(())

@@ -111,7 +111,7 @@ impl Axis {
     /// rounded value on a linear one (0.6000000000000001 is a tick of 0.6).
     pub fn label_of(&self, t: f64) -> String {
         match self.scale {
-            Scale::Linear => format!("{}", (t * 1e6).round() / 1e6),
+            Scale::Linear => linear_label(t),
             Scale::Log => {
                 let d = t.floor();
                 let m = 10f64.powf(t - d).round();
@@ -129,6 +129,11 @@ impl Axis {
     pub(crate) fn coord(&self) -> Ticked {
         Ticked { inner: (self.lo..self.hi).into(), bold: self.ticks(), light: self.light() }
     }
+}
+
+/// A linear tick's value as a label, rounded to 1e-6 (0.6000000000000001 is 0.6).
+pub(crate) fn linear_label(v: f64) -> String {
+    format!("{}", (v * 1e6).round() / 1e6)
 }
 
 /// A linear plotters coordinate with the ticks given. (plotters' own WithKeyPoints loses the

@@ -74,7 +74,7 @@ pub fn hemisphere(path: &Path, title: &str, surfaces: &[Surface], marks: &[Mark]
                 }
             }
         }
-        legend::draw(&legend_area, 60, &entries, &[])?;
-        legend::draw_marks(&legend_area, 60 + 24 * entries.len() as i32 + 16, marks)
+        let below = legend::draw(&legend_area, 60, &entries, &[])?;
+        legend::draw_marks(&legend_area, below + 8, marks)
     })
 }

@@ -61,8 +61,9 @@ where
     .map_err(draw_err)
 }
 
-/// The legend into `area` (a panel to the right of the chart), rows from `top`.
-pub(crate) fn draw(area: &Area, top: i32, entries: &[Entry], notes: &[String]) -> Result<()> {
+/// The legend into `area` (a panel to the right of the chart), rows from `top`; returns the
+/// height below its last row (where `draw_marks` may go on).
+pub(crate) fn draw(area: &Area, top: i32, entries: &[Entry], notes: &[String]) -> Result<i32> {
     let mut y = top;
     for e in entries {
         draw_marker(area, (18, y + 9), e.marker, e.color, true, 5)?;
@@ -74,7 +75,7 @@ pub(crate) fn draw(area: &Area, top: i32, entries: &[Entry], notes: &[String]) -
         area.draw(&Text::new(n.clone(), (8, y), font(LEGEND_PX - 2.0).color(&RGBColor(80, 80, 80)))).map_err(draw_err)?;
         y += 20;
     }
-    Ok(())
+    Ok(y)
 }
 
 /// Directions named beside the legend (a polar or 3D plot's light and mirror), as lines of

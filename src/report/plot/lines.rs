@@ -72,7 +72,7 @@ pub fn lines(path: &Path, p: &LinePlot) -> Result<()> {
     render_png(path, (W + lw, H), |root| {
         let (chart_area, legend_area) = root.split_horizontally(W);
         draw_chart(&chart_area, p, &x, &y)?;
-        legend::draw(&legend_area, 60, &entries, &notes)
+        legend::draw(&legend_area, 60, &entries, &notes).map(|_| ())
     })
 }
 

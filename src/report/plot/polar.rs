@@ -1,6 +1,6 @@
 //! Polar plots of a lobe in the plane of incidence: the upper half plane, the normal straight
 //! up, an outgoing angle theta (degrees, negative on the light's side) at radius f(theta).
-use super::axis::nice_ticks;
+use super::axis::{linear_label, nice_ticks};
 use super::legend::{self, Entry};
 use super::{draw_err, font, render_png, rgb, Area, Mark, Series};
 use crate::Result;
@@ -43,8 +43,8 @@ pub fn polar(path: &Path, p: &PolarPlot) -> Result<()> {
         head.draw(&Text::new(p.title.to_string(), (16, 14), font(22.0))).map_err(draw_err)?;
         let (chart_area, legend_area) = body.split_horizontally(W);
         draw_chart(&chart_area, p, r, step)?;
-        legend::draw(&legend_area, 10, &entries, &[])?;
-        legend::draw_marks(&legend_area, 24 * entries.len() as i32 + 30, p.marks)
+        let below = legend::draw(&legend_area, 10, &entries, &[])?;
+        legend::draw_marks(&legend_area, below + 12, p.marks)
     })
 }
 
@@ -57,7 +57,7 @@ fn draw_chart(area: &Area, p: &PolarPlot, r: f64, step: f64) -> Result<()> {
     while k * step <= r * (1.0 + 1e-9) {
         let ring = (0..=180).map(|d| xy(d as f64 - 90.0, k * step));
         chart.draw_series(LineSeries::new(ring, grid.stroke_width(1))).map_err(draw_err)?;
-        let text = format!("{}", (k * step * 1e6).round() / 1e6);
+        let text = linear_label(k * step);
         chart.draw_series([Text::new(text, (k * step, -0.02 * r), font(14.0).color(&label))]).map_err(draw_err)?;
         k += 1.0;
     }

@@ -71,7 +71,7 @@ pub fn scatter_panels(
         for (panel, cell) in panels.iter().zip(&cells) {
             draw_panel(cell, panel, &x, &y)?;
         }
-        legend::draw(&legend_area, 20, &entries, &notes)
+        legend::draw(&legend_area, 20, &entries, &notes).map(|_| ())
     })
 }
 
