@@ -86,7 +86,7 @@ fn write_angle(r: &ExploreReport, k: usize, a: f64, dir: &Path, files: &mut Vec<
         files.push((title, name));
     }
     let name = format!("lobe-{a}-3d.png");
-    let title = format!("BRDF over the view hemisphere, light at {a}°");
+    let title = format!("BRDF over the view hemisphere, light at {a}° (radius: f)");
     let surfaces: Vec<plot::Surface> = r
         .subjects
         .iter()

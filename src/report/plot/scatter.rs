@@ -57,7 +57,10 @@ pub fn scatter_panels(
     let rows = (panels.len() as u32).div_ceil(cols).max(1);
     let mut entries: Vec<Entry> = colors.iter().map(|(n, c)| Entry { name: n.clone(), color: *c, marker: Marker::Circle }).collect();
     entries.extend(groups.iter().enumerate().map(|(i, g)| Entry { name: g.clone(), color: [60, 60, 60], marker: MARKERS[i % 3] }));
-    entries.push(Entry { name: "pareto front (per size)".into(), color: [200, 30, 30], marker: Marker::Line });
+    // Only where some front is a line: a group of one point has none to draw.
+    if panels.iter().any(|p| group_members(p).iter().any(|m| pareto_front(m).len() > 1)) {
+        entries.push(Entry { name: "pareto front (per size)".into(), color: [200, 30, 30], marker: Marker::Line });
+    }
     let mut notes = vec![];
     if all().any(|p| p.x == 0.0) {
         notes = vec!["hollow, on the left edge:".into(), "error exactly 0".into()];
@@ -75,6 +78,12 @@ pub fn scatter_panels(
     })
 }
 
+/// A panel's points by group (group 0 first).
+fn group_members(panel: &Panel) -> Vec<Vec<Point>> {
+    let groups = panel.points.iter().map(|p| p.group).max().map_or(0, |g| g + 1);
+    (0..groups).map(|g| panel.points.iter().filter(|p| p.group == g).cloned().collect()).collect()
+}
+
 fn draw_panel(area: &Area, panel: &Panel, x: &Axis, y: &Axis) -> Result<()> {
     let style = AxesStyle { label_px: 13.0, desc_px: 13.0, grid: Some((RGBColor(220, 220, 220), RGBColor(243, 243, 243))) };
     let mut chart = axes_chart(
@@ -84,9 +93,7 @@ fn draw_panel(area: &Area, panel: &Panel, x: &Axis, y: &Axis) -> Result<()> {
         &style,
     )?;
     let at = |p: &Point| (x.to_plot(p.x).unwrap_or(x.lo), y.to_plot(p.y).unwrap_or(y.lo));
-    let groups = panel.points.iter().map(|p| p.group).max().map_or(0, |g| g + 1);
-    for g in 0..groups {
-        let members: Vec<Point> = panel.points.iter().filter(|p| p.group == g).cloned().collect();
+    for members in group_members(panel) {
         let front: Vec<(f64, f64)> = pareto_front(&members).into_iter().map(|i| at(&members[i])).collect();
         chart.draw_series(LineSeries::new(front, RGBColor(200, 30, 30).stroke_width(1))).map_err(draw_err)?;
     }
