@@ -81,7 +81,22 @@ pub struct GpuShader {
     /// sweep, the frames of a benchmark): fresh device memory is paid in page faults on
     /// lavapipe, about a third of an upload's time. Bounded by POOL_BYTES.
     pool: std::sync::Mutex<Vec<Buffer>>,
+    /// Pipelines of recent point evaluations, by their plan (source, values, precision): the
+    /// explorer's views evaluate one BRDF many times (every lobe, every albedo angle), and
+    /// each would otherwise build the same pipeline again. At most EVAL_CACHE entries.
+    eval_cache: std::sync::Mutex<Vec<(EvalKey, std::sync::Arc<ScenePipelines>)>>,
 }
+
+/// What makes two point-evaluation pipelines the same.
+#[derive(PartialEq)]
+struct EvalKey {
+    source: String,
+    params: Vec<u64>,
+    spec_params: Vec<usize>,
+    precision: Precision,
+}
+
+const EVAL_CACHE: usize = 16;
 
 /// The most bytes the buffer pool keeps.
 const POOL_BYTES: u64 = 1 << 30;
@@ -113,6 +128,8 @@ impl ScenePipelines {
 enum Pipelines<'s> {
     Owned(Box<ScenePipelines>),
     Borrowed(&'s ScenePipelines),
+    /// From the point-evaluation cache (`GpuShader::eval_pipelines`).
+    Shared(std::sync::Arc<ScenePipelines>),
 }
 
 impl std::ops::Deref for Pipelines<'_> {
@@ -121,6 +138,7 @@ impl std::ops::Deref for Pipelines<'_> {
         match self {
             Pipelines::Owned(p) => p,
             Pipelines::Borrowed(p) => p,
+            Pipelines::Shared(p) => p,
         }
     }
 }
@@ -151,7 +169,7 @@ impl GpuShader {
     pub fn with_cache(opts: &ContextOptions, cache: Option<std::path::PathBuf>) -> Result<GpuShader, GpuError> {
         let ctx = GpuContext::new(opts)?;
         let compiler = ShaderCompiler::new(glsl_sources(), cache)?;
-        Ok(GpuShader { ctx, compiler, pool: Default::default() })
+        Ok(GpuShader { ctx, compiler, pool: Default::default(), eval_cache: Default::default() })
     }
 
     pub fn supports(&self, p: Precision) -> bool {
@@ -573,7 +591,7 @@ impl GpuShader {
         if samples.is_empty() {
             return Ok(Vec::new());
         }
-        let sp = self.compile_plan(shadergen::generate_eval(target, precision), precision)?;
+        let sp = self.eval_pipelines(shadergen::generate_eval(target, precision), precision)?;
         let per = shadergen::SAMPLE_VECS;
         let chunks = if precision == Precision::F64 {
             let packed: Vec<[f64; 4]> = samples.iter().flat_map(|s| s.map(|d| [d.x, d.y, d.z, 0.0])).collect();
@@ -584,9 +602,30 @@ impl GpuShader {
         };
         let timing = GpuTiming { invocations: samples.len(), ..sp.timing.clone() };
         let groups = vec![Group { pipeline: 0, chunks }];
-        let mut pass = PreparedPass { shader: self, sp: Pipelines::Owned(Box::new(sp)), groups, order: Vec::new(), timing };
+        let mut pass = PreparedPass { shader: self, sp: Pipelines::Shared(sp), groups, order: Vec::new(), timing };
         pass.dispatch()?;
         pass.read_all()
+    }
+
+    /// `plan`'s pipelines from the point-evaluation cache, built and kept there when absent.
+    fn eval_pipelines(&self, plan: ShaderPlan, precision: Precision) -> Result<std::sync::Arc<ScenePipelines>, GpuError> {
+        let key = EvalKey {
+            source: plan.source.clone(),
+            params: plan.params.iter().map(|v| v.to_bits()).collect(),
+            spec_params: plan.spec_params.clone(),
+            precision,
+        };
+        let cache = || self.eval_cache.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some((_, sp)) = cache().iter().find(|(k, _)| *k == key) {
+            return Ok(sp.clone());
+        }
+        let sp = std::sync::Arc::new(self.compile_plan(plan, precision)?);
+        let mut c = cache();
+        if c.len() >= EVAL_CACHE {
+            c.remove(0);
+        }
+        c.push((key, sp.clone()));
+        Ok(sp)
     }
 }
 
