@@ -1,5 +1,5 @@
-//! Crash- and race-safe file replacement, for every file shadelab writes: images, reports,
-//! the SPIR-V and pipeline caches. Readers never see half a file, a failure leaves none, the
+//! Race-safe file replacement, for every file shadelab writes: images, reports, the SPIR-V
+//! and pipeline caches. Readers never see half a file, a failed or killed process leaves none, the
 //! outputs of one command are renamed into place together, a SIGINT or SIGTERM removes the
 //! temporaries (`remove_pending`, called by the CLI's signal handler), and temporaries left by
 //! a killed process are removed the next time their file is written.
@@ -125,8 +125,12 @@ pub fn is_stream(path: &Path) -> bool {
 
 /// Outputs written all or nothing: `write` streams each into a temporary (a sibling of the
 /// file it replaces; in the temporary directory for a stream), `commit` puts them all in
-/// place (fsync and rename; streams copied through); a batch dropped without `commit` (an
-/// error on the way) removes its temporaries, so the previous files stay as they were.
+/// place (rename; streams copied through); a batch dropped without `commit` (an error on the
+/// way) removes its temporaries, so the previous files stay as they were. Files are not
+/// fsynced: the rename is atomic for every reader and against a failed or killed process, and
+/// durability across a power loss is left to the file system, as cp and compilers leave it
+/// (an fsync took 3 ms per file on the 2-core ext4 machines shadelab is measured on, more than
+/// encoding the seed scene's PNG).
 #[derive(Default)]
 pub struct Batch {
     staged: Vec<(PathBuf, Dest)>,
@@ -153,12 +157,12 @@ impl Batch {
         written
     }
 
-    /// Puts every output in place, in order: a file is synced and renamed over its target, a
-    /// stream gets the bytes copied through.
+    /// Puts every output in place, in order: a file is renamed over its target, a stream gets
+    /// the bytes copied through.
     pub fn commit(mut self) -> std::io::Result<()> {
         for (tmp, dest) in std::mem::take(&mut self.staged) {
             let placed = match &dest {
-                Dest::Replace(path) => File::open(&tmp).and_then(|f| f.sync_all()).and_then(|_| std::fs::rename(&tmp, path)),
+                Dest::Replace(path) => std::fs::rename(&tmp, path),
                 Dest::Through(path) => File::open(&tmp).and_then(|mut src| {
                     let mut out = std::fs::OpenOptions::new().write(true).open(path)?;
                     std::io::copy(&mut src, &mut out).and_then(|_| out.flush())

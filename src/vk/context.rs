@@ -167,7 +167,7 @@ impl GpuContext {
         };
         // SAFETY: the cache is internally synchronised.
         let data = unsafe { self.shared.device.get_pipeline_cache_data(self.pipeline_cache) }.vk("vkGetPipelineCacheData")?;
-        // Unchanged (always so on lavapipe, whose cache is a bare header): no write, no fsync.
+        // Unchanged (always so on lavapipe, whose cache is a bare header): no write.
         if std::fs::read(path).is_ok_and(|old| old == data) {
             return Ok(());
         }

@@ -149,8 +149,20 @@ pub(crate) fn pin_driver(gpu: Option<&str>) {
                 std::env::remove_var("NODEVICE_SELECT");
             }
         }
+        None if lavapipe_only() && std::env::var_os("NODEVICE_SELECT").is_none() => {
+            // The same for drivers the caller pinned to lavapipe alone (`make`'s MESA_ENV):
+            // loading the layer cost 1-3 ms of every start-up.
+            std::env::set_var("NODEVICE_SELECT", "1");
+        }
         _ => {}
     }
+}
+
+/// VK_DRIVER_FILES (or VK_ICD_FILENAMES) names lavapipe manifests only.
+pub(crate) fn lavapipe_only() -> bool {
+    let Some(list) = std::env::var_os("VK_DRIVER_FILES").or_else(|| std::env::var_os("VK_ICD_FILENAMES")) else { return false };
+    let mut files = std::env::split_paths(&list).filter(|p| !p.as_os_str().is_empty()).peekable();
+    files.peek().is_some() && files.all(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("lvp_icd")))
 }
 
 pub(crate) fn create_instance(entry: ash::Entry, validation: Validation) -> Result<InstanceOwner, GpuError> {

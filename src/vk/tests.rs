@@ -434,3 +434,21 @@ fn leaked_objects_are_reported_at_device_destruction() {
     let msgs = sink.lock().unwrap();
     assert!(msgs.iter().any(|m| m.contains("VkBuffer") || m.contains("BUFFER")), "{msgs:#?}");
 }
+
+#[test]
+fn lavapipe_only_driver_lists() {
+    let _lock = vulkan_env_lock();
+    let _b = EnvRestore::set("VK_ICD_FILENAMES", None);
+    let cases = [
+        (Some("/a/lvp_icd.json"), true),
+        (Some("/usr/share/vulkan/icd.d/lvp_icd.x86_64.json:/b/lvp_icd.json"), true),
+        (Some("/a/lvp_icd.json:/usr/share/vulkan/icd.d/intel_icd.x86_64.json"), false),
+        (Some("/usr/share/vulkan/icd.d/radeon_icd.x86_64.json"), false),
+        (Some(""), false),
+        (None, false),
+    ];
+    for (files, want) in cases {
+        let _a = EnvRestore::set("VK_DRIVER_FILES", files);
+        assert_eq!(super::instance::lavapipe_only(), want, "VK_DRIVER_FILES={files:?}");
+    }
+}
