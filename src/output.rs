@@ -79,6 +79,88 @@ impl Quantize {
     pub fn apply3(self, r: f64, g: f64, b: f64) -> [u8; 3] {
         [self.apply(r), self.apply(g), self.apply(b)]
     }
+
+    /// `apply` of an f32 (what an f16 or f32 pass writes), byte for byte: sRGB by one table
+    /// lookup and one comparison instead of the bisection.
+    pub fn apply_f32(self, v: f32) -> u8 {
+        match self {
+            Quantize::Srgb => srgb_f32(v),
+            _ => self.apply(v as f64),
+        }
+    }
+
+    /// One f32 RGB triple.
+    pub fn apply3_f32(self, [r, g, b]: [f32; 3]) -> [u8; 3] {
+        [self.apply_f32(r), self.apply_f32(g), self.apply_f32(b)]
+    }
+}
+
+/// f32 values fall into buckets of their top bits (sign, exponent, 8 mantissa bits: 1/256 of
+/// an octave). sRGB levels are at least 3e-4 apart, more than the widest bucket below 1 holds,
+/// so no bucket spans more than one threshold.
+const SRGB_BUCKET_SHIFT: u32 = 15;
+
+/// One bucket: the level of its smallest value, and the smallest f32 at or above the next
+/// threshold where that lies inside the bucket (else +inf).
+#[derive(Clone, Copy)]
+struct SrgbBucket {
+    next: f32,
+    base: u8,
+}
+
+/// The buckets from the one that holds the first threshold (below it every value is level 0)
+/// up to 1.0, and that first bucket's index.
+fn srgb_buckets() -> &'static (Vec<SrgbBucket>, u32) {
+    static B: std::sync::OnceLock<(Vec<SrgbBucket>, u32)> = std::sync::OnceLock::new();
+    B.get_or_init(|| {
+        let t = srgb_thresholds();
+        let level = |v: f32| Quantize::Srgb.apply(v as f64);
+        let first = (t[0] as f32).to_bits() >> SRGB_BUCKET_SHIFT;
+        let end = 1f32.to_bits() >> SRGB_BUCKET_SHIFT;
+        let buckets = (first..end)
+            .map(|b| {
+                let lo = f32::from_bits(b << SRGB_BUCKET_SHIFT);
+                let hi = f32::from_bits(((b + 1) << SRGB_BUCKET_SHIFT) - 1);
+                let base = level(lo);
+                let next = match level(hi) - base {
+                    0 => f32::INFINITY,
+                    1 => {
+                        // The smallest f32 >= the threshold: for an f32 v, v >= it exactly
+                        // when v as f64 >= the threshold.
+                        let t = t[base as usize];
+                        let f = t as f32;
+                        if (f as f64) < t {
+                            f.next_up()
+                        } else {
+                            f
+                        }
+                    }
+                    n => unreachable!("an sRGB bucket at {lo:e} spans {n} levels"),
+                };
+                SrgbBucket { next, base }
+            })
+            .collect();
+        (buckets, first)
+    })
+}
+
+/// `Quantize::Srgb.apply(v as f64)` by the bucket table.
+fn srgb_f32(v: f32) -> u8 {
+    // NaN, zeros and negatives are level 0, like clamp(NaN) on the GPU.
+    if !(v > 0.0) {
+        return 0;
+    }
+    if v >= 1.0 {
+        return 255;
+    }
+    let (buckets, first) = srgb_buckets();
+    match (v.to_bits() >> SRGB_BUCKET_SHIFT).checked_sub(*first) {
+        None => 0,
+        Some(i) => {
+            let b = buckets[i as usize];
+            b.base + (v >= b.next) as u8
+        }
+    }
 }
 
 /// The sRGB encoding of v in [0, 1] as the formula gives it: the transfer curve, then rounded.
@@ -223,6 +305,30 @@ mod tests {
             assert_eq!(q(v), srgb_formula(v), "{v}");
         }
         assert_eq!((q(-1.0), q(0.0), q(1.0), q(2.0), q(f64::NAN)), (0, 0, 255, 255, 0));
+    }
+
+    #[test]
+    fn the_f32_srgb_buckets_are_the_formula() {
+        let check = |v: f32| assert_eq!(Quantize::Srgb.apply_f32(v), srgb_formula((v as f64).clamp(0.0, 1.0)), "f32 {v:e}");
+        // Where the two could part: every threshold and every bucket edge, with neighbours.
+        let near = |bits: u32| (bits.saturating_sub(2)..=bits + 2).for_each(|b| check(f32::from_bits(b)));
+        for &t in srgb_thresholds() {
+            near((t as f32).to_bits());
+        }
+        for b in 0..=(1f32.to_bits() >> SRGB_BUCKET_SHIFT) {
+            near(b << SRGB_BUCKET_SHIFT);
+        }
+        // And every f32 in [0, 1] on a stride, subnormals, beyond 1, negatives and NaN.
+        (0..=1f32.to_bits() + 4096).step_by(89).for_each(|b| check(f32::from_bits(b)));
+        [f32::MIN_POSITIVE, 1e-40, 2.0, f32::INFINITY, f32::MAX].into_iter().for_each(check);
+        for v in [-0.0, -1e-30, -0.5, -1.0, f32::NEG_INFINITY, f32::NAN, -f32::NAN] {
+            assert_eq!(Quantize::Srgb.apply_f32(v), 0, "{v:e}");
+        }
+        // Floor and round keep their f64 path.
+        for v in [0.5f32, 0.3, 1.0 / 255.0, 0.999] {
+            assert_eq!(Quantize::Floor.apply_f32(v), Quantize::Floor.apply(v as f64));
+            assert_eq!(Quantize::Round.apply_f32(v), Quantize::Round.apply(v as f64));
+        }
     }
 
     #[test]

@@ -701,10 +701,12 @@ impl PreparedPass<'_> {
             let order = &self.order[at..at + *count as usize];
             at += *count as usize;
             self.timing.nonfinite += if self.sp.precision == Precision::F64 {
-                output.with_contents(|src: &[[f64; 4]]| quantize_chunk(&mut bytes, gb, order, src, q, |v| [v[0], v[1], v[2]]))?
+                output.with_contents(|src: &[[f64; 4]]| {
+                    quantize_chunk(&mut bytes, gb, order, src, |v| (q.apply3(v[0], v[1], v[2]), finite(&v[..3])))
+                })?
             } else {
                 output.with_contents(|src: &[[f32; 4]]| {
-                    quantize_chunk(&mut bytes, gb, order, src, q, |v| [v[0] as f64, v[1] as f64, v[2] as f64])
+                    quantize_chunk(&mut bytes, gb, order, src, |v| (q.apply3_f32([v[0], v[1], v[2]]), v[..3].iter().all(|c| c.is_finite())))
                 })?
             };
         }
@@ -756,24 +758,28 @@ impl PreparedPass<'_> {
     }
 }
 
-/// One chunk's outputs (`order`: the texel of each) into the 8-bit `frame`; returns how many
-/// were NaN or Inf. Outputs in texel order (one material, or one pipeline) are quantized
-/// straight into the frame in parallel over bands of rows; others are quantized, then placed.
+/// One chunk's outputs (`order`: the texel of each) into the 8-bit `frame`; `quantize` gives
+/// an output's bytes and whether it was finite. Returns how many were NaN or Inf. Outputs in
+/// texel order (one material, or one pipeline) are quantized straight into the frame in
+/// parallel over bands of rows; others are quantized, then placed.
 fn quantize_chunk<V: Sync>(
     frame: &mut [u8],
     gb: &GBuffer,
     order: &[u32],
     src: &[V],
-    q: Quantize,
-    rgb: impl Fn(&V) -> [f64; 3] + Sync,
+    quantize: impl Fn(&V) -> ([u8; 3], bool) + Sync,
 ) -> usize {
     if let Some(first) = contiguous(order) {
-        return quantize_into_frame(frame, gb.width as usize, &gb.index[first..first + order.len()], src, q, rgb);
+        return quantize_into_frame(frame, gb.width as usize, &gb.index[first..first + order.len()], src, quantize);
     }
-    let (quantized, bad) = quantize_outputs(src, q, rgb);
+    let (quantized, bad) = quantize_outputs(src, quantize);
     let covered = order.iter().zip(&quantized).filter(|(&k, _)| k != u32::MAX);
     crate::output::place_rgb8(frame, covered.map(|(&k, c)| (gb.index[k as usize], c)));
     bad
+}
+
+fn finite(v: &[f64]) -> bool {
+    v.iter().all(|c| c.is_finite())
 }
 
 /// The first texel of `order` where it is a run of consecutive texels (first, first + 1, ...).
@@ -789,8 +795,7 @@ fn quantize_into_frame<V: Sync>(
     w: usize,
     pix: &[u32],
     src: &[V],
-    q: Quantize,
-    rgb: impl Fn(&V) -> [f64; 3] + Sync,
+    quantize: impl Fn(&V) -> ([u8; 3], bool) + Sync,
 ) -> usize {
     const ROWS: usize = 16;
     frame
@@ -802,10 +807,10 @@ fn quantize_into_frame<V: Sync>(
             let (a, b) = (pix.partition_point(|&i| (i as usize) < lo), pix.partition_point(|&i| (i as usize) < hi));
             let mut bad = 0;
             for (&i, v) in pix[a..b].iter().zip(&src[a..b]) {
-                let [r, g, bl] = rgb(v);
-                bad += !(r.is_finite() && g.is_finite() && bl.is_finite()) as usize;
+                let (bytes, ok) = quantize(v);
+                bad += !ok as usize;
                 let o = 3 * (i as usize - lo);
-                band[o..o + 3].copy_from_slice(&q.apply3(r, g, bl));
+                band[o..o + 3].copy_from_slice(&bytes);
             }
             bad
         })
@@ -813,16 +818,9 @@ fn quantize_into_frame<V: Sync>(
 }
 
 /// Quantized RGB triples of device outputs, in parallel, and how many were not finite.
-fn quantize_outputs<V: Sync>(src: &[V], q: Quantize, rgb: impl Fn(&V) -> [f64; 3] + Sync) -> (Vec<[u8; 3]>, usize) {
-    let out: Vec<([u8; 3], bool)> = src
-        .par_iter()
-        .with_min_len(4096)
-        .map(|v| {
-            let [r, g, b] = rgb(v);
-            (q.apply3(r, g, b), !(r.is_finite() && g.is_finite() && b.is_finite()))
-        })
-        .collect();
-    let bad = out.iter().filter(|(_, bad)| *bad).count();
+fn quantize_outputs<V: Sync>(src: &[V], quantize: impl Fn(&V) -> ([u8; 3], bool) + Sync) -> (Vec<[u8; 3]>, usize) {
+    let out: Vec<([u8; 3], bool)> = src.par_iter().with_min_len(4096).map(&quantize).collect();
+    let bad = out.iter().filter(|(_, ok)| !*ok).count();
     (out.into_iter().map(|(c, _)| c).collect(), bad)
 }
 
@@ -847,7 +845,7 @@ mod unit {
     #[test]
     fn quantized_outputs_count_what_is_not_finite() {
         let src = [[0.5f32, 0.25, 1.0, 0.0], [f32::NAN, 0.0, 0.0, 0.0], [0.0, f32::INFINITY, 0.0, 0.0], [2.0, -1.0, 0.0, 0.0]];
-        let (q, bad) = quantize_outputs(&src, Quantize::Round, |v| [v[0] as f64, v[1] as f64, v[2] as f64]);
+        let (q, bad) = quantize_outputs(&src, |v| (Quantize::Round.apply3_f32([v[0], v[1], v[2]]), v[..3].iter().all(|c| c.is_finite())));
         assert_eq!(bad, 2);
         assert_eq!(q[0], [128, 64, 255]);
         assert_eq!(q[3], [255, 0, 0]);
