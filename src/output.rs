@@ -147,7 +147,7 @@ fn srgb_buckets() -> &'static (Vec<SrgbBucket>, u32) {
 /// `Quantize::Srgb.apply(v as f64)` by the bucket table.
 fn srgb_f32(v: f32) -> u8 {
     // NaN, zeros and negatives are level 0, like clamp(NaN) on the GPU.
-    if !(v > 0.0) {
+    if v.is_nan() || v <= 0.0 {
         return 0;
     }
     if v >= 1.0 {
