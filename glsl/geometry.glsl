@@ -29,6 +29,13 @@ Geometry directions_geometry(VEC3 v, VEC3 l, VEC3 n, VEC3 x, VEC3 y) {
 float dot_of_difference(vec3 a, vec3 p, vec3 n) {
     return dot(a - p, n);
 }
+#elif (PRECISION_F32 || PRECISION_F16) && COSINES_F64_PRODUCTS
+// <a - p, n> from exact f64 differences and products (24-bit by 24-bit mantissas fit in 53),
+// rounded twice: more accurate than the double-f32 sum below, and fewer instructions.
+float dot_of_difference(vec3 a, vec3 p, vec3 n) {
+    dvec3 d = dvec3(a) - dvec3(p);
+    return float(dot(d, dvec3(n)));
+}
 #elif PRECISION_F32 || PRECISION_F16
 // <a - p, n> as if in twice the precision (error-free transformations, Ogita-Rump-Oishi):
 // near the terminator <L,N> is a small difference of O(1) products, and the plain f32 dot

@@ -429,6 +429,9 @@ pub struct SwitchRow {
     pub max_abs: f64,
 }
 
+/// The cache rows `switches` measures per scene after the pass variants.
+pub const CACHE_VARIANTS: usize = 5;
+
 /// The variants of the pass, each with one saving off (or, for `packed` and the math
 /// variants, one alternative on), at `size` and `precision`.
 pub fn switch_variants() -> Vec<(&'static str, crate::pass::shadergen::PassOptions)> {
@@ -446,6 +449,7 @@ pub fn switch_variants() -> Vec<(&'static str, crate::pass::shadergen::PassOptio
         ("early exit off (lights behind evaluated)", PassOptions { early_exit: false, ..base }),
         ("packed G-buffer on (16 B texels, octahedral normals)", PassOptions { packed: true, ..base }),
         ("math: fast (plain f32 cosines)", PassOptions { math: MathVariant::Fast, ..base }),
+        ("math: cosine numerators from f64 products", PassOptions { math: MathVariant::F64Products, ..base }),
         ("math: library pow(x, 5)", PassOptions { math: MathVariant::Library, ..base }),
     ]
 }
@@ -499,8 +503,9 @@ pub fn switches(
         let dir = std::env::temp_dir().join(format!("shadelab-bench-cache-{}", std::process::id()));
         let spirv_dir = dir.join("spirv");
         let pcache = dir.join("pipeline-cache.bin");
-        let fresh = |spirv: Option<PathBuf>, pipeline: Option<PathBuf>| -> Result<f64> {
-            let opts = crate::vk::ContextOptions { pipeline_cache: pipeline, ..Default::default() };
+        let fresh = |spirv: Option<PathBuf>, pipeline: Option<PathBuf>, binaries: bool, compute_pipelines: bool| -> Result<f64> {
+            let shader_binaries = if binaries { spirv.clone() } else { None };
+            let opts = crate::vk::ContextOptions { pipeline_cache: pipeline, shader_binaries, compute_pipelines, ..Default::default() };
             let s = GpuShader::with_cache(&opts, spirv)?;
             let t = Instant::now();
             s.render(&scene, &gb, p)?;
@@ -508,17 +513,22 @@ pub fn switches(
             s.ctx.save_pipeline_cache()?;
             Ok(ms)
         };
-        fresh(Some(spirv_dir.clone()), Some(pcache.clone()))?; // fill both caches
+        fresh(Some(spirv_dir.clone()), Some(pcache.clone()), true, false)?; // fill the caches
+        fresh(Some(spirv_dir.clone()), Some(pcache.clone()), false, true)?;
         let mut cache_rows = Vec::new();
-        for (label, spirv, pipeline) in [
-            ("caches: SPIR-V + pipeline cache (fresh process)", Some(spirv_dir.clone()), Some(pcache.clone())),
-            ("caches: SPIR-V disk cache off", None, Some(pcache.clone())),
-            ("caches: VkPipelineCache off", Some(spirv_dir.clone()), None),
-        ] {
+        let (spirv, pipeline) = (Some(spirv_dir.clone()), Some(pcache.clone()));
+        let cache_variants: [_; CACHE_VARIANTS] = [
+            ("caches: all on (fresh process)", spirv.clone(), pipeline.clone(), true, false),
+            ("caches: SPIR-V disk cache off", None, pipeline.clone(), true, false),
+            ("caches: shader-object binaries off", spirv.clone(), pipeline.clone(), false, false),
+            ("caches: compute pipelines, not shader objects", spirv.clone(), pipeline.clone(), false, true),
+            ("caches: compute pipelines, VkPipelineCache off", spirv.clone(), None, false, true),
+        ];
+        for (label, spirv, pipeline, binaries, compute_pipelines) in cache_variants {
             progress.set_message(format!("{name}: {label}"));
             let mut v = Vec::new();
             for _ in 0..runs.max(1) {
-                v.push(fresh(spirv.clone(), pipeline.clone())?);
+                v.push(fresh(spirv.clone(), pipeline.clone(), binaries, compute_pipelines)?);
             }
             cache_rows.push((label, Timing::of(v)));
             progress.inc(1);

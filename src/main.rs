@@ -332,6 +332,8 @@ impl GpuArgs {
             gpu: self.name.clone(),
             validation: if self.validate { shadelab::vk::Validation::Required } else { shadelab::vk::Validation::Off },
             pipeline_cache: cache.as_ref().map(|d| d.join("pipeline-cache.bin")),
+            shader_binaries: cache.clone(),
+            compute_pipelines: false,
         };
         Ok(GpuShader::with_cache(&opts, cache)?)
     }
@@ -730,7 +732,7 @@ fn bench(args: BenchArgs) -> Result<()> {
     let shader = gpu.open()?;
     if switches {
         let (size, p) = (sizes[0], precision[0]);
-        let n = scenes.len() * (shadelab::bench::switch_variants().len() + 3);
+        let n = scenes.len() * (shadelab::bench::switch_variants().len() + shadelab::bench::CACHE_VARIANTS);
         let bar = progress(n as u64);
         let rows = shadelab::bench::switches(&shader, &scenes, size, p, runs, &bar)?;
         bar.finish_and_clear();

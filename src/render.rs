@@ -36,6 +36,7 @@ pub struct Stages {
     pub device_ms: Option<f64>,
     pub compile_ms: Option<f64>,
     pub spirv_from_cache: bool,
+    pub binaries_from_cache: bool,
     pub pipeline_ms: Option<f64>,
     pub warm_up_ms: Option<f64>,
     /// Allocating and prefaulting the pass's output and the 8-bit image (beside the device).
@@ -72,7 +73,11 @@ impl Stages {
         opt("shade", self.cpu_shade_ms);
         parts.push(format!("write {:.1}", self.write_ms));
         parts.push(format!("total {:.1}", self.total_ms));
-        let cached = if self.spirv_from_cache { ", SPIR-V cached" } else { "" };
+        let cached = match (self.spirv_from_cache, self.binaries_from_cache) {
+            (_, true) => ", SPIR-V and shader binaries cached",
+            (true, false) => ", SPIR-V cached",
+            (false, false) => "",
+        };
         let models = if self.models.is_empty() { String::new() } else { format!(" [{}{cached}]", self.models.join(" ")) };
         format!("{} ms{models}", parts.join(" ms, "))
     }
@@ -249,6 +254,7 @@ fn shade_and_write(
     }
     s.compile_ms = Some(t.compile_ms);
     s.spirv_from_cache = t.spirv_from_cache;
+    s.binaries_from_cache = t.binaries_from_cache;
     s.pipeline_ms = Some(t.pipeline_ms);
     s.upload_ms = Some(t.upload_ms);
     s.pass_ms = t.gpu_ms;

@@ -19,6 +19,8 @@ pub const LOCAL_SIZE: u32 = 64;
 pub struct GpuTiming {
     pub compile_ms: f64,
     pub spirv_from_cache: bool,
+    /// Every pipeline is a shader object made from a driver binary an earlier process kept.
+    pub binaries_from_cache: bool,
     pub pipeline_ms: f64,
     pub upload_ms: f64,
     /// The dispatches alone, from timestamp queries (None where the queue has none).
@@ -256,6 +258,7 @@ impl GpuShader {
             Err(e) => return Err(e),
         };
         timing.pipeline_ms = ms(t);
+        timing.binaries_from_cache = !pipelines.is_empty() && pipelines.iter().all(ComputePipeline::from_kept_binary);
         Ok(pipelines)
     }
 
@@ -849,6 +852,28 @@ mod unit {
         assert_eq!(bad, 2);
         assert_eq!(q[0], [128, 64, 255]);
         assert_eq!(q[3], [255, 0, 0]);
+    }
+
+    #[test]
+    fn shader_objects_shade_exactly_what_compute_pipelines_shade() {
+        let open = |compute_pipelines| {
+            let opts = ContextOptions { validation: Validation::Never, compute_pipelines, ..Default::default() };
+            GpuShader::with_cache(&opts, None).unwrap()
+        };
+        let (objects, pipelines) = (open(false), open(true));
+        if !objects.ctx.info().shader_objects {
+            eprintln!("skipping: {} offers no VK_EXT_shader_object", objects.ctx.info().name);
+            return;
+        }
+        for scene in ["cook-torrance", "oren-nayar", "principled", "two-lights"] {
+            let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("assets/scenes/{scene}.toml"));
+            let p = crate::pipeline::prepare(&path).unwrap();
+            for precision in Precision::ALL.into_iter().filter(|&pr| objects.supports(pr)) {
+                let (a, _) = objects.render(&p.scene, &p.gbuffer, precision).unwrap();
+                let (b, _) = pipelines.render(&p.scene, &p.gbuffer, precision).unwrap();
+                assert!(a.values == b.values, "{scene} at {}: shader objects and pipelines differ", precision.name());
+            }
+        }
     }
 
     #[test]

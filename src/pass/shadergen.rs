@@ -14,6 +14,9 @@ use std::sync::OnceLock;
 pub enum MathVariant {
     /// Cosines in double-f32 from unnormalized vectors, pow5 by multiplication (default).
     Accurate,
+    /// As accurate, the cosines' numerators from f64 products instead (exact: an f32 times an
+    /// f32 fits in an f64; needs shaderFloat64).
+    F64Products,
     /// Plain dot products of normalized vectors, pow5 by multiplication.
     Fast,
     /// Plain dot products, pow(x, 5.0) as a library call.
@@ -308,7 +311,8 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bo
     let _ = writeln!(src, "#define MATERIAL_PIPELINES {}", o.material_pipelines as i32);
     let _ = writeln!(src, "#define EARLY_EXIT {}", o.early_exit as i32);
     let _ = writeln!(src, "#define PACKED {}", o.packed as i32);
-    let _ = writeln!(src, "#define ACCURATE_COSINES {}", (o.math == MathVariant::Accurate) as i32);
+    let _ = writeln!(src, "#define ACCURATE_COSINES {}", matches!(o.math, MathVariant::Accurate | MathVariant::F64Products) as i32);
+    let _ = writeln!(src, "#define COSINES_F64_PRODUCTS {}", (o.math == MathVariant::F64Products) as i32);
     let _ = writeln!(src, "#define POW5_LIBRARY {}", (o.math == MathVariant::Library) as i32);
     // The generic shader reads the light count from the params block (offset 3).
     let _ = writeln!(src, "#define LIGHT_BASE {}u", if o.specialize { 3 } else { 4 });

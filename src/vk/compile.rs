@@ -43,13 +43,13 @@ pub fn cache_cap_bytes() -> u64 {
     std::env::var("SHADELAB_CACHE_MAX_MB").ok().and_then(|v| v.parse::<u64>().ok()).unwrap_or(64) << 20
 }
 
-/// Removes the least recently used `*.spv` entries of `dir` until they total at most `cap`
-/// bytes.
+/// Removes the least recently used entries of `dir` (SPIR-V `*.spv` and shader-object
+/// binaries `*.sob`) until they total at most `cap` bytes.
 pub fn prune(dir: &Path, cap: u64) {
     let Ok(entries) = std::fs::read_dir(dir) else { return };
     let mut files: Vec<(std::time::SystemTime, u64, PathBuf)> = entries
         .flatten()
-        .filter(|e| e.path().extension().is_some_and(|x| x == "spv"))
+        .filter(|e| e.path().extension().is_some_and(|x| x == "spv" || x == "sob"))
         .filter_map(|e| {
             let m = e.metadata().ok()?;
             Some((m.modified().ok()?, m.len(), e.path()))
@@ -132,30 +132,40 @@ fn decode_spirv(bytes: &[u8]) -> Option<Vec<u32>> {
 /// First bytes of a cache entry: the format, then the sha256 of (key, SPIR-V), then the SPIR-V.
 const ENTRY_MAGIC: &[u8; 16] = b"shadelab-spv v1\n";
 
-fn entry_checksum(key: &str, spirv: &[u8]) -> [u8; 32] {
+fn entry_checksum(key: &str, payload: &[u8]) -> [u8; 32] {
     let mut h = Sha256::new();
     h.update((key.len() as u64).to_le_bytes());
     h.update(key.as_bytes());
-    h.update(spirv);
+    h.update(payload);
     h.finalize().into()
 }
 
-/// A cache entry for `key`: the checksum covers the key, so a valid module of another shader
-/// copied under this name is rejected like a bit flip or a truncation.
-pub(crate) fn encode_entry(key: &str, spirv: &[u8]) -> Vec<u8> {
-    let mut out = Vec::with_capacity(ENTRY_MAGIC.len() + 32 + spirv.len());
-    out.extend_from_slice(ENTRY_MAGIC);
-    out.extend_from_slice(&entry_checksum(key, spirv));
-    out.extend_from_slice(spirv);
+/// A cache entry of format `magic` for `key`: the checksum covers the key, so a valid entry of
+/// another key copied under this name is rejected like a bit flip or a truncation.
+pub(crate) fn encode_entry_as(magic: &[u8; 16], key: &str, payload: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(magic.len() + 32 + payload.len());
+    out.extend_from_slice(magic);
+    out.extend_from_slice(&entry_checksum(key, payload));
+    out.extend_from_slice(payload);
     out
+}
+
+/// The payload of a cache entry of format `magic` for `key`, or None for anything else.
+pub(crate) fn decode_entry_as<'a>(magic: &[u8; 16], key: &str, bytes: &'a [u8]) -> Option<&'a [u8]> {
+    let rest = bytes.strip_prefix(magic.as_slice())?;
+    let (sum, payload) = (rest.get(..32)?, rest.get(32..)?);
+    (sum == entry_checksum(key, payload)).then_some(payload)
+}
+
+/// A SPIR-V cache entry for `key`.
+pub(crate) fn encode_entry(key: &str, spirv: &[u8]) -> Vec<u8> {
+    encode_entry_as(ENTRY_MAGIC, key, spirv)
 }
 
 /// The SPIR-V of a cache entry for `key`, or None for anything else (old format, damaged,
 /// truncated, another key's). Public for the fuzz target.
 pub fn decode_entry(key: &str, bytes: &[u8]) -> Option<Vec<u32>> {
-    let rest = bytes.strip_prefix(ENTRY_MAGIC.as_slice())?;
-    let (sum, spirv) = (rest.get(..32)?, rest.get(32..)?);
-    (sum == entry_checksum(key, spirv)).then(|| decode_spirv(spirv)).flatten()
+    decode_entry_as(ENTRY_MAGIC, key, bytes).and_then(decode_spirv)
 }
 
 impl ShaderCompiler {

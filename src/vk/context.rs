@@ -6,6 +6,7 @@ use super::error::{GpuError, VkCall};
 pub use super::instance::Validation;
 use super::instance::{create_instance, env_flag, pin_driver, vulkan_env_lock, Messages};
 use super::pipeline_cache::create_pipeline_cache;
+use super::shader_object::ShaderObjects;
 use crate::fsutil::write_atomic_in_new_dirs;
 use ash::vk;
 use std::path::PathBuf;
@@ -22,6 +23,13 @@ pub struct ContextOptions {
     /// VkPipelineCache file: loaded when present and valid for this device, written by
     /// `GpuContext::save_pipeline_cache`.
     pub pipeline_cache: Option<PathBuf>,
+    /// Where shader objects' driver binaries are kept (`<key>.sob`, pruned with the SPIR-V
+    /// cache it normally shares); None keeps none.
+    pub shader_binaries: Option<PathBuf>,
+    /// Compute pipelines even where the device offers shader objects (to measure them). With
+    /// the validation layer on, pipelines are used anyway: Debian 12's layer (1.3.239)
+    /// predates VK_EXT_shader_object and would report every dispatch as unbound.
+    pub compute_pipelines: bool,
 }
 
 /// Queue and command pool: both need external synchronisation, hence one mutex.
@@ -90,9 +98,11 @@ impl GpuContext {
 
         let (cand, family) = choose_device(&instance, gpu)?;
         let cand = &cand;
-        let (device, info, memory_properties) = create_device(&instance, instance_owner.api_version, cand, family)?;
+        let objects = !opts.compute_pipelines && instance_owner.messages.is_none();
+        let (device, info, memory_properties, binary_id) = create_device(&instance, instance_owner.api_version, cand, family, objects)?;
         let debug_utils = instance_owner.debug.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
         let host_memory = (info.host_import_alignment > 0).then(|| ash::ext::external_memory_host::Device::new(&instance, &device));
+        let shader_objects = binary_id.map(|id| ShaderObjects::new(&instance, &device, id, opts.shader_binaries.clone()));
         let messages = instance_owner.messages.as_deref().cloned();
         let shared = Arc::new(DeviceInner {
             device,
@@ -101,6 +111,7 @@ impl GpuContext {
             max_memory_allocation_size: info.max_memory_allocation_size,
             debug_utils,
             host_memory,
+            shader_objects,
             _instance: instance_owner,
         });
         let dev = &shared.device;

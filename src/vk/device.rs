@@ -48,6 +48,10 @@ pub struct DeviceInfo {
     /// bytes (minImportedHostPointerAlignment) can back a buffer without a copy; 0 without it.
     #[serde(default)]
     pub host_import_alignment: u64,
+    /// VK_EXT_shader_object, enabled when offered (and the context allows it): compute shaders
+    /// are shader objects, whose driver binaries the context can cache across processes.
+    #[serde(default)]
+    pub shader_objects: bool,
 }
 
 /// The device and what buffers and pipelines need to know about it. Shared by `Arc`.
@@ -60,6 +64,8 @@ pub(crate) struct DeviceInner {
     pub(crate) debug_utils: Option<ash::ext::debug_utils::Device>,
     /// Present when VK_EXT_external_memory_host is on (DeviceInfo::host_import_alignment > 0).
     pub(crate) host_memory: Option<ash::ext::external_memory_host::Device>,
+    /// Present when VK_EXT_shader_object is on (DeviceInfo::shader_objects).
+    pub(crate) shader_objects: Option<super::shader_object::ShaderObjects>,
     // Declared last: dropped after DeviceInner::drop has destroyed the device.
     pub(crate) _instance: InstanceOwner,
 }
@@ -182,12 +188,18 @@ fn select_device(cands: &[Candidate], wanted: Option<&str>) -> Result<usize, Gpu
 /// The logical device with the features named in `DeviceInfo` enabled, its description and
 /// its memory types. `instance_api`: the version the instance was created with (a device's
 /// usable version is the lower of the two).
+/// A created device: the device, its description, its memory types and, with shader objects
+/// on, the identity of its shader binaries (see `ShaderObjects`).
+pub(crate) type CreatedDevice = (ash::Device, DeviceInfo, vk::PhysicalDeviceMemoryProperties, Option<[u8; 20]>);
+
+/// `shader_objects`: enable VK_EXT_shader_object where the device offers it.
 pub(crate) fn create_device(
     instance: &ash::Instance,
     instance_api: u32,
     cand: &Candidate,
     family: u32,
-) -> Result<(ash::Device, DeviceInfo, vk::PhysicalDeviceMemoryProperties), GpuError> {
+    shader_objects: bool,
+) -> Result<CreatedDevice, GpuError> {
     let pd = cand.handle;
     let api = cand.props.api_version;
     // 1.2 structures (driver properties, shaderFloat16) only where both sides have 1.2.
@@ -196,15 +208,22 @@ pub(crate) fn create_device(
     // Host memory import: the G-buffer backs the shader's input without a copy.
     // SAFETY: valid physical device.
     let extensions = unsafe { instance.enumerate_device_extension_properties(pd) }.unwrap_or_default();
-    let host_import = extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(ash::ext::external_memory_host::NAME));
+    let offers = |name: &std::ffi::CStr| extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(name));
+    let host_import = offers(ash::ext::external_memory_host::NAME);
+    // Shader objects need Vulkan 1.3 (dynamic rendering in core) on both sides.
+    let objects_offered = shader_objects && api.min(instance_api) >= vk::API_VERSION_1_3 && offers(ash::ext::shader_object::NAME);
     let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
     let mut maint3 = vk::PhysicalDeviceMaintenance3Properties::default();
     let mut driver = vk::PhysicalDeviceDriverProperties::default();
     let mut host_props = vk::PhysicalDeviceExternalMemoryHostPropertiesEXT::default();
+    let mut object_props = vk::PhysicalDeviceShaderObjectPropertiesEXT::default();
     {
         let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup).push_next(&mut maint3);
         if host_import {
             p2 = p2.push_next(&mut host_props);
+        }
+        if objects_offered {
+            p2 = p2.push_next(&mut object_props);
         }
         if is_12 {
             p2 = p2.push_next(&mut driver);
@@ -214,10 +233,14 @@ pub(crate) fn create_device(
     }
     let mut storage16 = vk::PhysicalDevice16BitStorageFeatures::default();
     let mut f16i8 = vk::PhysicalDeviceShaderFloat16Int8Features::default();
+    let mut objects = vk::PhysicalDeviceShaderObjectFeaturesEXT::default();
     let core = {
         let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut storage16);
         if is_12 {
             f2 = f2.push_next(&mut f16i8);
+        }
+        if objects_offered {
+            f2 = f2.push_next(&mut objects);
         }
         unsafe { instance.get_physical_device_features2(pd, &mut f2) };
         f2.features
@@ -225,6 +248,7 @@ pub(crate) fn create_device(
     let supports_f64 = core.shader_float64 == vk::TRUE;
     let supports_f16 = is_12 && f16i8.shader_float16 == vk::TRUE;
     let supports_f16_storage = storage16.storage_buffer16_bit_access == vk::TRUE;
+    let use_objects = objects_offered && objects.shader_object == vk::TRUE;
 
     // Enable exactly what is supported of what the shaders may use.
     let enabled_core = vk::PhysicalDeviceFeatures::default()
@@ -235,13 +259,22 @@ pub(crate) fn create_device(
     let mut en_f16 = vk::PhysicalDeviceShaderFloat16Int8Features::default().shader_float16(supports_f16);
     let priorities = [1.0f32];
     let queues = [vk::DeviceQueueCreateInfo::default().queue_family_index(family).queue_priorities(&priorities)];
-    let ext_names = [ash::ext::external_memory_host::NAME.as_ptr()];
-    let mut dci = vk::DeviceCreateInfo::default().queue_create_infos(&queues).enabled_features(&enabled_core).push_next(&mut en_storage16);
-    if host_import {
-        dci = dci.enabled_extension_names(&ext_names);
-    }
+    let mut en_objects = vk::PhysicalDeviceShaderObjectFeaturesEXT::default().shader_object(true);
+    let ext_names: Vec<*const std::ffi::c_char> =
+        [(host_import, ash::ext::external_memory_host::NAME), (use_objects, ash::ext::shader_object::NAME)]
+            .into_iter()
+            .filter_map(|(on, name)| on.then_some(name.as_ptr()))
+            .collect();
+    let mut dci = vk::DeviceCreateInfo::default()
+        .queue_create_infos(&queues)
+        .enabled_features(&enabled_core)
+        .push_next(&mut en_storage16)
+        .enabled_extension_names(&ext_names);
     if is_12 {
         dci = dci.push_next(&mut en_f16);
+    }
+    if use_objects {
+        dci = dci.push_next(&mut en_objects);
     }
     // SAFETY: features enabled are a subset of those reported.
     let device = unsafe { instance.create_device(pd, &dci, None) }.vk("vkCreateDevice")?;
@@ -282,7 +315,15 @@ pub(crate) fn create_device(
         is_cpu: cand.props.device_type == vk::PhysicalDeviceType::CPU,
         queue_family: family,
         host_import_alignment: if host_import { host_props.min_imported_host_pointer_alignment.max(1) } else { 0 },
+        shader_objects: use_objects,
     };
     let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
-    Ok((device, info, mem))
+    // The identity of the driver's binaries: a cached binary is valid only for the same one.
+    let binary_id = use_objects.then(|| {
+        let mut id = [0u8; 20];
+        id[..16].copy_from_slice(&object_props.shader_binary_uuid);
+        id[16..].copy_from_slice(&object_props.shader_binary_version.to_le_bytes());
+        id
+    });
+    Ok((device, info, mem, binary_id))
 }

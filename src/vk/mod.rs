@@ -20,6 +20,7 @@ pub mod instance;
 pub mod memory;
 pub mod pipeline;
 mod pipeline_cache;
+mod shader_object;
 
 pub use compile::{Compiled, ShaderCompiler, SourceTable};
 pub use context::{ContextOptions, GpuContext, Validation};

@@ -1,5 +1,6 @@
 //! A compute pipeline over N storage buffers (bindings 0..N of set 0), one push-constant block
-//! and specialization constants, created through the context's pipeline cache.
+//! and specialization constants, created through the context's pipeline cache; on a device
+//! with shader objects, a compute shader object instead (shader_object.rs).
 //!
 //! Specialization (not recompiling) is how a scene's constants and the workgroup size reach
 //! the shader: `layout(local_size_x_id = 0) in;` takes constant_id 0 as local_size_x.
@@ -8,6 +9,7 @@ use super::compile::SPIRV_MAGIC;
 use super::context::GpuContext;
 use super::device::DeviceInner;
 use super::error::{usage, GpuError, VkCall};
+use super::shader_object::ShaderSource;
 use ash::vk;
 use std::sync::Arc;
 
@@ -50,6 +52,9 @@ impl Specialization {
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
     }
+    pub(crate) fn parts(&self) -> (&[vk::SpecializationMapEntry], &[u8]) {
+        (&self.entries, &self.data)
+    }
 }
 
 impl From<&[(u32, u32)]> for Specialization {
@@ -64,11 +69,19 @@ impl<const N: usize> From<&[(u32, u32); N]> for Specialization {
     }
 }
 
+/// What a dispatch binds: a compute pipeline, or a shader object where the device has them.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Program {
+    Pipeline(vk::Pipeline),
+    /// The shader, and whether it was made from a kept binary.
+    Shader(vk::ShaderEXT, bool),
+}
+
 pub struct ComputePipeline {
     pub(crate) shared: Arc<DeviceInner>,
     pub(crate) set_layout: vk::DescriptorSetLayout,
     pub(crate) layout: vk::PipelineLayout,
-    pub(crate) pipeline: vk::Pipeline,
+    pub(crate) program: Program,
     n_storage_buffers: u32,
     push_constant_bytes: u32,
 }
@@ -213,13 +226,26 @@ impl ComputePipeline {
             module: vk::ShaderModule::null(),
         };
         parts.create_layouts(n_storage_buffers, push_constant_bytes)?;
-        let pipeline = parts.create_pipeline(ctx.pipeline_cache, spirv, &spec)?;
+        let program = match &shared.shader_objects {
+            Some(objects) => {
+                let source = ShaderSource { spirv, spec: &spec, set_layout: parts.set_layout, n_storage_buffers, push_constant_bytes };
+                let (shader, kept) = objects.create(&source)?;
+                Program::Shader(shader, kept)
+            }
+            None => Program::Pipeline(parts.create_pipeline(ctx.pipeline_cache, spirv, &spec)?),
+        };
         // Success: the layouts now belong to the pipeline (its Drop destroys them).
         let (set_layout, layout) = (parts.set_layout, parts.layout);
         parts.set_layout = vk::DescriptorSetLayout::null();
         parts.layout = vk::PipelineLayout::null();
         drop(parts);
-        Ok(ComputePipeline { shared, set_layout, layout, pipeline, n_storage_buffers, push_constant_bytes })
+        Ok(ComputePipeline { shared, set_layout, layout, program, n_storage_buffers, push_constant_bytes })
+    }
+
+    /// A shader object made from the driver binary kept by an earlier process (no SPIR-V
+    /// translation).
+    pub fn from_kept_binary(&self) -> bool {
+        matches!(self.program, Program::Shader(_, true))
     }
 
     pub fn n_storage_buffers(&self) -> u32 {
@@ -228,15 +254,16 @@ impl ComputePipeline {
     pub fn push_constant_bytes(&self) -> u32 {
         self.push_constant_bytes
     }
-    pub fn handle(&self) -> vk::Pipeline {
-        self.pipeline
-    }
 }
 
 impl Drop for ComputePipeline {
     fn drop(&mut self) {
-        // SAFETY: dispatch::run waits for completion, so the pipeline is idle.
-        unsafe { self.shared.device.destroy_pipeline(self.pipeline, None) };
+        // SAFETY: dispatch::run waits for completion, so the pipeline or shader is idle.
+        match (self.program, &self.shared.shader_objects) {
+            (Program::Pipeline(p), _) => unsafe { self.shared.device.destroy_pipeline(p, None) },
+            (Program::Shader(s, _), Some(objects)) => unsafe { objects.destroy(s) },
+            (Program::Shader(..), None) => unreachable!("a shader object on a device without them"),
+        }
         destroy_parts(&self.shared.device, self.set_layout, self.layout, vk::ShaderModule::null());
     }
 }

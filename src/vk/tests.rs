@@ -452,3 +452,59 @@ fn lavapipe_only_driver_lists() {
         assert_eq!(super::instance::lavapipe_only(), want, "VK_DRIVER_FILES={files:?}");
     }
 }
+
+/// The `.sob` files of a directory.
+fn kept_binaries(dir: &std::path::Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> =
+        std::fs::read_dir(dir).unwrap().flatten().map(|e| e.path()).filter(|p| p.extension().is_some_and(|x| x == "sob")).collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn shader_objects_compute_what_pipelines_compute_and_keep_their_binaries() {
+    let dir = TempDir::new("sob");
+    // The installed validation layer predates shader objects: these contexts run without it.
+    let objects =
+        || context_with(ContextOptions { validation: Validation::Never, shader_binaries: Some(dir.0.clone()), ..Default::default() });
+    let ctx = objects();
+    if !ctx.info().shader_objects {
+        eprintln!("skipping: {} offers no VK_EXT_shader_object", ctx.info().name);
+        return;
+    }
+    let spirv = compile_main();
+    let make = |ctx: &GpuContext, local: u32| ComputePipeline::new(ctx, &spirv, 2, 8, &[(0, local)]).unwrap();
+    let first = make(&ctx, LOCAL);
+    assert!(!first.from_kept_binary());
+    run_scale(&ctx, &first);
+    assert_eq!(kept_binaries(&dir.0).len(), 1, "the binary is kept");
+
+    // A later context (a later process) makes it from the kept binary: the same exact values.
+    let ctx2 = objects();
+    let again = make(&ctx2, LOCAL);
+    assert!(again.from_kept_binary());
+    run_scale(&ctx2, &again);
+    // Other specialization constants are another shader: a binary of their own.
+    assert!(!make(&ctx2, 32).from_kept_binary());
+    assert_eq!(kept_binaries(&dir.0).len(), 2);
+
+    // Damaged binaries (a flipped byte, a truncation) are dropped and made anew from SPIR-V.
+    for damage in [|b: &mut Vec<u8>| *b.last_mut().unwrap() ^= 1, |b: &mut Vec<u8>| b.truncate(b.len() / 2)] {
+        for p in kept_binaries(&dir.0) {
+            let mut bytes = std::fs::read(&p).unwrap();
+            damage(&mut bytes);
+            std::fs::write(&p, bytes).unwrap();
+        }
+        let remade = make(&objects(), LOCAL);
+        assert!(!remade.from_kept_binary(), "a damaged binary was used");
+        run_scale(&ctx2, &make(&ctx2, LOCAL));
+        assert!(make(&objects(), LOCAL).from_kept_binary(), "the remade binary serves the next context");
+    }
+
+    // Asked for, or with the validation layer on: compute pipelines.
+    let piped = context_with(ContextOptions { validation: Validation::Never, compute_pipelines: true, ..Default::default() });
+    assert!(!piped.info().shader_objects);
+    run_scale(&piped, &make(&piped, LOCAL));
+    let validated = context(Validation::IfAvailable);
+    assert!(!(validated.validation_enabled() && validated.info().shader_objects), "shader objects under a layer that predates them");
+}

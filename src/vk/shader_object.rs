@@ -1,0 +1,141 @@
+//! Compute shaders as shader objects (VK_EXT_shader_object) where the device offers them, and
+//! their driver binaries kept on disk beside the SPIR-V cache.
+//!
+//! Why: lavapipe turns SPIR-V into a compute pipeline in 4-30 ms per shader (SPIR-V to NIR and
+//! NIR's optimisation loops; its VkPipelineCache keeps nothing), on the critical path of every
+//! fresh `render`. A shader object made from the binary lavapipe hands back (its serialised,
+//! specialised NIR) takes about 0.5 ms. The binary is valid for one driver build
+//! (shaderBinaryUUID, shaderBinaryVersion): both are part of the key, and a binary the driver
+//! refuses anyway is dropped and made anew from SPIR-V.
+
+use super::compile::{cache_cap_bytes, decode_entry_as, encode_entry_as, prune};
+use super::error::{GpuError, VkCall};
+use super::pipeline::Specialization;
+use crate::fsutil::write_atomic_in_new_dirs;
+use ash::vk;
+use sha2::{Digest, Sha256};
+use std::path::PathBuf;
+
+/// First bytes of a binary entry (the layout of compile.rs's SPIR-V entries).
+const BINARY_MAGIC: &[u8; 16] = b"shadelab-sob v1\n";
+
+/// The device's shader-object functions and binary identity, and where binaries are kept.
+pub(crate) struct ShaderObjects {
+    pub(crate) fns: ash::ext::shader_object::Device,
+    /// shaderBinaryUUID, then shaderBinaryVersion (little-endian).
+    binary_id: [u8; 20],
+    dir: Option<PathBuf>,
+}
+
+/// What a compute shader object is made of.
+pub(crate) struct ShaderSource<'a> {
+    pub(crate) spirv: &'a [u32],
+    pub(crate) spec: &'a Specialization,
+    pub(crate) set_layout: vk::DescriptorSetLayout,
+    pub(crate) n_storage_buffers: u32,
+    pub(crate) push_constant_bytes: u32,
+}
+
+impl ShaderObjects {
+    pub(crate) fn new(instance: &ash::Instance, device: &ash::Device, binary_id: [u8; 20], dir: Option<PathBuf>) -> ShaderObjects {
+        ShaderObjects { fns: ash::ext::shader_object::Device::new(instance, device), binary_id, dir }
+    }
+
+    /// Hex sha256 over everything the binary depends on.
+    fn key(&self, s: &ShaderSource) -> String {
+        let mut h = Sha256::new();
+        h.update(self.binary_id);
+        h.update([s.n_storage_buffers, s.push_constant_bytes].map(u32::to_le_bytes).concat());
+        let (entries, data) = s.spec.parts();
+        h.update((entries.len() as u64).to_le_bytes());
+        for e in entries {
+            h.update([e.constant_id, e.offset, e.size as u32].map(u32::to_le_bytes).concat());
+        }
+        h.update((data.len() as u64).to_le_bytes());
+        h.update(data);
+        h.update(bytemuck::cast_slice::<u32, u8>(s.spirv));
+        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+    }
+
+    /// The shader object of `s`, from its kept binary where one is valid (then `true`), else
+    /// from SPIR-V (its binary then kept for the next process; a cache that cannot be written
+    /// costs only the time).
+    pub(crate) fn create(&self, s: &ShaderSource) -> Result<(vk::ShaderEXT, bool), GpuError> {
+        let key = self.key(s);
+        let path = self.dir.as_ref().map(|d| d.join(format!("{key}.sob")));
+        if let Some(p) = &path {
+            if let Some(shader) = std::fs::read(p).ok().and_then(|bytes| self.create_from_binary(s, &key, &bytes)) {
+                // Marks the entry used (the cache's eviction goes by mtime).
+                let _ = std::fs::File::options().append(true).open(p).and_then(|f| f.set_modified(std::time::SystemTime::now()));
+                return Ok((shader, true));
+            }
+        }
+        let shader = self.create_from_spirv(s)?;
+        if let Some(p) = &path {
+            // SAFETY: a shader of this device.
+            if let Ok(binary) = unsafe { self.fns.get_shader_binary_data(shader) } {
+                if write_atomic_in_new_dirs(p, &encode_entry_as(BINARY_MAGIC, &key, &binary)).is_ok() {
+                    if let Some(dir) = p.parent() {
+                        prune(dir, cache_cap_bytes());
+                    }
+                }
+            }
+        }
+        Ok((shader, false))
+    }
+
+    fn infos<'a>(
+        s: &'a ShaderSource,
+        set_layouts: &'a [vk::DescriptorSetLayout],
+        ranges: &'a [vk::PushConstantRange],
+    ) -> vk::ShaderCreateInfoEXT<'a> {
+        let info = vk::ShaderCreateInfoEXT::default().stage(vk::ShaderStageFlags::COMPUTE).name(c"main").set_layouts(set_layouts);
+        if s.push_constant_bytes > 0 {
+            info.push_constant_ranges(ranges)
+        } else {
+            info
+        }
+    }
+
+    fn create_from_spirv(&self, s: &ShaderSource) -> Result<vk::ShaderEXT, GpuError> {
+        let set_layouts = [s.set_layout];
+        let ranges = [vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(s.push_constant_bytes)];
+        let (entries, data) = s.spec.parts();
+        let spec = vk::SpecializationInfo::default().map_entries(entries).data(data);
+        let info = Self::infos(s, &set_layouts, &ranges)
+            .code_type(vk::ShaderCodeTypeEXT::SPIRV)
+            .code(bytemuck::cast_slice(s.spirv))
+            .specialization_info(&spec);
+        // SAFETY: checked SPIR-V, a live set layout of this device.
+        unsafe { self.fns.create_shaders(&[info], None) }.map(|v| v[0]).map_err(|(_, e)| e).vk("vkCreateShadersEXT")
+    }
+
+    /// The shader from a kept entry; None (and the file removed) where the entry is damaged or
+    /// the driver refuses the binary.
+    fn create_from_binary(&self, s: &ShaderSource, key: &str, bytes: &[u8]) -> Option<vk::ShaderEXT> {
+        let dropped = || {
+            if let Some(d) = &self.dir {
+                let _ = std::fs::remove_file(d.join(format!("{key}.sob")));
+            }
+            None
+        };
+        let Some(binary) = decode_entry_as(BINARY_MAGIC, key, bytes) else { return dropped() };
+        // The binary must be 16-byte aligned (VUID-VkShaderCreateInfoEXT-pCode-08492).
+        let mut aligned = vec![0u128; binary.len().div_ceil(16)];
+        let code = &mut bytemuck::cast_slice_mut::<u128, u8>(&mut aligned)[..binary.len()];
+        code.copy_from_slice(binary);
+        let set_layouts = [s.set_layout];
+        let ranges = [vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(s.push_constant_bytes)];
+        let info = Self::infos(s, &set_layouts, &ranges).code_type(vk::ShaderCodeTypeEXT::BINARY).code(code);
+        // SAFETY: the driver checks the binary's identity and refuses what it cannot use.
+        match unsafe { self.fns.create_shaders(&[info], None) } {
+            Ok(v) => Some(v[0]),
+            Err(_) => dropped(),
+        }
+    }
+
+    /// SAFETY: `shader` belongs to this device and no submitted work uses it.
+    pub(crate) unsafe fn destroy(&self, shader: vk::ShaderEXT) {
+        unsafe { self.fns.destroy_shader(shader, None) };
+    }
+}
