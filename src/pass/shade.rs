@@ -705,7 +705,7 @@ impl PreparedPass<'_> {
             at += *count as usize;
             self.timing.nonfinite += if self.sp.precision == Precision::F64 {
                 output.with_contents(|src: &[[f64; 4]]| {
-                    quantize_chunk(&mut bytes, gb, order, src, |v| (q.apply3(v[0], v[1], v[2]), finite(&v[..3])))
+                    quantize_chunk(&mut bytes, gb, order, src, |v| (q.apply3(v[0], v[1], v[2]), v[..3].iter().all(|c| c.is_finite())))
                 })?
             } else {
                 output.with_contents(|src: &[[f32; 4]]| {
@@ -779,10 +779,6 @@ fn quantize_chunk<V: Sync>(
     let covered = order.iter().zip(&quantized).filter(|(&k, _)| k != u32::MAX);
     crate::output::place_rgb8(frame, covered.map(|(&k, c)| (gb.index[k as usize], c)));
     bad
-}
-
-fn finite(v: &[f64]) -> bool {
-    v.iter().all(|c| c.is_finite())
 }
 
 /// The first texel of `order` where it is a run of consecutive texels (first, first + 1, ...).

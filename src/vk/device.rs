@@ -185,14 +185,14 @@ fn select_device(cands: &[Candidate], wanted: Option<&str>) -> Result<usize, Gpu
     })
 }
 
-/// The logical device with the features named in `DeviceInfo` enabled, its description and
-/// its memory types. `instance_api`: the version the instance was created with (a device's
-/// usable version is the lower of the two).
 /// A created device: the device, its description, its memory types and, with shader objects
 /// on, the identity of its shader binaries (see `ShaderObjects`).
 pub(crate) type CreatedDevice = (ash::Device, DeviceInfo, vk::PhysicalDeviceMemoryProperties, Option<[u8; 20]>);
 
-/// `shader_objects`: enable VK_EXT_shader_object where the device offers it.
+/// The logical device with the features named in `DeviceInfo` enabled, its description and
+/// its memory types. `instance_api`: the version the instance was created with (a device's
+/// usable version is the lower of the two); `shader_objects`: enable VK_EXT_shader_object
+/// where the device offers it.
 pub(crate) fn create_device(
     instance: &ash::Instance,
     instance_api: u32,

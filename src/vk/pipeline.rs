@@ -226,13 +226,12 @@ impl ComputePipeline {
             module: vk::ShaderModule::null(),
         };
         parts.create_layouts(n_storage_buffers, push_constant_bytes)?;
-        let program = match &shared.shader_objects {
-            Some(objects) => {
-                let source = ShaderSource { spirv, spec: &spec, set_layout: parts.set_layout, n_storage_buffers, push_constant_bytes };
-                let (shader, kept) = objects.create(&source)?;
-                Program::Shader(shader, kept)
-            }
-            None => Program::Pipeline(parts.create_pipeline(ctx.pipeline_cache, spirv, &spec)?),
+        let source = ShaderSource { spirv, spec: &spec, set_layout: parts.set_layout, n_storage_buffers, push_constant_bytes };
+        // A shader the driver will not make as an object may still make a pipeline (and a
+        // module it refuses outright fails as a pipeline too, with the pipeline's error).
+        let program = match shared.shader_objects.as_ref().map(|objects| objects.create(&source)) {
+            Some(Ok((shader, kept))) => Program::Shader(shader, kept),
+            Some(Err(_)) | None => Program::Pipeline(parts.create_pipeline(ctx.pipeline_cache, spirv, &spec)?),
         };
         // Success: the layouts now belong to the pipeline (its Drop destroys them).
         let (set_layout, layout) = (parts.set_layout, parts.layout);
