@@ -26,9 +26,10 @@ pub struct ContextOptions {
     /// Where shader objects' driver binaries are kept (`<key>.sob`, pruned with the SPIR-V
     /// cache it normally shares); None keeps none.
     pub shader_binaries: Option<PathBuf>,
-    /// Compute pipelines even where the device offers shader objects (to measure them). With
-    /// the validation layer on, pipelines are used anyway: Debian 12's layer (1.3.239)
-    /// predates VK_EXT_shader_object and would report every dispatch as unbound.
+    /// Compute pipelines even where the device offers shader objects (to measure them; also
+    /// `SHADELAB_COMPUTE_PIPELINES=1`, should a driver's shader objects misbehave). With the
+    /// validation layer on, pipelines are used anyway: Debian 12's layer (1.3.239) predates
+    /// VK_EXT_shader_object and would report every dispatch as unbound.
     pub compute_pipelines: bool,
 }
 
@@ -98,7 +99,7 @@ impl GpuContext {
 
         let (cand, family) = choose_device(&instance, gpu)?;
         let cand = &cand;
-        let objects = !opts.compute_pipelines && instance_owner.messages.is_none();
+        let objects = !opts.compute_pipelines && !env_flag("SHADELAB_COMPUTE_PIPELINES") && instance_owner.messages.is_none();
         let (device, info, memory_properties, binary_id) = create_device(&instance, instance_owner.api_version, cand, family, objects)?;
         let debug_utils = instance_owner.debug.as_ref().map(|_| ash::ext::debug_utils::Device::new(&instance, &device));
         let host_memory = (info.host_import_alignment > 0).then(|| ash::ext::external_memory_host::Device::new(&instance, &device));

@@ -501,10 +501,17 @@ fn shader_objects_compute_what_pipelines_compute_and_keep_their_binaries() {
         assert!(make(&objects(), LOCAL).from_kept_binary(), "the remade binary serves the next context");
     }
 
-    // Asked for, or with the validation layer on: compute pipelines.
+    // Asked for (by the option or the environment), or with the validation layer on: compute
+    // pipelines.
     let piped = context_with(ContextOptions { validation: Validation::Never, compute_pipelines: true, ..Default::default() });
     assert!(!piped.info().shader_objects);
     run_scale(&piped, &make(&piped, LOCAL));
+    {
+        let lock = vulkan_env_lock();
+        let _env = EnvRestore::set("SHADELAB_COMPUTE_PIPELINES", Some("1"));
+        let opts = ContextOptions { validation: Validation::Never, ..Default::default() };
+        assert!(!GpuContext::new_with_env_lock(&opts, &lock).unwrap().info().shader_objects);
+    }
     let validated = context(Validation::IfAvailable);
     assert!(!(validated.validation_enabled() && validated.info().shader_objects), "shader objects under a layer that predates them");
 }
