@@ -13,14 +13,74 @@ pub struct Mesh {
 /// The largest OBJ file read (1 GiB, about 20 M triangles).
 pub const MAX_MESH_BYTES: u64 = 1 << 30;
 
+/// Files below this size are parsed as fast as a kept parse is read back.
+const MIN_KEPT_BYTES: usize = 64 << 10;
+
+/// First bytes of a kept parse (the cache's entry layout), and the parser's version: bump when
+/// `parse` changes what it makes of a file.
+const MESH_MAGIC: &[u8; 16] = b"shadelab-msh v1\n";
+const PARSE_TAG: &str = concat!("shadelab ", env!("CARGO_PKG_VERSION"), ", tobj 4 triangulated single-indexed, normals guaranteed, v1");
+
 impl Mesh {
     pub fn load(path: &Path) -> Result<Mesh> {
+        Self::load_kept(path, None)
+    }
+
+    /// `load`, with the parse of a larger file kept in `cache` (the cache directory shared
+    /// with the SPIR-V) by the sha256 of its bytes: tobj takes 3-5 ms over the 9,120-triangle
+    /// teapot, reading its kept parse back about 1 ms. A damaged entry is parsed afresh.
+    pub fn load_kept(path: &Path, cache: Option<&Path>) -> Result<Mesh> {
         let err = |message: String| Error::Mesh { file: path.to_path_buf(), message };
         let bytes = crate::fsutil::read_input(path, MAX_MESH_BYTES).map_err(|e| match e.kind() {
             std::io::ErrorKind::NotFound => err("mesh file not found".into()),
             _ => err(e.to_string()),
         })?;
-        Mesh::parse(&bytes, path)
+        let Some(dir) = cache.filter(|_| bytes.len() >= MIN_KEPT_BYTES) else { return Mesh::parse(&bytes, path) };
+        let key = crate::cache::key_of(&[PARSE_TAG.as_bytes(), &bytes]);
+        let file = dir.join(format!("{key}.mesh"));
+        if let Some(mesh) =
+            std::fs::read(&file).ok().and_then(|b| crate::cache::decode_entry_as(MESH_MAGIC, &key, &b).and_then(Mesh::decode))
+        {
+            crate::cache::touch(&file);
+            return Ok(mesh);
+        }
+        let mesh = Mesh::parse(&bytes, path)?;
+        // Best effort: a cache that cannot be written costs only the time.
+        if crate::fsutil::write_atomic_in_new_dirs(&file, &crate::cache::encode_entry_as(MESH_MAGIC, &key, &mesh.encode())).is_ok() {
+            crate::cache::prune(dir, crate::cache::cache_cap_bytes());
+        }
+        Ok(mesh)
+    }
+
+    /// Vertex and triangle counts, then positions, normals and triangles as little-endian
+    /// arrays.
+    fn encode(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(16 + self.positions.len() * 48 + self.triangles.len() * 12);
+        out.extend((self.positions.len() as u64).to_le_bytes());
+        out.extend((self.triangles.len() as u64).to_le_bytes());
+        for v in self.positions.iter().chain(&self.normals) {
+            v.to_array().iter().for_each(|c| out.extend(c.to_le_bytes()));
+        }
+        self.triangles.iter().flatten().for_each(|i| out.extend(i.to_le_bytes()));
+        out
+    }
+
+    /// `encode`'s bytes back; None unless they are exactly a mesh whose indices are in range.
+    fn decode(b: &[u8]) -> Option<Mesh> {
+        let count = |at: usize| Some(u64::from_le_bytes(b.get(at..at + 8)?.try_into().ok()?) as usize);
+        let (nv, nt) = (count(0)?, count(8)?);
+        if b.len() != 16usize.checked_add(nv.checked_mul(48)?)?.checked_add(nt.checked_mul(12)?)? {
+            return None;
+        }
+        let f64s =
+            |at: usize, n: usize| b[at..at + n * 24].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect::<Vec<_>>();
+        let vecs = |v: Vec<f64>| v.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect::<Vec<_>>();
+        let positions = vecs(f64s(16, nv));
+        let normals = vecs(f64s(16 + nv * 24, nv));
+        let at = 16 + nv * 48;
+        let indices: Vec<u32> = b[at..].chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect();
+        let triangles: Vec<[u32; 3]> = indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+        (triangles.iter().flatten().all(|&i| (i as usize) < nv) && !triangles.is_empty()).then_some(Mesh { positions, normals, triangles })
     }
 
     /// Parses OBJ bytes (`path` names the file in messages).
@@ -164,6 +224,57 @@ fn locate_bad_face(text: &str) -> Option<(usize, String)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn same(a: &Mesh, b: &Mesh) -> bool {
+        a.positions == b.positions && a.normals == b.normals && a.triangles == b.triangles
+    }
+
+    #[test]
+    fn kept_parses_are_the_parse_and_heal_when_damaged() {
+        let dir = crate::vk::tests::TempDir::new("meshes");
+        let teapot = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.obj");
+        let parsed = Mesh::load(&teapot).unwrap();
+        let entries = || std::fs::read_dir(&dir.0).unwrap().flatten().map(|e| e.path()).collect::<Vec<_>>();
+        assert!(same(&Mesh::load_kept(&teapot, Some(&dir.0)).unwrap(), &parsed));
+        let kept = entries();
+        assert_eq!(kept.len(), 1, "the parse is kept");
+        // Read back; then damaged (a flipped byte, a truncation): parsed afresh and rewritten.
+        assert!(same(&Mesh::load_kept(&teapot, Some(&dir.0)).unwrap(), &parsed));
+        let original = std::fs::read(&kept[0]).unwrap();
+        for damage in [|b: &mut Vec<u8>| b[100] ^= 1, |b: &mut Vec<u8>| b.truncate(b.len() - 12)] {
+            let mut bytes = original.clone();
+            damage(&mut bytes);
+            std::fs::write(&kept[0], &bytes).unwrap();
+            assert!(same(&Mesh::load_kept(&teapot, Some(&dir.0)).unwrap(), &parsed));
+            assert_eq!(std::fs::read(&kept[0]).unwrap(), original, "the damaged entry was rewritten");
+        }
+        // Other bytes are another entry; small files are parsed, never kept.
+        let changed = dir.0.join("changed.obj");
+        let text = std::fs::read_to_string(&teapot).unwrap().replacen("v 1.103154", "v 1.203154", 1);
+        std::fs::write(&changed, &text).unwrap();
+        let other = Mesh::load_kept(&changed, Some(&dir.0)).unwrap();
+        assert_eq!(other.positions[0].x, 1.203154f32 as f64);
+        assert_eq!(entries().iter().filter(|p| p.extension().is_some_and(|x| x == "mesh")).count(), 2);
+        let small = dir.0.join("small.obj");
+        std::fs::write(&small, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+        Mesh::load_kept(&small, Some(&dir.0)).unwrap();
+        assert_eq!(entries().iter().filter(|p| p.extension().is_some_and(|x| x == "mesh")).count(), 2);
+    }
+
+    #[test]
+    fn a_kept_parse_must_be_exactly_a_mesh() {
+        let m = Mesh { positions: vec![DVec3::ZERO, DVec3::X, DVec3::Y], normals: vec![DVec3::Z; 3], triangles: vec![[0, 1, 2]] };
+        let bytes = m.encode();
+        assert!(same(&Mesh::decode(&bytes).unwrap(), &m));
+        assert!(Mesh::decode(&bytes[..bytes.len() - 1]).is_none(), "short");
+        let mut out_of_range = bytes.clone();
+        let n = out_of_range.len();
+        out_of_range[n - 4..].copy_from_slice(&3u32.to_le_bytes());
+        assert!(Mesh::decode(&out_of_range).is_none(), "an index past the vertices");
+        let mut huge = bytes;
+        huge[..8].copy_from_slice(&u64::MAX.to_le_bytes());
+        assert!(Mesh::decode(&huge).is_none(), "counts that overflow");
+    }
 
     #[test]
     fn area_weighted_normals_of_a_quad_point_up() {

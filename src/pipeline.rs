@@ -19,10 +19,12 @@ pub struct Prepared {
 /// Loads every mesh of the scene once (objects sharing a file share the load) and places it
 /// in world space with the object's transform.
 pub fn load_meshes(scene: &Scene) -> Result<Vec<Mesh>> {
+    // Parses of larger OBJ files are kept in the cache directory the SPIR-V shares.
+    let cache = crate::vk::ShaderCompiler::default_cache_dir();
     let mut loaded: Vec<(&Path, Mesh)> = Vec::new();
     for o in &scene.objects {
         if !loaded.iter().any(|(p, _)| *p == o.mesh.as_path()) {
-            let mesh = Mesh::load(&o.mesh).map_err(|e| match e {
+            let mesh = Mesh::load_kept(&o.mesh, cache.as_deref()).map_err(|e| match e {
                 Error::Mesh { file, message } => Error::Mesh { file, message: format!("{message} (named at {})", o.mesh_origin) },
                 other => other,
             })?;

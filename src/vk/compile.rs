@@ -5,6 +5,7 @@
 //! table. A compile costs 100+ ms; a cache hit costs well under 1 ms.
 
 use super::error::GpuError;
+use crate::cache::{cache_cap_bytes, decode_entry_as, encode_entry_as, prune, touch};
 use crate::fsutil::write_atomic_in_new_dirs;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -34,39 +35,6 @@ impl std::fmt::Debug for ShaderCompiler {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let names: Vec<&str> = self.sources.iter().map(|s| s.0).collect();
         f.debug_struct("ShaderCompiler").field("sources", &names).field("cache_dir", &self.cache_dir).finish()
-    }
-}
-
-/// The SPIR-V cache's size cap: `$SHADELAB_CACHE_MAX_MB` MiB, default 64 (about 2,000
-/// entries of ours).
-pub fn cache_cap_bytes() -> u64 {
-    std::env::var("SHADELAB_CACHE_MAX_MB").ok().and_then(|v| v.parse::<u64>().ok()).unwrap_or(64) << 20
-}
-
-/// Removes the least recently used entries of `dir` (SPIR-V `*.spv` and shader-object
-/// binaries `*.sob`) until they total at most `cap` bytes.
-pub fn prune(dir: &Path, cap: u64) {
-    let Ok(entries) = std::fs::read_dir(dir) else { return };
-    let mut files: Vec<(std::time::SystemTime, u64, PathBuf)> = entries
-        .flatten()
-        .filter(|e| e.path().extension().is_some_and(|x| x == "spv" || x == "sob"))
-        .filter_map(|e| {
-            let m = e.metadata().ok()?;
-            Some((m.modified().ok()?, m.len(), e.path()))
-        })
-        .collect();
-    let mut total: u64 = files.iter().map(|f| f.1).sum();
-    if total <= cap {
-        return;
-    }
-    files.sort();
-    for (_, len, path) in files {
-        if total <= cap {
-            break;
-        }
-        if std::fs::remove_file(&path).is_ok() {
-            total -= len;
-        }
     }
 }
 
@@ -131,31 +99,6 @@ fn decode_spirv(bytes: &[u8]) -> Option<Vec<u32>> {
 
 /// First bytes of a cache entry: the format, then the sha256 of (key, SPIR-V), then the SPIR-V.
 const ENTRY_MAGIC: &[u8; 16] = b"shadelab-spv v1\n";
-
-fn entry_checksum(key: &str, payload: &[u8]) -> [u8; 32] {
-    let mut h = Sha256::new();
-    h.update((key.len() as u64).to_le_bytes());
-    h.update(key.as_bytes());
-    h.update(payload);
-    h.finalize().into()
-}
-
-/// A cache entry of format `magic` for `key`: the checksum covers the key, so a valid entry of
-/// another key copied under this name is rejected like a bit flip or a truncation.
-pub(crate) fn encode_entry_as(magic: &[u8; 16], key: &str, payload: &[u8]) -> Vec<u8> {
-    let mut out = Vec::with_capacity(magic.len() + 32 + payload.len());
-    out.extend_from_slice(magic);
-    out.extend_from_slice(&entry_checksum(key, payload));
-    out.extend_from_slice(payload);
-    out
-}
-
-/// The payload of a cache entry of format `magic` for `key`, or None for anything else.
-pub(crate) fn decode_entry_as<'a>(magic: &[u8; 16], key: &str, bytes: &'a [u8]) -> Option<&'a [u8]> {
-    let rest = bytes.strip_prefix(magic.as_slice())?;
-    let (sum, payload) = (rest.get(..32)?, rest.get(32..)?);
-    (sum == entry_checksum(key, payload)).then_some(payload)
-}
 
 /// A SPIR-V cache entry for `key`.
 pub(crate) fn encode_entry(key: &str, spirv: &[u8]) -> Vec<u8> {
@@ -257,9 +200,7 @@ impl ShaderCompiler {
             if let Ok(bytes) = std::fs::read(p) {
                 match decode_entry(&key, &bytes) {
                     Some(spirv) => {
-                        // Marks the entry used (least-recently-used eviction goes by mtime:
-                        // atime is often not kept).
-                        let _ = std::fs::File::options().append(true).open(p).and_then(|f| f.set_modified(std::time::SystemTime::now()));
+                        touch(p);
                         return Ok(Compiled { spirv, from_cache: true, compile_ms: ms(start) });
                     }
                     None => {
@@ -362,24 +303,5 @@ mod unit {
         let mut ok = SPIRV_MAGIC.to_le_bytes().to_vec();
         ok.extend([0u8; 16]);
         assert_eq!(decode_spirv(&ok).unwrap()[0], SPIRV_MAGIC);
-    }
-
-    #[test]
-    fn the_cache_keeps_its_newest_entries_under_the_cap() {
-        let dir = std::env::temp_dir().join(format!("shadelab-prune-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let t0 = std::time::SystemTime::now() - std::time::Duration::from_secs(1000);
-        for i in 0..10u64 {
-            let p = dir.join(format!("{i}.spv"));
-            std::fs::write(&p, vec![0u8; 1000]).unwrap();
-            std::fs::File::options().append(true).open(&p).unwrap().set_modified(t0 + std::time::Duration::from_secs(i)).unwrap();
-        }
-        std::fs::write(dir.join("other.bin"), vec![0u8; 5000]).unwrap(); // not an entry: kept
-        super::prune(&dir, 4500);
-        let mut left: Vec<String> =
-            std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
-        left.sort();
-        assert_eq!(left, ["6.spv", "7.spv", "8.spv", "9.spv", "other.bin"]);
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

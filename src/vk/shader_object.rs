@@ -8,9 +8,9 @@
 //! (shaderBinaryUUID, shaderBinaryVersion): both are part of the key, and a binary the driver
 //! refuses anyway is dropped and made anew from SPIR-V.
 
-use super::compile::{cache_cap_bytes, decode_entry_as, encode_entry_as, prune};
 use super::error::{GpuError, VkCall};
 use super::pipeline::Specialization;
+use crate::cache::{cache_cap_bytes, decode_entry_as, encode_entry_as, prune, touch};
 use crate::fsutil::write_atomic_in_new_dirs;
 use ash::vk;
 use sha2::{Digest, Sha256};
@@ -65,8 +65,7 @@ impl ShaderObjects {
         let path = self.dir.as_ref().map(|d| d.join(format!("{key}.sob")));
         if let Some(p) = &path {
             if let Some(shader) = std::fs::read(p).ok().and_then(|bytes| self.create_from_binary(s, &key, &bytes)) {
-                // Marks the entry used (the cache's eviction goes by mtime).
-                let _ = std::fs::File::options().append(true).open(p).and_then(|f| f.set_modified(std::time::SystemTime::now()));
+                touch(p);
                 return Ok((shader, true));
             }
         }

@@ -1,0 +1,105 @@
+//! The on-disk cache shared by compiled SPIR-V (vk/compile.rs), shader objects' driver
+//! binaries (vk/shader_object.rs) and parsed meshes (mesh.rs): checksummed entries in one
+//! directory, pruned together under one size cap.
+
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+
+/// The cache's size cap: `$SHADELAB_CACHE_MAX_MB` MiB, default 64 (about 2,000 entries of
+/// ours).
+pub fn cache_cap_bytes() -> u64 {
+    std::env::var("SHADELAB_CACHE_MAX_MB").ok().and_then(|v| v.parse::<u64>().ok()).unwrap_or(64) << 20
+}
+
+/// The extensions of the cache's entries: SPIR-V, shader-object binaries, parsed meshes.
+const ENTRY_EXTENSIONS: [&str; 3] = ["spv", "sob", "mesh"];
+
+/// Removes the least recently used entries of `dir` until they total at most `cap` bytes.
+pub fn prune(dir: &Path, cap: u64) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    let mut files: Vec<(std::time::SystemTime, u64, PathBuf)> = entries
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| ENTRY_EXTENSIONS.iter().any(|k| x == *k)))
+        .filter_map(|e| {
+            let m = e.metadata().ok()?;
+            Some((m.modified().ok()?, m.len(), e.path()))
+        })
+        .collect();
+    let mut total: u64 = files.iter().map(|f| f.1).sum();
+    if total <= cap {
+        return;
+    }
+    files.sort();
+    for (_, len, path) in files {
+        if total <= cap {
+            break;
+        }
+        if std::fs::remove_file(&path).is_ok() {
+            total -= len;
+        }
+    }
+}
+
+/// Marks an entry used: eviction goes by mtime (atime is often not kept).
+pub fn touch(path: &Path) {
+    let _ = std::fs::File::options().append(true).open(path).and_then(|f| f.set_modified(std::time::SystemTime::now()));
+}
+
+fn entry_checksum(key: &str, payload: &[u8]) -> [u8; 32] {
+    let mut h = Sha256::new();
+    h.update((key.len() as u64).to_le_bytes());
+    h.update(key.as_bytes());
+    h.update(payload);
+    h.finalize().into()
+}
+
+/// A cache entry of format `magic` for `key`: the checksum covers the key, so a valid entry of
+/// another key copied under this name is rejected like a bit flip or a truncation.
+pub fn encode_entry_as(magic: &[u8; 16], key: &str, payload: &[u8]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(magic.len() + 32 + payload.len());
+    out.extend_from_slice(magic);
+    out.extend_from_slice(&entry_checksum(key, payload));
+    out.extend_from_slice(payload);
+    out
+}
+
+/// The payload of a cache entry of format `magic` for `key`, or None for anything else.
+pub fn decode_entry_as<'a>(magic: &[u8; 16], key: &str, bytes: &'a [u8]) -> Option<&'a [u8]> {
+    let rest = bytes.strip_prefix(magic.as_slice())?;
+    let (sum, payload) = (rest.get(..32)?, rest.get(32..)?);
+    (sum == entry_checksum(key, payload)).then_some(payload)
+}
+
+/// Hex sha256 of length-prefixed fields (no two field lists hash alike).
+pub fn key_of(fields: &[&[u8]]) -> String {
+    let mut h = Sha256::new();
+    for f in fields {
+        h.update((f.len() as u64).to_le_bytes());
+        h.update(f);
+    }
+    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cache_keeps_its_newest_entries_under_the_cap() {
+        let dir = std::env::temp_dir().join(format!("shadelab-prune-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let t0 = std::time::SystemTime::now() - std::time::Duration::from_secs(1000);
+        for i in 0..10u64 {
+            let p = dir.join(format!("{i}.{}", ENTRY_EXTENSIONS[i as usize % 3]));
+            std::fs::write(&p, vec![0u8; 1000]).unwrap();
+            std::fs::File::options().append(true).open(&p).unwrap().set_modified(t0 + std::time::Duration::from_secs(i)).unwrap();
+        }
+        std::fs::write(dir.join("other.bin"), vec![0u8; 5000]).unwrap(); // not an entry: kept
+        prune(&dir, 4500);
+        let mut left: Vec<String> =
+            std::fs::read_dir(&dir).unwrap().flatten().map(|e| e.file_name().to_string_lossy().into_owned()).collect();
+        left.sort();
+        assert_eq!(left, ["6.spv", "7.sob", "8.mesh", "9.spv", "other.bin"]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
