@@ -238,6 +238,16 @@ mod date_tests {
 
 pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar) -> Result<Report> {
     let stream_gbps = gpu.stream_bandwidth_gbps(cfg.runs)?;
+    // One untimed rasterization of the first scene at every size first, so that the first
+    // scene's runs do not carry the process's own first page faults (glibc's heap growing to
+    // hold a frame): those belong to the fresh-process table.
+    if let Some(first) = cfg.scenes.first() {
+        let base = Scene::load(first)?;
+        let meshes = load_meshes(&base)?;
+        for &(w, h) in &cfg.resolutions {
+            std::hint::black_box(rasterize(&base.resized(w, h), &meshes));
+        }
+    }
     let mut cells = Vec::new();
     for path in &cfg.scenes {
         let base = Scene::load(path)?;
