@@ -16,6 +16,12 @@ pub const MAX_MESH_BYTES: u64 = 1 << 30;
 /// Files below this size are parsed as fast as a kept parse is read back.
 const MIN_KEPT_BYTES: usize = 64 << 10;
 
+/// A parse is kept only where it takes at most an eighth of the cache's cap: a huge mesh
+/// would write hundreds of megabytes and push everything else out of the cache.
+fn worth_keeping(entry_bytes: usize, cap: u64) -> bool {
+    entry_bytes as u64 <= cap / 8
+}
+
 /// First bytes of a kept parse (the cache's entry layout), and the parser's version: bump when
 /// `parse` changes what it makes of a file.
 const MESH_MAGIC: &[u8; 16] = b"shadelab-msh v1\n";
@@ -35,7 +41,9 @@ impl Mesh {
             std::io::ErrorKind::NotFound => err("mesh file not found".into()),
             _ => err(e.to_string()),
         })?;
-        let Some(dir) = cache.filter(|_| bytes.len() >= MIN_KEPT_BYTES) else { return Mesh::parse(&bytes, path) };
+        // A file too large to be kept is not even hashed.
+        let keepable = bytes.len() >= MIN_KEPT_BYTES && worth_keeping(bytes.len(), crate::cache::cache_cap_bytes());
+        let Some(dir) = cache.filter(|_| keepable) else { return Mesh::parse(&bytes, path) };
         let key = crate::cache::key_of(&[PARSE_TAG.as_bytes(), &bytes]);
         let file = dir.join(format!("{key}.mesh"));
         if let Some(mesh) =
@@ -45,9 +53,11 @@ impl Mesh {
             return Ok(mesh);
         }
         let mesh = Mesh::parse(&bytes, path)?;
+        let entry = crate::cache::encode_entry_as(MESH_MAGIC, &key, &mesh.encode());
+        let cap = crate::cache::cache_cap_bytes();
         // Best effort: a cache that cannot be written costs only the time.
-        if crate::fsutil::write_atomic_in_new_dirs(&file, &crate::cache::encode_entry_as(MESH_MAGIC, &key, &mesh.encode())).is_ok() {
-            crate::cache::prune(dir, crate::cache::cache_cap_bytes());
+        if worth_keeping(entry.len(), cap) && crate::fsutil::write_atomic_in_new_dirs(&file, &entry).is_ok() {
+            crate::cache::prune(dir, cap);
         }
         Ok(mesh)
     }
@@ -259,6 +269,14 @@ mod tests {
         std::fs::write(&small, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
         Mesh::load_kept(&small, Some(&dir.0)).unwrap();
         assert_eq!(entries().iter().filter(|p| p.extension().is_some_and(|x| x == "mesh")).count(), 2);
+    }
+
+    #[test]
+    fn only_parses_within_an_eighth_of_the_cap_are_kept() {
+        assert!(worth_keeping(333_000, 64 << 20));
+        assert!(worth_keeping(8 << 20, 64 << 20));
+        assert!(!worth_keeping((8 << 20) + 1, 64 << 20));
+        assert!(!worth_keeping(1, 0));
     }
 
     #[test]
