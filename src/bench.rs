@@ -238,23 +238,19 @@ mod date_tests {
 
 pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar) -> Result<Report> {
     let stream_gbps = gpu.stream_bandwidth_gbps(cfg.runs)?;
-    // One untimed rasterization of the first scene at every size first, so that the first
-    // scene's runs do not carry the process's own first page faults (glibc's heap growing to
-    // hold a frame): those belong to the fresh-process table.
-    if let Some(first) = cfg.scenes.first() {
-        let base = Scene::load(first)?;
-        let meshes = load_meshes(&base)?;
-        for &(w, h) in &cfg.resolutions {
-            std::hint::black_box(rasterize(&base.resized(w, h), &meshes));
-        }
-    }
     let mut cells = Vec::new();
-    for path in &cfg.scenes {
+    for (k, path) in cfg.scenes.iter().enumerate() {
         let base = Scene::load(path)?;
         let meshes = load_meshes(&base)?;
         for &(w, h) in &cfg.resolutions {
             let scene = base.resized(w, h);
             progress.set_message(format!("{} {w}x{h}", path.file_name().unwrap_or_default().to_string_lossy()));
+            // One untimed rasterization first in the first scene, so that its runs do not
+            // carry the process's own first page faults (glibc's heap growing to hold a
+            // frame): those belong to the fresh-process table.
+            if k == 0 {
+                std::hint::black_box(rasterize(&scene, &meshes));
+            }
             let (raster_ms, gb) = time(cfg.runs, false, || Ok(rasterize(&scene, &meshes)))?;
             // The f64 reference: the CPU twins, or the device's f64 where a model has none.
             let twin = crate::cpu::missing_twin(&scene).is_none();

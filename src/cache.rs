@@ -5,6 +5,48 @@
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 
+/// The cache directory: `$SHADELAB_CACHE_DIR` (empty or "off" disables), else the platform's
+/// cache directory (the `directories` crate: `$XDG_CACHE_HOME/shadelab/spirv` or
+/// `~/.cache/shadelab/spirv` on Linux), else `<temp>/shadelab-<uid>/spirv` where the platform
+/// has none. (Named `spirv` for its first kind of entry.)
+pub fn default_dir() -> Option<PathBuf> {
+    if let Some(v) = std::env::var_os("SHADELAB_CACHE_DIR") {
+        return (!v.is_empty() && v != "off").then(|| PathBuf::from(v));
+    }
+    if let Some(d) = directories::ProjectDirs::from("", "", "shadelab") {
+        return Some(d.cache_dir().join("spirv"));
+    }
+    // SAFETY: getuid has no failure mode.
+    let uid = unsafe { libc::getuid() };
+    Some(std::env::temp_dir().join(format!("shadelab-{uid}")).join("spirv"))
+}
+
+/// The payload of the entry at `path` for `key` (format `magic`), marked used; None where there
+/// is none, and where it is damaged (the file is then removed, to be written anew).
+pub fn read(path: &Path, magic: &[u8; 16], key: &str) -> Option<Vec<u8>> {
+    let bytes = std::fs::read(path).ok()?;
+    match decode_entry_as(magic, key, &bytes) {
+        Some(payload) => {
+            touch(path);
+            Some(payload.to_vec())
+        }
+        None => {
+            let _ = std::fs::remove_file(path);
+            None
+        }
+    }
+}
+
+/// Writes the entry for `key` at `path` and prunes its directory to the cap; best effort (a
+/// cache that cannot be written costs only the time), true where it was written.
+pub fn store(path: &Path, magic: &[u8; 16], key: &str, payload: &[u8]) -> bool {
+    let written = crate::fsutil::write_atomic_in_new_dirs(path, &encode_entry_as(magic, key, payload)).is_ok();
+    if let (true, Some(dir)) = (written, path.parent()) {
+        prune(dir, cache_cap_bytes());
+    }
+    written
+}
+
 /// The cache's size cap: `$SHADELAB_CACHE_MAX_MB` MiB, default 64 (about 2,000 entries of
 /// ours).
 pub fn cache_cap_bytes() -> u64 {
@@ -41,7 +83,7 @@ pub fn prune(dir: &Path, cap: u64) {
 }
 
 /// Marks an entry used: eviction goes by mtime (atime is often not kept).
-pub fn touch(path: &Path) {
+fn touch(path: &Path) {
     let _ = std::fs::File::options().append(true).open(path).and_then(|f| f.set_modified(std::time::SystemTime::now()));
 }
 

@@ -1,5 +1,5 @@
-//! Race-safe file replacement, for every file shadelab writes: images, reports, the SPIR-V
-//! and pipeline caches. Readers never see half a file, a failed or killed process leaves none, the
+//! Race-safe file replacement, for every file shadelab writes: images, reports, the cache's
+//! entries (cache.rs) and the pipeline cache. Readers never see half a file, a failed or killed process leaves none, the
 //! outputs of one command are renamed into place together, a SIGINT or SIGTERM removes the
 //! temporaries (`remove_pending`, called by the CLI's signal handler), and temporaries left by
 //! a killed process are removed the next time their file is written.

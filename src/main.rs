@@ -6,7 +6,7 @@ use shadelab::output::Quantize;
 use shadelab::pass::shadergen::Precision;
 use shadelab::pass::GpuShader;
 use shadelab::pipeline::prepare;
-use shadelab::vk::{ContextOptions, ShaderCompiler};
+use shadelab::vk::ContextOptions;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -327,7 +327,7 @@ struct GpuArgs {
 
 impl GpuArgs {
     fn open(&self) -> Result<GpuShader> {
-        let cache = ShaderCompiler::default_cache_dir();
+        let cache = shadelab::cache::default_dir();
         let opts = ContextOptions {
             gpu: self.name.clone(),
             validation: if self.validate { shadelab::vk::Validation::Required } else { shadelab::vk::Validation::Off },

@@ -32,9 +32,9 @@ impl Mesh {
         Self::load_kept(path, None)
     }
 
-    /// `load`, with the parse of a larger file kept in `cache` (the cache directory shared
-    /// with the SPIR-V) by the sha256 of its bytes: tobj takes 3-5 ms over the 9,120-triangle
-    /// teapot, reading its kept parse back about 1 ms. A damaged entry is parsed afresh.
+    /// `load`, with the parse of a larger file kept in `cache` (crate::cache's directory) by
+    /// the sha256 of its bytes: tobj takes 3-5 ms over the 9,120-triangle teapot, reading its
+    /// kept parse back about 1 ms. A damaged entry is parsed afresh.
     pub fn load_kept(path: &Path, cache: Option<&Path>) -> Result<Mesh> {
         let err = |message: String| Error::Mesh { file: path.to_path_buf(), message };
         let bytes = crate::fsutil::read_input(path, MAX_MESH_BYTES).map_err(|e| match e.kind() {
@@ -46,18 +46,13 @@ impl Mesh {
         let Some(dir) = cache.filter(|_| keepable) else { return Mesh::parse(&bytes, path) };
         let key = crate::cache::key_of(&[PARSE_TAG.as_bytes(), &bytes]);
         let file = dir.join(format!("{key}.mesh"));
-        if let Some(mesh) =
-            std::fs::read(&file).ok().and_then(|b| crate::cache::decode_entry_as(MESH_MAGIC, &key, &b).and_then(Mesh::decode))
-        {
-            crate::cache::touch(&file);
+        if let Some(mesh) = crate::cache::read(&file, MESH_MAGIC, &key).and_then(|b| Mesh::decode(&b)) {
             return Ok(mesh);
         }
         let mesh = Mesh::parse(&bytes, path)?;
-        let entry = crate::cache::encode_entry_as(MESH_MAGIC, &key, &mesh.encode());
-        let cap = crate::cache::cache_cap_bytes();
-        // Best effort: a cache that cannot be written costs only the time.
-        if worth_keeping(entry.len(), cap) && crate::fsutil::write_atomic_in_new_dirs(&file, &entry).is_ok() {
-            crate::cache::prune(dir, cap);
+        let payload = mesh.encode();
+        if worth_keeping(payload.len(), crate::cache::cache_cap_bytes()) {
+            crate::cache::store(&file, MESH_MAGIC, &key, &payload);
         }
         Ok(mesh)
     }
@@ -82,14 +77,11 @@ impl Mesh {
         if b.len() != 16usize.checked_add(nv.checked_mul(48)?)?.checked_add(nt.checked_mul(12)?)? {
             return None;
         }
-        let f64s =
-            |at: usize, n: usize| b[at..at + n * 24].chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect::<Vec<_>>();
-        let vecs = |v: Vec<f64>| v.chunks_exact(3).map(|c| DVec3::new(c[0], c[1], c[2])).collect::<Vec<_>>();
-        let positions = vecs(f64s(16, nv));
-        let normals = vecs(f64s(16 + nv * 24, nv));
-        let at = 16 + nv * 48;
-        let indices: Vec<u32> = b[at..].chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect();
-        let triangles: Vec<[u32; 3]> = indices.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
+        let f64_at = |c: &[u8], k: usize| f64::from_le_bytes(c[8 * k..8 * k + 8].try_into().unwrap());
+        let u32_at = |c: &[u8], k: usize| u32::from_le_bytes(c[4 * k..4 * k + 4].try_into().unwrap());
+        let vecs = |at: usize| b[at..at + nv * 24].chunks_exact(24).map(|c| DVec3::new(f64_at(c, 0), f64_at(c, 1), f64_at(c, 2))).collect();
+        let (positions, normals) = (vecs(16), vecs(16 + nv * 24));
+        let triangles: Vec<[u32; 3]> = b[16 + nv * 48..].chunks_exact(12).map(|c| [u32_at(c, 0), u32_at(c, 1), u32_at(c, 2)]).collect();
         (triangles.iter().flatten().all(|&i| (i as usize) < nv) && !triangles.is_empty()).then_some(Mesh { positions, normals, triangles })
     }
 

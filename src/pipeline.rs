@@ -19,8 +19,8 @@ pub struct Prepared {
 /// Loads every mesh of the scene once (objects sharing a file share the load) and places it
 /// in world space with the object's transform.
 pub fn load_meshes(scene: &Scene) -> Result<Vec<Mesh>> {
-    // Parses of larger OBJ files are kept in the cache directory the SPIR-V shares.
-    let cache = crate::vk::ShaderCompiler::default_cache_dir();
+    // Parses of larger OBJ files are kept in the cache directory.
+    let cache = crate::cache::default_dir();
     let mut loaded: Vec<(&Path, Mesh)> = Vec::new();
     for o in &scene.objects {
         if !loaded.iter().any(|(p, _)| *p == o.mesh.as_path()) {

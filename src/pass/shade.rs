@@ -165,7 +165,7 @@ pub struct PreparedPass<'s> {
 
 impl GpuShader {
     pub fn new(opts: &ContextOptions) -> Result<GpuShader, GpuError> {
-        Self::with_cache(opts, ShaderCompiler::default_cache_dir())
+        Self::with_cache(opts, crate::cache::default_dir())
     }
 
     pub fn with_cache(opts: &ContextOptions, cache: Option<std::path::PathBuf>) -> Result<GpuShader, GpuError> {

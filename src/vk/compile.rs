@@ -5,8 +5,7 @@
 //! table. A compile costs 100+ ms; a cache hit costs well under 1 ms.
 
 use super::error::GpuError;
-use crate::cache::{cache_cap_bytes, decode_entry_as, encode_entry_as, prune, touch};
-use crate::fsutil::write_atomic_in_new_dirs;
+use crate::cache::{self, decode_entry_as};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -100,9 +99,10 @@ fn decode_spirv(bytes: &[u8]) -> Option<Vec<u32>> {
 /// First bytes of a cache entry: the format, then the sha256 of (key, SPIR-V), then the SPIR-V.
 const ENTRY_MAGIC: &[u8; 16] = b"shadelab-spv v1\n";
 
-/// A SPIR-V cache entry for `key`.
+/// A SPIR-V cache entry for `key` (tests write damaged and foreign ones).
+#[cfg(test)]
 pub(crate) fn encode_entry(key: &str, spirv: &[u8]) -> Vec<u8> {
-    encode_entry_as(ENTRY_MAGIC, key, spirv)
+    cache::encode_entry_as(ENTRY_MAGIC, key, spirv)
 }
 
 /// The SPIR-V of a cache entry for `key`, or None for anything else (old format, damaged,
@@ -113,7 +113,7 @@ pub fn decode_entry(key: &str, bytes: &[u8]) -> Option<Vec<u32>> {
 
 impl ShaderCompiler {
     /// `cache_dir`: where compiled SPIR-V is kept; `None` disables the disk cache. Use
-    /// `ShaderCompiler::default_cache_dir()` for the standard location.
+    /// `crate::cache::default_dir()` for the standard location.
     pub fn new(sources: SourceTable, cache_dir: Option<PathBuf>) -> Result<ShaderCompiler, GpuError> {
         let compiler = shaderc::Compiler::new().map_err(|e| GpuError::Compile {
             file: "<shaderc>".into(),
@@ -121,22 +121,6 @@ impl ShaderCompiler {
             message: format!("cannot initialise shaderc: {e}"),
         })?;
         Ok(ShaderCompiler { compiler, sources, cache_dir })
-    }
-
-    /// `$SHADELAB_CACHE_DIR` (empty or "off" disables), else the platform's cache directory
-    /// (the `directories` crate: `$XDG_CACHE_HOME/shadelab/spirv` or
-    /// `~/.cache/shadelab/spirv` on Linux), else `<temp>/shadelab-<uid>/spirv` where the
-    /// platform has none.
-    pub fn default_cache_dir() -> Option<PathBuf> {
-        if let Some(v) = std::env::var_os("SHADELAB_CACHE_DIR") {
-            return (!v.is_empty() && v != "off").then(|| PathBuf::from(v));
-        }
-        if let Some(d) = directories::ProjectDirs::from("", "", "shadelab") {
-            return Some(d.cache_dir().join("spirv"));
-        }
-        // SAFETY: getuid has no failure mode.
-        let uid = unsafe { libc::getuid() };
-        Some(std::env::temp_dir().join(format!("shadelab-{uid}")).join("spirv"))
     }
 
     pub fn cache_dir(&self) -> Option<&Path> {
@@ -195,19 +179,9 @@ impl ShaderCompiler {
         let start = Instant::now();
         let key = self.cache_key(entry, text, defines);
         let cache_file = self.cache_dir.as_ref().map(|d| d.join(format!("{key}.spv")));
-        if let Some(p) = &cache_file {
-            // A damaged entry is discarded and rewritten below (the cache heals itself).
-            if let Ok(bytes) = std::fs::read(p) {
-                match decode_entry(&key, &bytes) {
-                    Some(spirv) => {
-                        touch(p);
-                        return Ok(Compiled { spirv, from_cache: true, compile_ms: ms(start) });
-                    }
-                    None => {
-                        let _ = std::fs::remove_file(p);
-                    }
-                }
-            }
+        // A damaged entry is discarded and rewritten below (the cache heals itself).
+        if let Some(spirv) = cache_file.as_ref().and_then(|p| cache::read(p, ENTRY_MAGIC, &key)).and_then(|b| decode_spirv(&b)) {
+            return Ok(Compiled { spirv, from_cache: true, compile_ms: ms(start) });
         }
 
         let mut opts = shaderc::CompileOptions::new().map_err(|e| GpuError::Compile {
@@ -244,11 +218,7 @@ impl ShaderCompiler {
         let spirv = artifact.as_binary().to_vec();
         if let Some(p) = &cache_file {
             // Best effort: a read-only cache must not fail the compile.
-            if write_atomic_in_new_dirs(p, &encode_entry(&key, artifact.as_binary_u8())).is_ok() {
-                if let Some(dir) = p.parent() {
-                    prune(dir, cache_cap_bytes());
-                }
-            }
+            cache::store(p, ENTRY_MAGIC, &key, artifact.as_binary_u8());
         }
         Ok(Compiled { spirv, from_cache: false, compile_ms: ms(start) })
     }

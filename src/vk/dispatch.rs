@@ -9,7 +9,7 @@ use super::context::GpuContext;
 use super::device::DeviceInner;
 use super::error::{usage, GpuError, VkCall};
 use super::memory::Buffer;
-use super::pipeline::{ComputePipeline, Program};
+use super::pipeline::ComputePipeline;
 use ash::vk;
 use std::time::Instant;
 
@@ -260,11 +260,7 @@ impl Scratch<'_> {
                 dev.cmd_reset_query_pool(cmd, self.query_pool, 0, 2);
                 dev.cmd_write_timestamp(cmd, vk::PipelineStageFlags::TOP_OF_PIPE, self.query_pool, 0);
             }
-            match (pipeline.program, &self.shared.shader_objects) {
-                (Program::Pipeline(p), _) => dev.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, p),
-                (Program::Shader(s, _), Some(objects)) => objects.fns.cmd_bind_shaders(cmd, &[vk::ShaderStageFlags::COMPUTE], &[s]),
-                (Program::Shader(..), None) => unreachable!("a shader object on a device without them"),
-            }
+            pipeline.program.bind(self.shared, cmd);
         }
         let barriers = self.record_dispatches(pipeline, dispatches, sets);
         // Make shader writes visible to the host's reads of the mapped memory.

@@ -77,6 +77,33 @@ pub(crate) enum Program {
     Shader(vk::ShaderEXT, bool),
 }
 
+impl Program {
+    /// Binds it for the compute dispatches recorded next into `cmd`.
+    ///
+    /// # Safety
+    /// `cmd` is recording, on the device of `shared`, which made this program.
+    pub(crate) unsafe fn bind(self, shared: &DeviceInner, cmd: vk::CommandBuffer) {
+        match self {
+            Program::Pipeline(p) => unsafe { shared.device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::COMPUTE, p) },
+            Program::Shader(s, _) => unsafe { objects(shared).fns.cmd_bind_shaders(cmd, &[vk::ShaderStageFlags::COMPUTE], &[s]) },
+        }
+    }
+
+    /// # Safety
+    /// Made by `shared`'s device, and no submitted work uses it.
+    unsafe fn destroy(self, shared: &DeviceInner) {
+        match self {
+            Program::Pipeline(p) => unsafe { shared.device.destroy_pipeline(p, None) },
+            Program::Shader(s, _) => unsafe { objects(shared).destroy(s) },
+        }
+    }
+}
+
+/// The device's shader objects: a `Program::Shader` is only ever made where they exist.
+fn objects(shared: &DeviceInner) -> &super::shader_object::ShaderObjects {
+    shared.shader_objects.as_ref().expect("a shader object comes from a device with shader objects")
+}
+
 pub struct ComputePipeline {
     pub(crate) shared: Arc<DeviceInner>,
     pub(crate) set_layout: vk::DescriptorSetLayout,
@@ -258,11 +285,7 @@ impl ComputePipeline {
 impl Drop for ComputePipeline {
     fn drop(&mut self) {
         // SAFETY: dispatch::run waits for completion, so the pipeline or shader is idle.
-        match (self.program, &self.shared.shader_objects) {
-            (Program::Pipeline(p), _) => unsafe { self.shared.device.destroy_pipeline(p, None) },
-            (Program::Shader(s, _), Some(objects)) => unsafe { objects.destroy(s) },
-            (Program::Shader(..), None) => unreachable!("a shader object on a device without them"),
-        }
+        unsafe { self.program.destroy(&self.shared) };
         destroy_parts(&self.shared.device, self.set_layout, self.layout, vk::ShaderModule::null());
     }
 }

@@ -10,10 +10,8 @@
 
 use super::error::{GpuError, VkCall};
 use super::pipeline::Specialization;
-use crate::cache::{cache_cap_bytes, decode_entry_as, encode_entry_as, prune, touch};
-use crate::fsutil::write_atomic_in_new_dirs;
+use crate::cache;
 use ash::vk;
-use sha2::{Digest, Sha256};
 use std::path::PathBuf;
 
 /// First bytes of a binary entry (the layout of compile.rs's SPIR-V entries).
@@ -43,94 +41,47 @@ impl ShaderObjects {
 
     /// Hex sha256 over everything the binary depends on.
     fn key(&self, s: &ShaderSource) -> String {
-        let mut h = Sha256::new();
-        h.update(self.binary_id);
-        h.update([s.n_storage_buffers, s.push_constant_bytes].map(u32::to_le_bytes).concat());
         let (entries, data) = s.spec.parts();
-        h.update((entries.len() as u64).to_le_bytes());
-        for e in entries {
-            h.update([e.constant_id, e.offset, e.size as u32].map(u32::to_le_bytes).concat());
-        }
-        h.update((data.len() as u64).to_le_bytes());
-        h.update(data);
-        h.update(bytemuck::cast_slice::<u32, u8>(s.spirv));
-        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+        let layout: Vec<u8> = [s.n_storage_buffers, s.push_constant_bytes].iter().flat_map(|v| v.to_le_bytes()).collect();
+        let map: Vec<u8> = entries.iter().flat_map(|e| [e.constant_id, e.offset, e.size as u32]).flat_map(u32::to_le_bytes).collect();
+        cache::key_of(&[&self.binary_id, &layout, &map, data, bytemuck::cast_slice(s.spirv)])
     }
 
     /// The shader object of `s`, from its kept binary where one is valid (then `true`), else
-    /// from SPIR-V (its binary then kept for the next process; a cache that cannot be written
-    /// costs only the time).
+    /// from SPIR-V (its binary then kept for the next process). A binary the driver refuses
+    /// is removed, to be made anew.
     pub(crate) fn create(&self, s: &ShaderSource) -> Result<(vk::ShaderEXT, bool), GpuError> {
         let key = self.key(s);
         let path = self.dir.as_ref().map(|d| d.join(format!("{key}.sob")));
-        if let Some(p) = &path {
-            if let Some(shader) = std::fs::read(p).ok().and_then(|bytes| self.create_from_binary(s, &key, &bytes)) {
-                touch(p);
-                return Ok((shader, true));
-            }
-        }
-        let shader = self.create_from_spirv(s)?;
-        if let Some(p) = &path {
-            // SAFETY: a shader of this device.
-            if let Ok(binary) = unsafe { self.fns.get_shader_binary_data(shader) } {
-                if write_atomic_in_new_dirs(p, &encode_entry_as(BINARY_MAGIC, &key, &binary)).is_ok() {
-                    if let Some(dir) = p.parent() {
-                        prune(dir, cache_cap_bytes());
-                    }
+        let set_layouts = [s.set_layout];
+        let ranges = [vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(s.push_constant_bytes)];
+        let info = vk::ShaderCreateInfoEXT::default().stage(vk::ShaderStageFlags::COMPUTE).name(c"main").set_layouts(&set_layouts);
+        let info = if s.push_constant_bytes > 0 { info.push_constant_ranges(&ranges) } else { info };
+        if let Some((p, binary)) = path.as_ref().and_then(|p| Some((p, cache::read(p, BINARY_MAGIC, &key)?))) {
+            // The binary must be 16-byte aligned (VUID-VkShaderCreateInfoEXT-pCode-08492).
+            let mut aligned = vec![0u128; binary.len().div_ceil(16)];
+            let code = &mut bytemuck::cast_slice_mut::<u128, u8>(&mut aligned)[..binary.len()];
+            code.copy_from_slice(&binary);
+            // SAFETY: the driver checks the binary's identity and refuses what it cannot use.
+            match unsafe { self.fns.create_shaders(&[info.code_type(vk::ShaderCodeTypeEXT::BINARY).code(code)], None) } {
+                Ok(v) => return Ok((v[0], true)),
+                Err(_) => {
+                    let _ = std::fs::remove_file(p);
                 }
             }
         }
-        Ok((shader, false))
-    }
-
-    fn infos<'a>(
-        s: &'a ShaderSource,
-        set_layouts: &'a [vk::DescriptorSetLayout],
-        ranges: &'a [vk::PushConstantRange],
-    ) -> vk::ShaderCreateInfoEXT<'a> {
-        let info = vk::ShaderCreateInfoEXT::default().stage(vk::ShaderStageFlags::COMPUTE).name(c"main").set_layouts(set_layouts);
-        if s.push_constant_bytes > 0 {
-            info.push_constant_ranges(ranges)
-        } else {
-            info
-        }
-    }
-
-    fn create_from_spirv(&self, s: &ShaderSource) -> Result<vk::ShaderEXT, GpuError> {
-        let set_layouts = [s.set_layout];
-        let ranges = [vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(s.push_constant_bytes)];
         let (entries, data) = s.spec.parts();
         let spec = vk::SpecializationInfo::default().map_entries(entries).data(data);
-        let info = Self::infos(s, &set_layouts, &ranges)
-            .code_type(vk::ShaderCodeTypeEXT::SPIRV)
-            .code(bytemuck::cast_slice(s.spirv))
-            .specialization_info(&spec);
+        let info = info.code_type(vk::ShaderCodeTypeEXT::SPIRV).code(bytemuck::cast_slice(s.spirv)).specialization_info(&spec);
         // SAFETY: checked SPIR-V, a live set layout of this device.
-        unsafe { self.fns.create_shaders(&[info], None) }.map(|v| v[0]).map_err(|(_, e)| e).vk("vkCreateShadersEXT")
-    }
-
-    /// The shader from a kept entry; None (and the file removed) where the entry is damaged or
-    /// the driver refuses the binary.
-    fn create_from_binary(&self, s: &ShaderSource, key: &str, bytes: &[u8]) -> Option<vk::ShaderEXT> {
-        let dropped = || {
-            if let Some(d) = &self.dir {
-                let _ = std::fs::remove_file(d.join(format!("{key}.sob")));
+        let shader = unsafe { self.fns.create_shaders(&[info], None) }.map(|v| v[0]).map_err(|(_, e)| e).vk("vkCreateShadersEXT")?;
+        if let Some(p) = &path {
+            // SAFETY: a shader of this device.
+            if let Ok(binary) = unsafe { self.fns.get_shader_binary_data(shader) } {
+                cache::store(p, BINARY_MAGIC, &key, &binary);
             }
-            None
-        };
-        let Some(binary) = decode_entry_as(BINARY_MAGIC, key, bytes) else { return dropped() };
-        // The binary must be 16-byte aligned (VUID-VkShaderCreateInfoEXT-pCode-08492).
-        let mut aligned = vec![0u128; binary.len().div_ceil(16)];
-        let code = &mut bytemuck::cast_slice_mut::<u128, u8>(&mut aligned)[..binary.len()];
-        code.copy_from_slice(binary);
-        let set_layouts = [s.set_layout];
-        let ranges = [vk::PushConstantRange::default().stage_flags(vk::ShaderStageFlags::COMPUTE).size(s.push_constant_bytes)];
-        let info = Self::infos(s, &set_layouts, &ranges).code_type(vk::ShaderCodeTypeEXT::BINARY).code(code);
-        // SAFETY: the driver checks the binary's identity and refuses what it cannot use.
-        match unsafe { self.fns.create_shaders(&[info], None) } {
-            Ok(v) => Some(v[0]),
-            Err(_) => dropped(),
         }
+        Ok((shader, false))
     }
 
     /// SAFETY: `shader` belongs to this device and no submitted work uses it.
