@@ -6,7 +6,6 @@
 
 use super::error::GpuError;
 use crate::cache::{self, decode_entry_as};
-use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -133,28 +132,20 @@ impl ShaderCompiler {
 
     /// Hex sha256 over everything that can change the output.
     pub fn cache_key(&self, entry: &str, entry_text: &str, defines: &[(String, String)]) -> String {
-        let mut h = Sha256::new();
-        let mut field = |b: &[u8]| {
-            h.update((b.len() as u64).to_le_bytes()); // length-prefixed: no ambiguous joins
-            h.update(b);
-        };
         let (v, r) = shaderc::get_spirv_version();
-        field(format!("shaderc-rs 0.10 spirv {v}.{r}").as_bytes());
-        field(concat!("shadelab ", env!("CARGO_PKG_VERSION")).as_bytes());
-        field(OPTIONS_TAG.as_bytes());
-        field(entry.as_bytes());
-        field(entry_text.as_bytes());
-        for (name, text) in self.sources {
-            field(name.as_bytes());
-            field(text.as_bytes());
-        }
+        let compiler = format!("shaderc-rs 0.10 spirv {v}.{r}");
         let mut d: Vec<&(String, String)> = defines.iter().collect();
         d.sort();
-        for (k, val) in d {
-            field(k.as_bytes());
-            field(val.as_bytes());
-        }
-        h.finalize().iter().map(|b| format!("{b:02x}")).collect()
+        let mut fields: Vec<&[u8]> = vec![
+            compiler.as_bytes(),
+            concat!("shadelab ", env!("CARGO_PKG_VERSION")).as_bytes(),
+            OPTIONS_TAG.as_bytes(),
+            entry.as_bytes(),
+            entry_text.as_bytes(),
+        ];
+        fields.extend(self.sources.iter().flat_map(|(name, text)| [name.as_bytes(), text.as_bytes()]));
+        fields.extend(d.iter().flat_map(|(k, val)| [k.as_bytes(), val.as_bytes()]));
+        cache::key_of(&fields)
     }
 
     /// Removes the cache entry of this shader (a module the driver refused); returns its path.
