@@ -1,6 +1,7 @@
 //! A radial function over the upper hemisphere in 3D (BRDF Explorer's 3D lobe): the surface
 //! r(theta, phi) * direction drawn as a wireframe of theta rings and phi meridians, the
 //! normal up, seen obliquely; directions (the light, the mirror) as lines from the origin.
+use super::axis::linear_label;
 use super::legend::{self, Entry, Marker};
 use super::{draw_err, font, render_png, rgb, Mark};
 use crate::Result;
@@ -30,9 +31,12 @@ const H: u32 = 720;
 /// `marks` are directions in the plane phi = 0 (negative theta: phi = 180).
 pub fn hemisphere(path: &Path, title: &str, surfaces: &[Surface], marks: &[Mark]) -> Result<()> {
     let rmax = surfaces.iter().flat_map(|s| s.r.iter().copied()).filter(|r| r.is_finite()).fold(0.0, f64::max);
-    let r = if rmax > 0.0 { rmax * 1.05 } else { 1.0 };
+    let r = rim_radius(rmax);
     let entries: Vec<Entry> = surfaces.iter().map(|s| Entry { name: s.name.clone(), color: s.color, marker: Marker::Line }).collect();
-    let lw = legend::width(&entries, &marks.iter().map(|m| m.label.clone()).collect::<Vec<_>>());
+    // The scale: the base circle's radius in f.
+    let notes = [format!("base circle: f = {}", linear_label(r))];
+    let labels: Vec<String> = marks.iter().map(|m| m.label.clone()).chain(notes.iter().cloned()).collect();
+    let lw = legend::width(&entries, &labels);
     render_png(path, (W + lw, H), |root| {
         let (area, legend_area) = root.split_horizontally(W);
         let mut chart =
@@ -57,8 +61,10 @@ pub fn hemisphere(path: &Path, title: &str, surfaces: &[Surface], marks: &[Mark]
             let c = rgb(m.color);
             chart.draw_series(LineSeries::new([(0.0, 0.0, 0.0), at(theta, phi, r)], c.stroke_width(2))).map_err(draw_err)?;
         }
-        for s in surfaces {
-            let c = rgb(s.color).stroke_width(1);
+        // Earlier surfaces drawn wider, so that one a later surface covers exactly (a BRDF and
+        // its BRDF Explorer file) still shows at the edges of its lines.
+        for (k, s) in surfaces.iter().enumerate() {
+            let c = rgb(s.color).stroke_width((surfaces.len() - k).min(3) as u32);
             let np = s.phi.len();
             let ok = |v: f64| v.is_finite() && v >= 0.0;
             for (i, &t) in s.theta.iter().enumerate() {
@@ -74,7 +80,33 @@ pub fn hemisphere(path: &Path, title: &str, surfaces: &[Surface], marks: &[Mark]
                 }
             }
         }
-        let below = legend::draw(&legend_area, 60, &entries, &[])?;
+        let below = legend::draw(&legend_area, 60, &entries, &notes)?;
         legend::draw_marks(&legend_area, below + 8, marks)
     })
+}
+
+/// The base circle's radius: the first of 1, 1.5, 2, 3, 4, 5, 6, 8 (times a power of ten) at
+/// or above 1.05 times the largest radius, so that the scale reads as a round number.
+fn rim_radius(rmax: f64) -> f64 {
+    if !(rmax > 0.0 && rmax.is_finite()) {
+        return 1.0;
+    }
+    let need = rmax * 1.05;
+    let decade = 10f64.powf(need.log10().floor());
+    [1.0, 1.5, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0].into_iter().map(|m| m * decade).find(|&v| v >= need).unwrap_or(10.0 * decade)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::rim_radius;
+
+    #[test]
+    fn the_base_circle_is_a_round_number_above_the_lobe() {
+        for (rmax, want) in [(1.0, 1.5), (0.9, 1.0), (3.2, 4.0), (0.0123, 0.015), (95.0, 100.0), (7.7, 10.0)] {
+            let r = rim_radius(rmax);
+            assert!((r - want).abs() < 1e-12 * want, "{rmax}: {r}");
+            assert!(r >= 1.05 * rmax);
+        }
+        assert_eq!((rim_radius(0.0), rim_radius(f64::NAN)), (1.0, 1.0));
+    }
 }
