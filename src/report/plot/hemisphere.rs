@@ -61,10 +61,11 @@ pub fn hemisphere(path: &Path, title: &str, surfaces: &[Surface], marks: &[Mark]
             let c = rgb(m.color);
             chart.draw_series(LineSeries::new([(0.0, 0.0, 0.0), at(theta, phi, r)], c.stroke_width(2))).map_err(draw_err)?;
         }
-        // Earlier surfaces drawn wider, so that one a later surface covers exactly (a BRDF and
-        // its BRDF Explorer file) still shows at the edges of its lines.
+        // A surface that a later one covers exactly (a BRDF and its BRDF Explorer file) is
+        // drawn wider, so that it still shows at the edges of the later one's lines.
         for (k, s) in surfaces.iter().enumerate() {
-            let c = rgb(s.color).stroke_width((surfaces.len() - k).min(3) as u32);
+            let covered = surfaces[k + 1..].iter().any(|later| coincide(s, later, rmax));
+            let c = rgb(s.color).stroke_width(if covered { 3 } else { 1 });
             let np = s.phi.len();
             let ok = |v: f64| v.is_finite() && v >= 0.0;
             for (i, &t) in s.theta.iter().enumerate() {
@@ -83,6 +84,12 @@ pub fn hemisphere(path: &Path, title: &str, surfaces: &[Surface], marks: &[Mark]
         let below = legend::draw(&legend_area, 60, &entries, &notes)?;
         legend::draw_marks(&legend_area, below + 8, marks)
     })
+}
+
+/// The same grid and radii within 1e-6 of the largest radius: one would hide the other.
+fn coincide(a: &Surface, b: &Surface, rmax: f64) -> bool {
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-6 * rmax || (x.is_nan() && y.is_nan());
+    a.theta == b.theta && a.phi == b.phi && a.r.len() == b.r.len() && a.r.iter().zip(&b.r).all(|(&x, &y)| close(x, y))
 }
 
 /// The base circle's radius: the first of 1, 1.5, 2, 3, 4, 5, 6, 8 (times a power of ten) at
