@@ -3,9 +3,11 @@
 //! the median pass time and the error against the f64 CPU reference (as `bench` reports it).
 //!
 //! `cargo run --release --example pass_ab ROUNDS SCENE... [-- VARIANT...]`, variants from:
-//! accurate (the default), f64-products, fast, unrolled, unrolled-f64-products.
+//! accurate (the default), f64-products, fast, unrolled (up to 32 lights), loop (lights as a
+//! loop over constant arrays), spec-values (values as specialization constants), buffer
+//! (values from the params storage buffer), no-exit (lights behind evaluated).
 use shadelab::pass::shade::GpuShader;
-use shadelab::pass::shadergen::{MathVariant, PassOptions, Precision};
+use shadelab::pass::shadergen::{Constants, MathVariant, PassOptions, Precision};
 
 fn variant(name: &str) -> PassOptions {
     let base = PassOptions::default();
@@ -14,7 +16,10 @@ fn variant(name: &str) -> PassOptions {
         "f64-products" => PassOptions { math: MathVariant::F64Products, ..base },
         "fast" => PassOptions { math: MathVariant::Fast, ..base },
         "unrolled" => PassOptions { max_unrolled_lights: 32, ..base },
-        "unrolled-f64-products" => PassOptions { max_unrolled_lights: 32, math: MathVariant::F64Products, ..base },
+        "loop" => PassOptions { max_unrolled_lights: 0, ..base },
+        "spec-values" => PassOptions { uniform_values: false, ..base },
+        "buffer" => PassOptions { constants: Constants::Buffer, ..base },
+        "no-exit" => PassOptions { early_exit: false, ..base },
         other => panic!("unknown variant {other}"),
     }
 }

@@ -449,6 +449,7 @@ pub fn switch_variants() -> Vec<(&'static str, crate::pass::shadergen::PassOptio
         ("constants read from the params buffer", PassOptions { constants: Constants::Buffer, ..base }),
         ("lights all unrolled (up to 32)", PassOptions { max_unrolled_lights: crate::pass::shadergen::MAX_CONSTANT_LIGHTS, ..base }),
         ("lights as a loop over constant arrays", PassOptions { max_unrolled_lights: 0, ..base }),
+        ("values as specialization constants (recompile per edit)", PassOptions { uniform_values: false, ..base }),
         ("compaction off (background invocations)", PassOptions { compact: false, ..base }),
         ("per-material pipelines off (dynamic switch)", PassOptions { material_pipelines: false, ..base }),
         ("specialisation off (generic shader, all models)", PassOptions { specialize: false, ..base }),

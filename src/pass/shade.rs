@@ -120,6 +120,16 @@ pub struct ScenePipelines {
 }
 
 impl ScenePipelines {
+    /// A dispatch's bindings: input, params, output, and the params again as the uniform
+    /// buffer of the light values where the shader reads them there.
+    fn bindings<'a>(&'a self, input: &'a Buffer, output: &'a Buffer) -> Vec<BufferRange<'a>> {
+        let mut b = vec![BufferRange::whole(input).read_only(), BufferRange::whole(&self.params).read_only(), BufferRange::whole(output)];
+        if self.plan.uniform_count > 0 {
+            b.push(BufferRange::new(&self.params, 0, self.plan.uniform_bytes(self.precision)).uniform());
+        }
+        b
+    }
+
     /// "f16", "f32" or "f64".
     pub fn precision_name(&self) -> &'static str {
         self.precision.name()
@@ -233,7 +243,7 @@ impl GpuShader {
                 .iter()
                 .map(|&m| {
                     let spec = Specialization::new().u32(0, LOCAL_SIZE).u32(1, m as u32).extend(&constants);
-                    ComputePipeline::new(&self.ctx, spirv, 3, 4, spec)
+                    ComputePipeline::with_uniforms(&self.ctx, spirv, 3, (plan.uniform_count > 0) as u32, 4, spec)
                 })
                 .collect::<Result<Vec<_>, _>>()
         };
@@ -262,8 +272,11 @@ impl GpuShader {
         Ok(pipelines)
     }
 
+    /// The parameter values in the working precision, padded to the uniform binding's whole
+    /// vec4s.
     fn params_buffer(&self, plan: &ShaderPlan, precision: Precision) -> Result<Buffer, GpuError> {
-        let mut b = Buffer::new(&self.ctx, (plan.params.len().max(1) * precision.param_bytes()) as u64, "params")?;
+        let bytes = (plan.params.len().max(1) * precision.param_bytes()) as u64;
+        let mut b = Buffer::new(&self.ctx, bytes.max(plan.uniform_bytes(precision)), "params")?;
         if precision == Precision::F64 {
             b.write(&plan.params)?;
         } else {
@@ -387,7 +400,15 @@ impl GpuShader {
     /// The scene's shader (SPIR-V from the cache where it can) and its pipelines, for
     /// `upload`.
     pub fn compile_scene(&self, scene: &Scene, precision: Precision, options: &PassOptions) -> Result<ScenePipelines, GpuError> {
-        self.compile_plan(shadergen::generate_with(scene, precision, options), precision)
+        self.compile_plan(shadergen::generate_with(scene, precision, &self.device_options(options)), precision)
+    }
+
+    /// `o` as this device runs it: values in a uniform buffer only where the driver can hand
+    /// its binaries back (shader objects offered). There an edited value reuses the kept
+    /// binary; elsewhere (lavapipe 22) every process compiles anyway, and specialization
+    /// constants shade faster (lavapipe 22 read the uniform buffer ~40 % slower here).
+    fn device_options(&self, o: &PassOptions) -> PassOptions {
+        PassOptions { uniform_values: o.uniform_values && self.ctx.info().shader_objects_offered, ..*o }
     }
 
     /// The pipelines of a generated plan (a scene's, or the copy-only roof of `bench`).
@@ -421,15 +442,7 @@ impl GpuShader {
         let input = Buffer::new(&self.ctx, 64, "warm-up input")?;
         let output = Buffer::new(&self.ctx, 64, "warm-up output")?;
         for pipeline in &sp.pipelines {
-            let d = [Dispatch {
-                bindings: vec![
-                    BufferRange::whole(&input).read_only(),
-                    BufferRange::whole(&sp.params).read_only(),
-                    BufferRange::whole(&output),
-                ],
-                push: 0u32.to_le_bytes().to_vec(),
-                groups: [1, 1, 1],
-            }];
+            let d = [Dispatch { bindings: sp.bindings(&input, &output), push: 0u32.to_le_bytes().to_vec(), groups: [1, 1, 1] }];
             run(&self.ctx, pipeline, &d)?;
         }
         self.check_validation()
@@ -651,11 +664,7 @@ impl PreparedPass<'_> {
                 .chunks
                 .iter()
                 .map(|(input, output, count)| Dispatch {
-                    bindings: vec![
-                        BufferRange::whole(input).read_only(),
-                        BufferRange::whole(&self.sp.params).read_only(),
-                        BufferRange::whole(output),
-                    ],
+                    bindings: self.sp.bindings(input, output),
                     push: count.to_le_bytes().to_vec(),
                     groups: [count.div_ceil(LOCAL_SIZE), 1, 1],
                 })
@@ -870,6 +879,41 @@ mod unit {
                 assert!(a.values == b.values, "{scene} at {}: shader objects and pipelines differ", precision.name());
             }
         }
+    }
+
+    #[test]
+    fn edited_values_keep_the_compiled_shader_where_values_are_uniform() {
+        let shader = GpuShader::with_cache(&ContextOptions::default(), None).unwrap();
+        let uniform = shader.ctx.info().shader_objects_offered;
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/two-lights.toml");
+        let p = crate::pipeline::prepare(&path).unwrap();
+        let sp = shader.compile_scene(&p.scene, Precision::F32, &PassOptions::default()).unwrap();
+        assert_eq!(sp.plan.uniform_count > 0, uniform, "lights in the uniform buffer exactly where binaries are kept");
+        let mut moved = p.scene.clone();
+        moved.lights[0].position += glam::DVec3::new(0.7, -0.3, 0.4);
+        moved.lights[1].color *= 0.5;
+        let (sp, kept) = shader.retarget(sp, &moved).unwrap();
+        assert_eq!(kept, uniform, "a light edit recompiles only where values are constants");
+        let mut pass = shader.upload(&sp, &moved, &p.gbuffer).unwrap();
+        pass.dispatch().unwrap();
+        let got = pass.readback(&p.gbuffer).unwrap();
+        let m = crate::compare::compare(&got, &crate::cpu::render(&moved, &p.gbuffer), &p.gbuffer, crate::output::Quantize::Round);
+        assert!(m.overall.max_rel_significant <= Precision::F32.pixel_bound(), "{:.3e}", m.overall.max_rel_significant);
+        drop(pass);
+        // A material value likewise; a structural change (another model) always recompiles.
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains("roughness = 0.3\n"));
+        let edited = crate::scene::Scene::parse(&text.replace("roughness = 0.3\n", "roughness = 0.35\n"), &path).unwrap();
+        let (sp, kept) = shader.retarget(sp, &edited).unwrap();
+        assert_eq!(kept, uniform, "a changed roughness");
+        let mut other = edited.clone();
+        other.materials[0].shading = moved.materials[0].shading.clone();
+        if let crate::models::Shading::Brdf { brdfs } = &mut other.materials[0].shading {
+            brdfs.pop();
+        }
+        let (_, kept) = shader.retarget(sp, &other).unwrap();
+        assert!(!kept, "a BRDF fewer recompiles");
+        shader.check_validation().unwrap();
     }
 
     #[test]

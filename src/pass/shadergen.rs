@@ -49,6 +49,12 @@ pub struct PassOptions {
     /// buffer). Unrolled code shades faster, but lavapipe builds its pipeline more slowly, in
     /// proportion to the light count (bench --switches measures both).
     pub max_unrolled_lights: usize,
+    /// With unrolled lights, every value (eye, lights, material parameters) is read from a
+    /// uniform buffer instead of specialization constants: the compiled shader then depends
+    /// on the scene's structure only, so an edited value reuses it (and its kept driver
+    /// binary). lavapipe loads uniform-buffer values once per SIMD group; a light loop keeps
+    /// constant arrays.
+    pub uniform_values: bool,
 }
 
 impl Default for PassOptions {
@@ -62,6 +68,7 @@ impl Default for PassOptions {
             math: MathVariant::Accurate,
             constants: Constants::Spec,
             max_unrolled_lights: DEFAULT_UNROLLED_LIGHTS,
+            uniform_values: true,
         }
     }
 }
@@ -126,17 +133,21 @@ pub const SAMPLE_VECS: usize = 5;
 // prelude.glsl's `struct Texel { vec4 pd; vec4 nm; }`.
 const _: () = assert!(std::mem::size_of::<crate::gbuffer::Texel>() == 32);
 
+/// maxUniformBufferRange every Vulkan device offers: a larger block of values stays in
+/// specialization constants.
+const MIN_UNIFORM_RANGE: u64 = 16384;
+
 /// Lights up to this count take their values as constants (unrolled, or in constant arrays);
 /// more lights are read from the params buffer in a loop, so that neither the code nor the
 /// specialization data grow without bound.
 pub const MAX_CONSTANT_LIGHTS: usize = 32;
 
 /// The default of `PassOptions::max_unrolled_lights`. On lavapipe 25 (Intel Xeon, heavy scene
-/// of 8 lights, 1080p) unrolling all 8 gave a 10.3 ms pass against 14.2 ms for the loop over
-/// constant arrays, but its pipeline took ~25 ms longer to build: a single render is faster
-/// with the loop, a pass repeated more than ~6 times with the unrolled code. Few lights
-/// unroll cheaply.
-pub const DEFAULT_UNROLLED_LIGHTS: usize = 4;
+/// of 8 lights, 1080p) unrolling all 8 gives a 9.5-10.3 ms pass against 13.7-14.2 ms for the
+/// loop over constant arrays (10.3-11.0 ms with the values in a uniform buffer). Its shader
+/// takes ~25 ms longer to build, but with `uniform_values` that is paid once per scene
+/// structure: the kept driver binary serves every later render, edited values included.
+pub const DEFAULT_UNROLLED_LIGHTS: usize = 8;
 
 /// The first specialization constant_id of the scene constants: K{i} is constant_id
 /// SPEC_PARAM_BASE + i (0 is the workgroup size, 1 the material).
@@ -157,6 +168,21 @@ pub struct ShaderPlan {
     pub materials: Vec<usize>,
     /// The (normalized) options it was generated with.
     pub options: PassOptions,
+    /// How many leading `params` the shader reads from the params buffer bound a second
+    /// time, as a uniform buffer (`uniform_values`: all of them); 0: no such binding.
+    pub uniform_count: usize,
+}
+
+impl ShaderPlan {
+    /// Bytes of the uniform binding: `uniform_count` rounded up to whole vec4s (std140), the
+    /// params buffer padded to match.
+    pub fn uniform_bytes(&self, precision: Precision) -> u64 {
+        uniform_bytes(self.uniform_count, precision)
+    }
+}
+
+fn uniform_bytes(count: usize, precision: Precision) -> u64 {
+    (count.div_ceil(4) * 4 * precision.param_bytes()) as u64
 }
 
 struct Gen {
@@ -341,10 +367,12 @@ pub fn bounded_cost(scene: &Scene, mut o: PassOptions) -> PassOptions {
     if used.len() > MAX_MATERIAL_PIPELINES {
         o.material_pipelines = false;
     }
-    // Unrolled lights repeat every term once per light; a light loop holds each term once.
-    let lights = scene.lights.len();
-    let copies = if lights <= o.max_unrolled_lights { lights.max(1) } else { 1 };
-    if terms * copies > MAX_SPECIALISED_TERMS {
+    // Unrolled lights repeat every term once per light; a light loop holds each term once,
+    // so too many copies fall back to the loop first.
+    if terms * scene.lights.len() > MAX_SPECIALISED_TERMS {
+        o.max_unrolled_lights = o.max_unrolled_lights.min(scene.lights.len().saturating_sub(1));
+    }
+    if terms > MAX_SPECIALISED_TERMS {
         o.specialize = false;
     }
     // BRDF Explorer files exist only as per-scene code: the generic interpreter knows the
@@ -394,13 +422,25 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
     // (the old way, also what Constants::Buffer measures).
     let constant_lights = o.constants != Constants::Buffer && scene.lights.len() <= MAX_CONSTANT_LIGHTS;
     let unroll = constant_lights && scene.lights.len() <= o.max_unrolled_lights;
-    let names: Vec<usize> = (0..g.params.len()).filter(|&i| constant_lights || !(3..lights_end).contains(&i)).collect();
+    // Unrolled code reads every value from the uniform binding (within the size every Vulkan
+    // device allows); a loop keeps constant arrays.
+    let uniform = unroll && o.uniform_values && o.constants == Constants::Spec;
+    let uniform_count = if uniform && uniform_bytes(g.params.len(), precision) <= MIN_UNIFORM_RANGE { g.params.len() } else { 0 };
+    let names: Vec<usize> = (uniform_count..g.params.len()).filter(|&i| constant_lights || !(3..lights_end).contains(&i)).collect();
 
     let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, g.frame, &o);
     // Zero ambient dropped: Phong's ambient term is compiled out when no light has one.
     let ambient = scene.lights.iter().any(|l| l.ambient != glam::DVec3::ZERO);
     let _ = writeln!(src, "#define PHONG_AMBIENT {}", ambient as i32);
     includes(&mut src, &g.used);
+    if uniform_count > 0 {
+        // std140 packs an array of vec4 (dvec4) tightly: the params buffer's own layout.
+        let vec4 = if precision == Precision::F64 { "dvec4" } else { "vec4" };
+        let _ = writeln!(src, "\nlayout(std140, binding = 3) uniform Values {{ {vec4} values_u[{}]; }};", uniform_count.div_ceil(4));
+    }
+    for i in 0..uniform_count {
+        let _ = writeln!(src, "#define K{i} values_u[{}][{}]", i / 4, i % 4);
+    }
     let spec_params = declare_constants(&mut src, &g.params, &names, o.constants, precision);
     src.push_str(&g.snippets);
     src.push_str("\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
@@ -440,6 +480,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
         models: g.used.into_iter().collect(),
         materials: if o.material_pipelines { used.into_iter().collect() } else { vec![0] },
         options: o,
+        uniform_count,
     }
 }
 
@@ -502,7 +543,7 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
     let used = used_materials(scene);
     let materials = if o.material_pipelines { used.into_iter().collect() } else { vec![0] };
     let models = MODELS.iter().map(|m| m.glsl.0).collect();
-    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models, materials, options: *o }
+    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models, materials, options: *o, uniform_count: 0 }
 }
 
 /// The code of a `brdf` material in the generic shader's records (after every model's).
@@ -556,7 +597,15 @@ pub fn generate_copy(precision: Precision) -> ShaderPlan {
     src.push_str("#define PHONG_AMBIENT 0\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
     src.push_str("CVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) { return CVEC3(p + raw_n); }\n");
     src.push_str("#include \"main.glsl\"\n");
-    ShaderPlan { source: src, params: vec![0.0], spec_params: Vec::new(), models: Vec::new(), materials: vec![0], options: o }
+    ShaderPlan {
+        source: src,
+        params: vec![0.0],
+        spec_params: Vec::new(),
+        models: Vec::new(),
+        materials: vec![0],
+        options: o,
+        uniform_count: 0,
+    }
 }
 
 /// What a point evaluation computes at each (V, L, N).
@@ -590,5 +639,13 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
     let spec_params = declare_constants(&mut src, &g.params, &names, o.constants, precision);
     src.push_str(&g.snippets);
     let _ = write!(src, "\nCVEC3 eval_target(Geometry g) {{\n{body}\n}}\n\n#include \"eval_main.glsl\"\n");
-    ShaderPlan { source: src, params: g.params, spec_params, models: g.used.into_iter().collect(), materials: vec![0], options: o }
+    ShaderPlan {
+        source: src,
+        params: g.params,
+        spec_params,
+        models: g.used.into_iter().collect(),
+        materials: vec![0],
+        options: o,
+        uniform_count: 0,
+    }
 }

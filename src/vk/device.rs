@@ -29,6 +29,8 @@ pub struct DeviceInfo {
     pub supports_f16_storage: bool,
     pub max_storage_buffer_range: u64,
     pub min_storage_buffer_offset_alignment: u64,
+    pub max_uniform_buffer_range: u64,
+    pub min_uniform_buffer_offset_alignment: u64,
     pub max_memory_allocation_size: u64,
     /// Granularity of flushes of non-coherent memory.
     pub non_coherent_atom_size: u64,
@@ -52,6 +54,10 @@ pub struct DeviceInfo {
     /// are shader objects, whose driver binaries the context can cache across processes.
     #[serde(default)]
     pub shader_objects: bool,
+    /// The device offers VK_EXT_shader_object (whether or not this context uses it): a driver
+    /// that can hand its binaries back (lavapipe from Mesa 25; Mesa 22's cannot).
+    #[serde(default)]
+    pub shader_objects_offered: bool,
 }
 
 /// The device and what buffers and pipelines need to know about it. Shared by `Arc`.
@@ -301,6 +307,8 @@ pub(crate) fn create_device(
         supports_f16_storage,
         max_storage_buffer_range: limits.max_storage_buffer_range as u64,
         min_storage_buffer_offset_alignment: limits.min_storage_buffer_offset_alignment.max(1),
+        max_uniform_buffer_range: limits.max_uniform_buffer_range as u64,
+        min_uniform_buffer_offset_alignment: limits.min_uniform_buffer_offset_alignment.max(1),
         max_memory_allocation_size: maint3.max_memory_allocation_size,
         non_coherent_atom_size: limits.non_coherent_atom_size.max(1),
         max_push_constants_size: limits.max_push_constants_size,
@@ -316,6 +324,7 @@ pub(crate) fn create_device(
         queue_family: family,
         host_import_alignment: if host_import { host_props.min_imported_host_pointer_alignment.max(1) } else { 0 },
         shader_objects: use_objects,
+        shader_objects_offered: api.min(instance_api) >= vk::API_VERSION_1_3 && offers(ash::ext::shader_object::NAME),
     };
     let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
     // The identity of the driver's binaries: a cached binary is valid only for the same one.

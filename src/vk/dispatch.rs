@@ -24,11 +24,13 @@ pub struct BufferRange<'a> {
     /// The shader only reads this binding: no barrier is needed between dispatches that only
     /// read the same range (e.g. a shared parameter buffer bound by every chunk).
     pub read_only: bool,
+    /// Bound as a uniform buffer (read-only), not a storage buffer.
+    pub uniform: bool,
 }
 
 impl<'a> BufferRange<'a> {
     pub fn new(buffer: &'a Buffer, offset: u64, range: u64) -> Self {
-        BufferRange { buffer, offset, range, read_only: false }
+        BufferRange { buffer, offset, range, read_only: false, uniform: false }
     }
     /// The whole buffer.
     pub fn whole(buffer: &'a Buffer) -> Self {
@@ -37,11 +39,16 @@ impl<'a> BufferRange<'a> {
     pub fn read_only(self) -> Self {
         BufferRange { read_only: true, ..self }
     }
+    /// A uniform-buffer binding (after the pipeline's storage buffers).
+    pub fn uniform(self) -> Self {
+        BufferRange { read_only: true, uniform: true, ..self }
+    }
 }
 
 #[derive(Debug, Clone)]
 pub struct Dispatch<'a> {
-    /// bindings[i] goes to `layout(binding = i)`; exactly `pipeline.n_storage_buffers()`.
+    /// bindings[i] goes to `layout(binding = i)`: `pipeline.n_storage_buffers()` storage
+    /// buffers, then `pipeline.n_uniform_buffers()` uniform ones.
     pub bindings: Vec<BufferRange<'a>>,
     /// Exactly `pipeline.push_constant_bytes()` bytes (use bytemuck::bytes_of).
     pub push: Vec<u8>,
@@ -64,11 +71,17 @@ fn check(ctx: &GpuContext, pipeline: &ComputePipeline, dispatches: &[Dispatch]) 
         return Err(usage("the pipeline belongs to another GpuContext"));
     }
     for (d, disp) in dispatches.iter().enumerate() {
-        if disp.bindings.len() != pipeline.n_storage_buffers() as usize {
+        let (n, u) = (pipeline.n_storage_buffers() as usize, pipeline.n_uniform_buffers() as usize);
+        if disp.bindings.len() != n + u {
             return Err(usage(format!(
-                "dispatch {d} binds {} buffers but the pipeline has {} storage-buffer bindings",
+                "dispatch {d} binds {} buffers but the pipeline has {n} storage-buffer and {u} uniform-buffer bindings",
                 disp.bindings.len(),
-                pipeline.n_storage_buffers()
+            )));
+        }
+        if let Some(b) = disp.bindings.iter().enumerate().position(|(b, r)| r.uniform != (b >= n)) {
+            return Err(usage(format!(
+                "dispatch {d} binding {b}: the pipeline declares a {} buffer there",
+                if b >= n { "uniform" } else { "storage" }
             )));
         }
         if disp.push.len() != pipeline.push_constant_bytes() as usize {
@@ -92,11 +105,16 @@ fn check(ctx: &GpuContext, pipeline: &ComputePipeline, dispatches: &[Dispatch]) 
             if !r.buffer.same_device(&ctx.shared) {
                 return Err(usage(format!("dispatch {d} binding {b}: buffer '{name}' belongs to another GpuContext")));
             }
-            if !r.offset.is_multiple_of(info.min_storage_buffer_offset_alignment) {
+            let (align, max_range, kind) = if r.uniform {
+                (info.min_uniform_buffer_offset_alignment, info.max_uniform_buffer_range, "Uniform")
+            } else {
+                (info.min_storage_buffer_offset_alignment, info.max_storage_buffer_range, "Storage")
+            };
+            if !r.offset.is_multiple_of(align) {
                 return Err(usage(format!(
                     "dispatch {d} binding {b}: offset {} into '{name}' is not a multiple of \
-                     minStorageBufferOffsetAlignment = {}",
-                    r.offset, info.min_storage_buffer_offset_alignment
+                     min{kind}BufferOffsetAlignment = {align}",
+                    r.offset
                 )));
             }
             if r.range == 0 || r.offset.checked_add(r.range).is_none_or(|end| end > r.buffer.size()) {
@@ -107,11 +125,11 @@ fn check(ctx: &GpuContext, pipeline: &ComputePipeline, dispatches: &[Dispatch]) 
                     r.buffer.size()
                 )));
             }
-            if r.range > info.max_storage_buffer_range {
+            if r.range > max_range {
                 return Err(GpuError::TooLarge {
                     what: format!("dispatch {d} binding {b} range of '{name}'"),
                     size: r.range,
-                    limit: info.max_storage_buffer_range,
+                    limit: max_range,
                 });
             }
         }
@@ -208,7 +226,12 @@ impl Scratch<'_> {
         if n_buffers == 0 {
             return Ok(Vec::new());
         }
-        let sizes = [vk::DescriptorPoolSize { ty: vk::DescriptorType::STORAGE_BUFFER, descriptor_count: n_buffers }];
+        let n_uniform: u32 = dispatches.iter().map(|d| d.bindings.iter().filter(|r| r.uniform).count() as u32).sum();
+        let sizes: Vec<_> = [(false, n_buffers - n_uniform), (true, n_uniform)]
+            .into_iter()
+            .filter(|&(_, n)| n > 0)
+            .map(|(u, n)| vk::DescriptorPoolSize { ty: super::pipeline::descriptor_type(u), descriptor_count: n })
+            .collect();
         let dp = vk::DescriptorPoolCreateInfo::default().max_sets(dispatches.len() as u32).pool_sizes(&sizes);
         self.descriptor_pool = unsafe { self.dev().create_descriptor_pool(&dp, None) }.vk("vkCreateDescriptorPool")?;
         let layouts = vec![pipeline.set_layout; dispatches.len()];
@@ -223,6 +246,8 @@ impl Scratch<'_> {
                     .collect()
             })
             .collect();
+        // `check` made sure that the uniform bindings are the ones after the storage buffers.
+        let n_storage = pipeline.n_storage_buffers() as usize;
         let writes: Vec<vk::WriteDescriptorSet> = sets
             .iter()
             .zip(&infos)
@@ -231,7 +256,7 @@ impl Scratch<'_> {
                     vk::WriteDescriptorSet::default()
                         .dst_set(set)
                         .dst_binding(b as u32)
-                        .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                        .descriptor_type(super::pipeline::descriptor_type(b >= n_storage))
                         .buffer_info(std::slice::from_ref(bi))
                 })
             })

@@ -83,10 +83,12 @@ impl Buffer {
             });
         }
         let dev = &shared.device;
-        let info = vk::BufferCreateInfo::default()
-            .size(size_bytes)
-            .usage(vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST)
-            .sharing_mode(vk::SharingMode::EXCLUSIVE);
+        // Any buffer may be bound as a uniform buffer too (the shading pass's light values).
+        let usage = vk::BufferUsageFlags::STORAGE_BUFFER
+            | vk::BufferUsageFlags::UNIFORM_BUFFER
+            | vk::BufferUsageFlags::TRANSFER_SRC
+            | vk::BufferUsageFlags::TRANSFER_DST;
+        let info = vk::BufferCreateInfo::default().size(size_bytes).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid device and create info. Each later failure destroys what exists.
         let buffer = unsafe { dev.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
         let req = unsafe { dev.get_buffer_memory_requirements(buffer) };

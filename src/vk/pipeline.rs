@@ -110,6 +110,7 @@ pub struct ComputePipeline {
     pub(crate) layout: vk::PipelineLayout,
     pub(crate) program: Program,
     n_storage_buffers: u32,
+    n_uniform_buffers: u32,
     push_constant_bytes: u32,
 }
 
@@ -117,6 +118,7 @@ impl std::fmt::Debug for ComputePipeline {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("ComputePipeline")
             .field("n_storage_buffers", &self.n_storage_buffers)
+            .field("n_uniform_buffers", &self.n_uniform_buffers)
             .field("push_constant_bytes", &self.push_constant_bytes)
             .finish()
     }
@@ -149,13 +151,14 @@ impl Drop for Parts<'_> {
 }
 
 impl Parts<'_> {
-    /// The descriptor set layout (`n` storage buffers) and the pipeline layout.
-    fn create_layouts(&mut self, n: u32, push_constant_bytes: u32) -> Result<(), GpuError> {
-        let bindings: Vec<_> = (0..n)
+    /// The descriptor set layout (`n` storage buffers, then `u` uniform buffers) and the
+    /// pipeline layout.
+    fn create_layouts(&mut self, n: u32, u: u32, push_constant_bytes: u32) -> Result<(), GpuError> {
+        let bindings: Vec<_> = (0..n + u)
             .map(|b| {
                 vk::DescriptorSetLayoutBinding::default()
                     .binding(b)
-                    .descriptor_type(vk::DescriptorType::STORAGE_BUFFER)
+                    .descriptor_type(descriptor_type(b >= n))
                     .descriptor_count(1)
                     .stage_flags(vk::ShaderStageFlags::COMPUTE)
             })
@@ -233,6 +236,15 @@ fn check_args(
     Ok(())
 }
 
+/// A binding's descriptor type: a uniform or a storage buffer.
+pub(crate) fn descriptor_type(uniform: bool) -> vk::DescriptorType {
+    if uniform {
+        vk::DescriptorType::UNIFORM_BUFFER
+    } else {
+        vk::DescriptorType::STORAGE_BUFFER
+    }
+}
+
 impl ComputePipeline {
     /// `spec`: the specialization constants, as a [`Specialization`] or (constant_id,
     /// 32-bit value) pairs.
@@ -240,6 +252,20 @@ impl ComputePipeline {
         ctx: &GpuContext,
         spirv: &[u32],
         n_storage_buffers: u32,
+        push_constant_bytes: u32,
+        spec: impl Into<Specialization>,
+    ) -> Result<ComputePipeline, GpuError> {
+        Self::with_uniforms(ctx, spirv, n_storage_buffers, 0, push_constant_bytes, spec)
+    }
+
+    /// As `new`, with `n_uniform_buffers` uniform-buffer bindings after the storage buffers
+    /// (values every invocation reads alike: lavapipe loads them once per SIMD group, where a
+    /// storage buffer inside divergent code is read lane by lane).
+    pub fn with_uniforms(
+        ctx: &GpuContext,
+        spirv: &[u32],
+        n_storage_buffers: u32,
+        n_uniform_buffers: u32,
         push_constant_bytes: u32,
         spec: impl Into<Specialization>,
     ) -> Result<ComputePipeline, GpuError> {
@@ -252,8 +278,9 @@ impl ComputePipeline {
             layout: vk::PipelineLayout::null(),
             module: vk::ShaderModule::null(),
         };
-        parts.create_layouts(n_storage_buffers, push_constant_bytes)?;
-        let source = ShaderSource { spirv, spec: &spec, set_layout: parts.set_layout, n_storage_buffers, push_constant_bytes };
+        parts.create_layouts(n_storage_buffers, n_uniform_buffers, push_constant_bytes)?;
+        let source =
+            ShaderSource { spirv, spec: &spec, set_layout: parts.set_layout, n_storage_buffers, n_uniform_buffers, push_constant_bytes };
         // A shader the driver will not make as an object may still make a pipeline (and a
         // module it refuses outright fails as a pipeline too, with the pipeline's error).
         let program = match shared.shader_objects.as_ref().map(|objects| objects.create(&source)) {
@@ -265,7 +292,7 @@ impl ComputePipeline {
         parts.set_layout = vk::DescriptorSetLayout::null();
         parts.layout = vk::PipelineLayout::null();
         drop(parts);
-        Ok(ComputePipeline { shared, set_layout, layout, program, n_storage_buffers, push_constant_bytes })
+        Ok(ComputePipeline { shared, set_layout, layout, program, n_storage_buffers, n_uniform_buffers, push_constant_bytes })
     }
 
     /// A shader object made from the driver binary kept by an earlier process (no SPIR-V
@@ -276,6 +303,9 @@ impl ComputePipeline {
 
     pub fn n_storage_buffers(&self) -> u32 {
         self.n_storage_buffers
+    }
+    pub fn n_uniform_buffers(&self) -> u32 {
+        self.n_uniform_buffers
     }
     pub fn push_constant_bytes(&self) -> u32 {
         self.push_constant_bytes

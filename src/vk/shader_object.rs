@@ -31,6 +31,7 @@ pub(crate) struct ShaderSource<'a> {
     pub(crate) spec: &'a Specialization,
     pub(crate) set_layout: vk::DescriptorSetLayout,
     pub(crate) n_storage_buffers: u32,
+    pub(crate) n_uniform_buffers: u32,
     pub(crate) push_constant_bytes: u32,
 }
 
@@ -42,7 +43,9 @@ impl ShaderObjects {
     /// Hex sha256 over everything the binary depends on.
     fn key(&self, s: &ShaderSource) -> String {
         let (entries, data) = s.spec.parts();
-        let layout: Vec<u8> = [s.n_storage_buffers, s.push_constant_bytes].iter().flat_map(|v| v.to_le_bytes()).collect();
+        // Uniform bindings only where there are some: the keys of the others are unchanged.
+        let uniforms = (s.n_uniform_buffers > 0).then_some(s.n_uniform_buffers);
+        let layout: Vec<u8> = [s.n_storage_buffers, s.push_constant_bytes].into_iter().chain(uniforms).flat_map(u32::to_le_bytes).collect();
         let map: Vec<u8> = entries.iter().flat_map(|e| [e.constant_id, e.offset, e.size as u32]).flat_map(u32::to_le_bytes).collect();
         cache::key_of(&[&self.binary_id, &layout, &map, data, bytemuck::cast_slice(s.spirv)])
     }

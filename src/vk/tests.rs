@@ -165,6 +165,15 @@ fn dispatch_rejects_misuse() {
     assert!(e.contains("binds 1 buffers"), "{e}");
     let e = err(Dispatch { bindings: vec![BufferRange::new(&a, 0, 8192), BufferRange::whole(&b)], ..ok() });
     assert!(e.contains("outside"), "{e}");
+    let e = err(Dispatch { bindings: vec![BufferRange::whole(&a), BufferRange::whole(&b).uniform()], ..ok() });
+    assert!(e.contains("binding 1: the pipeline declares a storage buffer"), "{e}");
+    let e = err(Dispatch { bindings: vec![BufferRange::whole(&a), BufferRange::whole(&b), BufferRange::whole(&b).uniform()], ..ok() });
+    assert!(e.contains("2 storage-buffer and 0 uniform-buffer"), "{e}");
+    let huge = Buffer::new(&ctx, ctx.info().max_uniform_buffer_range + 16, "huge").unwrap();
+    let upipe = ComputePipeline::with_uniforms(&ctx, &compile_main(), 2, 1, 8, &[(0, LOCAL)]).unwrap();
+    let bindings = vec![BufferRange::whole(&a), BufferRange::whole(&b), BufferRange::whole(&huge).uniform()];
+    let e = run(&ctx, &upipe, &[Dispatch { bindings, ..ok() }]);
+    assert!(matches!(e, Err(GpuError::TooLarge { .. })), "a uniform range past maxUniformBufferRange: {e:?}");
     let max = ctx.info().max_compute_workgroup_count[0];
     assert!(matches!(run(&ctx, &pipe, &[Dispatch { groups: [max + 1, 1, 1], ..ok() }]), Err(GpuError::TooLarge { .. })));
     assert!(matches!(Buffer::new(&ctx, 0, "empty"), Err(GpuError::Usage { .. })));
