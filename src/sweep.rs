@@ -1,11 +1,11 @@
 //! `shadelab sweep`: one scene rendered for each value of `--set` (a grid for several), in one
 //! process on one device. The G-buffer is rasterized once unless a swept key changes geometry
-//! (anything outside `materials.` and `lights.`); values reach the shader through its params
-//! buffer (Constants::Buffer), so the code is compiled and its pipelines built once, and a
-//! step that changes only values rewrites only that buffer.
+//! (anything outside `materials.` and `lights.`); values reach the shader through a buffer
+//! (the uniform one where the device runs it, else the params storage buffer:
+//! `GpuShader::value_free_options`), so the code is compiled and its pipelines built once,
+//! and a step that changes only values rewrites only that buffer.
 use crate::pass::shade::GpuShader;
 use crate::pass::shade::ScenePipelines;
-use crate::pass::shadergen::{Constants, PassOptions};
 use crate::pipeline::{prepare_scene, Prepared};
 use crate::precision::Precision;
 use crate::scene::Scene;
@@ -99,8 +99,8 @@ pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: 
     let geometry = sets.iter().any(|s| changes_geometry(&s.key));
     bar.set_length(plan.combos.len() as u64);
     let mut prepared: Option<Prepared> = None;
-    // Values in the params buffer, not in the code: one set of pipelines serves every step.
-    let options = PassOptions { constants: Constants::Buffer, ..PassOptions::default() };
+    // Values in a buffer, not in the code: one set of pipelines serves every step.
+    let options = plan.scenes.first().map(|s| gpu.value_free_options(s, precision)).unwrap_or_default();
     let mut pipelines: Option<ScenePipelines> = None;
     let (mut steps, mut tiles) = (Vec::new(), Vec::new());
     for (k, (combo, scene)) in plan.combos.iter().zip(&plan.scenes).enumerate() {

@@ -411,6 +411,19 @@ impl GpuShader {
         PassOptions { uniform_values: o.uniform_values && self.ctx.info().shader_objects_offered, ..*o }
     }
 
+    /// Options under which `scene`'s compiled code does not depend on its values (sweeps): the
+    /// default pass where it reads every value from the uniform buffer on this device, else
+    /// every value from the params storage buffer (Constants::Buffer, slower per pass).
+    pub fn value_free_options(&self, scene: &Scene, precision: Precision) -> PassOptions {
+        let o = self.device_options(&PassOptions::default());
+        let plan = shadergen::generate_with(scene, precision, &o);
+        if o.uniform_values && plan.uniform_count == plan.params.len() {
+            o
+        } else {
+            PassOptions { constants: shadergen::Constants::Buffer, ..o }
+        }
+    }
+
     /// The pipelines of a generated plan (a scene's, or the copy-only roof of `bench`).
     pub fn compile_plan(&self, plan: ShaderPlan, precision: Precision) -> Result<ScenePipelines, GpuError> {
         self.require(precision)?;
