@@ -3,7 +3,7 @@
 //! the median pass time and the error against the f64 CPU reference (as `bench` reports it).
 //!
 //! `cargo run --release --example pass_ab ROUNDS SCENE... [-- VARIANT...]`, variants from:
-//! accurate (the default), f64-products, fast, unrolled (up to 32 lights), loop (lights as a
+//! accurate (the default), error-free, f64-products, fast, unrolled (up to 32 lights), loop (lights as a
 //! loop over constant arrays), spec-values (values as specialization constants), buffer
 //! (values from the params storage buffer), no-exit (lights behind evaluated).
 use shadelab::pass::shade::GpuShader;
@@ -13,6 +13,7 @@ fn variant(name: &str) -> PassOptions {
     let base = PassOptions::default();
     match name {
         "accurate" => base,
+        "error-free" => PassOptions { math: MathVariant::ErrorFree, ..base },
         "f64-products" => PassOptions { math: MathVariant::F64Products, ..base },
         "fast" => PassOptions { math: MathVariant::Fast, ..base },
         "unrolled" => PassOptions { max_unrolled_lights: 32, ..base },

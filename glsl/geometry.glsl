@@ -159,7 +159,16 @@ Geometry make_geometry(View w, GEOM_VEC3 light) {
     GEOM_VEC3 d = light - p;
     GEOM_VEC3 l = safe_normalize(d);
     bool lit = n != GEOM_VEC3(0) && l != GEOM_VEC3(0);
+#if (PRECISION_F32 || PRECISION_F16) && PLAIN_COSINES_FIRST
+    // The plain dot is within 4u |d| |raw_n| (u = 2^-24: the rounding of d and the dot's own),
+    // so where the cosine is at least PLAIN_COS_MIN its relative error is below
+    // 4u / PLAIN_COS_MIN; nearer the terminator the error-free sum (~100 instructions) is
+    // computed, by the groups of lanes that have such a pixel only.
+    GEOM_REAL dn = dot(d, raw_n);
+    if (!(abs(dn) >= GEOM_REAL(PLAIN_COS_MIN) * (length(d) * nlen))) dn = dot_of_difference(light, p, raw_n);
+#else
     GEOM_REAL dn = dot_of_difference(light, p, raw_n);
+#endif
     GEOM_REAL nl = lit ? dn / (length(d) * nlen) : GEOM_REAL(0);
 #if SEED
     // The seed convention weights with the raw normal.

@@ -455,6 +455,7 @@ pub fn switch_variants() -> Vec<(&'static str, crate::pass::shadergen::PassOptio
         ("specialisation off (generic shader, all models)", PassOptions { specialize: false, ..base }),
         ("early exit off (lights behind evaluated)", PassOptions { early_exit: false, ..base }),
         ("packed G-buffer on (16 B texels, octahedral normals)", PassOptions { packed: true, ..base }),
+        ("math: error-free cosines everywhere (no plain f32 first)", PassOptions { math: MathVariant::ErrorFree, ..base }),
         ("math: fast (plain f32 cosines)", PassOptions { math: MathVariant::Fast, ..base }),
         ("math: cosine numerators from f64 products", PassOptions { math: MathVariant::F64Products, ..base }),
         ("math: library pow(x, 5)", PassOptions { math: MathVariant::Library, ..base }),

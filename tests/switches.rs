@@ -31,7 +31,7 @@ fn every_variant_matches_the_reference_within_its_cost() {
                 } else {
                     Precision::F16.pixel_bound()
                 }
-            } else if o.math != MathVariant::Accurate {
+            } else if !matches!(o.math, MathVariant::Accurate | MathVariant::ErrorFree) {
                 1e-4
             } else {
                 Precision::F32.pixel_bound()

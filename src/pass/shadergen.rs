@@ -12,8 +12,11 @@ use std::sync::OnceLock;
 /// How the arithmetic is written: the accuracy techniques can be traded for speed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, clap::ValueEnum, serde::Serialize)]
 pub enum MathVariant {
-    /// Cosines in double-f32 from unnormalized vectors, pow5 by multiplication (default).
+    /// A light's cosine as a plain f32 dot where it is at least PLAIN_COS_MIN, in double-f32
+    /// from unnormalized vectors below (near the terminator), pow5 by multiplication (default).
     Accurate,
+    /// As accurate, every light's cosine in double-f32 (the default before 2026-12-14).
+    ErrorFree,
     /// As accurate, the cosines' numerators from f64 products instead (exact: an f32 times an
     /// f32 fits in an f64; needs shaderFloat64).
     F64Products,
@@ -124,6 +127,14 @@ pub enum Constants {
     /// Read from the params storage buffer by every invocation (the old default).
     Buffer,
 }
+
+/// Where a light's plain f32 cosine is at least this, MathVariant::Accurate keeps it: its
+/// relative error is then below 4u / PLAIN_COS_MIN = 1.9e-6 (u = 2^-24); below, the cosine is
+/// recomputed error-free. On lavapipe 25 this took the heavy pass from 11.6 to 10.4 ms and
+/// the 8-light Lambert pass from 6.1 to 5.0 ms (Intel Xeon, 11 interleaved rounds); the
+/// heavy scene's largest pixel error stayed 3.4e-7, its one-light variant's rose from 4.3e-7 to
+/// 6.9e-7 (bench --switches: "math: error-free cosines everywhere").
+pub const PLAIN_COS_MIN: f64 = 0.125;
 
 /// Values per light in the params block: position, colour, ambient (prelude.glsl's
 /// LIGHT_STRIDE).
@@ -337,7 +348,10 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bo
     let _ = writeln!(src, "#define MATERIAL_PIPELINES {}", o.material_pipelines as i32);
     let _ = writeln!(src, "#define EARLY_EXIT {}", o.early_exit as i32);
     let _ = writeln!(src, "#define PACKED {}", o.packed as i32);
-    let _ = writeln!(src, "#define ACCURATE_COSINES {}", matches!(o.math, MathVariant::Accurate | MathVariant::F64Products) as i32);
+    let accurate = matches!(o.math, MathVariant::Accurate | MathVariant::ErrorFree | MathVariant::F64Products);
+    let _ = writeln!(src, "#define ACCURATE_COSINES {}", accurate as i32);
+    let _ = writeln!(src, "#define PLAIN_COSINES_FIRST {}", (o.math == MathVariant::Accurate) as i32);
+    let _ = writeln!(src, "#define PLAIN_COS_MIN {PLAIN_COS_MIN:?}");
     let _ = writeln!(src, "#define COSINES_F64_PRODUCTS {}", (o.math == MathVariant::F64Products) as i32);
     let _ = writeln!(src, "#define POW5_LIBRARY {}", (o.math == MathVariant::Library) as i32);
     // The generic shader reads the light count from the params block (offset 3).
