@@ -121,10 +121,10 @@ pub struct ScenePipelines {
 
 impl ScenePipelines {
     /// A dispatch's bindings: input, params, output, and the params again as the uniform
-    /// buffer of the light values where the shader reads them there.
+    /// buffer where the shader reads its values there.
     fn bindings<'a>(&'a self, input: &'a Buffer, output: &'a Buffer) -> Vec<BufferRange<'a>> {
         let mut b = vec![BufferRange::whole(input).read_only(), BufferRange::whole(&self.params).read_only(), BufferRange::whole(output)];
-        if self.plan.uniform_count > 0 {
+        if self.plan.values_uniform {
             b.push(BufferRange::new(&self.params, 0, self.plan.uniform_bytes(self.precision)).uniform());
         }
         b
@@ -243,7 +243,7 @@ impl GpuShader {
                 .iter()
                 .map(|&m| {
                     let spec = Specialization::new().u32(0, LOCAL_SIZE).u32(1, m as u32).extend(&constants);
-                    ComputePipeline::with_uniforms(&self.ctx, spirv, 3, (plan.uniform_count > 0) as u32, 4, spec)
+                    ComputePipeline::with_uniforms(&self.ctx, spirv, 3, plan.values_uniform as u32, 4, spec)
                 })
                 .collect::<Result<Vec<_>, _>>()
         };
@@ -417,7 +417,7 @@ impl GpuShader {
     pub fn value_free_options(&self, scene: &Scene, precision: Precision) -> PassOptions {
         let o = self.device_options(&PassOptions::default());
         let plan = shadergen::generate_with(scene, precision, &o);
-        if o.uniform_values && plan.uniform_count == plan.params.len() {
+        if plan.values_uniform {
             o
         } else {
             PassOptions { constants: shadergen::Constants::Buffer, ..o }
@@ -901,7 +901,7 @@ mod unit {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/two-lights.toml");
         let p = crate::pipeline::prepare(&path).unwrap();
         let sp = shader.compile_scene(&p.scene, Precision::F32, &PassOptions::default()).unwrap();
-        assert_eq!(sp.plan.uniform_count > 0, uniform, "lights in the uniform buffer exactly where binaries are kept");
+        assert_eq!(sp.plan.values_uniform, uniform, "values in the uniform buffer exactly where binaries are kept");
         let mut moved = p.scene.clone();
         moved.lights[0].position += glam::DVec3::new(0.7, -0.3, 0.4);
         moved.lights[1].color *= 0.5;

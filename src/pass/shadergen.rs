@@ -179,16 +179,20 @@ pub struct ShaderPlan {
     pub materials: Vec<usize>,
     /// The (normalized) options it was generated with.
     pub options: PassOptions,
-    /// How many leading `params` the shader reads from the params buffer bound a second
-    /// time, as a uniform buffer (`uniform_values`: all of them); 0: no such binding.
-    pub uniform_count: usize,
+    /// The shader reads every one of `params` from the params buffer bound a second time, as
+    /// a uniform buffer (`uniform_values`); false: no such binding.
+    pub values_uniform: bool,
 }
 
 impl ShaderPlan {
-    /// Bytes of the uniform binding: `uniform_count` rounded up to whole vec4s (std140), the
-    /// params buffer padded to match.
+    /// Bytes of the uniform binding (0 without one): the params rounded up to whole vec4s
+    /// (std140), the params buffer padded to match.
     pub fn uniform_bytes(&self, precision: Precision) -> u64 {
-        uniform_bytes(self.uniform_count, precision)
+        if self.values_uniform {
+            uniform_bytes(self.params.len(), precision)
+        } else {
+            0
+        }
     }
 }
 
@@ -438,22 +442,26 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
     let unroll = constant_lights && scene.lights.len() <= o.max_unrolled_lights;
     // Unrolled code reads every value from the uniform binding (within the size every Vulkan
     // device allows); a loop keeps constant arrays.
-    let uniform = unroll && o.uniform_values && o.constants == Constants::Spec;
-    let uniform_count = if uniform && uniform_bytes(g.params.len(), precision) <= MIN_UNIFORM_RANGE { g.params.len() } else { 0 };
-    let names: Vec<usize> = (uniform_count..g.params.len()).filter(|&i| constant_lights || !(3..lights_end).contains(&i)).collect();
+    let values_uniform =
+        unroll && o.uniform_values && o.constants == Constants::Spec && uniform_bytes(g.params.len(), precision) <= MIN_UNIFORM_RANGE;
+    let names: Vec<usize> = if values_uniform {
+        Vec::new()
+    } else {
+        (0..g.params.len()).filter(|&i| constant_lights || !(3..lights_end).contains(&i)).collect()
+    };
 
     let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, g.frame, &o);
     // Zero ambient dropped: Phong's ambient term is compiled out when no light has one.
     let ambient = scene.lights.iter().any(|l| l.ambient != glam::DVec3::ZERO);
     let _ = writeln!(src, "#define PHONG_AMBIENT {}", ambient as i32);
     includes(&mut src, &g.used);
-    if uniform_count > 0 {
+    if values_uniform {
         // std140 packs an array of vec4 (dvec4) tightly: the params buffer's own layout.
         let vec4 = if precision == Precision::F64 { "dvec4" } else { "vec4" };
-        let _ = writeln!(src, "\nlayout(std140, binding = 3) uniform Values {{ {vec4} values_u[{}]; }};", uniform_count.div_ceil(4));
-    }
-    for i in 0..uniform_count {
-        let _ = writeln!(src, "#define K{i} values_u[{}][{}]", i / 4, i % 4);
+        let _ = writeln!(src, "\nlayout(std140, binding = 3) uniform Values {{ {vec4} values_u[{}]; }};", g.params.len().div_ceil(4));
+        for i in 0..g.params.len() {
+            let _ = writeln!(src, "#define K{i} values_u[{}][{}]", i / 4, i % 4);
+        }
     }
     let spec_params = declare_constants(&mut src, &g.params, &names, o.constants, precision);
     src.push_str(&g.snippets);
@@ -494,7 +502,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
         models: g.used.into_iter().collect(),
         materials: if o.material_pipelines { used.into_iter().collect() } else { vec![0] },
         options: o,
-        uniform_count,
+        values_uniform,
     }
 }
 
@@ -557,7 +565,7 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
     let used = used_materials(scene);
     let materials = if o.material_pipelines { used.into_iter().collect() } else { vec![0] };
     let models = MODELS.iter().map(|m| m.glsl.0).collect();
-    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models, materials, options: *o, uniform_count: 0 }
+    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models, materials, options: *o, values_uniform: false }
 }
 
 /// The code of a `brdf` material in the generic shader's records (after every model's).
@@ -618,7 +626,7 @@ pub fn generate_copy(precision: Precision) -> ShaderPlan {
         models: Vec::new(),
         materials: vec![0],
         options: o,
-        uniform_count: 0,
+        values_uniform: false,
     }
 }
 
@@ -660,6 +668,6 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
         models: g.used.into_iter().collect(),
         materials: vec![0],
         options: o,
-        uniform_count: 0,
+        values_uniform: false,
     }
 }

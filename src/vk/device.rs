@@ -217,7 +217,8 @@ pub(crate) fn create_device(
     let offers = |name: &std::ffi::CStr| extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(name));
     let host_import = offers(ash::ext::external_memory_host::NAME);
     // Shader objects need Vulkan 1.3 (dynamic rendering in core) on both sides.
-    let objects_offered = shader_objects && api.min(instance_api) >= vk::API_VERSION_1_3 && offers(ash::ext::shader_object::NAME);
+    let offered = api.min(instance_api) >= vk::API_VERSION_1_3 && offers(ash::ext::shader_object::NAME);
+    let objects_offered = shader_objects && offered;
     let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
     let mut maint3 = vk::PhysicalDeviceMaintenance3Properties::default();
     let mut driver = vk::PhysicalDeviceDriverProperties::default();
@@ -324,7 +325,7 @@ pub(crate) fn create_device(
         queue_family: family,
         host_import_alignment: if host_import { host_props.min_imported_host_pointer_alignment.max(1) } else { 0 },
         shader_objects: use_objects,
-        shader_objects_offered: api.min(instance_api) >= vk::API_VERSION_1_3 && offers(ash::ext::shader_object::NAME),
+        shader_objects_offered: offered,
     };
     let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
     // The identity of the driver's binaries: a cached binary is valid only for the same one.
