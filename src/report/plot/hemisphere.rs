@@ -39,8 +39,13 @@ pub fn hemisphere(path: &Path, title: &str, surfaces: &[Surface], marks: &[Mark]
     let lw = legend::width(&entries, &labels);
     render_png(path, (W + lw, H), |root| {
         let (area, legend_area) = root.split_horizontally(W);
-        let mut chart =
-            ChartBuilder::on(&area).caption(title, font(20.0)).margin(20).build_cartesian_3d(-r..r, 0.0..r, -r..r).map_err(draw_err)?;
+        // plotters maps each axis range onto the same cube edge: the normal's range is as long
+        // as the base's (2r), or a hemisphere of constant f would be drawn twice as tall as wide.
+        let mut chart = ChartBuilder::on(&area)
+            .caption(title, font(20.0))
+            .margin(20)
+            .build_cartesian_3d(-r..r, 0.0..2.0 * r, -r..r)
+            .map_err(draw_err)?;
         chart.with_projection(|mut p| {
             p.yaw = 0.6;
             p.pitch = 0.35;
