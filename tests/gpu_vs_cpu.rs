@@ -60,8 +60,9 @@ fn point_evaluations_match_the_cpu() {
     let samples: Vec<[DVec3; 3]> = (0..500)
         .map(|i| {
             let f = i as f64;
-            // f32-representable unit-ish vectors: the GPU reads f32, the CPU the same values.
-            let r = |d: DVec3| d.as_vec3().as_dvec3();
+            // Unit vectors (the models' inputs are directions: `eval` normalizes its own) near
+            // f32-representable ones, so that f32 rounding moves them by an ulp only.
+            let r = |d: DVec3| d.as_vec3().as_dvec3().normalize();
             [r(dirs(0.003 * f % 1.5, f)), r(dirs(0.0029 * f % 1.5, 2.0 * f)), r(DVec3::Z)]
         })
         .collect();

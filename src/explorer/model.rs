@@ -56,6 +56,7 @@ pub fn model(file: BrdfFile) -> &'static Model {
         function: "",
         twin: |_, _, _| DVec3::splat(f64::NAN),
         derive: None,
+        pixel: None,
         frame: true,
         guards: &[],
         stress: &[],

@@ -174,6 +174,9 @@ pub struct Model {
     /// The values the GLSL function receives, computed on the host from the declared ones
     /// (terms that depend on parameters only, folded once in f64); None: the declared values.
     pub derive: Option<Derive>,
+    /// The terms the model needs of the view alone (no light, no parameter), computed once per
+    /// pixel before the lights instead of once per lit light; None: none.
+    pub pixel: Option<Pixel>,
     /// Reads the tangent frame (Geometry x, y).
     pub frame: bool,
     pub guards: &'static [&'static Guard],
@@ -196,6 +199,15 @@ pub struct Reference {
     pub names: &'static [(&'static str, &'static str)],
     /// f(declared values, [L, V, N, X, Y]).
     pub formula: fn(&[f64], &[DVec3; 5]) -> DVec3,
+}
+
+/// A model's per-pixel GLSL terms: `ty function(VEC3 n, VEC3 v, REAL nv)` in its file (N, V
+/// and <V,N> of the pixel, or of the sample in point evaluations); its GLSL function then
+/// takes the struct before the geometry.
+#[derive(Debug)]
+pub struct Pixel {
+    pub ty: &'static str,
+    pub function: &'static str,
 }
 
 /// Parameters the GPU function takes instead of the declared ones: their kinds and the map.

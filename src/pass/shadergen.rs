@@ -206,6 +206,9 @@ struct Gen {
     early_exit: bool,
     /// Some model reads the tangent frame.
     frame: bool,
+    /// The per-pixel terms of the models called (type, function): declared once before the
+    /// lights (`pixel_terms`), passed to every call (`pixel_var`).
+    pixels: BTreeSet<(&'static str, &'static str)>,
     precision: Precision,
     /// The functions made from BRDF Explorer files (after the scene constants).
     snippets: String,
@@ -214,7 +217,16 @@ struct Gen {
 
 impl Gen {
     fn new(early_exit: bool, precision: Precision) -> Gen {
-        Gen { params: Vec::new(), used: BTreeSet::new(), early_exit, frame: false, precision, snippets: String::new(), explorers: 0 }
+        Gen {
+            params: Vec::new(),
+            used: BTreeSet::new(),
+            early_exit,
+            frame: false,
+            pixels: BTreeSet::new(),
+            precision,
+            snippets: String::new(),
+            explorers: 0,
+        }
     }
 }
 
@@ -267,8 +279,22 @@ impl Gen {
             });
             at += kind.width();
         }
+        if let Some(px) = &m.pixel {
+            self.pixels.insert((px.ty, px.function));
+            args.push(pixel_var(px.function));
+        }
         args.push(tail.to_string());
         format!("{}({})", m.function, args.join(", "))
+    }
+
+    /// The declarations of the per-pixel terms the calls read, from the pixel's N, V and
+    /// <V,N> (`n`, `v`, `nv`: GLSL expressions of the working precision's types).
+    fn pixel_terms(&self, n: &str, v: &str, nv: &str) -> String {
+        let mut s = String::new();
+        for (ty, f) in &self.pixels {
+            let _ = writeln!(s, "    {ty} {} = {f}({n}, {v}, {nv});", pixel_var(f));
+        }
+        s
     }
 
     fn brdf_term(&mut self, b: &Brdf) -> String {
@@ -292,6 +318,11 @@ impl Gen {
             }
         }
     }
+}
+
+/// The variable holding a model's per-pixel terms: `px_cook_torrance` for `cook_torrance_pixel`.
+fn pixel_var(function: &str) -> String {
+    format!("px_{}", function.trim_end_matches("_pixel"))
 }
 
 /// A scene constant as a GLSL literal of the working precision (exact: the shortest decimal
@@ -468,6 +499,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
     src.push_str("\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
     src.push_str("\nCVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) {\n");
     let _ = writeln!(src, "    CVEC3 acc = CVEC3(0);\n    View w = make_view(p, raw_n, {});", g3(0));
+    src.push_str(&g.pixel_terms("VEC3(w.n)", "VEC3(w.v)", "REAL(w.nv)"));
     let body = material_switch(&cases, o.material_pipelines);
     if unroll {
         for i in 0..scene.lights.len() {
@@ -596,6 +628,10 @@ fn interpreter() -> String {
             });
             at += kind.width();
         }
+        // Per-pixel terms computed at the call: the interpreter hoists nothing.
+        if let Some(px) = &m.pixel {
+            v.push(format!("{}(g.n, g.v, g.nv)", px.function));
+        }
         v.join(", ")
     };
     let mut s = String::from("\n// Generated from the model registry (shadergen::interpreter).\nCVEC3 brdf_record(uint b, Geometry g) {\n    int code = int(prm[b]);\n");
@@ -660,7 +696,8 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
     let names: Vec<usize> = (0..g.params.len()).collect();
     let spec_params = declare_constants(&mut src, &g.params, &names, o.constants, precision);
     src.push_str(&g.snippets);
-    let _ = write!(src, "\nCVEC3 eval_target(Geometry g) {{\n{body}\n}}\n\n#include \"eval_main.glsl\"\n");
+    let px = g.pixel_terms("g.n", "g.v", "g.nv");
+    let _ = write!(src, "\nCVEC3 eval_target(Geometry g) {{\n{px}{body}\n}}\n\n#include \"eval_main.glsl\"\n");
     ShaderPlan {
         source: src,
         params: g.params,

@@ -1,24 +1,28 @@
 // Cook-Torrance (sheet task 4), twin of mod.rs:
-// getRadiance = albedo * F*D*G / (denominator * <V,N>), H = (L+V)/|L+V|.
+// getRadiance = albedo * F*D*G / (denominator * <V,N>), H = (L+V)/|L+V|, Beckmann D, Schlick F,
+// G = min(1, 2|NH| min(|NV|,|NL|) / |VH|).
+// The host passes inv_m2 = 1/m^2 and k = 1/(4 m^2 denominator) (parameter-only terms folded in
+// f64), and 1/<V,N> comes once per pixel (CookTorrancePixel). H itself is never formed: with
+// W = L + V, <N,H> = <N,W>/|W|, |N x H|^2 = |N x W|^2/|W|^2 and <V,H> = |W|/2, so
+//   t = (1 - <N,H>^2)/(<N,H>^2 m^2) = |N x W|^2 / (<N,W>^2 m^2)   (Beckmann's exponent),
+//   1/<N,H>^2 = |W|^2/<N,W>^2,   G = min(|W|^2, 4 |<N,W>| min(|NV|,|NL|)) / |W|^2,
+// and D G = e^-t / (4 m^2) * (|W|^2/<N,W>^2) * min(|W|^2, 4 |<N,W>| min) / <N,W>^2: one division
+// per light where the textbook form takes five and a root. |N x W|^2 rather than 1 - <N,H>^2
+// keeps t accurate as <N,H> -> 1 (for small m the f32 cancellation cost 2e-3 relative at
+// m = 0.01).
 
-// Beckmann D; 0 where its exponent passes CT_EXPONENT_MAX (also <N,H> = 0). The exponent's
-// numerator 1 - <N,H>^2 is |N x H|^2, which keeps its accuracy as <N,H> -> 1 (for small m
-// the f32 cancellation in 1 - c^2 cost 2e-3 relative at m = 0.01). A range quantity:
-// 1/(4 m^2) alone passes f16's 65504 for m < 0.002.
-CREAL beckmann(CREAL nh, CREAL s2, CREAL m) {
-    CREAL c2 = nh * nh;
-    CREAL t = s2 / (c2 * m * m);
-    if (!(t <= CREAL(CT_EXPONENT_MAX))) {
-        guards_fired |= FIRED_CT_EXPONENT_MAX;
-        return CREAL(0);
-    }
-    return exp_c(-t) / (CREAL(4) * m * m * c2 * c2);
-}
+// 1/<V,N>, |<V,N>| below CT_VN_MIN divided by +-CT_VN_MIN instead (silhouettes).
+struct CookTorrancePixel {
+    CREAL rcp_vn;
+    bool vn_clamped;
+};
 
-// G written as a comparison so that |VH| = 0 gives 1 instead of 0/0.
-REAL ct_geometry(REAL nh, REAL nv, REAL nl, REAL vh) {
-    REAL g = REAL(2) * abs(nh) * min(abs(nv), abs(nl));
-    return g >= abs(vh) ? REAL(1) : g / abs(vh);
+CookTorrancePixel cook_torrance_pixel(VEC3 n, VEC3 v, REAL nv) {
+    CookTorrancePixel px;
+    px.vn_clamped = !(abs(nv) >= REAL(CT_VN_MIN));
+    CREAL vn = px.vn_clamped ? (nv < REAL(0) ? -CREAL(CT_VN_MIN) : CREAL(CT_VN_MIN)) : CREAL(nv);
+    px.rcp_vn = CREAL(1) / vn;
+    return px;
 }
 
 // Schlick's Fresnel; the base is kept >= 0 because 1 - |VH| can round below 0.
@@ -31,16 +35,34 @@ REAL fresnel(REAL vh, REAL r0) {
 #endif
 }
 
-CVEC3 cook_torrance(CVEC3 albedo, CREAL m, REAL r0, CREAL denominator, Geometry g) {
-    VEC3 h = VEC3(safe_normalize(GEOM_VEC3(g.l + g.v)));
-    REAL nh = dot(g.n, h), nv = g.nv, nl = g.nl, vh = dot(g.v, h);
-    VEC3 nxh = cross(g.n, h);
-    REAL vn = nv;
-    if (!(abs(nv) >= REAL(CT_VN_MIN))) {
-        guards_fired |= FIRED_CT_VN_MIN;
-        vn = nv < REAL(0) ? -REAL(CT_VN_MIN) : REAL(CT_VN_MIN);
+CVEC3 cook_torrance(CVEC3 albedo, CREAL inv_m2, REAL r0, CREAL k, CookTorrancePixel px, Geometry g) {
+    if (px.vn_clamped) guards_fired |= FIRED_CT_VN_MIN;
+    GEOM_VEC3 w = GEOM_VEC3(g.l + g.v);
+    GEOM_REAL w2 = dot(w, w);
+    GEOM_REAL len = sqrt(w2);
+    // Where safe_normalize(L + V) would give H = 0 (L = -V), <N,H> = 0 and D = 0.
+    bool no_h = !(len > GEOM_REAL(0) && len >= GEOM_REAL(NORMALIZE_MIN_LEN));
+    if (no_h) guards_fired |= FIRED_NORMALIZE_MIN_LEN;
+    CREAL nw = CREAL(g.nl) + CREAL(g.nv);
+    CREAL vw = CREAL(dot(GEOM_VEC3(g.v), w));
+    VEC3 nxw = cross(g.n, VEC3(w));
+    // 1/<N,W> and 1/|W| from one division (|<N,W>| <= |W|: the product underflows only
+    // where 1/<N,W>^2 passes 1e38 and t, with |N x W|^2 >= |W|^2 - <N,W>^2, its cut).
+    CREAL rr = CREAL(1) / (nw * CREAL(len));
+    CREAL r = CREAL(len) * rr;
+    CREAL r2 = r * r;
+    CREAL t = CREAL(dot(nxw, nxw)) * r2 * inv_m2;
+    // 0 where t passes CT_EXPONENT_MAX: exp(-t) underflows while 1/<N,H>^4 overflows; also
+    // <N,W> = 0 and NaN.
+    if (no_h || !(t <= CREAL(CT_EXPONENT_MAX))) {
+        guards_fired |= FIRED_CT_EXPONENT_MAX;
+        return CVEC3(0);
     }
-    CREAL d = beckmann(CREAL(nh), CREAL(dot(nxh, nxh)), m);
-    CREAL s = CREAL(fresnel(vh, r0) * ct_geometry(nh, nv, nl, vh)) * d;
-    return albedo * (s / (denominator * CREAL(vn)));
+    // 1/<N,H>^2 <= 1 + t m^2: bounded where t is, so the products stay finite.
+    CREAL q = CREAL(w2) * r2;
+    // G as a comparison: <V,W> = 0 gives 1 (0/0 otherwise); <V,H> = <V,W>/|W|.
+    CREAL gw = CREAL(2) * abs(nw) * CREAL(min(abs(g.nv), abs(g.nl)));
+    CREAL geo = gw >= abs(vw) ? CREAL(1) : gw / abs(vw);
+    CREAL dg = exp_c(-t) * k * q * q * geo;
+    return albedo * (CREAL(fresnel(REAL(vw * nw * rr), r0)) * dg * px.rcp_vn);
 }

@@ -3,7 +3,7 @@
 //! F = r0 + (1-r0)(1-|<H,V>|)^5.
 use super::geometry::Geometry;
 use super::guards::{fired, safe_normalize};
-use super::registry::{cast, Guard, Kind, Model, Param, Role, Stress};
+use super::registry::{cast, Derive, Guard, Kind, Model, Param, Pixel, Role, Stress};
 use glam::DVec3;
 
 /// |<V,N>| below this divides by +-this instead (silhouettes, where the interpolated normal
@@ -39,7 +39,10 @@ pub static MODEL: Model = Model {
     glsl: ("cook_torrance.glsl", include_str!("cook_torrance.glsl")),
     function: "cook_torrance",
     twin: |v, _, g| get_radiance(cast(v), g),
-    derive: None,
+    // albedo, 1/m^2, r0, 1/(4 m^2 denominator): the parameter-only terms folded once.
+    derive: Some(Derive { kinds: &[Kind::Color, Kind::Range, Kind::Shape, Kind::Range], map: gpu_values }),
+    // 1/<V,N>: once per pixel, not once per light.
+    pixel: Some(Pixel { ty: "CookTorrancePixel", function: "cook_torrance_pixel" }),
     frame: false,
     guards: &[&CT_VN_MIN, &CT_EXPONENT_MAX],
     stress: &[Stress {
@@ -79,6 +82,12 @@ impl CookTorrance {
     pub fn instance(self) -> super::Instance {
         super::registry::typed(&MODEL, self)
     }
+}
+
+fn gpu_values(v: &[f64]) -> Vec<f64> {
+    let p: &CookTorrance = cast(v);
+    let m2 = p.m * p.m;
+    vec![p.albedo.x, p.albedo.y, p.albedo.z, 1.0 / m2, p.r0, 1.0 / (4.0 * m2 * p.denominator)]
 }
 
 /// Beckmann distribution; 0 where its exponent passes CT_EXPONENT_MAX (also <N,H> = 0).

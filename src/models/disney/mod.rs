@@ -49,6 +49,7 @@ pub static MODEL: Model = Model {
         kinds: &[Kind::Color, Kind::Color, Kind::Color, Kind::Shape, Kind::Shape, Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Range],
         map: |v| derived(cast(v)).pack(),
     }),
+    pixel: None,
     frame: true,
     guards: &[&DISNEY_NLV_MIN],
     stress: &[Stress {

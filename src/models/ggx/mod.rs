@@ -30,6 +30,7 @@ pub static MODEL: Model = Model {
     twin: |v, _, g| get_radiance(cast(v), g),
     // kd/pi, ks, alpha^2, alpha^2/pi, ior, fresnel: the parameter-only terms folded once.
     derive: Some(Derive { kinds: &[Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Shape, Kind::Bool], map: gpu_values }),
+    pixel: None,
     frame: false,
     guards: &[],
     stress: &[Stress {

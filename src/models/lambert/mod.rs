@@ -13,6 +13,7 @@ pub static MODEL: Model = Model {
     function: "lambert_radiance",
     twin: |v, lit, g| radiance(v[0], lit, g),
     derive: None,
+    pixel: None,
     frame: false,
     guards: &[],
     stress: &[Stress {

@@ -12,6 +12,7 @@ pub static MODEL: Model = Model {
     function: "lambert_brdf",
     twin: |v, _, _| *cast::<DVec3>(v),
     derive: None,
+    pixel: None,
     frame: false,
     guards: &[],
     stress: &[Stress {

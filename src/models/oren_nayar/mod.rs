@@ -4,7 +4,7 @@
 //! lengths, the cosine of a difference comes from the product formula.
 use super::geometry::Geometry;
 use super::guards::fired;
-use super::registry::{Cases, cast, Guard, Kind, Model, Param, Role, Stress};
+use super::registry::{cast, Cases, Derive, Guard, Kind, Model, Param, Pixel, Role, Stress};
 use glam::DVec3;
 
 /// tan(beta) = sin(beta) / (cos(beta) + this), the sheet's own constant.
@@ -41,12 +41,15 @@ pub static MODEL: Model = Model {
     params: &[
         Param::color("albedo", "[r, g, b]"),
         Param::new("sigma2", Kind::Shape, 0.0, 1e4, "f16 carries it: its range ends at 65504", "the sheet's sigma^2, a number >= 0"),
-        Param::choice("phi", &["polar", "azimuth"], "the sheet's cos(theta_i - theta_o), or the azimuth difference"),
+        Param::choice("phi", PHI, "the sheet's cos(theta_i - theta_o), or the azimuth difference"),
     ],
     glsl: ("oren_nayar.glsl", include_str!("oren_nayar.glsl")),
     function: "oren_nayar",
     twin: |v, _, g| get_radiance(cast(v), g),
-    derive: None,
+    // albedo, A, B, phi: the parameter-only terms folded once.
+    derive: Some(Derive { kinds: &[Kind::Color, Kind::Shape, Kind::Shape, Kind::Enum(PHI)], map: gpu_values }),
+    // V's tangent-plane projection and sine: once per pixel, not once per light.
+    pixel: Some(Pixel { ty: "OrenNayarPixel", function: "oren_nayar_pixel" }),
     frame: false,
     guards: &[&ON_TAN_EPS, &ON_PROJ_MIN],
     stress: &[
@@ -56,6 +59,19 @@ pub static MODEL: Model = Model {
     reference: None,
     snippet: None,
 };
+
+const PHI: &[&str] = &["polar", "azimuth"];
+
+/// A = 1 - 0.5 s2/(s2+0.33) and B = 0.45 s2/(s2+0.09).
+fn ab(s2: f64) -> (f64, f64) {
+    (1.0 - 0.5 * s2 / (s2 + 0.33), 0.45 * s2 / (s2 + 0.09))
+}
+
+fn gpu_values(v: &[f64]) -> Vec<f64> {
+    let p: &OrenNayar = cast(v);
+    let (a, b) = ab(p.sigma2);
+    vec![p.albedo.x, p.albedo.y, p.albedo.z, a, b, p.phi]
+}
 
 /// The values of `phi`.
 pub const POLAR: f64 = 0.0;
@@ -78,9 +94,7 @@ impl OrenNayar {
 
 pub fn get_radiance(p: &OrenNayar, g: &Geometry) -> DVec3 {
     let (v, l, n) = (g.v, g.l, g.n);
-    let s2 = p.sigma2;
-    let a = 1.0 - 0.5 * s2 / (s2 + 0.33);
-    let b = 0.45 * s2 / (s2 + 0.09);
+    let (a, b) = ab(p.sigma2);
     let ci = g.nl;
     let co = g.nv.max(0.0);
     // Sines as |a x n|: sqrt(1 - c^2) loses all accuracy as c -> 1 (V near N). A view

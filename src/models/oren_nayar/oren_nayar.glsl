@@ -1,5 +1,5 @@
 // Oren-Nayar (sheet task 5), twin of mod.rs:
-// A = 1 - 0.5 s2/(s2+0.33), B = 0.45 s2/(s2+0.09),
+// A = 1 - 0.5 s2/(s2+0.33), B = 0.45 s2/(s2+0.09) (the host passes A and B, folded in f64),
 // getRadiance = albedo * (A + B * max(0, cos(phi_i - phi_o)) * sin(alpha) * tan(beta)).
 // No angle is computed: sines are cross-product lengths, the cosine of a difference comes
 // from the product formula.
@@ -14,10 +14,28 @@ bool on_proj_short(VEC3 x) {
 #endif
 }
 
+// The view's terms, once per pixel: sin(theta_o) = |V x N| (polar reading; 1 below the
+// horizon, which counts as grazing), and V's projection vp onto the tangent plane with the
+// factor that makes |vp| count as 1 below the horizon (azimuth reading).
+struct OrenNayarPixel {
+    REAL so;
+    VEC3 vp;
+    bool vp_short;
+    REAL vp_scale;
+};
+
+OrenNayarPixel oren_nayar_pixel(VEC3 n, VEC3 v, REAL nv) {
+    OrenNayarPixel px;
+    // sqrt(1 - c^2) loses all accuracy as c -> 1 (V near N); |V x N| does not.
+    px.so = nv > REAL(0) ? length(cross(v, n)) : REAL(1);
+    px.vp = v - nv * n;
+    px.vp_short = on_proj_short(px.vp);
+    px.vp_scale = nv > REAL(0) ? REAL(1) : inversesqrt(dot(px.vp, px.vp));
+    return px;
+}
+
 // azimuth: 0 = the sheet's polar reading, 1 = Oren & Nayar's azimuth difference.
-CVEC3 oren_nayar(CVEC3 albedo, REAL s2, int azimuth, Geometry g) {
-    REAL a = REAL(1) - REAL(0.5) * s2 / (s2 + REAL(0.33));
-    REAL b = REAL(0.45) * s2 / (s2 + REAL(0.09));
+CVEC3 oren_nayar(CVEC3 albedo, REAL a, REAL b, int azimuth, OrenNayarPixel px, Geometry g) {
     REAL ci = g.nl;
     REAL co = max(g.nv, REAL(0));
     // The larger angle has the smaller cosine.
@@ -26,10 +44,8 @@ CVEC3 oren_nayar(CVEC3 albedo, REAL s2, int azimuth, Geometry g) {
     // t = max(0, cos(phi)) sin(alpha) tan(beta).
     REAL t;
     if (azimuth == 0) {
-        // Sines as |a x n|: sqrt(1 - c^2) loses all accuracy as c -> 1 (V near N). A view
-        // below the horizon counts as grazing (co = 0, so = 1).
         REAL si = length(cross(g.l, g.n));
-        REAL so = g.nv > REAL(0) ? length(cross(g.v, g.n)) : REAL(1);
+        REAL so = px.so;
         REAL sin_alpha = i_larger ? si : so;
         REAL sin_beta = i_larger ? so : si;
         REAL tan_beta = sin_beta / (cos_beta + REAL(ON_TAN_EPS));
@@ -40,13 +56,11 @@ CVEC3 oren_nayar(CVEC3 albedo, REAL s2, int azimuth, Geometry g) {
         // si so and t = max(0, <lp,vp>) / (cos(beta) + eps), over |vp| below the horizon
         // (so = 1 there): no root and one division instead of four roots and two divisions.
         VEC3 lp = g.l - ci * g.n;
-        VEC3 vp = g.v - g.nv * g.n;
-        if (on_proj_short(lp) || on_proj_short(vp)) {
+        if (on_proj_short(lp) || px.vp_short) {
             guards_fired |= FIRED_ON_PROJ_MIN;
             t = REAL(0);
         } else {
-            t = max(dot(lp, vp), REAL(0)) / (cos_beta + REAL(ON_TAN_EPS));
-            if (!(g.nv > REAL(0))) t *= inversesqrt(dot(vp, vp));
+            t = max(dot(lp, px.vp), REAL(0)) / (cos_beta + REAL(ON_TAN_EPS)) * px.vp_scale;
         }
     }
     return albedo * CREAL(a + b * t);

@@ -31,6 +31,7 @@ pub static MODEL: Model = Model {
     twin: |v, lit, g| radiance(cast(v), lit, g),
     // The shininess as a small integer where it is one: the shader multiplies instead of pow.
     derive: Some(Derive { kinds: &[Kind::Color, Kind::Color, Kind::Color, Kind::Shape, Kind::Int], map: int_shininess }),
+    pixel: None,
     frame: false,
     guards: &[],
     stress: &[Stress {
