@@ -708,3 +708,33 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
         values_uniform: false,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn heavy() -> Scene {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/heavy.toml");
+        Scene::load(&path).expect("the heavy scene")
+    }
+
+    #[test]
+    fn per_pixel_terms_are_computed_once_before_the_lights_and_passed_to_every_call() {
+        let scene = heavy();
+        assert_eq!(scene.lights.len(), 8);
+        let src = generate(&scene, Precision::F32).source;
+        let first_light = src.find("// light 0").expect("unrolled lights");
+        for (f, var) in [("cook_torrance_pixel(", "px_cook_torrance, g)"), ("oren_nayar_pixel(", "px_oren_nayar, g)")] {
+            let calls: Vec<usize> = src.match_indices(&format!("= {f}")).map(|(i, _)| i).collect();
+            assert_eq!(calls.len(), 1, "{f} once per shader");
+            assert!(calls[0] < first_light, "{f} before the lights");
+            assert_eq!(src.matches(var).count(), 8, "{var} in each light's call");
+        }
+        // The generic interpreter computes them at its calls; point evaluations once each.
+        let generic = generate_with(&scene, Precision::F32, &PassOptions { specialize: false, ..Default::default() }).source;
+        assert!(generic.contains("cook_torrance_pixel(g.n, g.v, g.nv), g)"));
+        let ct = scene.materials.iter().flat_map(|m| m.shading.instances()).find(|i| i.model.id == "cook-torrance").unwrap();
+        let eval = generate_eval(&EvalTarget::Brdf(ct.clone()), Precision::F64).source;
+        assert_eq!(eval.matches("= cook_torrance_pixel(g.n, g.v, g.nv);").count(), 1);
+    }
+}
