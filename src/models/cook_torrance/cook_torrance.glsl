@@ -53,16 +53,17 @@ CVEC3 cook_torrance(CVEC3 albedo, CREAL inv_m2, REAL r0, CREAL k, CookTorrancePi
     CREAL r2 = r * r;
     CREAL t = CREAL(dot(nxw, nxw)) * r2 * inv_m2;
     // 0 where t passes CT_EXPONENT_MAX: exp(-t) underflows while 1/<N,H>^4 overflows; also
-    // <N,W> = 0 and NaN.
-    if (no_h || !(t <= CREAL(CT_EXPONENT_MAX))) {
-        guards_fired |= FIRED_CT_EXPONENT_MAX;
-        return CVEC3(0);
-    }
-    // 1/<N,H>^2 <= 1 + t m^2: bounded where t is, so the products stay finite.
+    // <N,W> = 0 and NaN. A select at the end, not a return: lavapipe would mask every later
+    // operation with the return's lanes.
+    bool cut = no_h || !(t <= CREAL(CT_EXPONENT_MAX));
+    if (cut) guards_fired |= FIRED_CT_EXPONENT_MAX;
+    // 1/<N,H>^2 <= 1 + t m^2: bounded where t is, so the products stay finite (elsewhere
+    // the select drops them).
     CREAL q = CREAL(w2) * r2;
     // G as a comparison: <V,W> = 0 gives 1 (0/0 otherwise); <V,H> = <V,W>/|W|.
     CREAL gw = CREAL(2) * abs(nw) * CREAL(min(abs(g.nv), abs(g.nl)));
     CREAL geo = gw >= abs(vw) ? CREAL(1) : gw / abs(vw);
     CREAL dg = exp_c(-t) * k * q * q * geo;
-    return albedo * (CREAL(fresnel(REAL(vw * nw * rr), r0)) * dg * px.rcp_vn);
+    CREAL s = CREAL(fresnel(REAL(vw * nw * rr), r0)) * dg * px.rcp_vn;
+    return albedo * (cut ? CREAL(0) : s);
 }
