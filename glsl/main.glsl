@@ -11,6 +11,12 @@ vec3 octahedral_decode(uint bits) {
 }
 #endif
 
+#if DEVICE_ADDRESS
+#define STORE_RADIANCE(i, v) pc.radiance.r[i] = v
+#else
+#define STORE_RADIANCE(i, v) radiance[i] = v
+#endif
+
 void main() {
     uint i = gl_GlobalInvocationID.x;
     if (i >= pc.count) return;
@@ -18,15 +24,19 @@ void main() {
     vec4 t = packed_texels[i];
     CVEC3 c = shade_pixel(0u, GEOM_VEC3(t.xyz), GEOM_VEC3(octahedral_decode(floatBitsToUint(t.w))));
 #else
+#if DEVICE_ADDRESS
+    Texel t = pc.texels.t[i];
+#else
     Texel t = texels[i];
+#endif
     uint material = floatBitsToUint(t.nm.w);
 #if !COMPACT
     if (material == 0xFFFFFFFFu) {
-        radiance[i] = OVEC4(0);
+        STORE_RADIANCE(i, OVEC4(0));
         return;
     }
 #endif
     CVEC3 c = shade_pixel(material, GEOM_VEC3(t.pd.xyz), GEOM_VEC3(t.nm.xyz));
 #endif
-    radiance[i] = OVEC4(c, 0);
+    STORE_RADIANCE(i, OVEC4(c, 0));
 }

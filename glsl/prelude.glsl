@@ -62,9 +62,22 @@ layout(std430, binding = 0) readonly buffer Texels { Texel texels[]; };
 layout(std430, binding = 1) readonly buffer Params { PREAL prm[]; };
 layout(std430, binding = 2) writeonly buffer Radiance { OVEC4 radiance[]; };
 
+#if DEVICE_ADDRESS
+// The same texels and radiance through their device addresses (PassOptions::device_addresses):
+// lavapipe gathers these loads, where it reads the storage buffers lane by lane.
+layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer TexelRef { Texel t[]; };
+layout(buffer_reference, std430, buffer_reference_align = 16) writeonly buffer RadianceRef { OVEC4 r[]; };
+layout(push_constant) uniform Push {
+    uint count;
+    uint pad;
+    TexelRef texels;
+    RadianceRef radiance;
+} pc;
+#else
 layout(push_constant) uniform Push {
     uint count;
 } pc;
+#endif
 
 REAL P(uint i) { return REAL(prm[i]); }
 CREAL C(uint i) { return CREAL(prm[i]); }

@@ -277,7 +277,8 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
                 })?;
                 let sp = gpu.compile_scene(&scene, p, &PassOptions::default())?;
                 let passes = pass_times(gpu, &sp, &scene, &gb, cfg.runs)?;
-                let copy = gpu.compile_plan(crate::pass::shadergen::generate_copy(p), p)?;
+                let copy = gpu
+                    .compile_plan(crate::pass::shadergen::generate_copy(p, gpu.device_options(&Default::default()).device_addresses), p)?;
                 let copy_floor_ms = Timing::of(pass_times(gpu, &copy, &scene, &gb, cfg.runs)?);
                 let bpp = bytes_per_pixel(p);
                 let memcpy_ms = host_memcpy(covered * bpp, cfg.runs);
@@ -450,6 +451,7 @@ pub fn switch_variants() -> Vec<(&'static str, crate::pass::shadergen::PassOptio
         ("lights all unrolled (up to 32)", PassOptions { max_unrolled_lights: crate::pass::shadergen::MAX_CONSTANT_LIGHTS, ..base }),
         ("lights as a loop over constant arrays", PassOptions { max_unrolled_lights: 0, ..base }),
         ("values as specialization constants (recompile per edit)", PassOptions { uniform_values: false, ..base }),
+        ("texels and radiance through storage bindings, not device addresses", PassOptions { device_addresses: false, ..base }),
         ("compaction off (background invocations)", PassOptions { compact: false, ..base }),
         ("per-material pipelines off (dynamic switch)", PassOptions { material_pipelines: false, ..base }),
         ("specialisation off (generic shader, all models)", PassOptions { specialize: false, ..base }),

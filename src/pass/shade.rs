@@ -243,7 +243,7 @@ impl GpuShader {
                 .iter()
                 .map(|&m| {
                     let spec = Specialization::new().u32(0, LOCAL_SIZE).u32(1, m as u32).extend(&constants);
-                    ComputePipeline::with_uniforms(&self.ctx, spirv, 3, plan.values_uniform as u32, 4, spec)
+                    ComputePipeline::with_uniforms(&self.ctx, spirv, 3, plan.values_uniform as u32, plan.push_bytes(), spec)
                 })
                 .collect::<Result<Vec<_>, _>>()
         };
@@ -406,9 +406,15 @@ impl GpuShader {
     /// `o` as this device runs it: values in a uniform buffer only where the driver can hand
     /// its binaries back (shader objects offered). There an edited value reuses the kept
     /// binary; elsewhere (lavapipe 22) every process compiles anyway, and specialization
-    /// constants shade faster (lavapipe 22 read the uniform buffer ~40 % slower here).
-    fn device_options(&self, o: &PassOptions) -> PassOptions {
-        PassOptions { uniform_values: o.uniform_values && self.ctx.info().shader_objects_offered, ..*o }
+    /// constants shade faster (lavapipe 22 read the uniform buffer ~40 % slower here). Texels
+    /// and radiance through device addresses where they are fast (`fast_device_addresses`).
+    pub fn device_options(&self, o: &PassOptions) -> PassOptions {
+        let info = self.ctx.info();
+        PassOptions {
+            uniform_values: o.uniform_values && info.shader_objects_offered,
+            device_addresses: o.device_addresses && info.fast_device_addresses(),
+            ..*o
+        }
     }
 
     /// Options under which `scene`'s compiled code does not depend on its values (sweeps): the
@@ -455,7 +461,8 @@ impl GpuShader {
         let input = Buffer::new(&self.ctx, 64, "warm-up input")?;
         let output = Buffer::new(&self.ctx, 64, "warm-up output")?;
         for pipeline in &sp.pipelines {
-            let d = [Dispatch { bindings: sp.bindings(&input, &output), push: 0u32.to_le_bytes().to_vec(), groups: [1, 1, 1] }];
+            let push = sp.plan.push(0, input.device_address(), output.device_address());
+            let d = [Dispatch { bindings: sp.bindings(&input, &output), push, groups: [1, 1, 1] }];
             run(&self.ctx, pipeline, &d)?;
         }
         self.check_validation()
@@ -678,7 +685,7 @@ impl PreparedPass<'_> {
                 .iter()
                 .map(|(input, output, count)| Dispatch {
                     bindings: self.sp.bindings(input, output),
-                    push: count.to_le_bytes().to_vec(),
+                    push: self.sp.plan.push(*count, input.device_address(), output.device_address()),
                     groups: [count.div_ceil(LOCAL_SIZE), 1, 1],
                 })
                 .collect();

@@ -58,6 +58,11 @@ pub struct PassOptions {
     /// binary). lavapipe loads uniform-buffer values once per SIMD group; a light loop keeps
     /// constant arrays.
     pub uniform_values: bool,
+    /// The texels are read and the radiance written through buffer device addresses (push
+    /// constants) instead of storage-buffer bindings: lavapipe gathers such loads and
+    /// scatters such stores, where it reads a storage buffer lane by lane with a bounds
+    /// check per component. Only where the device has bufferDeviceAddress.
+    pub device_addresses: bool,
 }
 
 impl Default for PassOptions {
@@ -72,6 +77,7 @@ impl Default for PassOptions {
             constants: Constants::Spec,
             max_unrolled_lights: DEFAULT_UNROLLED_LIGHTS,
             uniform_values: true,
+            device_addresses: true,
         }
     }
 }
@@ -85,6 +91,9 @@ impl PassOptions {
         }
         if !self.material_pipelines {
             self.packed = false;
+        }
+        if self.packed {
+            self.device_addresses = false;
         }
         self
     }
@@ -185,6 +194,28 @@ pub struct ShaderPlan {
 }
 
 impl ShaderPlan {
+    /// Bytes of the push constants: the item count, then (device addresses) the input's and
+    /// the output's addresses (prelude.glsl's Push).
+    pub fn push_bytes(&self) -> u32 {
+        if self.options.device_addresses {
+            24
+        } else {
+            4
+        }
+    }
+
+    /// The push constants of one dispatch of `count` items from `input` to `output` (their
+    /// device addresses, where the plan reads through them).
+    pub fn push(&self, count: u32, input: Option<u64>, output: Option<u64>) -> Vec<u8> {
+        let mut v = count.to_le_bytes().to_vec();
+        if self.options.device_addresses {
+            v.extend([0u8; 4]);
+            v.extend(input.unwrap_or(0).to_le_bytes());
+            v.extend(output.unwrap_or(0).to_le_bytes());
+        }
+        v
+    }
+
     /// Bytes of the uniform binding (0 without one): the params rounded up to whole vec4s
     /// (std140), the params buffer padded to match.
     pub fn uniform_bytes(&self, precision: Precision) -> u64 {
@@ -368,6 +399,10 @@ fn declare_constants(src: &mut String, params: &[f64], names: &[usize], mode: Co
 /// includes.
 fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bool, o: &PassOptions) -> String {
     let mut src = String::from("#version 450\n");
+    let addresses = o.device_addresses && !eval;
+    if addresses {
+        src.push_str("#extension GL_EXT_buffer_reference : require\n");
+    }
     if precision == Precision::F16 {
         src.push_str("#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n");
     }
@@ -383,6 +418,7 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bo
     let _ = writeln!(src, "#define MATERIAL_PIPELINES {}", o.material_pipelines as i32);
     let _ = writeln!(src, "#define EARLY_EXIT {}", o.early_exit as i32);
     let _ = writeln!(src, "#define PACKED {}", o.packed as i32);
+    let _ = writeln!(src, "#define DEVICE_ADDRESS {}", addresses as i32);
     let accurate = matches!(o.math, MathVariant::Accurate | MathVariant::ErrorFree | MathVariant::F64Products);
     let _ = writeln!(src, "#define ACCURATE_COSINES {}", accurate as i32);
     let _ = writeln!(src, "#define PLAIN_COSINES_FIRST {}", (o.math == MathVariant::Accurate) as i32);
@@ -649,8 +685,8 @@ fn interpreter() -> String {
 /// The copy-only roof of a shading pass: the same entry point, bindings, texel loads and
 /// radiance stores as a scene's shader, and no shading (position + normal are written back).
 /// `bench` reports each pass against it.
-pub fn generate_copy(precision: Precision) -> ShaderPlan {
-    let o = PassOptions::default();
+pub fn generate_copy(precision: Precision, device_addresses: bool) -> ShaderPlan {
+    let o = PassOptions { device_addresses, ..PassOptions::default() };
     let mut src = header(precision, false, 0, false, false, &o);
     src.push_str("#define PHONG_AMBIENT 0\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
     src.push_str("CVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) { return CVEC3(p + raw_n); }\n");
@@ -689,7 +725,7 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
             format!("    CVEC3 acc = CVEC3(0);\n    CVEC3 lc = {};\n    CVEC3 la = {};\n    {code}\n    return acc;", c3(6), c3(9))
         }
     };
-    let o = PassOptions::default();
+    let o = PassOptions { device_addresses: false, ..PassOptions::default() };
     let mut src = header(precision, false, 1, true, g.frame, &o);
     src.push_str("#define PHONG_AMBIENT 1\n");
     includes(&mut src, &g.used);

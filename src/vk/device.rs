@@ -58,9 +58,32 @@ pub struct DeviceInfo {
     /// that can hand its binaries back (lavapipe from Mesa 25; Mesa 22's cannot).
     #[serde(default)]
     pub shader_objects_offered: bool,
+    /// bufferDeviceAddress (Vulkan 1.2), enabled when true: every buffer has a device address
+    /// a shader can read through (lavapipe gathers such loads, where storage-buffer loads go
+    /// lane by lane with a bounds check each).
+    #[serde(default)]
+    pub buffer_device_address: bool,
 }
 
 /// The device and what buffers and pipelines need to know about it. Shared by `Arc`.
+impl DeviceInfo {
+    /// Loads and stores through device addresses are no slower than through storage-buffer
+    /// bindings: every driver but lavapipe before Mesa 25, whose global loads go lane by lane
+    /// (Mesa 22.3: the copy-only pass 2.0 -> 11 ms through addresses; Mesa 25.0 gathers them:
+    /// 1.8 -> 1.4 ms; Intel Xeon, 1080p heavy scene).
+    pub fn fast_device_addresses(&self) -> bool {
+        self.buffer_device_address && mesa_llvmpipe_major(&self.driver).is_none_or(|major| major >= 25)
+    }
+}
+
+/// The Mesa major version of an llvmpipe driver string ("llvmpipe Mesa 25.0.7-2~bpo12+1
+/// (LLVM 15.0.6)" -> 25); None for other drivers.
+fn mesa_llvmpipe_major(driver: &str) -> Option<u32> {
+    let rest = driver.strip_prefix("llvmpipe")?;
+    let version = rest.split_whitespace().skip_while(|w| *w != "Mesa").nth(1)?;
+    version.split('.').next()?.parse().ok()
+}
+
 pub(crate) struct DeviceInner {
     pub(crate) device: ash::Device,
     pub(crate) memory_properties: vk::PhysicalDeviceMemoryProperties,
@@ -241,10 +264,11 @@ pub(crate) fn create_device(
     let mut storage16 = vk::PhysicalDevice16BitStorageFeatures::default();
     let mut f16i8 = vk::PhysicalDeviceShaderFloat16Int8Features::default();
     let mut objects = vk::PhysicalDeviceShaderObjectFeaturesEXT::default();
+    let mut bda = vk::PhysicalDeviceBufferDeviceAddressFeatures::default();
     let core = {
         let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut storage16);
         if is_12 {
-            f2 = f2.push_next(&mut f16i8);
+            f2 = f2.push_next(&mut f16i8).push_next(&mut bda);
         }
         if objects_offered {
             f2 = f2.push_next(&mut objects);
@@ -256,6 +280,7 @@ pub(crate) fn create_device(
     let supports_f16 = is_12 && f16i8.shader_float16 == vk::TRUE;
     let supports_f16_storage = storage16.storage_buffer16_bit_access == vk::TRUE;
     let use_objects = objects_offered && objects.shader_object == vk::TRUE;
+    let use_bda = is_12 && bda.buffer_device_address == vk::TRUE;
 
     // Enable exactly what is supported of what the shaders may use.
     let enabled_core = vk::PhysicalDeviceFeatures::default()
@@ -267,6 +292,7 @@ pub(crate) fn create_device(
     let priorities = [1.0f32];
     let queues = [vk::DeviceQueueCreateInfo::default().queue_family_index(family).queue_priorities(&priorities)];
     let mut en_objects = vk::PhysicalDeviceShaderObjectFeaturesEXT::default().shader_object(true);
+    let mut en_bda = vk::PhysicalDeviceBufferDeviceAddressFeatures::default().buffer_device_address(true);
     let ext_names: Vec<*const std::ffi::c_char> =
         [(host_import, ash::ext::external_memory_host::NAME), (use_objects, ash::ext::shader_object::NAME)]
             .into_iter()
@@ -282,6 +308,9 @@ pub(crate) fn create_device(
     }
     if use_objects {
         dci = dci.push_next(&mut en_objects);
+    }
+    if use_bda {
+        dci = dci.push_next(&mut en_bda);
     }
     // SAFETY: features enabled are a subset of those reported.
     let device = unsafe { instance.create_device(pd, &dci, None) }.vk("vkCreateDevice")?;
@@ -326,6 +355,7 @@ pub(crate) fn create_device(
         host_import_alignment: if host_import { host_props.min_imported_host_pointer_alignment.max(1) } else { 0 },
         shader_objects: use_objects,
         shader_objects_offered: offered,
+        buffer_device_address: use_bda,
     };
     let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
     // The identity of the driver's binaries: a cached binary is valid only for the same one.
@@ -336,4 +366,17 @@ pub(crate) fn create_device(
         id
     });
     Ok((device, info, mem, binary_id))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::mesa_llvmpipe_major;
+
+    #[test]
+    fn llvmpipe_driver_strings_give_their_mesa_major() {
+        assert_eq!(mesa_llvmpipe_major("llvmpipe Mesa 25.0.7-2~bpo12+1 (LLVM 15.0.6)"), Some(25));
+        assert_eq!(mesa_llvmpipe_major("llvmpipe Mesa 22.3.6 (LLVM 15.0.6)"), Some(22));
+        assert_eq!(mesa_llvmpipe_major("NVIDIA 550.54.14"), None);
+        assert_eq!(mesa_llvmpipe_major("llvmpipe"), None);
+    }
 }

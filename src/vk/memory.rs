@@ -23,6 +23,8 @@ pub struct Buffer {
     label: String,
     /// What backs the memory besides the driver's own allocation.
     host: Host,
+    /// Has a device address (`device_address`).
+    addressable: bool,
 }
 
 // SAFETY: the mapping is plain memory owned by this Buffer; writes need `&mut self`, so Rust's
@@ -87,7 +89,8 @@ impl Buffer {
         let usage = vk::BufferUsageFlags::STORAGE_BUFFER
             | vk::BufferUsageFlags::UNIFORM_BUFFER
             | vk::BufferUsageFlags::TRANSFER_SRC
-            | vk::BufferUsageFlags::TRANSFER_DST;
+            | vk::BufferUsageFlags::TRANSFER_DST
+            | address_usage(ctx);
         let info = vk::BufferCreateInfo::default().size(size_bytes).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid device and create info. Each later failure destroys what exists.
         let buffer = unsafe { dev.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
@@ -99,10 +102,15 @@ impl Buffer {
                 device: ctx.info().name.clone(),
             });
         };
-        let alloc = vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index);
+        let mut flags = address_flags();
+        let mut alloc = vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index);
+        if ctx.info().buffer_device_address {
+            alloc = alloc.push_next(&mut flags);
+        }
         // SAFETY: a valid allocate info for this buffer's requirements.
         let (memory, mapped, coherent) = unsafe { bind_new_memory(&shared, buffer, &alloc, type_index, label, false) }?;
-        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string(), host: Host::None })
+        let addressable = ctx.info().buffer_device_address;
+        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string(), host: Host::None, addressable })
     }
 
     /// A read-only storage buffer over `bytes` themselves (VK_EXT_external_memory_host): no
@@ -156,7 +164,12 @@ impl Buffer {
         let mut external = vk::ExternalMemoryBufferCreateInfo::default().handle_types(handle);
         let info = vk::BufferCreateInfo::default()
             .size(used)
-            .usage(vk::BufferUsageFlags::STORAGE_BUFFER | vk::BufferUsageFlags::TRANSFER_SRC | vk::BufferUsageFlags::TRANSFER_DST)
+            .usage(
+                vk::BufferUsageFlags::STORAGE_BUFFER
+                    | vk::BufferUsageFlags::TRANSFER_SRC
+                    | vk::BufferUsageFlags::TRANSFER_DST
+                    | address_usage(ctx),
+            )
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .push_next(&mut external);
         let buffer = unsafe { dev.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
@@ -166,7 +179,11 @@ impl Buffer {
             return Ok(None);
         };
         let mut import = vk::ImportMemoryHostPointerInfoEXT::default().handle_type(handle).host_pointer(ptr as *mut std::ffi::c_void);
-        let alloc = vk::MemoryAllocateInfo::default().allocation_size(size).memory_type_index(type_index).push_next(&mut import);
+        let mut flags = address_flags();
+        let mut alloc = vk::MemoryAllocateInfo::default().allocation_size(size).memory_type_index(type_index).push_next(&mut import);
+        if ctx.info().buffer_device_address {
+            alloc = alloc.push_next(&mut flags);
+        }
         // Mapped like any buffer, so that flushes and reads follow the usual rules.
         // SAFETY: the import info names aligned host memory of `size` bytes (checked above).
         let (memory, mapped, coherent) = unsafe { bind_new_memory(&shared, buffer, &alloc, type_index, label, true) }?;
@@ -179,7 +196,20 @@ impl Buffer {
             coherent,
             label: label.to_string(),
             host: if read_only { Host::Borrowed } else { Host::None },
+            addressable: ctx.info().buffer_device_address,
         }))
+    }
+
+    /// The buffer's device address, where the device has bufferDeviceAddress
+    /// (DeviceInfo::buffer_device_address).
+    pub fn device_address(&self) -> Option<u64> {
+        if !self.addressable {
+            return None;
+        }
+        let info = vk::BufferDeviceAddressInfo::default().buffer(self.buffer);
+        // SAFETY: a live buffer created with SHADER_DEVICE_ADDRESS usage on a device with the
+        // feature enabled.
+        Some(unsafe { self.shared.device.get_buffer_device_address(&info) })
     }
 
     /// Backed by the caller's host memory (`import_host`).
@@ -297,6 +327,19 @@ impl Buffer {
         self.read_into(offset, &mut v)?;
         Ok(v)
     }
+}
+
+/// SHADER_DEVICE_ADDRESS where the device has bufferDeviceAddress.
+fn address_usage(ctx: &GpuContext) -> vk::BufferUsageFlags {
+    if ctx.info().buffer_device_address {
+        vk::BufferUsageFlags::SHADER_DEVICE_ADDRESS
+    } else {
+        vk::BufferUsageFlags::empty()
+    }
+}
+
+fn address_flags() -> vk::MemoryAllocateFlagsInfo<'static> {
+    vk::MemoryAllocateFlagsInfo::default().flags(vk::MemoryAllocateFlags::DEVICE_ADDRESS)
 }
 
 /// Allocates `alloc`'s memory, binds `buffer` to it and maps it whole: (memory, mapping,
