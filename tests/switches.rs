@@ -44,6 +44,11 @@ fn every_variant_matches_the_reference_within_its_cost() {
                 "{label} against the default pass: {:.3e}",
                 b.overall.max_rel_significant
             );
+            // Where the texels travel changes no bit: device addresses (the default where the
+            // driver gathers them) against storage bindings.
+            if !o.device_addresses {
+                assert_eq!(b.overall.max_abs, 0.0, "{label}: the bindings path moved the image");
+            }
             let all = p.gbuffer.pixel_count();
             if o.compact {
                 assert_eq!(t.invocations, p.gbuffer.covered_count(), "{label}");
