@@ -433,6 +433,14 @@ impl GpuShader {
     /// The pipelines of a generated plan (a scene's, or the copy-only roof of `bench`).
     pub fn compile_plan(&self, plan: ShaderPlan, precision: Precision) -> Result<ScenePipelines, GpuError> {
         self.require(precision)?;
+        // Its buffers would have no addresses: the shader would read through a null pointer.
+        if plan.options.device_addresses && !self.ctx.info().buffer_device_address {
+            return Err(GpuError::MissingFeature {
+                feature: "bufferDeviceAddress (a plan that reads its texels through device addresses; see GpuShader::device_options)"
+                    .into(),
+                device: self.ctx.info().name.clone(),
+            });
+        }
         let mut timing = GpuTiming { models: plan.models.clone(), ..GpuTiming::default() };
         let pipelines = self.pipelines("shade.comp", &plan, precision, &mut timing)?;
         let params = self.params_buffer(&plan, precision)?;
