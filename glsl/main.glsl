@@ -25,7 +25,9 @@ void main() {
     CVEC3 c = shade_pixel(0u, GEOM_VEC3(t.xyz), GEOM_VEC3(octahedral_decode(floatBitsToUint(t.w))));
 #else
 #if DEVICE_ADDRESS
-    Texel t = pc.texels.t[i];
+    uint k = i;
+    if (pc.indexed != 0u) k = pc.index.v[i];
+    Texel t = pc.texels.t[k];
 #else
     Texel t = texels[i];
 #endif

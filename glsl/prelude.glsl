@@ -67,11 +67,14 @@ layout(std430, binding = 2) writeonly buffer Radiance { OVEC4 radiance[]; };
 // lavapipe gathers these loads, where it reads the storage buffers lane by lane.
 layout(buffer_reference, std430, buffer_reference_align = 16) readonly buffer TexelRef { Texel t[]; };
 layout(buffer_reference, std430, buffer_reference_align = 16) writeonly buffer RadianceRef { OVEC4 r[]; };
+layout(buffer_reference, std430, buffer_reference_align = 4) readonly buffer IndexRef { uint v[]; };
+// indexed: item i is texels[index[i]] (a material's bin of the G-buffer, read in place).
 layout(push_constant) uniform Push {
     uint count;
-    uint pad;
+    uint indexed;
     TexelRef texels;
     RadianceRef radiance;
+    IndexRef index;
 } pc;
 #else
 layout(push_constant) uniform Push {

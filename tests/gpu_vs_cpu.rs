@@ -133,6 +133,30 @@ fn the_gbuffer_is_read_in_place_where_the_device_imports_host_memory() {
     finish(&gpu);
 }
 
+/// A scene of several materials, through device addresses: each material's bin is a list of
+/// indices into the G-buffer read in place, and shades exactly what binned copies of the
+/// texels (storage bindings) shade.
+#[test]
+fn material_bins_index_the_gbuffer_in_place_where_device_addresses_are_fast() {
+    let gpu = lavapipe();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/demo.toml");
+    let p = shadelab::pipeline::prepare_scene(shadelab::scene::Scene::load(&path).unwrap().resized(320, 180)).unwrap();
+    let mut pass = gpu.prepare(&p.scene, &p.gbuffer, Precision::F32).unwrap();
+    assert!(pass.timing.chunks >= 4, "one bin per material");
+    pass.dispatch().unwrap();
+    let indexed = pass.readback(&p.gbuffer).unwrap();
+    let info = gpu.ctx.info();
+    assert_eq!(pass.timing.input_in_place, info.fast_device_addresses() && info.host_import_alignment > 0);
+    drop(pass);
+    let copied = PassOptions { device_addresses: false, ..Default::default() };
+    let mut pass = gpu.prepare_with(&p.scene, &p.gbuffer, Precision::F32, &copied).unwrap();
+    pass.dispatch().unwrap();
+    assert!(!pass.timing.input_in_place);
+    assert_eq!(pass.readback(&p.gbuffer).unwrap().values, indexed.values);
+    drop(pass);
+    finish(&gpu);
+}
+
 /// Pipelines compiled once for a scene (after a warm-up dispatch) shade G-buffers of other
 /// sizes exactly as a pass prepared from scratch does.
 #[test]

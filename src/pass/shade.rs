@@ -167,6 +167,9 @@ pub struct PreparedPass<'s> {
     shader: &'s GpuShader,
     sp: Pipelines<'s>,
     groups: Vec<Group>,
+    /// The G-buffer's texels, read in place through their device address, where the chunks'
+    /// inputs are index lists into them (per-material bins; `upload_pass`).
+    texels: Option<Buffer>,
     /// Index into the G-buffer's covered texels of each output, in output order (groups, then
     /// chunks, concatenated); u32::MAX for background outputs (compaction off).
     order: Vec<u32>,
@@ -343,13 +346,10 @@ impl GpuShader {
         scratch: Option<PageVec<u8>>,
     ) -> Result<Option<(Buffer, Buffer, u32)>, GpuError> {
         let n = gb.texels.len();
-        if n == 0 || n > self.chunk_items(std::mem::size_of::<Texel>(), precision.output_bytes()) {
+        if n > self.chunk_items(std::mem::size_of::<Texel>(), precision.output_bytes()) {
             return Ok(None);
         }
-        // SAFETY: the PreparedPass that holds the buffer borrows `gb` (upload's signature), so
-        // the texels outlive it unchanged; the shader's Texels block is readonly.
-        let used = std::mem::size_of_val(&gb.texels[..]) as u64;
-        let Some(input) = (unsafe { Buffer::import_host(&self.ctx, gb.texels.page_bytes(), used, "input") })? else { return Ok(None) };
+        let Some(input) = self.texels_in_place(gb)? else { return Ok(None) };
         let out_bytes = (n * precision.output_bytes()) as u64;
         let output = match scratch.filter(|m| m.len() as u64 >= out_bytes) {
             Some(mem) => match Buffer::import_owned(&self.ctx, mem, out_bytes, "radiance")? {
@@ -359,6 +359,18 @@ impl GpuShader {
             None => self.buffer(out_bytes, "radiance")?,
         };
         Ok(Some((input, output, n as u32)))
+    }
+
+    /// The G-buffer's texels as a buffer of their own memory (host-memory import); None where
+    /// the device cannot import them.
+    fn texels_in_place(&self, gb: &GBuffer) -> Result<Option<Buffer>, GpuError> {
+        if gb.texels.is_empty() {
+            return Ok(None);
+        }
+        // SAFETY: the PreparedPass that holds the buffer borrows `gb` (upload's signature), so
+        // the texels outlive it unchanged; the shader's Texels block is readonly.
+        let used = std::mem::size_of_val(&gb.texels[..]) as u64;
+        unsafe { Buffer::import_host(&self.ctx, gb.texels.page_bytes(), used, "input") }
     }
 
     /// A buffer of exactly `size` bytes: a pooled one where there is one, else a new one.
@@ -469,7 +481,7 @@ impl GpuShader {
         let input = Buffer::new(&self.ctx, 64, "warm-up input")?;
         let output = Buffer::new(&self.ctx, 64, "warm-up output")?;
         for pipeline in &sp.pipelines {
-            let push = sp.plan.push(0, input.device_address(), output.device_address());
+            let push = sp.plan.push(0, input.device_address(), output.device_address(), None);
             let d = [Dispatch { bindings: sp.bindings(&input, &output), push, groups: [1, 1, 1] }];
             run(&self.ctx, pipeline, &d)?;
         }
@@ -520,6 +532,9 @@ impl GpuShader {
         };
         let mut groups = Vec::new();
         let mut order = Vec::new();
+        // Several bins of one G-buffer, read through device addresses: the texels stay where
+        // they are and each bin uploads its indices (4 bytes an item instead of a 32-byte copy).
+        let texels = if bins.len() > 1 && o.compact && o.device_addresses { self.texels_in_place(gb)? } else { None };
         for (pipeline, bin) in bins.into_iter().enumerate() {
             if bin.is_empty() {
                 continue;
@@ -529,7 +544,9 @@ impl GpuShader {
             let identity = bin.len() == source.len();
             // The whole G-buffer in order: the texels themselves, where the device imports them.
             let imported = if identity && o.compact && !o.packed { self.import_texels(gb, precision, scratch.take())? } else { None };
-            let chunks = if o.packed {
+            let chunks = if texels.is_some() {
+                self.upload_with(bin.len(), 1, precision, |first, dst: &mut [u32]| dst.copy_from_slice(&bin[first..first + dst.len()]))?
+            } else if o.packed {
                 self.upload_with(bin.len(), 1, precision, |first, dst: &mut [[u32; 4]]| {
                     dst.par_iter_mut().zip(&bin[first..]).for_each(|(d, &i)| *d = pack_texel(&source[i as usize]));
                 })?
@@ -558,7 +575,8 @@ impl GpuShader {
         }
         timing.upload_ms = ms(t);
         timing.invocations = order.len();
-        Ok(PreparedPass { shader: self, sp, groups, order, timing })
+        timing.input_in_place |= texels.is_some();
+        Ok(PreparedPass { shader: self, sp, groups, texels, order, timing })
     }
 
     /// Shades `gb` on the device: prepare, one dispatch, read back.
@@ -646,7 +664,7 @@ impl GpuShader {
         };
         let timing = GpuTiming { invocations: samples.len(), ..sp.timing.clone() };
         let groups = vec![Group { pipeline: 0, chunks }];
-        let mut pass = PreparedPass { shader: self, sp: Pipelines::Shared(sp), groups, order: Vec::new(), timing };
+        let mut pass = PreparedPass { shader: self, sp: Pipelines::Shared(sp), groups, texels: None, order: Vec::new(), timing };
         pass.dispatch()?;
         pass.read_all()
     }
@@ -693,7 +711,12 @@ impl PreparedPass<'_> {
                 .iter()
                 .map(|(input, output, count)| Dispatch {
                     bindings: self.sp.bindings(input, output),
-                    push: self.sp.plan.push(*count, input.device_address(), output.device_address()),
+                    push: self.sp.plan.push(
+                        *count,
+                        input.device_address(),
+                        output.device_address(),
+                        self.texels.as_ref().and_then(Buffer::device_address),
+                    ),
                     groups: [count.div_ceil(LOCAL_SIZE), 1, 1],
                 })
                 .collect();

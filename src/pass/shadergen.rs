@@ -194,24 +194,31 @@ pub struct ShaderPlan {
 }
 
 impl ShaderPlan {
-    /// Bytes of the push constants: the item count, then (device addresses) the input's and
-    /// the output's addresses (prelude.glsl's Push).
+    /// Bytes of the push constants: the item count, then (device addresses) whether the input
+    /// is an index list, the texels', the output's and the index list's addresses
+    /// (prelude.glsl's Push).
     pub fn push_bytes(&self) -> u32 {
         if self.options.device_addresses {
-            24
+            32
         } else {
             4
         }
     }
 
     /// The push constants of one dispatch of `count` items from `input` to `output` (their
-    /// device addresses, where the plan reads through them).
-    pub fn push(&self, count: u32, input: Option<u64>, output: Option<u64>) -> Vec<u8> {
+    /// device addresses, where the plan reads through them). With `texels`, `input` is a list
+    /// of indices into those texels (a material's bin of a G-buffer read in place).
+    pub fn push(&self, count: u32, input: Option<u64>, output: Option<u64>, texels: Option<u64>) -> Vec<u8> {
         let mut v = count.to_le_bytes().to_vec();
         if self.options.device_addresses {
-            v.extend([0u8; 4]);
-            v.extend(input.unwrap_or(0).to_le_bytes());
-            v.extend(output.unwrap_or(0).to_le_bytes());
+            let (texels, index) = match texels {
+                Some(t) => (Some(t), input),
+                None => (input, None),
+            };
+            v.extend((index.is_some() as u32).to_le_bytes());
+            for a in [texels, output, index] {
+                v.extend(a.unwrap_or(0).to_le_bytes());
+            }
         }
         v
     }
