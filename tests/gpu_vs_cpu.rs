@@ -112,25 +112,33 @@ fn an_8k_render_is_split_over_dispatches_and_matches_the_cpu() {
     finish(&gpu);
 }
 
+/// An asset scene at 320x180 shaded by the default pass and by a pass with `copied`
+/// options: asserts the second reads no texels in place and shades the same values; returns
+/// whether the default pass read them in place, its chunk count and the device.
+fn in_place_against_copies(scene: &str, copied: PassOptions) -> (bool, usize, shadelab::vk::DeviceInfo) {
+    let gpu = lavapipe();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes").join(scene);
+    let p = shadelab::pipeline::prepare_scene(shadelab::scene::Scene::load(&path).unwrap().resized(320, 180)).unwrap();
+    let shade = |o: &PassOptions| {
+        let mut pass = gpu.prepare_with(&p.scene, &p.gbuffer, Precision::F32, o).unwrap();
+        pass.dispatch().unwrap();
+        (pass.readback(&p.gbuffer).unwrap().values, pass.timing.input_in_place, pass.timing.chunks)
+    };
+    let (in_place, was_in_place, chunks) = shade(&PassOptions::default());
+    let (copy, copy_in_place, _) = shade(&copied);
+    assert!(!copy_in_place);
+    assert_eq!(copy, in_place);
+    let info = gpu.ctx.info().clone();
+    finish(&gpu);
+    (was_in_place, chunks, info)
+}
+
 /// Where the device imports host memory, the pass reads the G-buffer in place instead of a
 /// copy, and shades exactly what a pass over copied texels (compaction off) shades.
 #[test]
 fn the_gbuffer_is_read_in_place_where_the_device_imports_host_memory() {
-    let gpu = lavapipe();
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/heavy.toml");
-    let p = shadelab::pipeline::prepare_scene(shadelab::scene::Scene::load(&path).unwrap().resized(320, 180)).unwrap();
-    let mut pass = gpu.prepare(&p.scene, &p.gbuffer, Precision::F32).unwrap();
-    pass.dispatch().unwrap();
-    let in_place = pass.readback(&p.gbuffer).unwrap();
-    assert_eq!(pass.timing.input_in_place, gpu.ctx.info().host_import_alignment > 0);
-    drop(pass);
-    let copied = PassOptions { compact: false, ..Default::default() };
-    let mut pass = gpu.prepare_with(&p.scene, &p.gbuffer, Precision::F32, &copied).unwrap();
-    pass.dispatch().unwrap();
-    assert!(!pass.timing.input_in_place);
-    assert_eq!(pass.readback(&p.gbuffer).unwrap().values, in_place.values);
-    drop(pass);
-    finish(&gpu);
+    let (in_place, _, info) = in_place_against_copies("heavy.toml", PassOptions { compact: false, ..Default::default() });
+    assert_eq!(in_place, info.host_import_alignment > 0);
 }
 
 /// A scene of several materials, through device addresses: each material's bin is a list of
@@ -138,23 +146,9 @@ fn the_gbuffer_is_read_in_place_where_the_device_imports_host_memory() {
 /// texels (storage bindings) shade.
 #[test]
 fn material_bins_index_the_gbuffer_in_place_where_device_addresses_are_fast() {
-    let gpu = lavapipe();
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/demo.toml");
-    let p = shadelab::pipeline::prepare_scene(shadelab::scene::Scene::load(&path).unwrap().resized(320, 180)).unwrap();
-    let mut pass = gpu.prepare(&p.scene, &p.gbuffer, Precision::F32).unwrap();
-    assert!(pass.timing.chunks >= 4, "one bin per material");
-    pass.dispatch().unwrap();
-    let indexed = pass.readback(&p.gbuffer).unwrap();
-    let info = gpu.ctx.info();
-    assert_eq!(pass.timing.input_in_place, info.fast_device_addresses() && info.host_import_alignment > 0);
-    drop(pass);
-    let copied = PassOptions { device_addresses: false, ..Default::default() };
-    let mut pass = gpu.prepare_with(&p.scene, &p.gbuffer, Precision::F32, &copied).unwrap();
-    pass.dispatch().unwrap();
-    assert!(!pass.timing.input_in_place);
-    assert_eq!(pass.readback(&p.gbuffer).unwrap().values, indexed.values);
-    drop(pass);
-    finish(&gpu);
+    let (in_place, chunks, info) = in_place_against_copies("demo.toml", PassOptions { device_addresses: false, ..Default::default() });
+    assert!(chunks >= 4, "one bin per material");
+    assert_eq!(in_place, info.fast_device_addresses() && info.host_import_alignment > 0);
 }
 
 /// Pipelines compiled once for a scene (after a warm-up dispatch) shade G-buffers of other
