@@ -1,6 +1,7 @@
 //! Profiling aid: prints the shading shader `render` generates for a scene (f32, the default
-//! pass options as a device with shader objects runs them: values in the uniform buffer), as
-//! glslang compiles it (the includes are the files under glsl/ and src/models/*/).
+//! pass options as lavapipe 25 runs them: values in the uniform buffer, texels through device
+//! addresses), as glslang compiles it (the includes are the files under glsl/ and
+//! src/models/*/).
 //!
 //! `cargo run --release --example dump_glsl SCENE.toml`
 fn main() {

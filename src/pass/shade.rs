@@ -709,15 +709,17 @@ impl PreparedPass<'_> {
             let dispatches: Vec<Dispatch> = g
                 .chunks
                 .iter()
-                .map(|(input, output, count)| Dispatch {
-                    bindings: self.sp.bindings(input, output),
-                    push: self.sp.plan.push(
-                        *count,
-                        input.device_address(),
-                        output.device_address(),
-                        self.texels.as_ref().and_then(Buffer::device_address),
-                    ),
-                    groups: [count.div_ceil(LOCAL_SIZE), 1, 1],
+                .map(|(input, output, count)| {
+                    // A chunk's input is its texels, or its indices into the shared ones.
+                    let (texels, index) = match &self.texels {
+                        Some(t) => (t.device_address(), input.device_address()),
+                        None => (input.device_address(), None),
+                    };
+                    Dispatch {
+                        bindings: self.sp.bindings(input, output),
+                        push: self.sp.plan.push(*count, texels, output.device_address(), index),
+                        groups: [count.div_ceil(LOCAL_SIZE), 1, 1],
+                    }
                 })
                 .collect();
             let t = run(&self.shader.ctx, &self.sp.pipelines[g.pipeline], &dispatches)?;

@@ -205,16 +205,12 @@ impl ShaderPlan {
         }
     }
 
-    /// The push constants of one dispatch of `count` items from `input` to `output` (their
-    /// device addresses, where the plan reads through them). With `texels`, `input` is a list
-    /// of indices into those texels (a material's bin of a G-buffer read in place).
-    pub fn push(&self, count: u32, input: Option<u64>, output: Option<u64>, texels: Option<u64>) -> Vec<u8> {
+    /// The push constants of one dispatch of `count` items, with the device addresses of the
+    /// texels, the output and (a material's bin of a G-buffer read in place) the list of
+    /// indices into the texels, where the plan reads through addresses.
+    pub fn push(&self, count: u32, texels: Option<u64>, output: Option<u64>, index: Option<u64>) -> Vec<u8> {
         let mut v = count.to_le_bytes().to_vec();
         if self.options.device_addresses {
-            let (texels, index) = match texels {
-                Some(t) => (Some(t), input),
-                None => (input, None),
-            };
             v.extend((index.is_some() as u32).to_le_bytes());
             for a in [texels, output, index] {
                 v.extend(a.unwrap_or(0).to_le_bytes());
@@ -406,7 +402,8 @@ fn declare_constants(src: &mut String, params: &[f64], names: &[usize], mode: Co
 /// includes.
 fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bool, o: &PassOptions) -> String {
     let mut src = String::from("#version 450\n");
-    let addresses = o.device_addresses && !eval;
+    // Point evaluations read their samples from bindings (generate_eval's options say so).
+    let addresses = o.device_addresses;
     if addresses {
         src.push_str("#extension GL_EXT_buffer_reference : require\n");
     }

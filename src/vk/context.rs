@@ -108,6 +108,7 @@ impl GpuContext {
         let shared = Arc::new(DeviceInner {
             device,
             memory_properties,
+            buffer_device_address: info.buffer_device_address,
             non_coherent_atom_size: info.non_coherent_atom_size,
             max_memory_allocation_size: info.max_memory_allocation_size,
             debug_utils,

@@ -65,7 +65,6 @@ pub struct DeviceInfo {
     pub buffer_device_address: bool,
 }
 
-/// The device and what buffers and pipelines need to know about it. Shared by `Arc`.
 impl DeviceInfo {
     /// Loads and stores through device addresses are no slower than through storage-buffer
     /// bindings: every driver but lavapipe before Mesa 25, whose global loads go lane by lane
@@ -84,9 +83,12 @@ fn mesa_llvmpipe_major(driver: &str) -> Option<u32> {
     version.split('.').next()?.parse().ok()
 }
 
+/// The device and what buffers and pipelines need to know about it. Shared by `Arc`.
 pub(crate) struct DeviceInner {
     pub(crate) device: ash::Device,
     pub(crate) memory_properties: vk::PhysicalDeviceMemoryProperties,
+    /// DeviceInfo::buffer_device_address: every buffer is made addressable.
+    pub(crate) buffer_device_address: bool,
     pub(crate) non_coherent_atom_size: u64,
     pub(crate) max_memory_allocation_size: u64,
     /// Present when VK_EXT_debug_utils is on: names objects for validation messages.

@@ -23,8 +23,6 @@ pub struct Buffer {
     label: String,
     /// What backs the memory besides the driver's own allocation.
     host: Host,
-    /// Has a device address (`device_address`).
-    addressable: bool,
 }
 
 // SAFETY: the mapping is plain memory owned by this Buffer; writes need `&mut self`, so Rust's
@@ -90,7 +88,7 @@ impl Buffer {
             | vk::BufferUsageFlags::UNIFORM_BUFFER
             | vk::BufferUsageFlags::TRANSFER_SRC
             | vk::BufferUsageFlags::TRANSFER_DST
-            | address_usage(ctx);
+            | address_usage(&shared);
         let info = vk::BufferCreateInfo::default().size(size_bytes).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid device and create info. Each later failure destroys what exists.
         let buffer = unsafe { dev.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
@@ -103,14 +101,11 @@ impl Buffer {
             });
         };
         let mut flags = address_flags();
-        let mut alloc = vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index);
-        if ctx.info().buffer_device_address {
-            alloc = alloc.push_next(&mut flags);
-        }
+        let alloc =
+            with_address(&shared, vk::MemoryAllocateInfo::default().allocation_size(req.size).memory_type_index(type_index), &mut flags);
         // SAFETY: a valid allocate info for this buffer's requirements.
         let (memory, mapped, coherent) = unsafe { bind_new_memory(&shared, buffer, &alloc, type_index, label, false) }?;
-        let addressable = ctx.info().buffer_device_address;
-        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string(), host: Host::None, addressable })
+        Ok(Buffer { shared, buffer, memory, mapped, size: size_bytes, coherent, label: label.to_string(), host: Host::None })
     }
 
     /// A read-only storage buffer over `bytes` themselves (VK_EXT_external_memory_host): no
@@ -168,7 +163,7 @@ impl Buffer {
                 vk::BufferUsageFlags::STORAGE_BUFFER
                     | vk::BufferUsageFlags::TRANSFER_SRC
                     | vk::BufferUsageFlags::TRANSFER_DST
-                    | address_usage(ctx),
+                    | address_usage(&shared),
             )
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .push_next(&mut external);
@@ -180,10 +175,8 @@ impl Buffer {
         };
         let mut import = vk::ImportMemoryHostPointerInfoEXT::default().handle_type(handle).host_pointer(ptr as *mut std::ffi::c_void);
         let mut flags = address_flags();
-        let mut alloc = vk::MemoryAllocateInfo::default().allocation_size(size).memory_type_index(type_index).push_next(&mut import);
-        if ctx.info().buffer_device_address {
-            alloc = alloc.push_next(&mut flags);
-        }
+        let alloc = vk::MemoryAllocateInfo::default().allocation_size(size).memory_type_index(type_index).push_next(&mut import);
+        let alloc = with_address(&shared, alloc, &mut flags);
         // Mapped like any buffer, so that flushes and reads follow the usual rules.
         // SAFETY: the import info names aligned host memory of `size` bytes (checked above).
         let (memory, mapped, coherent) = unsafe { bind_new_memory(&shared, buffer, &alloc, type_index, label, true) }?;
@@ -196,14 +189,13 @@ impl Buffer {
             coherent,
             label: label.to_string(),
             host: if read_only { Host::Borrowed } else { Host::None },
-            addressable: ctx.info().buffer_device_address,
         }))
     }
 
     /// The buffer's device address, where the device has bufferDeviceAddress
     /// (DeviceInfo::buffer_device_address).
     pub fn device_address(&self) -> Option<u64> {
-        if !self.addressable {
+        if !self.shared.buffer_device_address {
             return None;
         }
         let info = vk::BufferDeviceAddressInfo::default().buffer(self.buffer);
@@ -329,9 +321,10 @@ impl Buffer {
     }
 }
 
-/// SHADER_DEVICE_ADDRESS where the device has bufferDeviceAddress.
-fn address_usage(ctx: &GpuContext) -> vk::BufferUsageFlags {
-    if ctx.info().buffer_device_address {
+/// SHADER_DEVICE_ADDRESS where the device has bufferDeviceAddress (every buffer is made
+/// addressable there).
+fn address_usage(shared: &DeviceInner) -> vk::BufferUsageFlags {
+    if shared.buffer_device_address {
         vk::BufferUsageFlags::SHADER_DEVICE_ADDRESS
     } else {
         vk::BufferUsageFlags::empty()
@@ -340,6 +333,19 @@ fn address_usage(ctx: &GpuContext) -> vk::BufferUsageFlags {
 
 fn address_flags() -> vk::MemoryAllocateFlagsInfo<'static> {
     vk::MemoryAllocateFlagsInfo::default().flags(vk::MemoryAllocateFlags::DEVICE_ADDRESS)
+}
+
+/// `alloc` with the DEVICE_ADDRESS allocate flag chained where buffers are addressable.
+fn with_address<'a>(
+    shared: &DeviceInner,
+    alloc: vk::MemoryAllocateInfo<'a>,
+    flags: &'a mut vk::MemoryAllocateFlagsInfo<'static>,
+) -> vk::MemoryAllocateInfo<'a> {
+    if shared.buffer_device_address {
+        alloc.push_next(flags)
+    } else {
+        alloc
+    }
 }
 
 /// Allocates `alloc`'s memory, binds `buffer` to it and maps it whole: (memory, mapping,

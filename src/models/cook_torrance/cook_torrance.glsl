@@ -3,13 +3,13 @@
 // G = min(1, 2|NH| min(|NV|,|NL|) / |VH|).
 // The host passes inv_m2 = 1/m^2 and k = 1/(4 m^2 denominator) (parameter-only terms folded in
 // f64), and 1/<V,N> comes once per pixel (CookTorrancePixel). H itself is never formed: with
-// W = L + V, <N,H> = <N,W>/|W|, |N x H|^2 = |N x W|^2/|W|^2 and <V,H> = |W|/2, so
+// W = L + V, <N,H> = <N,W>/|W|, |N x H|^2 = |N x W|^2/|W|^2 and <V,H> = <V,W>/|W| (for any
+// lengths of L and V: the stress suite's f32-exact inputs are not quite unit), so
 //   t = (1 - <N,H>^2)/(<N,H>^2 m^2) = |N x W|^2 / (<N,W>^2 m^2)   (Beckmann's exponent),
-//   1/<N,H>^2 = |W|^2/<N,W>^2,   G = min(|W|^2, 4 |<N,W>| min(|NV|,|NL|)) / |W|^2,
-// and D G = e^-t / (4 m^2) * (|W|^2/<N,W>^2) * min(|W|^2, 4 |<N,W>| min) / <N,W>^2: one division
-// per light where the textbook form takes five and a root. |N x W|^2 rather than 1 - <N,H>^2
-// keeps t accurate as <N,H> -> 1 (for small m the f32 cancellation cost 2e-3 relative at
-// m = 0.01).
+//   1/<N,H>^4 = (|W|^2/<N,W>^2)^2,   G = min(1, 2 |<N,W>| min(|NV|,|NL|) / |<V,W>|):
+// two divisions per light (1/(<N,W> |W|), and G's) where the textbook form takes five and a
+// normalization. |N x W|^2 rather than 1 - <N,H>^2 keeps t accurate as <N,H> -> 1 (for small m
+// the f32 cancellation cost 2e-3 relative at m = 0.01).
 
 // 1/<V,N>, |<V,N>| below CT_VN_MIN divided by +-CT_VN_MIN instead (silhouettes).
 struct CookTorrancePixel {
