@@ -39,17 +39,18 @@ pub fn hemisphere(path: &Path, title: &str, surfaces: &[Surface], marks: &[Mark]
     let lw = legend::width(&entries, &labels);
     render_png(path, (W + lw, H), |root| {
         let (area, legend_area) = root.split_horizontally(W);
-        // plotters maps each axis range onto the same cube edge: the normal's range is as long
-        // as the base's (2r), or a hemisphere of constant f would be drawn twice as tall as wide.
-        let mut chart = ChartBuilder::on(&area)
-            .caption(title, font(20.0))
-            .margin(20)
-            .build_cartesian_3d(-r..r, 0.0..2.0 * r, -r..r)
-            .map_err(draw_err)?;
+        let mut chart =
+            ChartBuilder::on(&area).caption(title, font(20.0)).margin(20).build_cartesian_3d(-r..r, 0.0..r, -r..r).map_err(draw_err)?;
+        // plotters gives every axis the same pixel length by default; the normal's range is
+        // half the base's (0..r against -r..r), so its edge is half as long: to scale, with no
+        // empty upper half.
+        let (w, h) = chart.plotting_area().dim_in_pixel();
+        let edge = (w.min(h) as i32) * 4 / 5;
+        chart.set_3d_pixel_range((edge, edge / 2, edge));
         chart.with_projection(|mut p| {
             p.yaw = 0.6;
             p.pitch = 0.35;
-            p.scale = 0.95;
+            p.scale = 1.2;
             p.into_matrix()
         });
         let grid = RGBColor(205, 205, 205);
