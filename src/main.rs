@@ -243,8 +243,9 @@ struct ExploreArgs {
     #[arg(long = "set", value_parser = shadelab::setting::parse)]
     set: Vec<shadelab::setting::Setting>,
     /// Incidence angles of the lobe plots, degrees, comma separated.
-    #[arg(long, value_delimiter = ',', default_value = "0,30,60,80")]
+    #[arg(long, value_delimiter = ',', default_values_t = shadelab::explore::Options::default().angles)]
     angles: Vec<f64>,
+    // The default is explore::Options's; tests::explore_defaults_are_the_librarys holds them equal.
     /// Direction to the light of the lit sphere, x,y,z (camera on +z, y up).
     #[arg(long, value_parser = parse_vec3, allow_hyphen_values = true, default_value = "-1,1,1")]
     light: DVec3,
@@ -932,4 +933,18 @@ fn stress(args: StressArgs) -> Result<()> {
         std::process::exit(2);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn explore_defaults_are_the_librarys() {
+        let cli = Cli::try_parse_from(["shadelab", "explore", "a.brdf", "-o", "out"]).unwrap();
+        let Command::Explore(a) = cli.command else { panic!("parsed as another command") };
+        let d = shadelab::explore::Options::default();
+        assert_eq!(a.angles, d.angles);
+        assert_eq!(a.light, d.light);
+    }
 }
