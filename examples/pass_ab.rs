@@ -5,7 +5,8 @@
 //! `cargo run --release --example pass_ab ROUNDS SCENE... [-- VARIANT...]`, variants from:
 //! accurate (the default), error-free, f64-products, fast, unrolled (up to 32 lights), loop (lights as a
 //! loop over constant arrays), spec-values (values as specialization constants), buffer
-//! (values from the params storage buffer), no-exit (lights behind evaluated).
+//! (values from the params storage buffer), no-exit (lights behind evaluated), literal (values as
+//! GLSL literals), literal-fast (literals and plain f32 cosines: the fastest shader at f32).
 use shadelab::pass::shade::GpuShader;
 use shadelab::pass::shadergen::{Constants, MathVariant, PassOptions, Precision};
 
@@ -21,6 +22,8 @@ fn variant(name: &str) -> PassOptions {
         "spec-values" => PassOptions { uniform_values: false, ..base },
         "buffer" => PassOptions { constants: Constants::Buffer, ..base },
         "no-exit" => PassOptions { early_exit: false, ..base },
+        "literal" => PassOptions { constants: Constants::Literal, ..base },
+        "literal-fast" => PassOptions { constants: Constants::Literal, math: MathVariant::Fast, ..base },
         other => panic!("unknown variant {other}"),
     }
 }
