@@ -277,8 +277,8 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
                 })?;
                 let sp = gpu.compile_scene(&scene, p, &PassOptions::default())?;
                 let passes = pass_times(gpu, &sp, &scene, &gb, cfg.runs)?;
-                let copy = gpu
-                    .compile_plan(crate::pass::shadergen::generate_copy(p, gpu.device_options(&Default::default()).device_addresses), p)?;
+                // The roof reads and writes the way the scene's own pass does.
+                let copy = gpu.compile_plan(crate::pass::shadergen::generate_copy(p, sp.options().device_addresses), p)?;
                 let copy_floor_ms = Timing::of(pass_times(gpu, &copy, &scene, &gb, cfg.runs)?);
                 let bpp = bytes_per_pixel(p);
                 let memcpy_ms = host_memcpy(covered * bpp, cfg.runs);

@@ -134,6 +134,11 @@ impl ScenePipelines {
     pub fn precision_name(&self) -> &'static str {
         self.precision.name()
     }
+
+    /// The options the pipelines were generated with, as this device runs them.
+    pub fn options(&self) -> &PassOptions {
+        &self.plan.options
+    }
 }
 
 /// A pass's pipelines: its own, or a scene's shared ones.
@@ -420,7 +425,7 @@ impl GpuShader {
     /// binary; elsewhere (lavapipe 22) every process compiles anyway, and specialization
     /// constants shade faster (lavapipe 22 read the uniform buffer ~40 % slower here). Texels
     /// and radiance through device addresses where they are fast (`fast_device_addresses`).
-    pub fn device_options(&self, o: &PassOptions) -> PassOptions {
+    fn device_options(&self, o: &PassOptions) -> PassOptions {
         let info = self.ctx.info();
         PassOptions {
             uniform_values: o.uniform_values && info.shader_objects_offered,
@@ -532,9 +537,11 @@ impl GpuShader {
         };
         let mut groups = Vec::new();
         let mut order = Vec::new();
-        // Several bins of one G-buffer, read through device addresses: the texels stay where
-        // they are and each bin uploads its indices (4 bytes an item instead of a 32-byte copy).
-        let texels = if bins.len() > 1 && o.compact && o.device_addresses { self.texels_in_place(gb)? } else { None };
+        // Several non-empty bins of one G-buffer, read through device addresses: the texels
+        // stay where they are and each bin uploads its indices (4 bytes an item instead of a
+        // 32-byte copy). A lone bin is the whole G-buffer in order and is imported below.
+        let shared = o.device_addresses && bins.iter().filter(|b| !b.is_empty()).count() > 1;
+        let texels = if shared { self.texels_in_place(gb)? } else { None };
         for (pipeline, bin) in bins.into_iter().enumerate() {
             if bin.is_empty() {
                 continue;

@@ -402,9 +402,7 @@ fn declare_constants(src: &mut String, params: &[f64], names: &[usize], mode: Co
 /// includes.
 fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bool, o: &PassOptions) -> String {
     let mut src = String::from("#version 450\n");
-    // Point evaluations read their samples from bindings (generate_eval's options say so).
-    let addresses = o.device_addresses;
-    if addresses {
+    if o.device_addresses {
         src.push_str("#extension GL_EXT_buffer_reference : require\n");
     }
     if precision == Precision::F16 {
@@ -422,7 +420,7 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bo
     let _ = writeln!(src, "#define MATERIAL_PIPELINES {}", o.material_pipelines as i32);
     let _ = writeln!(src, "#define EARLY_EXIT {}", o.early_exit as i32);
     let _ = writeln!(src, "#define PACKED {}", o.packed as i32);
-    let _ = writeln!(src, "#define DEVICE_ADDRESS {}", addresses as i32);
+    let _ = writeln!(src, "#define DEVICE_ADDRESS {}", o.device_addresses as i32);
     let accurate = matches!(o.math, MathVariant::Accurate | MathVariant::ErrorFree | MathVariant::F64Products);
     let _ = writeln!(src, "#define ACCURATE_COSINES {}", accurate as i32);
     let _ = writeln!(src, "#define PLAIN_COSINES_FIRST {}", (o.math == MathVariant::Accurate) as i32);
