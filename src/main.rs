@@ -311,7 +311,7 @@ struct CompletionsArgs {
 
 #[derive(clap::Args)]
 struct ModelsArgs {
-    /// The README's tables as markdown instead.
+    /// The tables of docs/models.md as markdown instead.
     #[arg(long)]
     markdown: bool,
 }

@@ -202,7 +202,7 @@ fn v3(v: &V3) -> DVec3 {
     DVec3::new(a[0].0, a[1].0, a[2].0)
 }
 
-/// The numeric contract (README, "Numeric contract"): every accepted value keeps every
+/// The numeric contract (docs/models.md, "Guards and the numeric contract"): every accepted value keeps every
 /// intermediate of every model finite at every precision. Coordinates stay within +-1e6, so
 /// squared distances (< 1e13) are far inside f32's range (3.4e38) even after an object's scale;
 /// colours and albedos stay within 0..=1e6, so colour x colour x the largest Beckmann D

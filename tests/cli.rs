@@ -264,21 +264,43 @@ fn out_of_memory_is_an_error_that_names_the_allocation() {
     assert!(!out.exists(), "the directory the failed dump created is removed");
 }
 
-/// The README's model, key and guard tables are what the registry declares today.
+/// The text of `file` (relative to the crate) between `<!-- NAME:begin -->` and `<!-- NAME:end -->`.
+fn between_markers(file: &str, name: &str) -> String {
+    let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(file)).unwrap();
+    let (begin, end) = (format!("<!-- {name}:begin -->\n"), format!("<!-- {name}:end -->"));
+    text.split(begin.as_str())
+        .nth(1)
+        .and_then(|r| r.split(end.as_str()).next())
+        .unwrap_or_else(|| panic!("{file} has no {name} block"))
+        .to_string()
+}
+
+/// docs/models.md's model, key and guard tables are what the registry declares today, and
+/// the README's model list is their first table.
 #[test]
 fn readme_model_tables_are_the_registrys() {
     let (code, out, err) = shadelab(&["models", "--markdown"]);
     assert_eq!(code, 0, "{err}");
-    let readme = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
-    let block = readme
-        .split("<!-- models:begin -->\n")
-        .nth(1)
-        .and_then(|r| r.split("<!-- models:end -->").next())
-        .expect("README has the models block");
-    assert_eq!(block, out, "README's model tables are stale: paste `shadelab models --markdown` between the markers");
+    let block = between_markers("docs/models.md", "models");
+    assert_eq!(block, out, "docs/models.md's model tables are stale: paste `shadelab models --markdown` between the markers");
     for m in shadelab::models::MODELS {
         assert!(out.contains(m.summary), "{} missing", m.id);
     }
+    let first = out.split("\n\n").next().unwrap();
+    assert_eq!(
+        between_markers("README.md", "model-list").trim_end(),
+        first.trim_end(),
+        "README's model list is stale: paste the first table of `shadelab models --markdown` between its markers"
+    );
+}
+
+/// The README's example scene is the asset it names, byte for byte.
+#[test]
+fn readme_example_scene_is_the_asset() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let scene = std::fs::read_to_string(root.join("assets/scenes/cook-torrance.toml")).unwrap();
+    assert!(readme.contains(&format!("```toml\n{scene}```")), "README's example scene differs from assets/scenes/cook-torrance.toml");
 }
 
 #[test]

@@ -55,7 +55,7 @@ pub struct Guard {
     /// Also the GLSL define (and FIRED_<name>, its bit).
     pub name: &'static str,
     pub value: f64,
-    /// What it prevents, for the README's guard table.
+    /// What it prevents, for the guard table (docs/models.md).
     pub why: &'static str,
     /// It cuts (and records a FIRED bit); false for a constant of the formula itself.
     pub fires: bool,

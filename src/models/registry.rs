@@ -1,7 +1,7 @@
 //! What a lighting model declares about itself, once: its scene name, its keys (kind, default,
 //! bounds and why), its GLSL, its f64 twin, its guards and its stress cases with their error
 //! bounds. Scene parsing, both shaders' parameter packing and calls, the include lists, `eval`,
-//! `stress`, `bench` and the README's model table are all derived from these declarations;
+//! `stress`, `bench` and the model tables (docs/models.md, README) are all derived from these declarations;
 //! `models::MODELS` lists them.
 use super::geometry::{Geometry, Lit};
 pub use super::guards::Guard;
@@ -49,7 +49,7 @@ pub struct Param {
     pub min: f64,
     pub max: f64,
     pub zero: bool,
-    /// Why the interval ends where it does (the message and the README say it).
+    /// Why the interval ends where it does (the message and docs/models.md say it).
     pub why: &'static str,
     /// What the value is, for "missing key" messages and the model table.
     pub doc: &'static str,
@@ -96,7 +96,7 @@ impl Param {
         })
     }
 
-    /// "in 1e-4..=100 (the Beckmann m; ...)", as messages and the README print it.
+    /// "in 1e-4..=100 (the Beckmann m; ...)", as messages and docs/models.md print it.
     pub fn interval(&self) -> String {
         let zero = if self.zero { "0 or " } else { "" };
         let why = if self.why.is_empty() { String::new() } else { format!(" ({})", self.why) };
@@ -113,7 +113,7 @@ pub fn short(x: f64) -> String {
     }
 }
 
-/// Largest accepted colour component (the numeric contract, README).
+/// Largest accepted colour component (the numeric contract, docs/models.md).
 pub const MAX_COLOR: f64 = 1e6;
 
 /// Is a model a BRDF (an entry of a `brdf` material) or a renderer of its own (a shading)?
@@ -148,7 +148,7 @@ pub struct Stress {
     pub energy: &'static [Set],
     /// Max relative error in the well-conditioned region: (f32, f16). About twice the largest
     /// error seen over 10^6 random pairs plus the sweeps (seed 1); tests hold every subject to
-    /// them, docs/accuracy.md and the README print them.
+    /// them, docs/accuracy.md and docs/accuracy-notes.md print them.
     pub bounds: (f64, f64),
 }
 
@@ -164,7 +164,7 @@ pub struct Model {
     /// Unique over both roles: labels, reports and `stress --model` ("lambert-brdf").
     pub id: &'static str,
     pub role: Role,
-    /// Its origin and formula in one line (the README's model table).
+    /// Its origin and formula in one line (the model tables of the README and docs/models.md).
     pub summary: &'static str,
     pub params: &'static [Param],
     /// The GLSL file (name and text) and the function it defines.

@@ -1,5 +1,6 @@
-//! The README's model, key and guard tables, written from the declarations (`shadelab models
-//! --markdown`; a test keeps the README's copy equal to it).
+//! The model, key and guard tables of docs/models.md, written from the declarations (`shadelab
+//! models --markdown`; tests/cli.rs keeps docs/models.md's copy, and the README's copy of the
+//! first table, equal to it).
 use super::guards;
 use super::registry::{short, Kind, Role};
 use super::MODELS;

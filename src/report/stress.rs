@@ -107,7 +107,7 @@ pub fn markdown(r: &StressReport, plots: &[(&str, &str)]) -> String {
     }
     let _ = writeln!(s, "\nBold: the BRDF reflects more than it receives. The sheet's BRDFs are not divided by pi: a Lambert BRDF with albedo a reflects pi a, so any albedo above 1/pi = 0.318 breaks energy conservation; Cook-Torrance with the framework's denominator 1 reflects up to 4 times the sheet's form.\n");
     let _ = writeln!(s, "## Guards\n");
-    let _ = writeln!(s, "Where each guard fires is recorded on both sides (FIRED_* bits) and compared per sample: the mismatch column above. The thresholds and reasons are listed in the README; `tests/stress.rs` requires zero mismatches at f64 and checks f32.\n");
+    let _ = writeln!(s, "Where each guard fires is recorded on both sides (FIRED_* bits) and compared per sample: the mismatch column above. The thresholds and reasons are listed in docs/models.md; `tests/stress.rs` requires zero mismatches at f64 and checks f32.\n");
     s
 }
 
