@@ -41,8 +41,9 @@ demo: build mesa
 	env $(MESA_ENV) ./target/release/shadelab render assets/scenes/demo.toml -o demo.png --exr demo.exr --timings
 	@echo "wrote demo.png and demo.exr"
 
-# The report-page test renders in Debian's headless Chromium.
-test: DEBS += chromium
+# The report-page test renders in Debian's headless Chromium; the .brdf translation's tests
+# compile its output with glslang's own command-line compiler and SPIRV-Tools (spirv-tools).
+test: DEBS += chromium glslang-tools
 test: deps mesa
 	env $(MESA_ENV) $(TEST_ENV) $(CARGO) test --release
 
@@ -82,12 +83,15 @@ views: build mesa
 # Fuzz the file readers (scene, BRDF, OBJ, SPIR-V cache entries) for FUZZ_SECONDS each; needs
 # the nightly toolchain and installs cargo-fuzz when absent. Not part of `make test`, which
 # replays the committed corpus and crash reproducers (tests/fuzz_corpus.rs).
-FUZZ_TARGETS := scene brdf obj spirv_cache explorer_file
+# The confinement target (mutated .brdf shader bodies, each accepted one compiled and its
+# SPIR-V checked twice) also starts from BRDF Explorer's 40 files, read where they lie.
+FUZZ_TARGETS := scene brdf obj spirv_cache explorer_file confine
 FUZZ_SECONDS ?= 30
 fuzz:
 	@command -v cargo-fuzz >/dev/null || $(CARGO) install cargo-fuzz --locked
 	cd fuzz && for t in $(FUZZ_TARGETS); do \
-	  cargo +nightly fuzz run -O $$t corpus/$$t -- -max_total_time=$(FUZZ_SECONDS) -max_len=4096 || exit 1; \
+	  seeds=""; [ $$t = confine ] && seeds=$(CURDIR)/../shared/brdf-explorer; \
+	  cargo +nightly fuzz run -O $$t corpus/$$t $$seeds -- -max_total_time=$(FUZZ_SECONDS) -max_len=4096 || exit 1; \
 	done
 
 clippy:

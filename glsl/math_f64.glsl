@@ -10,6 +10,11 @@
 // Every intermediate is `precise`: Mesa's optimiser otherwise refactors k*A + k*B into
 // k*(A+B), which undoes the split constants (that cost exp 700 ulp).
 
+// Included once: a shader with BRDF Explorer code includes it before that code
+// (explorer::translate::confined_prefix), and again through math.glsl.
+#ifndef MATH_F64_GLSL
+#define MATH_F64_GLSL
+
 // 2/pi in 32-bit words, most significant first (tools/f64_constants.py).
 const uint TWO_OVER_PI[40] = uint[](
     0xa2f9836eu, 0x4e441529u, 0xfc2757d1u, 0xf534ddc0u, 0xdb629599u, 0x3c439041u, 0xfe5163abu, 0xdebbc561u,
@@ -435,3 +440,5 @@ MATH_D_VEC1(cosh_d)
 MATH_D_VEC1(tanh_d)
 MATH_D_VEC1(radians_d)
 MATH_D_VEC1(degrees_d)
+
+#endif // MATH_F64_GLSL

@@ -34,6 +34,8 @@ pub struct Stages {
     pub ready_ms: f64,
     /// Device start (the first GPU scene of a process only).
     pub device_ms: Option<f64>,
+    /// The confinement checks of `.brdf` files' code (scenes with user code only).
+    pub confine_ms: Option<f64>,
     pub compile_ms: Option<f64>,
     pub spirv_from_cache: bool,
     pub binaries_from_cache: bool,
@@ -63,6 +65,7 @@ impl Stages {
             }
         };
         opt("device", self.device_ms);
+        opt("confine", self.confine_ms);
         opt("compile", self.compile_ms);
         opt("pipeline", self.pipeline_ms);
         opt("warm-up", self.warm_up_ms);
@@ -252,6 +255,7 @@ fn shade_and_write(
     if t.nonfinite > 0 {
         anyhow::bail!("{}: {} of {} pixels came out NaN or Inf at {}; nothing was written. The scene's values are inside the numeric contract, so this is a bug: please report the scene", job.scene.display(), t.nonfinite, p.gbuffer.covered_count(), sp.precision_name());
     }
+    s.confine_ms = sp.user_code().next().map(|_| t.confine_ms);
     s.compile_ms = Some(t.compile_ms);
     s.spirv_from_cache = t.spirv_from_cache;
     s.binaries_from_cache = t.binaries_from_cache;

@@ -15,7 +15,7 @@ fn inputs(target: &str) -> Vec<PathBuf> {
 }
 
 /// Runs `check` on every input of `target` (which must have some).
-fn replay(target: &str, check: impl Fn(&Path, &[u8])) {
+fn replay(target: &str, mut check: impl FnMut(&Path, &[u8])) {
     let files = inputs(target);
     assert!(!files.is_empty(), "no inputs for {target}");
     for f in files {
@@ -62,13 +62,52 @@ fn spirv_cache_inputs_are_accepted_only_whole() {
 
 #[test]
 fn explorer_file_inputs_parse_and_translate_or_fail_cleanly() {
-    replay("explorer_file", |_, data| {
+    replay("explorer_file", |path, data| {
         if let Ok(text) = std::str::from_utf8(data) {
             if let Ok(f) = shadelab::explorer::file::BrdfFile::parse(text, Path::new("fuzz.brdf")) {
                 for p in shadelab::precision::Precision::ALL {
-                    let _ = shadelab::explorer::translate::function(&f, "explorer0", 0, p);
+                    let code = f.code(p);
+                    assert_eq!(code.lines().count(), f.shader.lines().count(), "{}: {p:?}", path.display());
+                    assert!(!code.lines().any(|l| l.trim_start().starts_with('#')), "{}: {p:?}", path.display());
                 }
             }
         }
     });
+}
+
+/// The confinement target's corpus (escape attempts and their mutations): whatever the check
+/// passes, the independent scan of the raw words passes too; and the corpus holds refusals
+/// as well as passes, so both sides are exercised.
+#[test]
+fn confine_inputs_are_refused_or_only_compute() {
+    use shadelab::explorer::{confine, file::BrdfFile, translate};
+    let sc = shadelab::vk::ShaderCompiler::new(shadelab::pass::shadergen::glsl_sources(), None).unwrap();
+    let (mut passed, mut refused) = (0, 0);
+    replay("confine", |path, data| {
+        let Ok(body) = std::str::from_utf8(data) else { return };
+        // A whole .brdf file, or a shader body (as the fuzz target reads them).
+        let text = if body.starts_with("analytic") {
+            body.to_string()
+        } else {
+            format!(
+                "analytic\n::begin parameters\nfloat rho 0 1 0.5\ncolor c 1 1 1\n::end parameters\n::begin shader\n{body}\n::end shader\n"
+            )
+        };
+        let Ok(f) = BrdfFile::parse(&text, Path::new("fuzz.brdf")) else {
+            refused += 1;
+            return;
+        };
+        let Ok(c) = sc.compile_unoptimized("fuzz.comp", &translate::check_module(&f, shadelab::precision::Precision::F32)) else {
+            refused += 1;
+            return;
+        };
+        match confine::check(&c.spirv, &translate::param_globals(&f)) {
+            Ok(()) => {
+                passed += 1;
+                assert_eq!(confine::raw_scan(&c.spirv), None, "{}", path.display());
+            }
+            Err(_) => refused += 1,
+        }
+    });
+    assert!(passed > 0 && refused > 0, "passed {passed}, refused {refused}");
 }

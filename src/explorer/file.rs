@@ -1,6 +1,7 @@
 //! BRDF Explorer's `.brdf` files (format: ../shared/brdf-explorer/README.md): the kind line,
 //! the parameter block and the GLSL shader block, with the line each starts on.
 use crate::error::{Error, Result};
+use crate::precision::Precision;
 use std::path::{Path, PathBuf};
 
 /// One parameter line.
@@ -31,6 +32,11 @@ pub struct BrdfFile {
     /// The GLSL between `::begin shader` and `::end shader`, and the file line of its first line.
     pub shader: String,
     pub shader_line: usize,
+    /// `brdf` and 8 hex digits of the file's hash: the prefix of every name it declares in a
+    /// shader (two files' helpers never meet, and the pass's names are never theirs).
+    pub prefix: String,
+    /// The shader translated to f16, f32 and f64 (Precision::ALL's order), checked at parse.
+    code: [String; 3],
 }
 
 /// The largest `.brdf` file read (BRDF Explorer's are under 8 KiB).
@@ -53,7 +59,8 @@ impl BrdfFile {
                 Some((n, l)) => {
                     let k = l.trim();
                     if k != "analytic" {
-                        return Err(err(n, format!("unsupported BRDF kind \"{k}\" (shadelab reads \"analytic\" files)")));
+                        // The line is not echoed: the file may be anything but a .brdf file.
+                        return Err(err(n, "expected the kind line \"analytic\" (is this a BRDF Explorer .brdf file?)".into()));
                     }
                     break k.to_string();
                 }
@@ -112,10 +119,41 @@ impl BrdfFile {
             }
         }
         let Some((shader, shader_line)) = shader else { return Err(err(1, "no ::begin shader block".into())) };
-        if !shader.contains("BRDF") {
-            return Err(err(shader_line, "the shader defines no BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y)".into()));
-        }
-        Ok(BrdfFile { path: path.to_path_buf(), kind, params, shader, shader_line })
+        use super::glsl_ast::{self, ParamType};
+        let typed: Vec<(&str, ParamType)> = params
+            .iter()
+            .map(|p| {
+                let t = match p.kind {
+                    ParamKind::Float { .. } => ParamType::Float,
+                    ParamKind::Bool { .. } => ParamType::Bool,
+                    ParamKind::Color { .. } => ParamType::Color,
+                };
+                (p.name.as_str(), t)
+            })
+            .collect();
+        let mut fields: Vec<&[u8]> = vec![shader.as_bytes()];
+        fields.extend(typed.iter().map(|(n, _)| n.as_bytes()));
+        let prefix = format!("brdf{}", &crate::cache::key_of(&fields)[..8]);
+        let translate = |p: Precision| {
+            let at = match p {
+                Precision::F16 => glsl_ast::Precision::F16,
+                Precision::F32 => glsl_ast::Precision::F32,
+                Precision::F64 => glsl_ast::Precision::F64,
+            };
+            glsl_ast::translate(&shader, &typed, &prefix, at).map_err(|e| Error::Scene {
+                file: path.to_path_buf(),
+                line: shader_line + e.line.max(1) - 1,
+                col: e.col,
+                message: e.message,
+            })
+        };
+        let code = [translate(Precision::F16)?, translate(Precision::F32)?, translate(Precision::F64)?];
+        Ok(BrdfFile { path: path.to_path_buf(), kind, params, shader, shader_line, prefix, code })
+    }
+
+    /// The shader translated to precision `p`.
+    pub fn code(&self, p: Precision) -> &str {
+        &self.code[Precision::ALL.iter().position(|&q| q == p).unwrap_or(1)]
     }
 
     /// The file name without its folder, for labels.
@@ -187,7 +225,7 @@ mod tests {
     #[test]
     fn bad_files_name_the_line() {
         for (text, line, needle) in [
-            (GOOD.replace("analytic", "measured"), 1, "unsupported BRDF kind"),
+            (GOOD.replace("analytic", "measured"), 1, "expected the kind line"),
             (GOOD.replace("float a 0 1 .5", "float a 0 1"), 4, "float NAME MIN MAX DEFAULT"),
             (GOOD.replace("float a 0 1 .5", "float a 0 x .5"), 4, "`x` is not a finite number"),
             (GOOD.replace("bool b 1", "bool b 2"), 5, "not 0 or 1"),

@@ -17,6 +17,9 @@ pub const LOCAL_SIZE: u32 = 64;
 /// Where the time of one GPU render went, in milliseconds.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct GpuTiming {
+    /// The confinement checks of the `.brdf` files' code (compile and SPIR-V check; 0 without
+    /// user code).
+    pub confine_ms: f64,
     pub compile_ms: f64,
     pub spirv_from_cache: bool,
     /// Every pipeline is a shader object made from a driver binary an earlier process kept.
@@ -139,6 +142,11 @@ impl ScenePipelines {
     pub fn options(&self) -> &PassOptions {
         &self.plan.options
     }
+
+    /// Where the `.brdf` files' code the pipelines carry comes from (`file:line`).
+    pub fn user_code(&self) -> impl Iterator<Item = &str> {
+        self.plan.user_code.iter().map(|u| u.origin.as_str())
+    }
 }
 
 /// A pass's pipelines: its own, or a scene's shared ones.
@@ -235,6 +243,9 @@ impl GpuShader {
         precision: Precision,
         timing: &mut GpuTiming,
     ) -> Result<Vec<ComputePipeline>, GpuError> {
+        let t = Instant::now();
+        self.confine(plan)?;
+        timing.confine_ms = ms(t);
         let compiled = self.compiler.compile_source(name, &plan.source, &[])?;
         timing.compile_ms = compiled.compile_ms;
         timing.spirv_from_cache = compiled.from_cache;
@@ -278,6 +289,18 @@ impl GpuShader {
         timing.pipeline_ms = ms(t);
         timing.binaries_from_cache = !pipelines.is_empty() && pipelines.iter().all(ComputePipeline::from_kept_binary);
         Ok(pipelines)
+    }
+
+    /// Compiles each `.brdf` file's confinement module (cached like any shader) and refuses the
+    /// plan unless its SPIR-V only computes (explorer::confine).
+    fn confine(&self, plan: &ShaderPlan) -> Result<(), GpuError> {
+        for u in &plan.user_code {
+            let entry = format!("{} (confinement check)", u.origin);
+            let compiled = self.compiler.compile_unoptimized(&entry, &u.check)?;
+            crate::explorer::confine::check(&compiled.spirv, &u.params)
+                .map_err(|message| GpuError::Confined { origin: u.origin.clone(), message })?;
+        }
+        Ok(())
     }
 
     /// The parameter values in the working precision, padded to the uniform binding's whole

@@ -191,6 +191,21 @@ pub struct ShaderPlan {
     /// The shader reads every one of `params` from the params buffer bound a second time, as
     /// a uniform buffer (`uniform_values`); false: no such binding.
     pub values_uniform: bool,
+    /// The BRDF Explorer files whose code the shader carries, each with its confinement
+    /// check (compiled and checked before the shader is).
+    pub user_code: Vec<UserCode>,
+}
+
+/// One `.brdf` file's code in a shader.
+#[derive(Clone, Debug)]
+pub struct UserCode {
+    /// `file:line` of the shader block, for messages.
+    pub origin: String,
+    pub path: std::path::PathBuf,
+    /// The module `explorer::confine::check` proves (explorer::translate::check_module).
+    pub check: String,
+    /// Its parameter globals.
+    pub params: Vec<String>,
 }
 
 impl ShaderPlan {
@@ -244,9 +259,12 @@ struct Gen {
     /// lights (`pixel_terms`), passed to every call (`pixel_var`).
     pixels: BTreeSet<(&'static str, &'static str)>,
     precision: Precision,
-    /// The functions made from BRDF Explorer files (after the scene constants).
+    /// The wrappers of BRDF Explorer files (after the scene constants).
     snippets: String,
     explorers: usize,
+    /// The files' user regions (before everything of the pass) and what to check of them.
+    regions: String,
+    user_code: Vec<UserCode>,
 }
 
 impl Gen {
@@ -260,6 +278,8 @@ impl Gen {
             precision,
             snippets: String::new(),
             explorers: 0,
+            regions: String::new(),
+            user_code: Vec::new(),
         }
     }
 }
@@ -296,7 +316,8 @@ impl Gen {
             let name = format!("explorer{}", self.explorers);
             self.explorers += 1;
             self.frame = true;
-            self.snippets.push_str(&crate::explorer::translate::function(file, &name, first, self.precision));
+            self.add_user_code(file);
+            self.snippets.push_str(&crate::explorer::translate::wrapper(file, &name, first, self.precision));
             return format!("{name}(g)");
         }
         self.used.insert(m.glsl.0);
@@ -319,6 +340,21 @@ impl Gen {
         }
         args.push(tail.to_string());
         format!("{}({})", m.function, args.join(", "))
+    }
+
+    /// A file's user region, once per shader however many materials use the file.
+    fn add_user_code(&mut self, file: &crate::explorer::file::BrdfFile) {
+        use crate::explorer::translate;
+        if self.user_code.iter().any(|u| u.params == translate::param_globals(file) && u.path == file.path) {
+            return;
+        }
+        self.regions.push_str(&translate::region(file, self.precision));
+        self.user_code.push(UserCode {
+            origin: format!("{}:{}", file.path.display(), file.shader_line),
+            path: file.path.clone(),
+            check: translate::check_module(file, self.precision),
+            params: translate::param_globals(file),
+        });
     }
 
     /// The declarations of the per-pixel terms the calls read, from the pixel's N, V and
@@ -398,20 +434,21 @@ fn declare_constants(src: &mut String, params: &[f64], names: &[usize], mode: Co
     }
 }
 
-/// Version, precision, convention, light count, pass options and guard defines, the common
-/// includes.
-fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bool, o: &PassOptions) -> String {
-    let mut src = String::from("#version 450\n");
+/// Version, precision, the user regions of BRDF Explorer files (`regions`: first, before any
+/// resource or macro of the pass, see explorer::translate), then convention, light count, pass
+/// options and guard defines, the common includes.
+fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bool, o: &PassOptions, regions: &str) -> String {
+    // Device addresses are never on with user code (bounded_cost), so the text before the
+    // regions is exactly what their confinement check compiled.
+    assert!(regions.is_empty() || !o.device_addresses, "user code in a pass with device addresses");
+    let mut src = crate::explorer::translate::confined_prefix(precision, !regions.is_empty());
+    src.push_str(regions);
     if o.device_addresses {
         src.push_str("#extension GL_EXT_buffer_reference : require\n");
-    }
-    if precision == Precision::F16 {
-        src.push_str("#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n");
     }
     for p in Precision::ALL {
         let _ = writeln!(src, "#define PRECISION_{} {}", p.name().to_uppercase(), (p == precision) as i32);
     }
-    src.push_str("#extension GL_GOOGLE_cpp_style_line_directive : enable\n");
     let _ = writeln!(src, "#define SEED {}", seed as i32);
     let _ = writeln!(src, "#define LIGHT_COUNT {lights}");
     let _ = writeln!(src, "#define EVAL_ENTRY {}", eval as i32);
@@ -465,8 +502,11 @@ pub fn bounded_cost(scene: &Scene, mut o: PassOptions) -> PassOptions {
     // BRDF Explorer files exist only as per-scene code: the generic interpreter knows the
     // registry's models (and its material table holds every material, used or not), so a
     // scene with one is specialised even where the caller switched that off.
+    // User code never runs beside device addresses: robust buffer access (where the device
+    // has it) then bounds every access of the pass, and no pointer into memory is in scope.
     if scene.materials.iter().any(|m| m.shading.instances().iter().any(|i| i.model.snippet.is_some())) {
         o.specialize = true;
+        o.device_addresses = false;
     }
     o.normalized()
 }
@@ -519,7 +559,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
         (0..g.params.len()).filter(|&i| constant_lights || !(3..lights_end).contains(&i)).collect()
     };
 
-    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, g.frame, &o);
+    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, g.frame, &o, &g.regions);
     // Zero ambient dropped: Phong's ambient term is compiled out when no light has one.
     let ambient = scene.lights.iter().any(|l| l.ambient != glam::DVec3::ZERO);
     let _ = writeln!(src, "#define PHONG_AMBIENT {}", ambient as i32);
@@ -573,6 +613,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
         materials: if o.material_pipelines { used.into_iter().collect() } else { vec![0] },
         options: o,
         values_uniform,
+        user_code: g.user_code,
     }
 }
 
@@ -624,7 +665,7 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
         }
     }
     let frame = MODELS.iter().any(|m| m.frame);
-    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, frame, o);
+    let mut src = header(precision, scene.convention == Convention::Seed, scene.lights.len(), false, frame, o, "");
     src.push_str("#define PHONG_AMBIENT 1\n");
     let all: BTreeSet<&'static str> = glsl_sources().iter().map(|f| f.0).collect();
     includes(&mut src, &all);
@@ -635,7 +676,16 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
     let used = used_materials(scene);
     let materials = if o.material_pipelines { used.into_iter().collect() } else { vec![0] };
     let models = MODELS.iter().map(|m| m.glsl.0).collect();
-    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models, materials, options: *o, values_uniform: false }
+    ShaderPlan {
+        source: src,
+        params: p,
+        spec_params: Vec::new(),
+        models,
+        materials,
+        options: *o,
+        values_uniform: false,
+        user_code: Vec::new(),
+    }
 }
 
 /// The code of a `brdf` material in the generic shader's records (after every model's).
@@ -689,7 +739,7 @@ fn interpreter() -> String {
 /// `bench` reports each pass against it.
 pub fn generate_copy(precision: Precision, device_addresses: bool) -> ShaderPlan {
     let o = PassOptions { device_addresses, ..PassOptions::default() };
-    let mut src = header(precision, false, 0, false, false, &o);
+    let mut src = header(precision, false, 0, false, false, &o, "");
     src.push_str("#define PHONG_AMBIENT 0\nlayout(constant_id = 1) const uint MATERIAL = 0u;\n");
     src.push_str("CVEC3 shade_pixel(uint material, GEOM_VEC3 p, GEOM_VEC3 raw_n) { return CVEC3(p + raw_n); }\n");
     src.push_str("#include \"main.glsl\"\n");
@@ -701,6 +751,7 @@ pub fn generate_copy(precision: Precision, device_addresses: bool) -> ShaderPlan
         materials: vec![0],
         options: o,
         values_uniform: false,
+        user_code: Vec::new(),
     }
 }
 
@@ -728,7 +779,7 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
         }
     };
     let o = PassOptions { device_addresses: false, ..PassOptions::default() };
-    let mut src = header(precision, false, 1, true, g.frame, &o);
+    let mut src = header(precision, false, 1, true, g.frame, &o, &g.regions);
     src.push_str("#define PHONG_AMBIENT 1\n");
     includes(&mut src, &g.used);
     let names: Vec<usize> = (0..g.params.len()).collect();
@@ -744,6 +795,7 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
         materials: vec![0],
         options: o,
         values_uniform: false,
+        user_code: g.user_code,
     }
 }
 

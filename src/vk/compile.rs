@@ -167,8 +167,28 @@ impl ShaderCompiler {
     /// Compile a generated entry point named `entry` (for messages) whose `#include`s resolve
     /// from the table.
     pub fn compile_source(&self, entry: &str, text: &str, defines: &[(String, String)]) -> Result<Compiled, GpuError> {
+        self.compile_at(entry, text, defines, shaderc::OptimizationLevel::Performance)
+    }
+
+    /// `compile_source` without the optimiser: every operation of the source stays in the
+    /// module (explorer::confine checks what a `.brdf` file's code does, not what is left of
+    /// it after dead code is removed).
+    pub fn compile_unoptimized(&self, entry: &str, text: &str) -> Result<Compiled, GpuError> {
+        self.compile_at(entry, text, &[], shaderc::OptimizationLevel::Zero)
+    }
+
+    fn compile_at(
+        &self,
+        entry: &str,
+        text: &str,
+        defines: &[(String, String)],
+        level: shaderc::OptimizationLevel,
+    ) -> Result<Compiled, GpuError> {
         let start = Instant::now();
-        let key = self.cache_key(entry, text, defines);
+        let mut key = self.cache_key(entry, text, defines);
+        if level == shaderc::OptimizationLevel::Zero {
+            key = cache::key_of(&[key.as_bytes(), b"unoptimized"]);
+        }
         let cache_file = self.cache_dir.as_ref().map(|d| d.join(format!("{key}.spv")));
         // A damaged entry is discarded and rewritten below (the cache heals itself).
         if let Some(spirv) = cache_file.as_ref().and_then(|p| cache::read(p, ENTRY_MAGIC, &key)).and_then(|b| decode_spirv(&b)) {
@@ -181,7 +201,7 @@ impl ShaderCompiler {
             message: format!("cannot create shaderc options: {e}"),
         })?;
         opts.set_target_env(shaderc::TargetEnv::Vulkan, shaderc::EnvVersion::Vulkan1_1 as u32);
-        opts.set_optimization_level(shaderc::OptimizationLevel::Performance);
+        opts.set_optimization_level(level);
         for (k, v) in defines {
             opts.add_macro_definition(k, Some(v));
         }

@@ -63,6 +63,11 @@ pub struct DeviceInfo {
     /// lane by lane with a bounds check each).
     #[serde(default)]
     pub buffer_device_address: bool,
+    /// robustBufferAccess, enabled when offered: every access through a binding is bounded
+    /// (the second wall around a `.brdf` file's code, whose pipelines never get device
+    /// addresses; explorer::confine is the first).
+    #[serde(default)]
+    pub robust_buffer_access: bool,
 }
 
 impl DeviceInfo {
@@ -285,7 +290,9 @@ pub(crate) fn create_device(
     let use_bda = is_12 && bda.buffer_device_address == vk::TRUE;
 
     // Enable exactly what is supported of what the shaders may use.
+    let robust = core.robust_buffer_access == vk::TRUE;
     let enabled_core = vk::PhysicalDeviceFeatures::default()
+        .robust_buffer_access(robust)
         .shader_float64(supports_f64)
         .shader_int64(core.shader_int64 == vk::TRUE)
         .shader_int16(core.shader_int16 == vk::TRUE);
@@ -358,6 +365,7 @@ pub(crate) fn create_device(
         shader_objects: use_objects,
         shader_objects_offered: offered,
         buffer_device_address: use_bda,
+        robust_buffer_access: robust,
     };
     let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
     // The identity of the driver's binaries: a cached binary is valid only for the same one.

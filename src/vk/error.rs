@@ -31,6 +31,13 @@ pub enum GpuError {
     #[error("shader compile error in {file}:{line}: {message}")]
     Compile { file: String, line: u32, message: String },
 
+    /// A `.brdf` file's compiled code does more than compute (explorer::confine).
+    #[error(
+        "{origin}: refused: {message}. A .brdf shader may only read its arguments, its parameters \
+         and its locals, call its own functions and GLSL's built-ins, and return a colour"
+    )]
+    Confined { origin: String, message: String },
+
     #[error("{what} {}: {cause}", path.display())]
     Io { what: &'static str, path: PathBuf, cause: std::io::Error },
 
