@@ -89,13 +89,18 @@ pub struct Comparison {
     pub width: u32,
     pub height: u32,
     pub metrics: Metrics,
-    /// Mean of the squared errors over every channel.
+    /// Mean of the squared errors over every channel; NaN where a pixel is NaN or infinite on
+    /// one side only (see `difference`).
+    #[serde(serialize_with = "figure")]
     pub mse: f64,
-    /// Mean of (test - ref)^2 / (ref^2 + 0.01).
+    /// Mean of (test - ref)^2 / (ref^2 + 0.01); NaN as `mse`.
+    #[serde(serialize_with = "figure")]
     pub rel_mse: f64,
-    /// 10 log10(1 / MSE): peak 1.
+    /// 10 log10(1 / MSE): peak 1; inf for identical images, NaN where `mse` is.
+    #[serde(serialize_with = "figure")]
     pub psnr_db: f64,
     /// Mean LDR FLIP (NVIDIA's, on the sRGB 8-bit images, 67 pixels per degree).
+    #[serde(serialize_with = "figure")]
     pub flip_mean: f64,
     pub failing_pixels: usize,
     pub warning_pixels: usize,
@@ -128,11 +133,11 @@ pub fn compare_files(reference: &Path, test: &Path, t: Thresholds, keep_error: b
     let (mut mse, mut rel) = (0.0, 0.0);
     let (mut failing, mut warning) = (0, 0);
     for (a, b) in g.pixels.iter().zip(&r.pixels) {
-        let d = *a - *b;
+        let d = difference(*a, *b);
         mse += d.length_squared() / 3.0;
         rel += (0..3).map(|c| d[c] * d[c] / (b[c] * b[c] + 0.01)).sum::<f64>() / 3.0;
-        let e = d.abs().max_element();
-        let e = if e.is_nan() { f64::INFINITY } else { e };
+        // (glam's max_element would pass over a NaN channel: a NaN anywhere fails the pixel.)
+        let e = if d.is_nan() { f64::INFINITY } else { d.abs().max_element() };
         failing += (e > t.fail) as usize;
         warning += (e > t.warn) as usize;
     }
@@ -162,7 +167,7 @@ pub fn compare_files(reference: &Path, test: &Path, t: Thresholds, keep_error: b
         metrics,
         mse,
         rel_mse,
-        psnr_db: if mse > 0.0 { 10.0 * (1.0 / mse).log10() } else { f64::INFINITY },
+        psnr_db: psnr(mse),
         flip_mean,
         failing_pixels: failing,
         warning_pixels: warning,
@@ -170,6 +175,44 @@ pub fn compare_files(reference: &Path, test: &Path, t: Thresholds, keep_error: b
         verdict,
     };
     Ok((c, Maps { flip: map, abs_error }))
+}
+
+/// test - reference per channel; NaN where either side is NaN or infinite, unless both hold
+/// the same value (NaN and NaN, or one infinity): a test that is not finite where its
+/// reference is fails that pixel and poisons every mean it enters.
+fn difference(test: DVec3, reference: DVec3) -> DVec3 {
+    let channel = |t: f64, r: f64| {
+        if t.is_finite() && r.is_finite() {
+            t - r
+        } else if t == r || (t.is_nan() && r.is_nan()) {
+            0.0
+        } else {
+            f64::NAN
+        }
+    };
+    DVec3::new(channel(test.x, reference.x), channel(test.y, reference.y), channel(test.z, reference.z))
+}
+
+/// 10 log10(1 / mse): inf for identical images, NaN for a NaN mse (`mse > 0.0` is false
+/// for NaN, which made a NaN image "inf dB").
+fn psnr(mse: f64) -> f64 {
+    if mse.is_nan() {
+        f64::NAN
+    } else if mse > 0.0 {
+        10.0 * (1.0 / mse).log10()
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// JSON has no NaN or infinity (serde_json writes both as null, which tells neither apart
+/// from a missing figure): such a figure is the string "NaN", "inf" or "-inf".
+fn figure<S: serde::Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+    match *x {
+        x if x.is_finite() => s.serialize_f64(x),
+        x if x.is_nan() => s.serialize_str("NaN"),
+        x => s.serialize_str(if x > 0.0 { "inf" } else { "-inf" }),
+    }
 }
 
 /// The per-pixel absolute error (`Maps::abs_error`) as an EXR (R G B).

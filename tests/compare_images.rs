@@ -63,3 +63,40 @@ fn compare_gives_idiffs_verdicts_and_exit_codes() {
     assert_eq!(code, 4);
     assert!(err.contains("nowhere.png"), "{err}");
 }
+
+/// An 8x4 R G B EXR of `pixel(i)` for pixel i.
+fn exr(path: &Path, pixel: impl Fn(usize) -> [f32; 3]) {
+    let samples: Vec<f32> = (0..32).flat_map(&pixel).collect();
+    shadelab::exrfile::write(path, 8, 4, shadelab::exrfile::planar(&["R", "G", "B"], &samples), Default::default()).unwrap();
+}
+
+#[test]
+fn a_nan_or_infinite_channel_fails_its_pixel_and_the_means_say_nan() {
+    let dir = scratch_dir("compare-nonfinite");
+    let s = |n: &str| dir.join(n).to_str().unwrap().to_string();
+    let grey = |i: usize| [0.25 + i as f32 / 64.0, 0.5, 0.75];
+    exr(&dir.join("ref.exr"), grey);
+    exr(&dir.join("same.exr"), grey);
+    // Red all NaN (green and blue exact): the case that passed with "PSNR inf dB".
+    exr(&dir.join("red-nan.exr"), |i| [f32::NAN, grey(i)[1], grey(i)[2]]);
+    // One pixel's green infinite, the rest exact.
+    exr(&dir.join("one-inf.exr"), |i| if i == 5 { [grey(i)[0], f32::INFINITY, grey(i)[2]] } else { grey(i) });
+    // The control: identical images pass, and their PSNR is infinite, not NaN.
+    let (code, j, err) = compare(&[&s("ref.exr"), &s("same.exr")]);
+    assert_eq!((code, j["verdict"].as_str(), j["psnr_db"].as_str()), (0, Some("Pass"), Some("inf")), "{err} {j}");
+    assert_eq!(j["mse"].as_f64(), Some(0.0), "{j}");
+    for (file, failing) in [("red-nan.exr", 32), ("one-inf.exr", 1)] {
+        let (code, j, err) = compare(&[&s("ref.exr"), &s(file)]);
+        assert_eq!((code, j["verdict"].as_str()), (2, Some("Fail")), "{file}: {err} {j}");
+        assert_eq!(j["failing_pixels"].as_u64(), Some(failing), "{file}: {j}");
+        for key in ["mse", "rel_mse", "psnr_db"] {
+            assert_eq!(j[key].as_str(), Some("NaN"), "{file}: {key} in {j}");
+        }
+        // The text form says so too.
+        let (_, out, _) = shadelab(&["compare", &s("ref.exr"), &s(file)]);
+        assert!(out.contains("PSNR NaN dB"), "{file}: {out}");
+    }
+    // Even with every pixel allowed to fail (--fail-percent 100) the figures stay NaN.
+    let (code, j, _) = compare(&[&s("ref.exr"), &s("red-nan.exr"), "--fail-percent", "100"]);
+    assert_eq!((code, j["psnr_db"].as_str()), (0, Some("NaN")), "{j}");
+}
