@@ -11,16 +11,28 @@ table{border-collapse:collapse;margin:1em 0;font-size:13px}td,th{border:1px soli
 tr:nth-child(even) td{background:#fafafa}img{max-width:100%;display:block;margin:0.5em 0 1.5em}code{background:#f4f4f4;padding:0 3px}";
 
 /// The page as a string: `markdown` rendered, images read from `dir` (a missing image is an
-/// error: the page would show a hole).
+/// error: the page would show a hole). The markdown holds file names and other user strings
+/// as they are, so nothing in it becomes live HTML: raw HTML is shown as escaped text, a link
+/// goes nowhere unless it is relative or http(s), and only an image named by a plain file name
+/// (one beside the report, as every report writes them) is embedded; any other has no source
+/// (the page reads nothing else, on or off line).
 pub fn page(title: &str, markdown: &str, dir: &Path) -> Result<String> {
     let mut events = Vec::new();
     for ev in Parser::new_ext(markdown, Options::ENABLE_TABLES) {
         events.push(match ev {
-            Event::Start(Tag::Image { link_type, dest_url, title, id }) if !dest_url.contains(':') => {
-                let path = dir.join(dest_url.as_ref());
-                let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
-                let uri = format!("data:image/png;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes));
-                Event::Start(Tag::Image { link_type, dest_url: uri.into(), title, id })
+            Event::Html(raw) | Event::InlineHtml(raw) => Event::Html(escape(&raw).into()),
+            Event::Start(Tag::Image { link_type, dest_url, title, id }) => {
+                let dest_url = if beside(&dest_url) {
+                    let path = dir.join(dest_url.as_ref());
+                    let bytes = std::fs::read(&path).map_err(|e| Error::io(&path, e))?;
+                    format!("data:image/png;base64,{}", base64::engine::general_purpose::STANDARD.encode(bytes)).into()
+                } else {
+                    "".into()
+                };
+                Event::Start(Tag::Image { link_type, dest_url, title, id })
+            }
+            Event::Start(Tag::Link { link_type, dest_url, title, id }) if !harmless(&dest_url) => {
+                Event::Start(Tag::Link { link_type, dest_url: "".into(), title, id })
             }
             other => other,
         });
@@ -33,8 +45,33 @@ pub fn page(title: &str, markdown: &str, dir: &Path) -> Result<String> {
     ))
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+/// The one HTML escape of generated pages: text safe in element content and in quoted
+/// attributes alike.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// A plain file name of the report's folder: no folder part, no scheme, not hidden (nor `..`).
+fn beside(url: &str) -> bool {
+    !url.is_empty() && !url.starts_with('.') && !url.contains(['/', '\\', ':'])
+}
+
+/// A URL without a scheme (browsers drop tabs and newlines inside one, so any ':' counts) or
+/// an http(s) one: never `javascript:` or `data:` in a link.
+fn harmless(url: &str) -> bool {
+    let lower = url.trim_start().to_ascii_lowercase();
+    !url.contains(':') || lower.starts_with("http://") || lower.starts_with("https://")
 }
 
 /// Writes the page to `path` (atomically).
@@ -57,6 +94,21 @@ mod tests {
         assert!(p.contains("src=\"data:image/png;base64,iVBORw0KGgo"), "{p}");
         assert!(p.contains("<title>t &lt;1&gt;</title>"));
         assert!(page("t", "![x](missing.png)", &dir).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn user_strings_never_become_live_html() {
+        let dir = std::env::temp_dir().join(format!("shadelab-html-live-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let md = "| <img src=x onerror=alert(1)> | b |\n|---|---|\n| <script>x</script> | [a](javascript:alert(1)) |\n\n\
+<div onclick=\"y\">block</div>\n\n[t](java&#9;script:z) <javascript:alert(2)> [ok](#here) ![i](/etc/hostname)\n";
+        let p = page("<b>", md, &dir).unwrap();
+        for live in ["<img src=x", "<script", "<div", "href=\"java", "<b>", "src=\"/etc"] {
+            assert!(!p.contains(live), "{live} in {p}");
+        }
+        assert!(p.contains("&lt;img src=x onerror=alert(1)&gt;") && p.contains("&lt;div onclick=&quot;y&quot;&gt;"), "{p}");
+        assert!(p.contains("href=\"#here\""), "{p}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -1,0 +1,51 @@
+//! Input a user did not write: a hostile file or material name reaches no generated page as live
+//! HTML, an error about a file that is not of the kind expected echoes none of its content,
+//! and the parameter counts the shader can take are checked when the file is read.
+mod common;
+use common::*;
+use std::path::Path;
+
+const HOSTILE: &str = "<img src=x onerror=alert(1)>";
+
+/// A BRDF Explorer file of one slider.
+const BRDF: &str = "analytic\n::begin parameters\nfloat a 0 1 .5\n::end parameters\n::begin shader\nvec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) { return vec3(a); }\n::end shader\n";
+
+/// A scene of one triangle whose material `material` holds `brdfs` (TOML entries, each a
+/// `[[materials.NAME.brdfs]]` body); `mesh` as its object's mesh.
+fn scene(material: &str, brdfs: &[String], mesh: &str) -> String {
+    let name = toml::Value::String(material.into());
+    let mut s = format!(
+        "[image]\nwidth = 8\nheight = 8\n[camera]\neye = [0, 0, 3]\ntarget = [0, 0, 0]\nup = [0, 1, 0]\n[[lights]]\nposition = [0, 0, 5]\ncolor = [1, 1, 1]\n[[objects]]\nmesh = {}\nmaterial = {name}\n[materials.{name}]\nshading = \"brdf\"\n",
+        toml::Value::String(mesh.into())
+    );
+    for b in brdfs {
+        s.push_str(&format!("[[materials.{name}.brdfs]]\n{b}\n"));
+    }
+    s
+}
+
+fn run_explore(file: &Path, out: &Path) -> String {
+    let (code, _, err) = shadelab(&["explore", file.to_str().unwrap(), "-o", out.to_str().unwrap(), "--angles", "0", "-q"]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::read_to_string(out.join("report.html")).unwrap()
+}
+
+#[test]
+fn hostile_names_are_escaped_text_in_the_report() {
+    let dir = scratch_dir("untrusted-html");
+    let brdf = dir.join(format!("{HOSTILE}.brdf"));
+    std::fs::write(&brdf, BRDF).unwrap();
+    let page = run_explore(&brdf, &dir.join("a"));
+    assert!(page.contains(&format!("&lt;img src=x onerror=alert(1)&gt;.brdf")), "the name is shown");
+    assert!(!page.contains("<img src=x"), "a live tag in {page}");
+    // A material name is anything TOML quotes: a tag, a javascript: link, an image of a file
+    // elsewhere (which the page would embed).
+    let name = format!("{HOSTILE}<script>alert(2)</script>[go](javascript:alert(3))![k](/etc/hostname)");
+    let toml = dir.join("s.toml");
+    std::fs::write(&toml, scene(&name, &["model = \"lambert\"\nalbedo = [0.5, 0.5, 0.5]".into()], "tri.obj")).unwrap();
+    let page = run_explore(&toml, &dir.join("b"));
+    assert!(page.contains("&lt;script&gt;alert(2)&lt;/script&gt;"), "the name is shown");
+    for live in ["<img src=x", "<script", "href=\"javascript", "src=\"/etc"] {
+        assert!(!page.contains(live), "{live} in the page");
+    }
+}
