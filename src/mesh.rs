@@ -110,14 +110,14 @@ impl Mesh {
             let base = mesh.positions.len();
             let nv = m.positions.len() / 3;
             if m.positions.len() % 3 != 0 {
-                return Err(err(format!("object \"{}\": positions are not triples", model.name)));
+                return Err(err(format!("{}: positions are not triples", object(&model.name))));
             }
             for (i, p) in m.positions.chunks_exact(3).enumerate() {
                 let v = DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64);
                 if !v.is_finite() || v.abs().max_element() > crate::scene::MAX_COORDINATE {
                     return Err(err(format!(
-                        "object \"{}\": vertex {}: coordinates must be within +-1e6 (squared distances must stay finite in f32), got [{}, {}, {}]{}",
-                        model.name,
+                        "{}: vertex {}: coordinates must be within +-1e6 (squared distances must stay finite in f32), got [{}, {}, {}]{}",
+                        object(&model.name),
                         i + 1,
                         p[0],
                         p[1],
@@ -134,13 +134,13 @@ impl Mesh {
                 mesh.normals.extend(std::iter::repeat_n(DVec3::ZERO, nv));
             }
             if m.indices.len() % 3 != 0 {
-                return Err(err(format!("object \"{}\": face indices are not a triangle list", model.name)));
+                return Err(err(format!("{}: face indices are not a triangle list", object(&model.name))));
             }
             for (t, tri) in m.indices.chunks_exact(3).enumerate() {
                 if let Some(&bad) = tri.iter().find(|&&i| i as usize >= nv) {
                     return Err(err(format!(
-                        "object \"{}\": triangle {} references vertex {} but the object has {nv} vertices",
-                        model.name,
+                        "{}: triangle {} references vertex {} but the object has {nv} vertices",
+                        object(&model.name),
                         t + 1,
                         bad as i64 + 1
                     )));
@@ -171,6 +171,17 @@ impl Mesh {
     }
 }
 
+/// An OBJ object in messages: `object "name"` where the name is a short word (letters,
+/// digits, `_ - .`), else just `an object`: the text could be any file's line.
+fn object(name: &str) -> String {
+    let word = !name.is_empty() && name.len() <= 32 && name.chars().all(|c| c.is_ascii_alphanumeric() || "_-.".contains(c));
+    if word {
+        format!("object \"{name}\"")
+    } else {
+        "an object".into()
+    }
+}
+
 /// tobj reports a bad face index without its line: find the first face that references a
 /// vertex not defined before it (OBJ indices are 1-based, negative ones count back).
 fn locate_bad_face(text: &str) -> Option<(usize, String)> {
@@ -183,8 +194,12 @@ fn locate_bad_face(text: &str) -> Option<(usize, String)> {
             Some(kind @ ("v" | "vn" | "vt")) => {
                 let values: Vec<&str> = words.collect();
                 let need = if kind == "vt" { 1 } else { 3 };
-                if values.len() < need || !values.iter().all(|w| number(w)) {
-                    return here(format!("`{kind}` needs {need} or more numbers, got \"{}\"", values.join(" ")));
+                // (Which field, not its text: the file may not be an OBJ at all.)
+                if let Some(k) = values.iter().position(|w| !number(w)) {
+                    return here(format!("`{kind}` needs {need} or more numbers, and field {} is not a number", k + 1));
+                }
+                if values.len() < need {
+                    return here(format!("`{kind}` needs {need} or more numbers, got {}", values.len()));
                 }
                 match kind {
                     "v" => vertices += 1,
@@ -193,7 +208,7 @@ fn locate_bad_face(text: &str) -> Option<(usize, String)> {
                 }
             }
             Some("f") => {
-                for w in words {
+                for (entry, w) in words.enumerate() {
                     let mut parts = w.split('/');
                     for (slot, (count, what, plural)) in [
                         (vertices, "vertex", "vertices"),
@@ -208,7 +223,7 @@ fn locate_bad_face(text: &str) -> Option<(usize, String)> {
                             continue; // `1//2`: no texture coordinate
                         }
                         let Ok(idx) = part.parse::<i64>() else {
-                            return here(format!("face entry \"{w}\" is not an index"));
+                            return here(format!("face entry {} is not an index", entry + 1));
                         };
                         let resolved = if idx < 0 { count + idx + 1 } else { idx };
                         if resolved < 1 || resolved > count {

@@ -49,3 +49,40 @@ fn hostile_names_are_escaped_text_in_the_report() {
         assert!(!page.contains(live), "{live} in the page");
     }
 }
+
+/// Files that are not what a scene's `file =` or `mesh =` expects, each holding "s3cr3t".
+const SECRETS: [(&str, &[u8]); 4] = [
+    ("shadow", b"root:$6$s3cr3t.hash:19000:0:99999:7:::\ndaemon:*:19000:0:99999:7:::\n"),
+    ("environ", b"API_KEY=s3cr3t-token\0HOME=/root\0"),
+    ("vertex", b"v s3cr3t 1 2\nv 1 2 3\nf 1 2 3\n"),
+    ("face", b"v 1 2 3\nv 1 2 4\nv 0 1 5\nf s3cr3t 2 3\n"),
+];
+
+#[test]
+fn errors_echo_nothing_of_a_file_of_another_kind() {
+    let dir = scratch_dir("untrusted-echo");
+    std::fs::write(dir.join("tri.obj"), "v -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    let lambert = "model = \"lambert\"\nalbedo = [0.5, 0.5, 0.5]".to_string();
+    for (name, bytes) in SECRETS {
+        std::fs::write(dir.join(name), bytes).unwrap();
+        // As a BRDF Explorer file: the scene's parse fails on its first line.
+        let explorer = scene("m", &[format!("model = \"explorer\"\nfile = \"{name}\"")], "tri.obj");
+        let as_brdf = dir.join(format!("{name}-brdf.toml"));
+        std::fs::write(&as_brdf, explorer).unwrap();
+        // As a mesh: the render fails reading it.
+        let as_mesh = dir.join(format!("{name}-mesh.toml"));
+        std::fs::write(&as_mesh, scene("m", std::slice::from_ref(&lambert), name)).unwrap();
+        for toml in [&as_brdf, &as_mesh] {
+            let out = dir.join("out.png");
+            let (code, _, err) = shadelab(&["render", toml.to_str().unwrap(), "--device", "cpu", "-o", out.to_str().unwrap()]);
+            assert_eq!(code, 1, "{err}");
+            assert!(err.contains(&format!("untrusted-echo/{name}")), "the file is named: {err}");
+            assert!(!err.contains("s3cr3t"), "{name} echoed: {err}");
+        }
+        // As an image for compare.
+        let path = dir.join(name);
+        let (code, _, err) = shadelab(&["compare", path.to_str().unwrap(), path.to_str().unwrap()]);
+        assert_eq!(code, 4, "{err}");
+        assert!(!err.contains("s3cr3t"), "{name} echoed: {err}");
+    }
+}

@@ -53,7 +53,8 @@ impl BrdfFile {
                 Some((n, l)) => {
                     let k = l.trim();
                     if k != "analytic" {
-                        return Err(err(n, format!("unsupported BRDF kind \"{k}\" (shadelab reads \"analytic\" files)")));
+                        // The line is not echoed: the file may be anything (a `file =` naming /etc/shadow).
+                        return Err(err(n, "unsupported BRDF kind: the first line must be \"analytic\" (shadelab reads BRDF Explorer's analytic .brdf files)".into()));
                     }
                     break k.to_string();
                 }
