@@ -265,10 +265,19 @@ impl RawScene {
         let lights = self.lights.iter().enumerate().map(|(i, l)| l.validate(src, i)).collect::<Result<_>>()?;
         let mut materials = Vec::new();
         let mut index = BTreeMap::new();
+        let mut origins = Vec::new();
         for (name, m) in &self.materials {
             index.insert(name.clone(), materials.len());
-            materials.push(Material { name: name.clone(), shading: material(src, name, m.get_ref(), m.span())? });
+            let (shading, at) = material(src, name, m.get_ref(), m.span())?;
+            materials.push(Material { name: name.clone(), shading });
+            origins.push(at);
         }
+        let mut entries: Vec<_> = materials
+            .iter()
+            .zip(origins)
+            .flat_map(|(m, at)| at.into_iter().zip(m.shading.instances()).map(|((key, span), i)| (key, span, i)))
+            .collect();
+        crate::limits::check_scene(src, &mut entries)?;
         if self.objects.is_empty() {
             return Err(src.error(0..0, "the scene has no [[objects]]: nothing to render"));
         }
@@ -393,13 +402,17 @@ pub fn parse_brdf(text: &str, path: &Path) -> Result<Brdf> {
     instance(&src, "brdf", raw.brdf.get_ref(), raw.brdf.span(), Role::Brdf)
 }
 
+/// Where each instance of a material is written: its key path and the span of its table.
+type Origins = Vec<(String, Range<usize>)>;
+
 /// One `[materials.NAME]` table: a renderer model's keys, or `shading = "brdf"` with a list
-/// of `[[materials.NAME.brdfs]]` entries.
-fn material(src: &Source, name: &str, t: &Table, span: Range<usize>) -> Result<Shading> {
+/// of `[[materials.NAME.brdfs]]` entries; with the key path and span of each instance.
+fn material(src: &Source, name: &str, t: &Table, span: Range<usize>) -> Result<(Shading, Origins)> {
     let prefix = format!("materials.{name}");
     let (shading, shading_span) = t.string(src, &prefix, "shading", &span, "\"lambert\", \"phong\" or \"brdf\"")?;
     if shading != "brdf" {
-        return instance(src, &prefix, t, span, Role::Shading).map(Shading::Model);
+        let model = instance(src, &prefix, t, span.clone(), Role::Shading)?;
+        return Ok((Shading::Model(model), vec![(prefix, span)]));
     }
     let owner = format!("shading = \"brdf\" ({prefix})");
     t.only(src, &owner, &["shading", "brdfs"])?;
@@ -408,10 +421,7 @@ fn material(src: &Source, name: &str, t: &Table, span: Range<usize>) -> Result<S
         let _ = shading_span;
         return Err(src.error(span, format!("{prefix}: shading = \"brdf\" needs at least one [[{prefix}.brdfs]] entry")));
     }
-    let brdfs = list
-        .iter()
-        .enumerate()
-        .map(|(i, (b, s))| instance(src, &format!("{prefix}.brdfs[{i}]"), b, s.clone(), Role::Brdf))
-        .collect::<Result<_>>()?;
-    Ok(Shading::Brdf { brdfs })
+    let at: Origins = list.iter().enumerate().map(|(i, (_, s))| (format!("{prefix}.brdfs[{i}]"), s.clone())).collect();
+    let brdfs = list.iter().zip(&at).map(|((b, _), (key, s))| instance(src, key, b, s.clone(), Role::Brdf)).collect::<Result<_>>()?;
+    Ok((Shading::Brdf { brdfs }, at))
 }

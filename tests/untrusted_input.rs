@@ -36,7 +36,7 @@ fn hostile_names_are_escaped_text_in_the_report() {
     let brdf = dir.join(format!("{HOSTILE}.brdf"));
     std::fs::write(&brdf, BRDF).unwrap();
     let page = run_explore(&brdf, &dir.join("a"));
-    assert!(page.contains(&format!("&lt;img src=x onerror=alert(1)&gt;.brdf")), "the name is shown");
+    assert!(page.contains("&lt;img src=x onerror=alert(1)&gt;.brdf"), "the name is shown");
     assert!(!page.contains("<img src=x"), "a live tag in {page}");
     // A material name is anything TOML quotes: a tag, a javascript: link, an image of a file
     // elsewhere (which the page would embed).
@@ -85,4 +85,46 @@ fn errors_echo_nothing_of_a_file_of_another_kind() {
         assert_eq!(code, 4, "{err}");
         assert!(!err.contains("s3cr3t"), "{name} echoed: {err}");
     }
+}
+
+/// A `.brdf` file of `floats` sliders p0, p1, ... summed by its shader.
+fn brdf_of(floats: usize) -> String {
+    let params: String = (0..floats).map(|k| format!("float p{k} 0 1 0.5\n")).collect();
+    let sum: Vec<String> = (0..floats.min(4)).map(|k| format!("p{k}")).collect();
+    format!("analytic\n::begin parameters\n{params}::end parameters\n::begin shader\nvec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) {{ return vec3({}); }}\n::end shader\n", sum.join(" + "))
+}
+
+#[test]
+fn parameter_counts_past_the_shaders_limit_are_refused_when_read() {
+    use shadelab::limits::{MAX_FILE_PARAMS, MAX_SCENE_BRDF_VALUES};
+    let dir = scratch_dir("untrusted-limits");
+    // One file of too many sliders (the had 5,000): refused at the first one too many,
+    // parameter k sitting on line k + 2.
+    std::fs::write(dir.join("wide.brdf"), brdf_of(5000)).unwrap();
+    let text = scene("m", &["model = \"explorer\"\nfile = \"wide.brdf\"".into()], "tri.obj");
+    let e = shadelab::scene::Scene::parse(&text, &dir.join("s.toml")).unwrap_err().to_string();
+    let at = format!("wide.brdf:{}:1: more than {MAX_FILE_PARAMS} parameters", MAX_FILE_PARAMS + 3);
+    assert!(e.contains(&at), "{e}");
+    assert!(!e.contains("specialization-constant id"), "{e}");
+    // The largest file allowed parses.
+    std::fs::write(dir.join("widest.brdf"), brdf_of(MAX_FILE_PARAMS)).unwrap();
+    let text = scene("m", &["model = \"explorer\"\nfile = \"widest.brdf\"".into()], "tri.obj");
+    assert!(shadelab::scene::Scene::parse(&text, &dir.join("s.toml")).is_ok());
+    // Many files in one material: 6 values each, so entry n (from 0) brings the count to
+    // 6 (n + 1), past the limit at n = limit / 6; the error names that entry and its line.
+    std::fs::write(dir.join("six.brdf"), brdf_of(6)).unwrap();
+    let entries = vec!["model = \"explorer\"\nfile = \"six.brdf\"".to_string(); 200];
+    let text = scene("m", &entries, "tri.obj");
+    let e = shadelab::scene::Scene::parse(&text, &dir.join("s.toml")).unwrap_err().to_string();
+    let n = MAX_SCENE_BRDF_VALUES / 6;
+    // The line of the entry's [[...]] header.
+    let line = text.match_indices("[[materials").nth(n).map(|(i, _)| text[..i].lines().count() + 1).unwrap();
+    let at = format!(
+        "s.toml:{line}:1: materials.m.brdfs[{n}]: the scene's BRDF parameters pass {MAX_SCENE_BRDF_VALUES} values here ({} with this entry",
+        6 * (n + 1)
+    );
+    assert!(e.contains(&at), "{e}\nexpected {at}");
+    // One entry fewer is within the limit.
+    let text = scene("m", &entries[..n], "tri.obj");
+    assert!(shadelab::scene::Scene::parse(&text, &dir.join("s.toml")).is_ok());
 }

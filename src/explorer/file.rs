@@ -90,6 +90,16 @@ impl BrdfFile {
                         if params.iter().any(|q: &FileParam| q.name == p.0) {
                             return Err(err(n, format!("parameter `{}` declared twice", p.0)));
                         }
+                        if params.len() == crate::limits::MAX_FILE_PARAMS {
+                            let most = crate::limits::MAX_FILE_PARAMS;
+                            let why = "the shader takes each as a specialization constant";
+                            return Err(err(
+                                n,
+                                format!(
+                                    "more than {most} parameters: {why}; keep the file to {most} (BRDF Explorer's own have at most 18)"
+                                ),
+                            ));
+                        }
                         params.push(FileParam { name: p.0, kind: p.1, line: n });
                     }
                 }
