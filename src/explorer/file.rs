@@ -59,8 +59,8 @@ impl BrdfFile {
                 Some((n, l)) => {
                     let k = l.trim();
                     if k != "analytic" {
-                        // The line is not echoed: the file may be anything but a .brdf file.
-                        return Err(err(n, "expected the kind line \"analytic\" (is this a BRDF Explorer .brdf file?)".into()));
+                        // The line is not echoed: the file may be anything (a `file =` naming /etc/shadow).
+                        return Err(err(n, "unsupported BRDF kind: the first line must be \"analytic\" (shadelab reads BRDF Explorer's analytic .brdf files)".into()));
                     }
                     break k.to_string();
                 }
@@ -95,6 +95,16 @@ impl BrdfFile {
                         let p = parse_param(t).map_err(|m| err(n, m))?;
                         if params.iter().any(|q: &FileParam| q.name == p.0) {
                             return Err(err(n, format!("parameter `{}` declared twice", p.0)));
+                        }
+                        if params.len() == crate::limits::MAX_FILE_PARAMS {
+                            let most = crate::limits::MAX_FILE_PARAMS;
+                            let why = "the shader takes each as a specialization constant";
+                            return Err(err(
+                                n,
+                                format!(
+                                    "more than {most} parameters: {why}; keep the file to {most} (BRDF Explorer's own have at most 18)"
+                                ),
+                            ));
                         }
                         params.push(FileParam { name: p.0, kind: p.1, line: n });
                     }
@@ -225,7 +235,7 @@ mod tests {
     #[test]
     fn bad_files_name_the_line() {
         for (text, line, needle) in [
-            (GOOD.replace("analytic", "measured"), 1, "expected the kind line"),
+            (GOOD.replace("analytic", "measured"), 1, "unsupported BRDF kind"),
             (GOOD.replace("float a 0 1 .5", "float a 0 1"), 4, "float NAME MIN MAX DEFAULT"),
             (GOOD.replace("float a 0 1 .5", "float a 0 x .5"), 4, "`x` is not a finite number"),
             (GOOD.replace("bool b 1", "bool b 2"), 5, "not 0 or 1"),
