@@ -303,6 +303,7 @@ dvec2 rem_pio2(double x, out int n) {
 
 double sin_d(double x) {
     if (isnan(x) || isinf(x)) return nan_d();
+    if (x == 0.0lf) return x; // -0 (ksin_d's sum gives +0)
     int n;
     precise dvec2 r = rem_pio2(x, n);
     n &= 3;
@@ -325,6 +326,7 @@ double cos_d(double x) {
 
 double tan_d(double x) {
     if (isnan(x) || isinf(x)) return nan_d();
+    if (x == 0.0lf) return x; // -0
     int n;
     precise dvec2 r = rem_pio2(x, n);
     precise double s = ksin_d(r.x, r.y), c = kcos_d(r.x, r.y);
@@ -417,19 +419,116 @@ MATH_D_VEC2(atan2_d)
 
 // The rest of GLSL's float functions that have no double form, for BRDF Explorer files.
 double exp2_d(double x) { return pow_d(2.0lf, x); }
-double log2_d(double x) { return log_d(x) * LOG2E; }
-double sinh_d(double x) { return abs(x) < 1e-8lf ? x : 0.5lf * (exp_d(x) - exp_d(-x)); }
-double cosh_d(double x) { return 0.5lf * (exp_d(x) + exp_d(-x)); }
+// log(x) log2(e) with both factors in double-double: one rounding, and exact at powers of 2.
+double log2_d(double x) {
+    if (isnan(x) || x <= 0.0lf || isinf(x)) return log_d(x);
+    precise dvec2 l = dd_mul(log_core(x), dvec2(LOG2E, 2.0355273740931033e-17lf));
+    return l.x + l.y;
+}
+// e^x - 1 as double-double, without the cancellation of exp(x) - 1 near 0 (GLSL has no
+// expm1), -40 <= x <= 709.78: x = k ln2 + r, e^x - 1 = (2^k - 1) + 2^k (e^r - 1), the first
+// two terms summed exactly.
+dvec2 expm1_core(double x) {
+    precise double k = round(x * LOG2E);
+    if (k > 52.0lf || k < -53.0lf) return dvec2(exp_core(dvec2(x, 0.0lf)) - 1.0lf, 0.0lf); // 2^k - 1 inexact
+    precise double rh = x - k * LN2_HI; // exact, as in exp_core
+    precise double rl0 = -(k * LN2_LO);
+    precise double r = rh + rl0;
+    precise double rl = (rh - r) + rl0;
+    precise double q = 1.0lf / 6227020800.0lf;
+    q = q * r + 1.0lf / 479001600.0lf;
+    q = q * r + 1.0lf / 39916800.0lf;
+    q = q * r + 1.0lf / 3628800.0lf;
+    q = q * r + 1.0lf / 362880.0lf;
+    q = q * r + 1.0lf / 40320.0lf;
+    q = q * r + 1.0lf / 5040.0lf;
+    q = q * r + 1.0lf / 720.0lf;
+    q = q * r + 1.0lf / 120.0lf;
+    q = q * r + 1.0lf / 24.0lf;
+    q = q * r + 1.0lf / 6.0lf;
+    q = q * r + 0.5lf;
+    // e^(r + rl) - 1 = r + t, t = r^2 q + rl e^r (e^r ~ 1 + r).
+    precise double t = r * r * q + rl * (1.0lf + r);
+    if (k == 0.0lf) return dd_norm(r, t);
+    precise double c = pow2_d(int(k));
+    precise double e;
+    precise double s = ef_sum(c - 1.0lf, c * r, e);
+    return dd_norm(s, e + c * t);
+}
+double expm1_d(double x) {
+    if (isnan(x) || x == 0.0lf) return x; // keeps -0
+    if (x > 709.782712893384lf) return inf_d();
+    if (x < -40.0lf) return -1.0lf; // e^x < 2^-57: below half an ulp of -1
+    precise dvec2 t = expm1_core(x);
+    return t.x + t.y;
+}
+// a / b rounded once, a and b double-double.
+double dd_div(dvec2 a, dvec2 b) {
+    precise double q = a.x / b.x;
+    precise double pe;
+    precise double p = ef_prod(q, b.x, pe);
+    precise double r = (((a.x - p) - pe) + a.y) - q * b.y;
+    return q + r / b.x;
+}
+// sinh and tanh from expm1 (fdlibm's forms, the divisions in double-double): no cancellation
+// as x -> 0. Above 22, e^-|x| is below 2^-63 of e^|x|, and e^|x| / 2 = exp(|x| - ln 2)
+// (exact in double-double) stays finite up to sinh's own overflow at 710.4758.
+double sinh_d(double x) {
+    if (isnan(x) || isinf(x) || x == 0.0lf) return x;
+    precise double ax = abs(x);
+    precise double r;
+    if (ax < 3.725290298461914e-09lf) { // 2^-28: x^3/6 is below 2^-57 of x
+        r = ax;
+    } else if (ax < 1.0lf) { // t - t^2 / (2 (t + 1))
+        precise dvec2 t = expm1_core(ax);
+        precise double pe;
+        precise double p = ef_prod(t.x, t.x, pe);
+        precise double de;
+        precise double d = ef_sum(t.x, 1.0lf, de);
+        r = t.x + (t.y - 0.5lf * dd_div(dvec2(p, pe), dvec2(d, de)));
+    } else if (ax < 22.0lf) { // (t + t / (t + 1)) / 2
+        precise dvec2 t = expm1_core(ax);
+        r = 0.5lf * t.x + (0.5lf * t.y + 0.5lf * t.x / (t.x + 1.0lf));
+    } else {
+        r = exp_core(dvec2(ax - LN2_HI, -LN2_LO));
+    }
+    return signbit_d(x) ? -r : r;
+}
+double cosh_d(double x) {
+    if (isnan(x)) return x;
+    precise double ax = abs(x);
+    if (ax >= 22.0lf) return exp_core(dvec2(ax - LN2_HI, -LN2_LO));
+    if (ax < 0.34657359027997264lf) { // ln2/2: 1 + t^2 / (2 (1 + t)), t = e^|x| - 1
+        precise double t = expm1_d(ax);
+        return 1.0lf + (t * t) / (2.0lf * (1.0lf + t));
+    }
+    precise double e = exp_d(ax);
+    return 0.5lf * e + 0.5lf / e;
+}
 double tanh_d(double x) {
-    if (abs(x) > 20.0lf) return sign(x);
-    if (abs(x) < 1e-8lf) return x;
-    precise double e = exp_d(2.0lf * x);
-    return (e - 1.0lf) / (e + 1.0lf);
+    if (isnan(x) || x == 0.0lf) return x;
+    precise double ax = abs(x);
+    precise double r;
+    if (ax >= 22.0lf) {
+        r = 1.0lf;
+    } else if (ax < 2.7755575615628914e-17lf) { // 2^-55
+        r = ax;
+    } else if (ax < 1.0lf) { // -t / (t + 2), t = e^(-2|x|) - 1
+        precise dvec2 t = expm1_core(-2.0lf * ax);
+        precise double de;
+        precise double d = ef_sum(2.0lf, t.x, de);
+        r = dd_div(-t, dvec2(d, de + t.y));
+    } else { // 1 - 2 / (t + 2), t = e^(2|x|) - 1
+        precise dvec2 t = expm1_core(2.0lf * ax);
+        r = 1.0lf - 2.0lf / (t.x + 2.0lf);
+    }
+    return signbit_d(x) ? -r : r;
 }
 double radians_d(double x) { return x * (PI_HI / 180.0lf); }
 double degrees_d(double x) { return x * (180.0lf / PI_HI); }
 MATH_D_VEC1(exp2_d)
 MATH_D_VEC1(log2_d)
+MATH_D_VEC1(expm1_d)
 MATH_D_VEC1(sinh_d)
 MATH_D_VEC1(cosh_d)
 MATH_D_VEC1(tanh_d)

@@ -1,5 +1,6 @@
 //! The f64 elementary functions of glsl/math_f64.glsl evaluated on the device, one call per
-//! argument pair: how tests/math_f64.rs measures them against Rust's f64 functions.
+//! argument pair: how tests/math_f64.rs measures them against Rust's f64 functions (all 17 GLSL
+//! functions the library supplies in double, and the expm1 that sinh and tanh are built on).
 use super::shade::GpuShader;
 use crate::vk::{run, Buffer, BufferRange, ComputePipeline, Dispatch, GpuError};
 
@@ -15,6 +16,14 @@ pub const FUNCTIONS: &[(&str, &str)] = &[
     ("acos", "acos_d(a.x)"),
     ("atan", "atan_d(a.x)"),
     ("atan2", "atan2_d(a.x, a.y)"),
+    ("exp2", "exp2_d(a.x)"),
+    ("log2", "log2_d(a.x)"),
+    ("expm1", "expm1_d(a.x)"),
+    ("sinh", "sinh_d(a.x)"),
+    ("cosh", "cosh_d(a.x)"),
+    ("tanh", "tanh_d(a.x)"),
+    ("radians", "radians_d(a.x)"),
+    ("degrees", "degrees_d(a.x)"),
 ];
 
 const ENTRY: &str = "#version 450
