@@ -37,6 +37,9 @@ pub fn bound(id: &str, p: Precision) -> f64 {
     }
 }
 
+mod cases;
+pub use cases::{cases, edge_overrides, edged};
+
 /// One model with one parameter set.
 #[derive(Clone, Debug)]
 pub struct Case {
@@ -46,46 +49,6 @@ pub struct Case {
     /// Magnitude of the parameters (albedo x light colour): relative errors use
     /// max(|ref|, 1e-3 * scale) as denominator.
     pub scale: f64,
-}
-
-/// The cases of a subject: its base ("default"), then its declared extremes. A renderer's
-/// cases light it with colour `light` (1 unless the case sets it) and ambient (0.2, 0.2, 0.4)
-/// times that.
-pub fn cases(id: &str) -> Vec<Case> {
-    let Some((model, stress)) = subject(id) else { return Vec::new() };
-    stress
-        .cases
-        .iter()
-        .map(|(label, set)| {
-            let light = set.iter().find(|(k, _)| *k == "light").map_or(1.0, |(_, v)| v[0]);
-            let set: Vec<(&str, &[f64])> = stress.base.iter().chain(set.iter()).filter(|(k, _)| *k != "light").copied().collect();
-            let inst = Instance::with(model, &set);
-            let scale = scale_of(&inst, stress.scale_keys);
-            let (target, scale) = match model.role {
-                Role::Brdf => (EvalTarget::Brdf(inst), scale),
-                Role::Shading => (
-                    EvalTarget::Material {
-                        shading: Shading::Model(inst),
-                        color: DVec3::splat(light),
-                        ambient: DVec3::new(0.2, 0.2, 0.4) * light,
-                    },
-                    scale * light.max(f64::MIN_POSITIVE),
-                ),
-            };
-            Case { model: stress.id, label: label.to_string(), target, scale }
-        })
-        .collect()
-}
-
-/// The largest magnitude among the values of `keys` (1 without keys).
-fn scale_of(i: &Instance, keys: &[&str]) -> f64 {
-    if keys.is_empty() {
-        return 1.0;
-    }
-    keys.iter()
-        .filter_map(|k| i.model.offset(k))
-        .flat_map(|(at, p)| i.values[at..at + p.kind.width()].iter().map(|x| x.abs()))
-        .fold(0.0, f64::max)
 }
 
 /// The BRDFs of the energy tables (reciprocity, directional albedo): each subject's base and

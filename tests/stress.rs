@@ -8,7 +8,7 @@ use glam::DVec3;
 use shadelab::models::cook_torrance::{self, CookTorrance};
 use shadelab::models::lambert_brdf;
 use shadelab::models::oren_nayar::{self, OrenNayar};
-use shadelab::pass::shadergen::Precision;
+use shadelab::pass::shadergen::{EvalTarget, Precision};
 use shadelab::stress::*;
 
 /// 20 000 random pairs plus the sweeps and singular sets (seed 1, as docs/accuracy.md).
@@ -134,4 +134,32 @@ fn guards_cut_at_the_same_value_one_ulp_either_side() {
         }
     }
     finish(&gpu);
+}
+
+/// Every model with a CPU twin has stress subjects, and each subject has a case at each end of
+/// each bounded number or colour parameter's accepted interval (the registry's min and max,
+/// and 0 where 0 is also accepted), the other values at the subject's base.
+#[test]
+fn every_subject_has_a_case_at_each_end_of_each_bounded_parameter() {
+    use shadelab::models::{Kind, Shading, MODELS};
+    for m in MODELS.iter().filter(|m| m.has_cpu_twin()) {
+        assert!(!m.stress.is_empty(), "{} has no stress subject", m.id);
+    }
+    for (m, s) in shadelab::models::stress_subjects() {
+        let values: Vec<Vec<f64>> = cases(s.id)
+            .into_iter()
+            .map(|c| match c.target {
+                EvalTarget::Brdf(b) | EvalTarget::Material { shading: Shading::Model(b), .. } => b.values,
+                EvalTarget::Material { .. } => panic!("{}: a case that is not one model", s.id),
+            })
+            .collect();
+        for p in m.params.iter().filter(|p| matches!(p.kind, Kind::Range | Kind::Shape | Kind::Color)) {
+            let (at, _) = m.offset(p.key).unwrap();
+            let ends = if p.zero { vec![0.0, p.min, p.max] } else { vec![p.min, p.max] };
+            for end in ends {
+                let hit = values.iter().any(|v| v[at..at + p.kind.width()].iter().all(|&x| x == end));
+                assert!(hit, "{}: no stress case with {} = {end}", s.id, p.key);
+            }
+        }
+    }
 }

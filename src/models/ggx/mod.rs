@@ -28,7 +28,7 @@ pub static MODEL: Model = Model {
     glsl: ("ggx.glsl", include_str!("ggx.glsl")),
     function: "ggx",
     twin: |v, _, g| get_radiance(cast(v), g),
-    // kd/pi, ks, alpha^2, alpha^2/pi, ior, fresnel: the parameter-only terms folded once.
+    // kd/pi, ks, alpha^2, alpha^2/pi, ior^2 - 1, fresnel: the parameter-only terms folded once.
     derive: Some(Derive { kinds: &[Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Shape, Kind::Bool], map: gpu_values }),
     pixel: None,
     frame: false,
@@ -80,13 +80,22 @@ impl Ggx {
 fn gpu_values(v: &[f64]) -> Vec<f64> {
     let p: &Ggx = cast(v);
     let a2 = p.alpha * p.alpha;
-    vec![p.kd / PI, p.ks, a2, a2 / PI, p.ior, p.fresnel]
+    vec![p.kd / PI, p.ks, a2, a2 / PI, ior2m1(p.ior), p.fresnel]
 }
 
-/// The dielectric Fresnel term of the file, c = <V,H> >= 0 (g > c since ior > 1).
+/// ior^2 - 1 without the rounding of ior^2 (ior - 1 is exact near 1).
+fn ior2m1(ior: f64) -> f64 {
+    (ior - 1.0) * (ior + 1.0)
+}
+
+/// The dielectric Fresnel term of the file, c = <V,H> >= 0 (g > c since ior > 1), with the
+/// file's g - c written as (ior^2 - 1) / (g + c) (g^2 - c^2 = ior^2 - 1): the subtraction
+/// cancels as ior -> 1 (in f32 1.2e-4 of F at ior 1.001, the lowest accepted).
 pub fn fresnel(c: f64, ior: f64) -> f64 {
-    let g = (ior * ior + c * c - 1.0).sqrt();
-    let (a, b) = ((g - c) / (g + c), (c * (g + c) - 1.0) / (c * (g - c) + 1.0));
+    let e = ior2m1(ior);
+    let g = (e + c * c).sqrt();
+    let gmc = e / (g + c);
+    let (a, b) = (gmc / (g + c), (c * (g + c) - 1.0) / (c * gmc + 1.0));
     0.5 * a * a * (1.0 + b * b)
 }
 
