@@ -28,15 +28,21 @@ fn the_twins_fresnel_is_the_files_where_that_is_accurate() {
 fn f32_fresnel_near_ior_1_matches_the_f64_twin() {
     let gpu = lavapipe();
     let s = samples(20_000, 1);
-    // Bounds 10x the well-conditioned max relative error measured (seed 1, 20 000 random
-    // pairs plus the sweeps, lavapipe): 1.50e-7 at ior 1.001, 5.65e-7 at 1.01.
-    for (ior, bound) in [(1.001, 1.5e-6), (1.01, 5.7e-6)] {
-        let b = Ggx { kd: 0.3, ks: 0.5, alpha: 0.3, ior, fresnel: 1.0 }.instance();
-        let case = Case { model: "ggx", label: format!("ior={ior}"), target: EvalTarget::Brdf(b), scale: 0.5 };
+    // The specular term alone (kd = 0, ks = 1: no diffuse term to dilute F's error). Bounds
+    // 10x the well-conditioned max relative error measured (seed 1, 20 000 random pairs plus
+    // the sweeps, lavapipe): 5.55e-7 at ior 1.001, 8.37e-7 at 1.01 (the file's g - c gave
+    // 4.93e-5 and 2.70e-6).
+    let mut worst = Vec::new();
+    for (ior, bound) in [(1.001, 5.5e-6), (1.01, 8.4e-6)] {
+        let b = Ggx { kd: 0.0, ks: 1.0, alpha: 0.3, ior, fresnel: 1.0 }.instance();
+        let case = Case { model: "ggx", label: format!("ior={ior}"), target: EvalTarget::Brdf(b), scale: 1.0 };
         let row = run_case(&gpu, &case, Precision::F32, &s, &reference(&case, &s)).unwrap();
         eprintln!("ggx ior {ior} f32: well-conditioned max rel {:.3e} (bound {bound:e})", row.wc_max_rel);
         assert_eq!(row.nan + row.inf, 0);
-        assert!(row.wc_max_rel <= bound, "ior {ior}: {:.3e} > {bound:e}", row.wc_max_rel);
+        worst.push((ior, row.wc_max_rel, bound));
+    }
+    for (ior, e, bound) in worst {
+        assert!(e <= bound, "ior {ior}: {e:.3e} > {bound:e}");
     }
     finish(&gpu);
 }
