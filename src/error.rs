@@ -22,6 +22,13 @@ pub enum Error {
     /// The CPU path of a scene whose model has no f64 twin.
     #[error("{}: {model} has no f64 CPU twin: render it on the device (--device gpu); its reference is the device's f64 result", scene.display())]
     NoCpuTwin { scene: PathBuf, model: String },
+    /// An output that is one of the command's inputs (the same file, by identity), refused
+    /// before any work.
+    #[error("{}: is an input of this {command} ({}); refusing to overwrite it", output.display(), input.display())]
+    OutputIsInput { output: PathBuf, input: PathBuf, command: &'static str },
+    /// An output directory holding files its previous output set did not write (`fsutil::OutputSet`).
+    #[error("{}: holds {} that no shadelab output set wrote ({}); refusing to replace the directory: name a new or empty one, or move {}", dir.display(), if files.len() == 1 { "a file" } else { "files" }, files.join(", "), if files.len() == 1 { "it" } else { "them" })]
+    ForeignFiles { dir: PathBuf, files: Vec<String> },
     #[error(transparent)]
     Gpu(#[from] crate::vk::GpuError),
 }

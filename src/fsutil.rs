@@ -2,7 +2,14 @@
 //! entries (cache.rs) and the pipeline cache. Readers never see half a file, a failed or killed process leaves none, the
 //! outputs of one command are renamed into place together, a SIGINT or SIGTERM removes the
 //! temporaries (`remove_pending`, called by the CLI's signal handler), and temporaries left by
-//! a killed process are removed the next time their file is written.
+//! a killed process are removed the next time their file is written. Outputs are checked
+//! against the command's inputs by identity (`Inputs`, guard.rs), and directories of outputs
+//! are replaced as one set (`OutputSet`, set.rs).
+mod guard;
+mod set;
+pub use guard::{file_id, FileId, Inputs};
+pub use set::{OutputSet, MANIFEST};
+
 use std::fs::File;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -22,6 +29,7 @@ pub fn remove_pending() {
     for tmp in pending().drain(..) {
         let _ = std::fs::remove_file(tmp);
     }
+    set::abandon_all();
 }
 
 /// `<path>.tmp.<pid>.<n>`: the temporary of `path` in this process.
@@ -261,16 +269,4 @@ pub fn read_input_text(path: &Path, max: u64) -> std::io::Result<String> {
     String::from_utf8(read_input(path, max)?).map_err(|e| {
         std::io::Error::new(std::io::ErrorKind::InvalidData, format!("is not UTF-8 text (byte {})", e.utf8_error().valid_up_to()))
     })
-}
-
-/// Whether `output` names the same file as `input` (through links and `..`); `output` need not
-/// exist yet.
-pub fn is_same_file(input: &Path, output: &Path) -> bool {
-    let canonical = |p: &Path| {
-        p.canonicalize().ok().or_else(|| {
-            let parent = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-            Some(parent.canonicalize().ok()?.join(p.file_name()?))
-        })
-    };
-    matches!((input.canonicalize().ok(), canonical(output)), (Some(a), Some(b)) if a == b)
 }

@@ -77,7 +77,7 @@ impl GBuffer {
         self.width as usize * self.height as usize
     }
 
-    /// Writes position.exr, normal.exr, depth.exr and PNG previews into `dir`, all or nothing:
+    /// Writes position.exr, normal.exr, depth.exr and PNG previews (`DIR_FILES`) into `dir`, all or nothing:
     /// the files are renamed into place together, and a directory this call created is
     /// removed again when the dump fails.
     pub fn write_dir(&self, dir: &Path) -> Result<()> {
@@ -159,6 +159,7 @@ impl GBuffer {
     }
 
     /// The six files of the dump, renamed into place together.
+    /// Writes `DIR_FILES`.
     fn write_files(&self, dir: &Path) -> Result<()> {
         let mut batch = crate::fsutil::Batch::new();
         let b = &mut batch;
@@ -223,6 +224,9 @@ impl GBuffer {
 }
 
 /// The image format a file name asks for: PNG or OpenEXR, by extension.
+/// The files `GBuffer::write_dir` writes into its directory.
+pub const DIR_FILES: [&str; 6] = ["position.exr", "normal.exr", "depth.exr", "normal.png", "depth.png", "coverage.png"];
+
 pub fn image_format(path: &Path) -> Result<image::ImageFormat> {
     match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
         Some("png") => Ok(image::ImageFormat::Png),
@@ -355,4 +359,23 @@ where
             Some(message) => Error::Image { path: path.to_path_buf(), message },
             None => Error::io(path, e),
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dir_files_names_what_write_dir_writes() {
+        let dir = std::env::temp_dir().join(format!("shadelab-gbuffer-names-{}", std::process::id()));
+        let t = Texel { position: [0.0; 3], depth: 1.0, normal: [0.0, 0.0, 1.0], material: 0 };
+        GBuffer::from_dense(2, 1, &[t, Texel::EMPTY]).write_dir(&dir).unwrap();
+        let mut got: Vec<String> =
+            std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        got.sort();
+        let mut want = DIR_FILES.map(String::from).to_vec();
+        want.sort();
+        assert_eq!(got, want);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -2,10 +2,10 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use glam::DVec3;
+use shadelab::fsutil::OutputSet;
 use shadelab::output::Quantize;
 use shadelab::pass::shadergen::Precision;
 use shadelab::pass::GpuShader;
-use shadelab::pipeline::prepare;
 use shadelab::vk::ContextOptions;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -449,6 +449,26 @@ fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>
     Ok(jobs)
 }
 
+/// Several scenes: every output of every job against every input of every job (each job
+/// checks its own again when it starts).
+fn check_render_outputs(jobs: &[shadelab::render::Job]) -> Result<()> {
+    let mut inputs = shadelab::fsutil::Inputs::new("render");
+    for job in jobs {
+        inputs.add_scene(&shadelab::scene::Scene::load(&job.scene)?);
+    }
+    for job in jobs {
+        std::iter::once(&job.png).chain(&job.exr).try_for_each(|out| inputs.check_file(out))?;
+    }
+    Ok(())
+}
+
+/// The inputs of a command that reads `scenes`.
+fn scene_inputs(command: &'static str, scenes: &[shadelab::scene::Scene]) -> shadelab::fsutil::Inputs {
+    let mut inputs = shadelab::fsutil::Inputs::new(command);
+    scenes.iter().for_each(|s| inputs.add_scene(s));
+    inputs
+}
+
 /// Writes a whole file or nothing (`fsutil::write_atomic`).
 fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
     shadelab::fsutil::write_atomic(path, bytes).map_err(|e| shadelab::Error::io(path, e).into())
@@ -502,6 +522,9 @@ fn run(cli: Cli) -> Result<()> {
 fn render(args: RenderArgs) -> Result<()> {
     let RenderArgs { scenes, device, gpu, precision, output, exr, srgb, linear, timings } = args;
     let jobs = render_jobs(&scenes, output, exr)?;
+    if jobs.len() > 1 {
+        check_render_outputs(&jobs)?;
+    }
     let out = shadelab::render::Output { srgb, linear };
     let t0 = Instant::now();
     // Several scenes: a progress bar (on a terminal only; hidden otherwise).
@@ -557,8 +580,16 @@ fn render(args: RenderArgs) -> Result<()> {
 
 fn gbuffer(args: GbufferArgs) -> Result<()> {
     let GbufferArgs { scene, output } = args;
-    let prepared = prepare(&scene)?;
-    if shadelab::gbuffer::image_format(&output).ok() == Some(image::ImageFormat::OpenExr) || output.as_os_str() == "-" {
+    let scene = shadelab::scene::Scene::load(&scene)?;
+    let inputs = scene_inputs("gbuffer", std::slice::from_ref(&scene));
+    let one_file = shadelab::gbuffer::image_format(&output).ok() == Some(image::ImageFormat::OpenExr) || output.as_os_str() == "-";
+    if one_file {
+        inputs.check_file(&output)?;
+    } else {
+        inputs.check_names(&output, &shadelab::gbuffer::DIR_FILES)?;
+    }
+    let prepared = shadelab::pipeline::prepare_scene(scene)?;
+    if one_file {
         prepared.gbuffer.write_exr(&output, &prepared.scene)?;
     } else {
         prepared.gbuffer.write_dir(&output)?;
@@ -574,7 +605,11 @@ fn diff(args: DiffArgs) -> Result<()> {
             bail!("{}: the heatmap is an 8-bit colour image; name it *.png", h.display());
         }
     }
-    let (shader, prepared) = rayon::join(|| gpu.open(), || prepare(&scene));
+    let loaded = shadelab::scene::Scene::load(&scene)?;
+    if let Some(h) = &heatmap {
+        scene_inputs("diff", std::slice::from_ref(&loaded)).check_file(h)?;
+    }
+    let (shader, prepared) = rayon::join(|| gpu.open(), || shadelab::pipeline::prepare_scene(loaded));
     let (shader, p) = (shader?, prepared?);
     let (got, _) = shader.render(&p.scene, &p.gbuffer, precision)?;
     // Models without a CPU twin (BRDF Explorer files) are held to the device's f64 result.
@@ -614,6 +649,14 @@ fn diff(args: DiffArgs) -> Result<()> {
 fn compare(args: CompareArgs) -> Result<()> {
     let CompareArgs { reference, test, fail, warn, fail_percent, warn_percent, error_map, flip, json } = args;
     let t = shadelab::images::Thresholds { fail, warn, fail_percent, warn_percent };
+    let mut inputs = shadelab::fsutil::Inputs::new("compare");
+    inputs.add(&reference);
+    inputs.add(&test);
+    if let Err(e) = error_map.iter().chain(&flip).try_for_each(|out| inputs.check_file(out)) {
+        // Exit 4, as for an unreadable image: no comparison was made.
+        eprintln!("error: {e}");
+        std::process::exit(4);
+    }
     let (c, maps) = match shadelab::images::compare_files(&reference, &test, t, error_map.is_some()) {
         Ok(r) => r,
         Err(e) => {
@@ -722,14 +765,28 @@ fn bench(args: BenchArgs) -> Result<()> {
         let text = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
         let r: shadelab::bench::Report =
             serde_json::from_slice(&text).with_context(|| format!("{}: not a bench report", path.display()))?;
-        // report.json stays as it is: it is what the report is rebuilt from.
-        write_bench_report(&r, &dir, &shadelab::report::bench::markdown(&r), None)?;
+        // report.json stays as it is (its bytes, carried into the new set): it is what the
+        // report is rebuilt from, so it is no input to guard the directory against.
+        let out = OutputSet::begin(&dir, &shadelab::fsutil::Inputs::new("bench"), &BENCH_REPORT_FILES.map(String::from))?;
+        write_bench_report(&r, out.dir(), &shadelab::report::bench::markdown(&r), &text)?;
+        out.commit()?;
         note(format!("rebuilt the report in {} from report.json", dir.display()));
         return Ok(());
     }
     // Without scene arguments: the project's scenes, built into the binary.
     let builtin = if scenes.is_empty() { Some(shadelab::bench::BuiltinScenes::write()?) } else { None };
+    let mut inputs = shadelab::fsutil::Inputs::new("bench");
+    if builtin.is_none() {
+        scenes.iter().try_for_each(|s| anyhow::Ok(inputs.add_scene(&shadelab::scene::Scene::load(s)?)))?;
+    }
     let scenes = builtin.as_ref().map_or(scenes, |b| b.scenes.clone());
+    json.iter().try_for_each(|j| inputs.check_file(j))?;
+    if let Some(dir) = report.as_ref().filter(|_| switches) {
+        inputs.check_file(&dir.join("switches.md"))?;
+    }
+    // --switches adds switches.md to a report directory; a full run replaces the set.
+    let out =
+        report.as_ref().filter(|_| !switches).map(|d| OutputSet::begin(d, &inputs, &BENCH_REPORT_FILES.map(String::from))).transpose()?;
     let shader = gpu.open()?;
     if switches {
         let (size, p) = (sizes[0], precision[0]);
@@ -761,24 +818,27 @@ fn bench(args: BenchArgs) -> Result<()> {
     let md = shadelab::report::bench::markdown(&r);
     println!("{md}");
     let text = serde_json::to_string_pretty(&r)?;
+    if let (Some(out), Some(dir)) = (out, &report) {
+        write_bench_report(&r, out.dir(), &md, text.as_bytes())?;
+        out.commit()?;
+        note(format!("report in {} (report.md, report.html)", dir.display()));
+    }
+    // After the report: a --json inside the report directory is then a file beside its set.
     if let Some(j) = &json {
         write_atomic(j, text.as_bytes())?;
-    }
-    if let Some(dir) = &report {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_bench_report(&r, dir, &md, Some(text.as_bytes()))?;
-        note(format!("report in {} (report.md, report.html)", dir.display()));
     }
     Ok(())
 }
 
-/// report.md (`md`, the report's markdown), report.json (where given), runtime-vs-error.png
-/// and report.html of a bench run into `dir`.
-fn write_bench_report(r: &shadelab::bench::Report, dir: &std::path::Path, md: &str, json: Option<&[u8]>) -> Result<()> {
+/// The files of a bench report directory (switches.md from an earlier --switches run is
+/// replaced with the rest).
+const BENCH_REPORT_FILES: [&str; 5] = ["report.md", "report.json", "runtime-vs-error.png", "report.html", "switches.md"];
+
+/// report.md (`md`, the report's markdown), report.json (`json`), runtime-vs-error.png and
+/// report.html of a bench run into `dir`.
+fn write_bench_report(r: &shadelab::bench::Report, dir: &std::path::Path, md: &str, json: &[u8]) -> Result<()> {
     write_atomic(&dir.join("report.md"), md.as_bytes())?;
-    if let Some(json) = json {
-        write_atomic(&dir.join("report.json"), json)?;
-    }
+    write_atomic(&dir.join("report.json"), json)?;
     shadelab::report::bench::plot(r, &dir.join("runtime-vs-error.png"))?;
     let page = format!("# shadelab bench\n\n{md}\n![run time against error](runtime-vs-error.png)\n");
     shadelab::report::html::write(&dir.join("report.html"), "shadelab bench", &page, dir)?;
@@ -794,10 +854,15 @@ fn explore(args: ExploreArgs) -> Result<()> {
         bail!("--angles: {a} is not an incidence angle in [0, 90) degrees");
     }
     let subjects = shadelab::explore::load_all(&files, &set)?;
+    let mut inputs = shadelab::fsutil::Inputs::new("explore");
+    files.iter().for_each(|f| inputs.add(f));
+    subjects.iter().for_each(|s| inputs.add_brdfs(std::slice::from_ref(&s.brdf)));
+    let opts = shadelab::explore::Options { angles, light, ..Default::default() };
+    let out = OutputSet::begin(&output, &inputs, &shadelab::explore::file_names(&subjects, &opts))?;
     let shader = gpu.open()?;
     let bar = progress(0);
-    let opts = shadelab::explore::Options { angles, light, ..Default::default() };
-    let r = shadelab::explore::run(&shader, &subjects, &opts, &output, &bar)?;
+    let r = shadelab::explore::run(&shader, &subjects, &opts, out.dir(), &bar)?;
+    out.commit()?;
     bar.finish_and_clear();
     for s in &r.subjects {
         let peaks: Vec<String> = s.lobes.iter().map(|l| format!("{}:{}", l.theta_i, l.peak_theta_o)).collect();
@@ -811,19 +876,21 @@ fn sweep(args: SweepArgs) -> Result<()> {
     let SweepArgs { scene, set, output, precision, vs_processes, gpu } = args;
     // Every value checked before the device starts.
     let plan = shadelab::sweep::Plan::new(&scene, &set)?;
+    let out = OutputSet::begin(&output, &scene_inputs("sweep", &plan.scenes), &shadelab::sweep::file_names(plan.combos.len()))?;
     let shader = gpu.open()?;
     let bar = progress(0);
-    let mut r = shadelab::sweep::run(&shader, &plan, precision, &output, &bar)?;
+    let mut r = shadelab::sweep::run(&shader, &plan, precision, out.dir(), &bar)?;
     bar.finish_and_clear();
     if vs_processes {
         note("timing the same renders as separate processes ...");
         let exe = std::env::current_exe().context("finding this executable")?;
-        let scratch = output.join("processes");
+        let scratch = out.dir().join("processes");
         let (median, total) = shadelab::sweep::separate_processes(&exe, &plan, precision, &scratch)?;
-        std::fs::remove_dir_all(&scratch).ok();
+        std::fs::remove_dir_all(&scratch).with_context(|| format!("removing {}", scratch.display()))?;
         (r.process_median_ms, r.processes_total_ms) = (Some(median), Some(total));
     }
-    write_atomic(&output.join("sweep.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
+    write_atomic(&out.dir().join("sweep.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
+    out.commit()?;
     for s in &r.steps {
         println!("{:<40} {:>8.1} ms{}", s.label, s.ms, if s.rasterized { "  (rasterized)" } else { "" });
     }
@@ -843,6 +910,10 @@ fn sweep(args: SweepArgs) -> Result<()> {
 
 /// `stress FILE.brdf ...`: the BRDF Explorer folder report.
 fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, json: bool, report: Option<&std::path::Path>) -> Result<()> {
+    let mut inputs = shadelab::fsutil::Inputs::new("stress");
+    files.iter().for_each(|f| inputs.add(f));
+    let names = ["report.md", "report.json"].map(String::from);
+    let out = report.map(|dir| OutputSet::begin(dir, &inputs, &names)).transpose()?;
     let shader = gpu.open()?;
     let bar = progress(0);
     bar.set_style(
@@ -857,10 +928,10 @@ fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, jso
     } else {
         println!("{md}");
     }
-    if let Some(dir) = report {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_atomic(&dir.join("report.md"), md.as_bytes())?;
-        write_atomic(&dir.join("report.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
+    if let (Some(out), Some(dir)) = (out, report) {
+        write_atomic(&out.dir().join("report.md"), md.as_bytes())?;
+        write_atomic(&out.dir().join("report.json"), serde_json::to_string_pretty(&r)?.as_bytes())?;
+        out.commit()?;
         note(format!("report in {}", dir.join("report.md").display()));
     }
     Ok(())
@@ -876,6 +947,9 @@ fn stress(args: StressArgs) -> Result<()> {
         Some(m) => bail!("unknown model \"{m}\" (expected one of {})", shadelab::stress::models().join(", ")),
         None => shadelab::stress::models(),
     };
+    let names = ["accuracy.md", "accuracy.html", "accuracy-vs-angle.png", "accuracy-vs-roughness.png", "directional-albedo.png"];
+    let out =
+        report.as_ref().map(|d| OutputSet::begin(d, &shadelab::fsutil::Inputs::new("stress"), &names.map(String::from))).transpose()?;
     let shader = gpu.open()?;
     let bar = progress(0);
     bar.set_style(
@@ -887,12 +961,12 @@ fn stress(args: StressArgs) -> Result<()> {
     if json {
         println!("{}", serde_json::to_string(&r)?);
     }
-    if let Some(dir) = &report {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        let plots = shadelab::report::stress::write_plots(&r, dir)?;
+    if let (Some(out), Some(dir)) = (out, &report) {
+        let plots = shadelab::report::stress::write_plots(&r, out.dir())?;
         let md = shadelab::report::stress::markdown(&r, &plots);
-        write_atomic(&dir.join("accuracy.md"), md.as_bytes())?;
-        shadelab::report::html::write(&dir.join("accuracy.html"), "shadelab stress", &md, dir)?;
+        write_atomic(&out.dir().join("accuracy.md"), md.as_bytes())?;
+        shadelab::report::html::write(&out.dir().join("accuracy.html"), "shadelab stress", &md, out.dir())?;
+        out.commit()?;
         note(format!("report in {}", dir.join("accuracy.md").display()));
     }
     if !json {

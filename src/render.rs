@@ -83,23 +83,17 @@ impl Stages {
     }
 }
 
-/// Refuses a job whose outputs would overwrite one of its inputs (the scene file or a mesh).
+/// The inputs of a job: the scene file, its meshes and the `.brdf` files it names.
+pub fn inputs(scene: &Scene) -> crate::fsutil::Inputs {
+    let mut inputs = crate::fsutil::Inputs::new("render");
+    inputs.add_scene(scene);
+    inputs
+}
+
+/// Refuses a job whose outputs would overwrite one of its inputs (`inputs`), by identity.
 pub fn check_outputs(job: &Job, scene: &Scene) -> crate::error::Result<()> {
-    let inputs = std::iter::once(job.scene.as_path()).chain(scene.objects.iter().map(|o| o.mesh.as_path()));
-    for input in inputs {
-        for out in std::iter::once(&job.png).chain(&job.exr) {
-            if crate::fsutil::is_same_file(input, out) {
-                return Err(crate::error::Error::io(
-                    out,
-                    std::io::Error::new(
-                        std::io::ErrorKind::InvalidInput,
-                        format!("is an input of this render ({}); refusing to overwrite it", input.display()),
-                    ),
-                ));
-            }
-        }
-    }
-    Ok(())
+    let inputs = inputs(scene);
+    std::iter::once(&job.png).chain(&job.exr).try_for_each(|out| inputs.check_file(out))
 }
 
 fn ms(t: Instant) -> f64 {

@@ -91,7 +91,8 @@ impl Plan {
     }
 }
 
-/// Renders every combination; writes `<n>.png` per step and `sheet.png` into `dir`.
+/// Renders every combination; writes `<n>.png` per step and `sheet.png` into `dir` (the CLI's
+/// output set adds sweep.json: `file_names`).
 pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: &indicatif::ProgressBar) -> Result<SweepReport> {
     let t0 = Instant::now();
     let (path, sets) = (plan.path.as_path(), plan.sets.as_slice());
@@ -128,7 +129,7 @@ pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: 
         let from_cache = sp.timing.spirv_from_cache;
         drop(pass);
         pipelines = Some(sp);
-        let file = format!("{k:02}.png");
+        let file = step_file(k);
         let mut batch = crate::fsutil::Batch::new();
         crate::gbuffer::save_png_in(&mut batch, &dir.join(&file), &img, tag)?;
         batch.commit().map_err(|e| Error::io(dir.join(&file), e))?;
@@ -154,6 +155,16 @@ pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: 
         processes_total_ms: None,
         total_ms: t0.elapsed().as_secs_f64() * 1e3,
     })
+}
+
+/// The image of step `k`.
+fn step_file(k: usize) -> String {
+    format!("{k:02}.png")
+}
+
+/// Every file a sweep of `steps` steps writes into its directory.
+pub fn file_names(steps: usize) -> Vec<String> {
+    (0..steps).map(step_file).chain(["sheet.png".into(), "sweep.json".into()]).collect()
 }
 
 fn combo_label(combo: &[(String, toml::Value)]) -> String {

@@ -154,6 +154,18 @@ pub fn slug(name: &str) -> String {
     name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '.' { c } else { '_' }).collect()
 }
 
+/// Every file `run` writes for `subjects` (plots.rs and `run` name them).
+pub fn file_names(subjects: &[Subject], o: &Options) -> Vec<String> {
+    let mut v: Vec<String> = ["explore.json", "index.md", "report.html", "albedo.png"].map(String::from).to_vec();
+    for a in &o.angles {
+        v.extend(["-polar", "", "-log", "-3d", "-error"].map(|s| format!("lobe-{a}{s}.png")));
+    }
+    for s in subjects {
+        v.extend([format!("sphere-{}.png", slug(&s.name)), format!("slice-{}.png", slug(&s.name))]);
+    }
+    v
+}
+
 /// Computes every view of every subject, then writes the plots, the lit spheres, explore.json,
 /// index.md and report.html into `dir` (a subject that fails on the device writes nothing).
 pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: &indicatif::ProgressBar) -> Result<ExploreReport> {
