@@ -777,7 +777,9 @@ fn bench(args: BenchArgs) -> Result<()> {
     let builtin = if scenes.is_empty() { Some(shadelab::bench::BuiltinScenes::write()?) } else { None };
     let mut inputs = shadelab::fsutil::Inputs::new("bench");
     if builtin.is_none() {
-        scenes.iter().try_for_each(|s| anyhow::Ok(inputs.add_scene(&shadelab::scene::Scene::load(s)?)))?;
+        for s in &scenes {
+            inputs.add_scene(&shadelab::scene::Scene::load(s)?);
+        }
     }
     let scenes = builtin.as_ref().map_or(scenes, |b| b.scenes.clone());
     json.iter().try_for_each(|j| inputs.check_file(j))?;
