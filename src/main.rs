@@ -449,26 +449,6 @@ fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>
     Ok(jobs)
 }
 
-/// Several scenes: every output of every job against every input of every job (each job
-/// checks its own again when it starts).
-fn check_render_outputs(jobs: &[shadelab::render::Job]) -> Result<()> {
-    let mut inputs = shadelab::fsutil::Inputs::new("render");
-    for job in jobs {
-        inputs.add_scene(&shadelab::scene::Scene::load(&job.scene)?);
-    }
-    for job in jobs {
-        std::iter::once(&job.png).chain(&job.exr).try_for_each(|out| inputs.check_file(out))?;
-    }
-    Ok(())
-}
-
-/// The inputs of a command that reads `scenes`.
-fn scene_inputs(command: &'static str, scenes: &[shadelab::scene::Scene]) -> shadelab::fsutil::Inputs {
-    let mut inputs = shadelab::fsutil::Inputs::new(command);
-    scenes.iter().for_each(|s| inputs.add_scene(s));
-    inputs
-}
-
 /// Writes a whole file or nothing (`fsutil::write_atomic`).
 fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
     shadelab::fsutil::write_atomic(path, bytes).map_err(|e| shadelab::Error::io(path, e).into())
@@ -523,7 +503,7 @@ fn render(args: RenderArgs) -> Result<()> {
     let RenderArgs { scenes, device, gpu, precision, output, exr, srgb, linear, timings } = args;
     let jobs = render_jobs(&scenes, output, exr)?;
     if jobs.len() > 1 {
-        check_render_outputs(&jobs)?;
+        shadelab::render::check_jobs(&jobs)?;
     }
     let out = shadelab::render::Output { srgb, linear };
     let t0 = Instant::now();
@@ -581,7 +561,7 @@ fn render(args: RenderArgs) -> Result<()> {
 fn gbuffer(args: GbufferArgs) -> Result<()> {
     let GbufferArgs { scene, output } = args;
     let scene = shadelab::scene::Scene::load(&scene)?;
-    let inputs = scene_inputs("gbuffer", std::slice::from_ref(&scene));
+    let inputs = shadelab::fsutil::Inputs::of_scenes("gbuffer", std::slice::from_ref(&scene));
     let one_file = shadelab::gbuffer::image_format(&output).ok() == Some(image::ImageFormat::OpenExr) || output.as_os_str() == "-";
     if one_file {
         inputs.check_file(&output)?;
@@ -607,7 +587,7 @@ fn diff(args: DiffArgs) -> Result<()> {
     }
     let loaded = shadelab::scene::Scene::load(&scene)?;
     if let Some(h) = &heatmap {
-        scene_inputs("diff", std::slice::from_ref(&loaded)).check_file(h)?;
+        shadelab::fsutil::Inputs::of_scenes("diff", std::slice::from_ref(&loaded)).check_file(h)?;
     }
     let (shader, prepared) = rayon::join(|| gpu.open(), || shadelab::pipeline::prepare_scene(loaded));
     let (shader, p) = (shader?, prepared?);
@@ -765,10 +745,13 @@ fn bench(args: BenchArgs) -> Result<()> {
         let text = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
         let r: shadelab::bench::Report =
             serde_json::from_slice(&text).with_context(|| format!("{}: not a bench report", path.display()))?;
-        // report.json stays as it is (its bytes, carried into the new set): it is what the
-        // report is rebuilt from, so it is no input to guard the directory against.
-        let out = OutputSet::begin(&dir, &shadelab::fsutil::Inputs::new("bench"), &BENCH_REPORT_FILES.map(String::from))?;
+        // report.json stays as it is (its bytes, carried into the new set, as are the set's
+        // other files): it is what the report is rebuilt from, so it is no input to guard the
+        // directory against.
+        let out =
+            OutputSet::begin(&dir, &shadelab::fsutil::Inputs::new("bench"), &shadelab::report::bench::REPORT_FILES.map(String::from))?;
         write_bench_report(&r, out.dir(), &shadelab::report::bench::markdown(&r), &text)?;
+        out.keep_previous()?;
         out.commit()?;
         note(format!("rebuilt the report in {} from report.json", dir.display()));
         return Ok(());
@@ -787,8 +770,11 @@ fn bench(args: BenchArgs) -> Result<()> {
         inputs.check_file(&dir.join("switches.md"))?;
     }
     // --switches adds switches.md to a report directory; a full run replaces the set.
-    let out =
-        report.as_ref().filter(|_| !switches).map(|d| OutputSet::begin(d, &inputs, &BENCH_REPORT_FILES.map(String::from))).transpose()?;
+    let out = report
+        .as_ref()
+        .filter(|_| !switches)
+        .map(|d| OutputSet::begin(d, &inputs, &shadelab::report::bench::REPORT_FILES.map(String::from)))
+        .transpose()?;
     let shader = gpu.open()?;
     if switches {
         let (size, p) = (sizes[0], precision[0]);
@@ -820,21 +806,29 @@ fn bench(args: BenchArgs) -> Result<()> {
     let md = shadelab::report::bench::markdown(&r);
     println!("{md}");
     let text = serde_json::to_string_pretty(&r)?;
+    if let Some(j) = &json {
+        write_atomic(&json_path(j, out.as_ref()), text.as_bytes())?;
+    }
     if let (Some(out), Some(dir)) = (out, &report) {
         write_bench_report(&r, out.dir(), &md, text.as_bytes())?;
         out.commit()?;
         note(format!("report in {} (report.md, report.html)", dir.display()));
     }
-    // After the report: a --json inside the report directory is then a file beside its set.
-    if let Some(j) = &json {
-        write_atomic(j, text.as_bytes())?;
-    }
     Ok(())
 }
 
-/// The files of a bench report directory (switches.md from an earlier --switches run is
-/// replaced with the rest).
-const BENCH_REPORT_FILES: [&str; 5] = ["report.md", "report.json", "runtime-vs-error.png", "report.html", "switches.md"];
+/// Where --json goes: into the report's set where it names a file of the report directory (the
+/// set then owns it, and the next run may replace it), else where it names.
+fn json_path(json: &std::path::Path, set: Option<&OutputSet>) -> PathBuf {
+    let (Some(set), Some(name), Some(parent)) = (set, json.file_name(), json.parent()) else { return json.to_path_buf() };
+    let parent = if parent.as_os_str().is_empty() { std::path::Path::new(".") } else { parent };
+    let resolved = std::fs::canonicalize(parent).or_else(|_| std::path::absolute(parent));
+    if resolved.is_ok_and(|p| p == set.target()) {
+        set.dir().join(name)
+    } else {
+        json.to_path_buf()
+    }
+}
 
 /// report.md (`md`, the report's markdown), report.json (`json`), runtime-vs-error.png and
 /// report.html of a bench run into `dir`.
@@ -878,7 +872,11 @@ fn sweep(args: SweepArgs) -> Result<()> {
     let SweepArgs { scene, set, output, precision, vs_processes, gpu } = args;
     // Every value checked before the device starts.
     let plan = shadelab::sweep::Plan::new(&scene, &set)?;
-    let out = OutputSet::begin(&output, &scene_inputs("sweep", &plan.scenes), &shadelab::sweep::file_names(plan.combos.len()))?;
+    let out = OutputSet::begin(
+        &output,
+        &shadelab::fsutil::Inputs::of_scenes("sweep", &plan.scenes),
+        &shadelab::sweep::file_names(plan.combos.len()),
+    )?;
     let shader = gpu.open()?;
     let bar = progress(0);
     let mut r = shadelab::sweep::run(&shader, &plan, precision, out.dir(), &bar)?;
@@ -949,9 +947,8 @@ fn stress(args: StressArgs) -> Result<()> {
         Some(m) => bail!("unknown model \"{m}\" (expected one of {})", shadelab::stress::models().join(", ")),
         None => shadelab::stress::models(),
     };
-    let names = ["accuracy.md", "accuracy.html", "accuracy-vs-angle.png", "accuracy-vs-roughness.png", "directional-albedo.png"];
-    let out =
-        report.as_ref().map(|d| OutputSet::begin(d, &shadelab::fsutil::Inputs::new("stress"), &names.map(String::from))).transpose()?;
+    let names = shadelab::report::stress::REPORT_FILES.map(String::from);
+    let out = report.as_ref().map(|d| OutputSet::begin(d, &shadelab::fsutil::Inputs::new("stress"), &names)).transpose()?;
     let shader = gpu.open()?;
     let bar = progress(0);
     bar.set_style(

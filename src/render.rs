@@ -85,15 +85,23 @@ impl Stages {
 
 /// The inputs of a job: the scene file, its meshes and the `.brdf` files it names.
 pub fn inputs(scene: &Scene) -> crate::fsutil::Inputs {
-    let mut inputs = crate::fsutil::Inputs::new("render");
-    inputs.add_scene(scene);
-    inputs
+    crate::fsutil::Inputs::of_scenes("render", std::slice::from_ref(scene))
 }
 
 /// Refuses a job whose outputs would overwrite one of its inputs (`inputs`), by identity.
 pub fn check_outputs(job: &Job, scene: &Scene) -> crate::error::Result<()> {
     let inputs = inputs(scene);
     std::iter::once(&job.png).chain(&job.exr).try_for_each(|out| inputs.check_file(out))
+}
+
+/// Several scenes: every output of every job against every input of every job (each job
+/// checks its own again when it starts).
+pub fn check_jobs(jobs: &[Job]) -> crate::error::Result<()> {
+    let mut inputs = crate::fsutil::Inputs::new("render");
+    for job in jobs {
+        inputs.add_scene(&Scene::load(&job.scene)?);
+    }
+    jobs.iter().flat_map(|j| std::iter::once(&j.png).chain(&j.exr)).try_for_each(|out| inputs.check_file(out))
 }
 
 fn ms(t: Instant) -> f64 {

@@ -30,6 +30,13 @@ impl Inputs {
         Inputs { command, files: Vec::new() }
     }
 
+    /// The inputs of a command that reads `scenes` (`add_scene`).
+    pub fn of_scenes(command: &'static str, scenes: &[crate::scene::Scene]) -> Inputs {
+        let mut inputs = Inputs::new(command);
+        scenes.iter().for_each(|s| inputs.add_scene(s));
+        inputs
+    }
+
     /// Adds an input (one that does not exist is left out: it fails where it is read, and
     /// nothing can be written over it).
     pub fn add(&mut self, path: &Path) {

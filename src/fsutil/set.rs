@@ -68,9 +68,9 @@ impl OutputSet {
     /// directory. Nothing else is touched.
     pub fn begin(target: &Path, inputs: &Inputs, expected: &[String]) -> Result<OutputSet> {
         let target = resolve(target)?;
+        remove_stale(&target);
         inputs.check_tree(&target)?;
         removable(&target, expected)?;
-        remove_stale(&target);
         static COUNTER: AtomicU64 = AtomicU64::new(0);
         let tmp = sibling(&target, "new", COUNTER.fetch_add(1, Ordering::Relaxed));
         let mut sets = building();
@@ -87,6 +87,19 @@ impl OutputSet {
     /// The directory the set replaces (absolute, links resolved).
     pub fn target(&self) -> &Path {
         &self.target
+    }
+
+    /// Carries the previous set's files that this set has not written into it (hard links,
+    /// else copies): for a set that rebuilds only part of its predecessor.
+    pub fn keep_previous(&self) -> Result<()> {
+        for n in manifest(&self.target).unwrap_or_default() {
+            let (from, to) = (self.target.join(&n), self.tmp.join(&n));
+            if n.contains('/') || to.exists() || !std::fs::symlink_metadata(&from).is_ok_and(|m| m.is_file()) {
+                continue;
+            }
+            std::fs::hard_link(&from, &to).or_else(|_| std::fs::copy(&from, &to).map(|_| ())).map_err(|e| io(&from, e))?;
+        }
+        Ok(())
     }
 
     /// Writes the manifest and swaps the set in; the previous set is removed.
@@ -112,7 +125,7 @@ impl OutputSet {
     fn swap(&self) -> Result<Option<PathBuf>> {
         let mut sets = building();
         let aside = if self.target.exists() {
-            if exchange(&self.tmp, &self.target) {
+            if !two_renames() && exchange(&self.tmp, &self.target) {
                 Some(self.tmp.clone())
             } else {
                 let aside = sibling(&self.target, "old", 0);
@@ -140,6 +153,17 @@ impl Drop for OutputSet {
             discard(&self.tmp);
         }
     }
+}
+
+/// The tests take the path of systems without an atomic exchange too.
+#[cfg(test)]
+static TWO_RENAMES: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+fn two_renames() -> bool {
+    #[cfg(test)]
+    return TWO_RENAMES.load(Ordering::Relaxed);
+    #[cfg(not(test))]
+    false
 }
 
 /// Swaps two paths atomically (Linux's renameat2 RENAME_EXCHANGE); false where the system or
@@ -266,4 +290,92 @@ fn remove_stale(target: &Path) {
             _ => {}
         }
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(dir: &Path) -> Vec<String> {
+        entries(dir).unwrap()
+    }
+
+    fn set_of(target: &Path, files: &[&str]) -> Result<()> {
+        let set = OutputSet::begin(target, &Inputs::new("test"), &files.iter().map(|f| f.to_string()).collect::<Vec<_>>())?;
+        for f in files {
+            std::fs::write(set.dir().join(f), f.as_bytes()).unwrap();
+        }
+        set.commit()
+    }
+
+    /// Both ways of swapping: a set replaces its predecessor whole (its own files only), a
+    /// dropped set leaves the predecessor and no temporary, a foreign file is refused.
+    #[test]
+    fn sets_replace_sets_and_nothing_else() {
+        let _serial = BUILDING_TESTS.lock().unwrap_or_else(|p| p.into_inner());
+        for two in [false, true] {
+            TWO_RENAMES.store(two, Ordering::Relaxed);
+            let root = std::env::temp_dir().join(format!("shadelab-set-{}-{two}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&root);
+            let target = root.join("out");
+            set_of(&target, &["a", "b", "c"]).unwrap();
+            assert_eq!(names(&target), [MANIFEST, "a", "b", "c"]);
+            set_of(&target, &["a", "d"]).unwrap();
+            assert_eq!(names(&target), [MANIFEST, "a", "d"]);
+            let set = OutputSet::begin(&target, &Inputs::new("test"), &[]).unwrap();
+            std::fs::write(set.dir().join("a"), b"new a").unwrap();
+            set.keep_previous().unwrap();
+            set.commit().unwrap();
+            assert_eq!(
+                (std::fs::read(target.join("a")).unwrap(), std::fs::read(target.join("d")).unwrap()),
+                (b"new a".to_vec(), b"d".to_vec())
+            );
+            assert_eq!(names(&root), ["out"], "no temporary beside it");
+            {
+                let set = OutputSet::begin(&target, &Inputs::new("test"), &[]).unwrap();
+                std::fs::write(set.dir().join("e"), b"e").unwrap();
+            } // dropped: an error on the way
+            assert_eq!(names(&target), [MANIFEST, "a", "d"]);
+            assert_eq!(names(&root), ["out"]);
+            std::fs::write(target.join("notes"), b"mine").unwrap();
+            let e = set_of(&target, &["a"]).unwrap_err().to_string();
+            assert!(e.contains("notes") && e.contains("refusing to replace"), "{e}");
+            assert_eq!(std::fs::read(target.join("notes")).unwrap(), b"mine");
+            // A directory from before manifests: replaced where the new set writes its names.
+            let legacy = root.join("legacy");
+            std::fs::create_dir_all(&legacy).unwrap();
+            std::fs::write(legacy.join("a"), b"old").unwrap();
+            set_of(&legacy, &["a", "b"]).unwrap();
+            assert_eq!(std::fs::read(legacy.join("a")).unwrap(), b"a");
+            std::fs::remove_dir_all(&root).unwrap();
+        }
+        TWO_RENAMES.store(false, Ordering::Relaxed);
+    }
+
+    /// A half-built set of a process that no longer runs is removed; a previous set it had
+    /// moved aside comes back.
+    #[test]
+    fn stale_sets_of_dead_processes_are_cleaned_up() {
+        let _serial = BUILDING_TESTS.lock().unwrap_or_else(|p| p.into_inner());
+        let root = std::env::temp_dir().join(format!("shadelab-set-stale-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&root);
+        std::fs::create_dir_all(&root).unwrap();
+        let mut child = std::process::Command::new("true").spawn().unwrap();
+        child.wait().unwrap();
+        let dead = child.id();
+        std::fs::create_dir_all(root.join(format!(".out.shadelab-new.{dead}.0"))).unwrap();
+        let aside = root.join(format!(".out.shadelab-old.{dead}.0"));
+        std::fs::create_dir_all(&aside).unwrap();
+        std::fs::write(aside.join("a"), b"previous").unwrap();
+        std::fs::write(aside.join(MANIFEST), format!("{MANIFEST_HEADER}\na\n")).unwrap();
+        let target = root.join("out");
+        let set = OutputSet::begin(&target, &Inputs::new("test"), &[]).unwrap();
+        assert_eq!(std::fs::read(target.join("a")).unwrap(), b"previous", "the previous set is back");
+        drop(set);
+        assert_eq!(names(&root), ["out"]);
+        std::fs::remove_dir_all(&root).unwrap();
+    }
+
+    /// The tests above switch a process-wide mode: one at a time.
+    static BUILDING_TESTS: Mutex<()> = Mutex::new(());
 }

@@ -49,6 +49,10 @@ pub fn markdown(r: &Report) -> String {
     s
 }
 
+/// The files of a bench report directory (switches.md of an earlier --switches run is
+/// replaced with the rest).
+pub const REPORT_FILES: [&str; 5] = ["report.md", "report.json", "runtime-vs-error.png", "report.html", "switches.md"];
+
 /// The run-time-against-error plot: one panel per scene, one point per GPU cell (pass time
 /// per covered pixel, so that sizes compare; max relative error), coloured by precision, its
 /// marker the size, and the Pareto front of each size.

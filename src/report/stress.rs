@@ -111,6 +111,10 @@ pub fn markdown(r: &StressReport, plots: &[(&str, &str)]) -> String {
     s
 }
 
+/// The files of a stress report directory: accuracy.md, accuracy.html and `write_plots`' plots.
+pub const REPORT_FILES: [&str; 5] =
+    ["accuracy.md", "accuracy.html", "accuracy-vs-angle.png", "accuracy-vs-roughness.png", "directional-albedo.png"];
+
 /// The report's plots: error against light angle (Cook-Torrance and Oren-Nayar, default
 /// parameters), error against roughness, directional albedo against incidence.
 pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'static str, &'static str)>> {
