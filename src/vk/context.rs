@@ -181,7 +181,8 @@ impl GpuContext {
         // SAFETY: the cache is internally synchronised.
         let data = unsafe { self.shared.device.get_pipeline_cache_data(self.pipeline_cache) }.vk("vkGetPipelineCacheData")?;
         // Unchanged (always so on lavapipe, whose cache is a bare header): no write.
-        if std::fs::read(path).is_ok_and(|old| old == data) {
+        // A file there that is no pipeline cache (someone else's) is not written over.
+        if std::fs::read(path).is_ok_and(|old| old == data || !super::pipeline_cache::is_pipeline_cache(&old)) {
             return Ok(());
         }
         write_atomic_in_new_dirs(path, &data).map_err(|cause| GpuError::Io {
