@@ -467,7 +467,10 @@ fn main() {
     let _ = ctrlc::set_handler(|| {
         shadelab::fsutil::remove_pending();
         eprintln!("interrupted: the files being written were not replaced");
-        std::process::exit(130);
+        // _exit, not exit: the C library's exit handlers (the Vulkan driver's among them)
+        // would run while the main thread still uses the device, and crash it.
+        // SAFETY: ends the process; nothing runs after.
+        unsafe { libc::_exit(130) }
     });
     if let Err(e) = run(cli) {
         eprintln!("error: {e:#}");
