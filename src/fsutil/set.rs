@@ -89,12 +89,13 @@ impl OutputSet {
         &self.target
     }
 
-    /// Carries the previous set's files that this set has not written into it (hard links,
-    /// else copies): for a set that rebuilds only part of its predecessor.
+    /// Carries the files of the target that this set has not written into it (hard links,
+    /// else copies): for a set that rebuilds only part of its predecessor. (`begin` has
+    /// refused a target holding anything but files of sets.)
     pub fn keep_previous(&self) -> Result<()> {
-        for n in manifest(&self.target).unwrap_or_default() {
+        for n in entries(&self.target).unwrap_or_default() {
             let (from, to) = (self.target.join(&n), self.tmp.join(&n));
-            if n.contains('/') || to.exists() || !std::fs::symlink_metadata(&from).is_ok_and(|m| m.is_file()) {
+            if n == MANIFEST || to.exists() || !std::fs::symlink_metadata(&from).is_ok_and(|m| m.is_file()) {
                 continue;
             }
             std::fs::hard_link(&from, &to).or_else(|_| std::fs::copy(&from, &to).map(|_| ())).map_err(|e| io(&from, e))?;
