@@ -189,6 +189,11 @@ fn exchange(_: &Path, _: &Path) -> bool {
 fn resolve(target: &Path) -> Result<PathBuf> {
     let abs = std::path::absolute(target).map_err(|e| io(target, e))?;
     match std::fs::canonicalize(&abs) {
+        // Replacing the directory a shell stands in would leave the shell in a removed one.
+        Ok(p) if std::env::current_dir().and_then(|d| d.canonicalize()).is_ok_and(|d| d.starts_with(&p)) => {
+            let why = "is the current directory (or holds it), which an output set would replace: name a subdirectory";
+            return Err(io(target, std::io::Error::new(std::io::ErrorKind::InvalidInput, why)));
+        }
         Ok(p) if p.is_dir() => return Ok(p),
         Ok(_) => return Err(io(target, std::io::Error::new(std::io::ErrorKind::InvalidInput, "is not a directory"))),
         Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(io(target, e)),
