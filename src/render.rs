@@ -86,23 +86,25 @@ impl Stages {
     }
 }
 
-/// Refuses a job whose outputs would overwrite one of its inputs (the scene file or a mesh).
+/// The inputs of a job: the scene file, its meshes and the `.brdf` files it names.
+pub fn inputs(scene: &Scene) -> crate::fsutil::Inputs {
+    crate::fsutil::Inputs::of_scenes("render", std::slice::from_ref(scene))
+}
+
+/// Refuses a job whose outputs would overwrite one of its inputs (`inputs`), by identity.
 pub fn check_outputs(job: &Job, scene: &Scene) -> crate::error::Result<()> {
-    let inputs = std::iter::once(job.scene.as_path()).chain(scene.objects.iter().map(|o| o.mesh.as_path()));
-    for input in inputs {
-        for out in std::iter::once(&job.png).chain(&job.exr) {
-            if crate::fsutil::is_same_file(input, out) {
-                return Err(crate::error::Error::io(
-                    out,
-                    std::io::Error::new(
-                        std::io::ErrorKind::InvalidInput,
-                        format!("is an input of this render ({}); refusing to overwrite it", input.display()),
-                    ),
-                ));
-            }
-        }
+    let inputs = inputs(scene);
+    std::iter::once(&job.png).chain(&job.exr).try_for_each(|out| inputs.check_file(out))
+}
+
+/// Several scenes: every output of every job against every input of every job (each job
+/// checks its own again when it starts).
+pub fn check_jobs(jobs: &[Job]) -> crate::error::Result<()> {
+    let mut inputs = crate::fsutil::Inputs::new("render");
+    for job in jobs {
+        inputs.add_scene(&Scene::load(&job.scene)?);
     }
-    Ok(())
+    jobs.iter().flat_map(|j| std::iter::once(&j.png).chain(&j.exr)).try_for_each(|out| inputs.check_file(out))
 }
 
 fn ms(t: Instant) -> f64 {
