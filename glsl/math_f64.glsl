@@ -92,14 +92,9 @@ double scale_d(double p, int k) {
     return (p * pow2_d(k + 1022)) * pow2_d(-1022);
 }
 
-// exp(z.x + z.y) for |z.x| up to about 746.
-double exp_core(dvec2 z) {
-    precise double k = round(z.x * LOG2E);
-    if (k > 1024.0lf) return inf_d();
-    if (k < -1076.0lf) return 0.0lf;
-    // k * LN2_HI is exact, and so is the subtraction (Sterbenz).
-    precise double r = (z.x - k * LN2_HI) - k * LN2_LO + z.y;
-    // e^r - 1, Taylor to r^13 (|r| <= 0.35: the rest is below 5e-18).
+// (e^r - 1 - r) / r^2, Taylor to r^13 (|r| <= 0.35: the rest is below 5e-18); exp_d and
+// expm1_core share it.
+double exp_taylor_q(double r) {
     precise double q = 1.0lf / 6227020800.0lf;
     q = q * r + 1.0lf / 479001600.0lf;
     q = q * r + 1.0lf / 39916800.0lf;
@@ -112,6 +107,18 @@ double exp_core(dvec2 z) {
     q = q * r + 1.0lf / 24.0lf;
     q = q * r + 1.0lf / 6.0lf;
     q = q * r + 0.5lf;
+    return q;
+}
+
+// exp(z.x + z.y) for |z.x| up to about 746.
+double exp_core(dvec2 z) {
+    precise double k = round(z.x * LOG2E);
+    if (k > 1024.0lf) return inf_d();
+    if (k < -1076.0lf) return 0.0lf;
+    // k * LN2_HI is exact, and so is the subtraction (Sterbenz).
+    precise double r = (z.x - k * LN2_HI) - k * LN2_LO + z.y;
+    // e^r - 1 = r + r^2 q.
+    precise double q = exp_taylor_q(r);
     precise double em1 = r + r * r * q;
     return scale_d(1.0lf + em1, int(k));
 }
@@ -440,18 +447,7 @@ dvec2 expm1_core(double x) {
     precise double rl0 = -(k * LN2_LO);
     precise double r = rh + rl0;
     precise double rl = (rh - r) + rl0;
-    precise double q = 1.0lf / 6227020800.0lf;
-    q = q * r + 1.0lf / 479001600.0lf;
-    q = q * r + 1.0lf / 39916800.0lf;
-    q = q * r + 1.0lf / 3628800.0lf;
-    q = q * r + 1.0lf / 362880.0lf;
-    q = q * r + 1.0lf / 40320.0lf;
-    q = q * r + 1.0lf / 5040.0lf;
-    q = q * r + 1.0lf / 720.0lf;
-    q = q * r + 1.0lf / 120.0lf;
-    q = q * r + 1.0lf / 24.0lf;
-    q = q * r + 1.0lf / 6.0lf;
-    q = q * r + 0.5lf;
+    precise double q = exp_taylor_q(r);
     // e^(r + rl) - 1 = r + t, t = r^2 q + rl e^r (e^r ~ 1 + r).
     precise double t = r * r * q + rl * (1.0lf + r);
     if (k == 0.0lf) return dd_norm(r, t);

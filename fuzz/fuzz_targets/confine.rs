@@ -21,10 +21,11 @@ fuzz_target!(|data: &[u8]| {
         format!("analytic\n::begin parameters\nfloat rho 0 1 0.5\ncolor c 1 1 1\n::end parameters\n::begin shader\n{body}\n::end shader\n")
     };
     let Ok(f) = BrdfFile::parse(&text, std::path::Path::new("fuzz.brdf")) else { return };
-    for p in shadelab::precision::Precision::ALL {
-        let Ok(c) = compiler().compile_unoptimized("fuzz.comp", &translate::check_module(&f, p)) else { continue };
-        if confine::check(&c.spirv, &translate::param_globals(&f)).is_ok() {
-            assert_eq!(confine::raw_scan(&c.spirv), None, "{p:?}: an escape passed the check:\n{body}");
-        }
+    // One precision per input (glslang's compile is most of an execution's time); the
+    // translation above ran at all three.
+    let p = shadelab::precision::Precision::ALL[data.len() % 3];
+    let Ok(c) = compiler().compile_unoptimized("fuzz.comp", &translate::check_module(&f, p)) else { return };
+    if confine::check(&c.spirv, &translate::param_globals(&f)).is_ok() {
+        assert_eq!(confine::raw_scan(&c.spirv), None, "{p:?}: an escape passed the check:\n{body}");
     }
 });
