@@ -201,6 +201,10 @@ fn unmap(ptr: *mut u8, bytes: usize) {
 
 impl<T: bytemuck::Pod> Drop for PageVec<T> {
     fn drop(&mut self) {
+        // A device wait ran out: the driver may still read or write this (imported) memory.
+        if crate::vk::timeout::is_abandoned() {
+            return;
+        }
         if self.bytes > 0 {
             spare::give(self.ptr.cast(), self.bytes);
         }

@@ -324,6 +324,10 @@ struct GpuArgs {
     /// Enable the Khronos validation layer (also SHADELAB_VALIDATION=1).
     #[arg(long)]
     validate: bool,
+    /// The longest one device submission may take, in seconds (default: 60 s + 1 us per
+    /// pixel x light x term). Past it: "the shader did not finish", exit status 124.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    timeout: Option<std::time::Duration>,
 }
 
 impl GpuArgs {
@@ -335,6 +339,7 @@ impl GpuArgs {
             pipeline_cache: cache.as_ref().map(|d| d.join("pipeline-cache.bin")),
             shader_binaries: cache.clone(),
             compute_pipelines: false,
+            timeout: self.timeout,
         };
         Ok(GpuShader::with_cache(&opts, cache)?)
     }
@@ -347,6 +352,13 @@ fn bounded<const LO: usize, const HI: usize>(s: &str) -> Result<usize, String> {
         return Err(format!("{n} is outside {LO}..={HI}"));
     }
     Ok(n)
+}
+
+fn parse_seconds(s: &str) -> Result<std::time::Duration, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t > 0.0 && t <= 1e6 => Ok(std::time::Duration::from_secs_f64(t)),
+        _ => Err(format!("\"{s}\": expected a number of seconds in (0, 1000000]")),
+    }
 }
 
 fn parse_tolerance(s: &str) -> Result<f64, String> {
@@ -469,7 +481,18 @@ fn main() {
         eprintln!("interrupted: the files being written were not replaced");
         std::process::exit(130);
     });
-    if let Err(e) = run(cli) {
+    let result = run(cli);
+    // A device wait ran out: the driver's threads may still run the shader, so nothing is torn
+    // down (exit handlers and destructors could wait for them): temporaries go, then _exit.
+    if let Some(timeout) = shadelab::vk::abandoned() {
+        shadelab::fsutil::remove_pending();
+        eprintln!("error: {}", result.err().map_or_else(|| timeout.to_string(), |e| format!("{e:#}")));
+        use std::io::Write;
+        let _ = std::io::stdout().flush();
+        // SAFETY: ends the process without running exit handlers; nothing is left to flush.
+        unsafe { libc::_exit(shadelab::vk::timeout::TIMEOUT_EXIT) };
+    }
+    if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }
@@ -813,7 +836,12 @@ fn sweep(args: SweepArgs) -> Result<()> {
     let plan = shadelab::sweep::Plan::new(&scene, &set)?;
     let shader = gpu.open()?;
     let bar = progress(0);
-    let mut r = shadelab::sweep::run(&shader, &plan, precision, &output, &bar)?;
+    let created = !output.exists();
+    let mut r = shadelab::sweep::run(&shader, &plan, precision, &output, &bar).inspect_err(|_| {
+        if created {
+            let _ = std::fs::remove_dir(&output); // only when still empty: nothing else was written
+        }
+    })?;
     bar.finish_and_clear();
     if vs_processes {
         note("timing the same renders as separate processes ...");

@@ -70,6 +70,10 @@ pub fn run(gpu: &GpuShader, files: &[PathBuf], random: usize, seed: u64, bar: &i
         let name = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
         bar.set_message(name.clone());
         rows.push(file_row(gpu, path, &name, &set));
+        // A device wait that ran out ends the report (the row recorded it as a string).
+        if let Some(e) = crate::vk::abandoned() {
+            return Err(e.into());
+        }
         bar.inc(1);
     }
     Ok(FolderReport { run: crate::stress::RunInfo::now(gpu, random, seed), rows })

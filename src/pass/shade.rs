@@ -6,7 +6,7 @@ use crate::output::{Quantize, Radiance};
 use crate::pass::shadergen::{self, glsl_sources, EvalTarget, PassOptions, Precision, ShaderPlan};
 use crate::scene::{Brdf, Scene};
 use crate::vk::pipeline::Specialization;
-use crate::vk::{run, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch, GpuContext, GpuError, ShaderCompiler};
+use crate::vk::{run, run_within, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch, GpuContext, GpuError, ShaderCompiler};
 use glam::DVec3;
 use rayon::prelude::*;
 use std::time::Instant;
@@ -178,7 +178,21 @@ pub struct PreparedPass<'s> {
     /// Index into the G-buffer's covered texels of each output, in output order (groups, then
     /// chunks, concatenated); u32::MAX for background outputs (compaction off).
     order: Vec<u32>,
+    /// Units of work per item (lights x terms), for the submissions' time limit.
+    per_item: u64,
     pub timing: GpuTiming,
+}
+
+/// Lights x terms of the costliest used material of `scene`: a shaded pixel's units of work
+/// (a user's term weighs `USER_TERM_UNITS`).
+fn units_per_pixel(scene: &Scene) -> u64 {
+    let terms = shadergen::used_materials(scene).iter().map(|&m| terms(&scene.materials[m].shading)).max().unwrap_or(1);
+    scene.lights.len().max(1) as u64 * terms
+}
+
+fn terms(s: &crate::models::Shading) -> u64 {
+    let w = |i: &crate::models::Instance| if i.model.snippet.is_some() { crate::vk::timeout::USER_TERM_UNITS } else { 1 };
+    s.instances().iter().map(w).sum::<u64>().max(1)
 }
 
 impl GpuShader {
@@ -583,7 +597,7 @@ impl GpuShader {
         timing.upload_ms = ms(t);
         timing.invocations = order.len();
         timing.input_in_place |= texels.is_some();
-        Ok(PreparedPass { shader: self, sp, groups, texels, order, timing })
+        Ok(PreparedPass { shader: self, sp, groups, texels, order, per_item: units_per_pixel(scene), timing })
     }
 
     /// Shades `gb` on the device: prepare, one dispatch, read back.
@@ -671,7 +685,11 @@ impl GpuShader {
         };
         let timing = GpuTiming { invocations: samples.len(), ..sp.timing.clone() };
         let groups = vec![Group { pipeline: 0, chunks }];
-        let mut pass = PreparedPass { shader: self, sp: Pipelines::Shared(sp), groups, texels: None, order: Vec::new(), timing };
+        let per_item = match target {
+            EvalTarget::Brdf(b) => terms(&crate::models::Shading::Brdf { brdfs: vec![b.clone()] }),
+            EvalTarget::Material { shading, .. } => terms(shading),
+        };
+        let mut pass = PreparedPass { shader: self, sp: Pipelines::Shared(sp), groups, texels: None, order: Vec::new(), per_item, timing };
         pass.dispatch()?;
         pass.read_all()
     }
@@ -729,7 +747,9 @@ impl PreparedPass<'_> {
                     }
                 })
                 .collect();
-            let t = run(&self.shader.ctx, &self.sp.pipelines[g.pipeline], &dispatches)?;
+            let units = g.chunks.iter().map(|c| c.2 as u64).sum::<u64>().saturating_mul(self.per_item);
+            let limit = self.shader.ctx.wait_limit(units, &self.sp.plan.user_code);
+            let t = run_within(&self.shader.ctx, &self.sp.pipelines[g.pipeline], &dispatches, &limit)?;
             gpu_ms = gpu_ms.zip(t.gpu_ns).map(|(a, ns)| a + ns * 1e-6);
             wall_ms += t.submit_wait_ns * 1e-6;
         }

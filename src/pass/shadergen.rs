@@ -191,6 +191,8 @@ pub struct ShaderPlan {
     /// The shader reads every one of `params` from the params buffer bound a second time, as
     /// a uniform buffer (`uniform_values`); false: no such binding.
     pub values_uniform: bool,
+    /// `file:line` of the BRDF function of each user file compiled in (a timeout names them).
+    pub user_code: Vec<String>,
 }
 
 impl ShaderPlan {
@@ -247,6 +249,7 @@ struct Gen {
     /// The functions made from BRDF Explorer files (after the scene constants).
     snippets: String,
     explorers: usize,
+    user_code: Vec<String>,
 }
 
 impl Gen {
@@ -260,6 +263,7 @@ impl Gen {
             precision,
             snippets: String::new(),
             explorers: 0,
+            user_code: Vec::new(),
         }
     }
 }
@@ -297,6 +301,8 @@ impl Gen {
             self.explorers += 1;
             self.frame = true;
             self.snippets.push_str(&crate::explorer::translate::function(file, &name, first, self.precision));
+            let at = file.shader.lines().position(|l| l.contains("BRDF")).map_or(file.shader_line, |k| file.shader_line + k);
+            self.user_code.push(format!("{}:{at}", file.path.display()));
             return format!("{name}(g)");
         }
         self.used.insert(m.glsl.0);
@@ -573,6 +579,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
         materials: if o.material_pipelines { used.into_iter().collect() } else { vec![0] },
         options: o,
         values_uniform,
+        user_code: g.user_code,
     }
 }
 
@@ -635,7 +642,16 @@ fn generate_generic(scene: &Scene, precision: Precision, o: &PassOptions) -> Sha
     let used = used_materials(scene);
     let materials = if o.material_pipelines { used.into_iter().collect() } else { vec![0] };
     let models = MODELS.iter().map(|m| m.glsl.0).collect();
-    ShaderPlan { source: src, params: p, spec_params: Vec::new(), models, materials, options: *o, values_uniform: false }
+    ShaderPlan {
+        source: src,
+        params: p,
+        spec_params: Vec::new(),
+        models,
+        materials,
+        options: *o,
+        values_uniform: false,
+        user_code: Vec::new(),
+    }
 }
 
 /// The code of a `brdf` material in the generic shader's records (after every model's).
@@ -701,6 +717,7 @@ pub fn generate_copy(precision: Precision, device_addresses: bool) -> ShaderPlan
         materials: vec![0],
         options: o,
         values_uniform: false,
+        user_code: Vec::new(),
     }
 }
 
@@ -744,6 +761,7 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
         materials: vec![0],
         options: o,
         values_uniform: false,
+        user_code: g.user_code,
     }
 }
 

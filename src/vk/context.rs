@@ -31,6 +31,9 @@ pub struct ContextOptions {
     /// validation layer on, pipelines are used anyway: Debian 12's layer (1.3.239) predates
     /// VK_EXT_shader_object and would report every dispatch as unbound.
     pub compute_pipelines: bool,
+    /// The longest one submission may take (the CLI's `--timeout`); None: derived from each
+    /// submission's work (`timeout::WaitLimit::for_work`).
+    pub timeout: Option<std::time::Duration>,
 }
 
 /// Queue and command pool: both need external synchronisation, hence one mutex.
@@ -49,10 +52,15 @@ pub struct GpuContext {
     info: DeviceInfo,
     messages: Option<Messages>,
     creation_ms: f64,
+    timeout: Option<std::time::Duration>,
 }
 
 impl Drop for GpuContext {
     fn drop(&mut self) {
+        // A wait that ran out: waiting for idle would hang (timeout.rs).
+        if super::timeout::is_abandoned() {
+            return;
+        }
         let sub = self.submission.get_mut().unwrap_or_else(|p| p.into_inner());
         // SAFETY: waiting for idle first, so neither object is in use.
         unsafe {
@@ -141,6 +149,7 @@ impl GpuContext {
             info,
             messages,
             creation_ms: start.elapsed().as_secs_f64() * 1e3,
+            timeout: opts.timeout,
             shared,
         })
     }
@@ -152,6 +161,12 @@ impl GpuContext {
     /// Wall time `new` took (loader, instance, device, pool, pipeline cache), in ms.
     pub fn creation_ms(&self) -> f64 {
         self.creation_ms
+    }
+
+    /// How long a submission of `units` of work (items x lights x terms) running `user_code`
+    /// may take: the fixed `ContextOptions::timeout`, else derived from the work.
+    pub fn wait_limit(&self, units: u64, user_code: &[String]) -> super::WaitLimit {
+        super::WaitLimit::for_work(units, user_code, self.timeout)
     }
 
     pub fn validation_enabled(&self) -> bool {

@@ -114,6 +114,10 @@ impl DeviceInner {
 
 impl Drop for DeviceInner {
     fn drop(&mut self) {
+        // A wait that ran out: vkDeviceWaitIdle would hang (timeout.rs).
+        if super::timeout::is_abandoned() {
+            return;
+        }
         // SAFETY: every child object holds an Arc to us, so all of them are gone by now.
         unsafe {
             let _ = self.device.device_wait_idle();

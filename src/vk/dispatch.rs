@@ -10,6 +10,7 @@ use super::device::DeviceInner;
 use super::error::{usage, GpuError, VkCall};
 use super::memory::Buffer;
 use super::pipeline::ComputePipeline;
+use super::timeout::WaitLimit;
 use ash::vk;
 use std::time::Instant;
 
@@ -151,6 +152,10 @@ struct Scratch<'a> {
 
 impl Drop for Scratch<'_> {
     fn drop(&mut self) {
+        // A wait that ran out: the device may still run this command buffer (timeout.rs).
+        if super::timeout::is_abandoned() {
+            return;
+        }
         let dev = &self.shared.device;
         // SAFETY: after the wait nothing here is in use; null handles are ignored.
         unsafe {
@@ -184,8 +189,23 @@ fn timestamp_ns(start: u64, end: u64, valid_bits: u32, period_ns: f32) -> f64 {
     (end.wrapping_sub(start) & mask) as f64 * period_ns as f64
 }
 
-/// Runs `dispatches` in order in one submission and waits for them.
+/// Runs `dispatches` in order in one submission and waits for them, at most the context's
+/// limit for a small submission (`GpuContext::wait_limit` of no work).
 pub fn run(ctx: &GpuContext, pipeline: &ComputePipeline, dispatches: &[Dispatch]) -> Result<DispatchTiming, GpuError> {
+    run_within(ctx, pipeline, dispatches, &ctx.wait_limit(0, &[]))
+}
+
+/// `run`, waiting at most `limit`: past it the device is abandoned and `GpuError::Timeout`
+/// returned (timeout.rs), as it is at once by every later call.
+pub fn run_within(
+    ctx: &GpuContext,
+    pipeline: &ComputePipeline,
+    dispatches: &[Dispatch],
+    limit: &WaitLimit,
+) -> Result<DispatchTiming, GpuError> {
+    if let Some(e) = super::timeout::abandoned() {
+        return Err(e);
+    }
     check(ctx, pipeline, dispatches)?;
     if dispatches.is_empty() {
         return Ok(DispatchTiming { gpu_ns: None, submit_wait_ns: 0.0, barriers: 0 });
@@ -207,7 +227,7 @@ pub fn run(ctx: &GpuContext, pipeline: &ComputePipeline, dispatches: &[Dispatch]
         s.create_query_pool()?;
     }
     let barriers = s.record(pipeline, dispatches, &sets)?;
-    let submit_wait_ns = s.submit_and_wait(sub.queue)?;
+    let submit_wait_ns = s.submit_and_wait(sub.queue, limit)?;
     let gpu_ns = s.gpu_ns(info.timestamp_valid_bits, info.timestamp_period)?;
     Ok(DispatchTiming { gpu_ns, submit_wait_ns, barriers })
 }
@@ -350,15 +370,18 @@ impl Scratch<'_> {
         barriers
     }
 
-    /// Submits the command buffer and waits on its fence; the wall time in ns.
-    fn submit_and_wait(&mut self, queue: vk::Queue) -> Result<f64, GpuError> {
+    /// Submits the command buffer and waits on its fence, at most `limit`; the wall time in ns.
+    fn submit_and_wait(&mut self, queue: vk::Queue, limit: &WaitLimit) -> Result<f64, GpuError> {
         self.fence = unsafe { self.dev().create_fence(&vk::FenceCreateInfo::default(), None) }.vk("vkCreateFence")?;
         let cmds = [self.cmd];
         let submit = [vk::SubmitInfo::default().command_buffers(&cmds)];
         let t0 = Instant::now();
         unsafe { self.dev().queue_submit(queue, &submit, self.fence) }.vk("vkQueueSubmit")?;
         self.in_flight = true;
-        unsafe { self.dev().wait_for_fences(&[self.fence], true, u64::MAX) }.vk("vkWaitForFences")?;
+        match unsafe { self.dev().wait_for_fences(&[self.fence], true, limit.nanos()) } {
+            Err(vk::Result::TIMEOUT) => return Err(super::timeout::abandon(limit)),
+            r => r.vk("vkWaitForFences")?,
+        }
         self.in_flight = false;
         Ok(t0.elapsed().as_secs_f64() * 1e9)
     }

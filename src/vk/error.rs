@@ -45,6 +45,15 @@ pub enum GpuError {
     #[error("invalid GPU request: {detail}")]
     Usage { detail: String },
 
+    /// A submission did not finish within its limit (`timeout::WaitLimit`); the device is
+    /// abandoned (`timeout::abandoned`), the process should end.
+    #[error(
+        "the shader did not finish in {} s{}; the device was abandoned (raise the limit with --timeout SECONDS)",
+        (seconds * 10.0).round() / 10.0,
+        super::timeout::naming(user_code)
+    )]
+    Timeout { seconds: f64, user_code: Vec<String> },
+
     /// The Khronos validation layer reported problems (only when validation is on).
     #[error("the Vulkan validation layer reported {} message(s):\n{}", messages.len(), messages.join("\n"))]
     Validation { messages: Vec<String> },

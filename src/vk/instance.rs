@@ -69,6 +69,10 @@ pub(crate) struct InstanceOwner {
 
 impl Drop for InstanceOwner {
     fn drop(&mut self) {
+        // Its device was abandoned, not destroyed (timeout.rs).
+        if super::timeout::is_abandoned() {
+            return;
+        }
         // SAFETY: the device (if any) was destroyed by DeviceInner::drop before this runs.
         unsafe {
             if let Some((loader, messenger)) = &self.debug {

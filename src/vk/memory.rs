@@ -395,6 +395,10 @@ unsafe fn bind_new_memory(
 
 impl Drop for Buffer {
     fn drop(&mut self) {
+        // A wait that ran out: the shader may still read or write this memory (timeout.rs).
+        if super::timeout::is_abandoned() {
+            return;
+        }
         // SAFETY: dispatch::run waits for its fence before returning, so the GPU is done with
         // this buffer; the device is alive because we hold an Arc to it.
         unsafe {

@@ -21,16 +21,18 @@ pub mod memory;
 pub mod pipeline;
 mod pipeline_cache;
 mod shader_object;
+pub mod timeout;
 
 pub use compile::{Compiled, ShaderCompiler, SourceTable};
 pub use context::{ContextOptions, GpuContext, Validation};
 pub use device::DeviceInfo;
-pub use dispatch::{run, BufferRange, Dispatch, DispatchTiming};
+pub use dispatch::{run, run_within, BufferRange, Dispatch, DispatchTiming};
 pub(crate) use error::usage as error_usage;
 pub use error::GpuError;
 pub use instance::{lavapipe_icd, vulkan_env_lock, SYSTEM_LAVAPIPE_ICDS};
 pub use memory::Buffer;
 pub use pipeline::ComputePipeline;
+pub use timeout::{abandoned, WaitLimit};
 
 #[cfg(test)]
 pub(crate) mod tests;

@@ -314,6 +314,10 @@ impl ComputePipeline {
 
 impl Drop for ComputePipeline {
     fn drop(&mut self) {
+        // A wait that ran out: the device may still run this code (timeout.rs).
+        if super::timeout::is_abandoned() {
+            return;
+        }
         // SAFETY: dispatch::run waits for completion, so the pipeline or shader is idle.
         unsafe { self.program.destroy(&self.shared) };
         destroy_parts(&self.shared.device, self.set_layout, self.layout, vk::ShaderModule::null());

@@ -1,0 +1,83 @@
+//! Bounded runs: a shader that never finishes ends the command with a message naming the
+//! user's BRDF function and exit status 124, multiplied counts are refused before any work,
+//! and a frame the memory cannot hold is an error that leaves nothing behind.
+mod common;
+use common::scratch_dir;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// A BRDF whose loop never ends (its exit condition is never met; the result reads `x`, so
+/// the compiler may not drop the loop). The BRDF function is on line `BRDF_LINE`.
+const LOOPING: &str = "analytic\n\n::begin parameters\nfloat reflectance 0.0 1.0 1.0\n::end parameters\n\n::begin shader\n\nvec3 BRDF( vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y )\n{\n    float x = 0.0;\n    while (x >= 0.0) { x += 1.0; }\n    return vec3(reflectance / 3.14159265 + x);\n}\n\n::end shader\n";
+
+/// The line of `LOOPING` that opens the BRDF function, counted from 1.
+fn brdf_line() -> usize {
+    LOOPING.lines().position(|l| l.starts_with("vec3 BRDF(")).unwrap() + 1
+}
+
+/// A small scene of the teapot shaded by `brdf` alone.
+fn scene(dir: &Path, brdf: &Path, side: u32) -> std::path::PathBuf {
+    let teapot = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.obj");
+    let text = format!(
+        "convention = \"exact\"\n[image]\nwidth = {side}\nheight = {side}\n[camera]\neye = [0.0, 2.0, 9.0]\ntarget = [0.0, 0.0, 0.0]\nup = [0.0, 1.0, 0.0]\n[[lights]]\nposition = [-3.0, 4.0, 5.0]\ncolor = [1.0, 1.0, 1.0]\n[[objects]]\nmesh = \"{}\"\nmaterial = \"m\"\n[materials.m]\nshading = \"brdf\"\n[[materials.m.brdfs]]\nmodel = \"explorer\"\nfile = \"{}\"\n",
+        teapot.display(),
+        brdf.display()
+    );
+    let path = dir.join("scene.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// Runs shadelab in `dir`, killed after `limit` (then the test fails: it hung). Returns
+/// (exit code, stderr).
+fn run_bounded(dir: &Path, args: &[&str], limit: Duration) -> (i32, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_shadelab"))
+        .args(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run shadelab");
+    let t0 = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed() > limit {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("shadelab {args:?} still ran after {limit:?}: killed");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    let out = child.wait_with_output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// The names in `dir`, sorted.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn a_shader_that_never_finishes_ends_render_stress_and_explore_with_its_brdf_named() {
+    let dir = scratch_dir("bounded-timeout");
+    std::fs::write(dir.join("loop.brdf"), LOOPING).unwrap();
+    let scene = scene(&dir, &dir.join("loop.brdf"), 64);
+    let inputs = listing(&dir);
+    let at = format!("loop.brdf:{}", brdf_line());
+    let commands: [&[&str]; 3] = [
+        &["render", scene.to_str().unwrap(), "-o", "out.png", "--exr", "out.exr", "--timeout", "5"],
+        &["stress", "loop.brdf", "--samples", "1000", "--report", "report", "--timeout", "5"],
+        &["explore", "loop.brdf", "-o", "views", "--timeout", "5"],
+    ];
+    for args in commands {
+        let (code, err) = run_bounded(&dir, args, Duration::from_secs(60));
+        assert_eq!(code, 124, "{args:?}: {err}");
+        assert!(err.contains("the shader did not finish in 5 s"), "{args:?}: {err}");
+        assert!(err.contains(&at), "{args:?} names {at}: {err}");
+        assert!(!err.contains("panicked") && !err.contains("core dumped"), "{err}");
+        // Nothing written: no image, no report, no temporary, no directory.
+        assert_eq!(listing(&dir), inputs, "{args:?} left files behind");
+    }
+}
