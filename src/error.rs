@@ -22,6 +22,9 @@ pub enum Error {
     /// The CPU path of a scene whose model has no f64 twin.
     #[error("{}: {model} has no f64 CPU twin: render it on the device (--device gpu); its reference is the device's f64 result", scene.display())]
     NoCpuTwin { scene: PathBuf, model: String },
+    /// A product of counts the user controls past its limit (limits.rs), refused before any work.
+    #[error("{what}: {count} {unit} ({how}) is more than the {limit} allowed")]
+    TooMuchWork { what: String, count: u128, unit: String, how: String, limit: u64 },
     #[error(transparent)]
     Gpu(#[from] crate::vk::GpuError),
 }

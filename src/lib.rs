@@ -12,6 +12,7 @@ pub mod exrfile;
 pub mod fsutil;
 pub mod gbuffer;
 pub mod images;
+pub mod limits;
 
 pub mod mesh;
 pub mod models;

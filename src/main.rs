@@ -753,6 +753,7 @@ fn bench(args: BenchArgs) -> Result<()> {
     // Without scene arguments: the project's scenes, built into the binary.
     let builtin = if scenes.is_empty() { Some(shadelab::bench::BuiltinScenes::write()?) } else { None };
     let scenes = builtin.as_ref().map_or(scenes, |b| b.scenes.clone());
+    bench_limits(&scenes, &sizes, &precision, runs, switches)?;
     let shader = gpu.open()?;
     if switches {
         let (size, p) = (sizes[0], precision[0]);
@@ -792,6 +793,21 @@ fn bench(args: BenchArgs) -> Result<()> {
         write_bench_report(&r, dir, &md, Some(text.as_bytes()))?;
         note(format!("report in {} (report.md, report.html)", dir.display()));
     }
+    Ok(())
+}
+
+/// The bench's cells and timed renders against their limits, before any work.
+fn bench_limits(scenes: &[PathBuf], sizes: &[(u32, u32)], precision: &[Precision], runs: usize, switches: bool) -> Result<()> {
+    use shadelab::limits::{check, MAX_BENCH_CELLS, MAX_BENCH_RENDERS};
+    let mut f = vec![("scenes".to_string(), scenes.len())];
+    if switches {
+        f.push(("variants".into(), shadelab::bench::switch_variants().len() + shadelab::bench::CACHE_VARIANTS));
+    } else {
+        f.extend([("sizes".into(), sizes.len()), ("precisions".into(), precision.len())]);
+    }
+    check("bench", "cells", &f, MAX_BENCH_CELLS)?;
+    f.push(("runs".into(), runs));
+    check("bench", "timed renders", &f, MAX_BENCH_RENDERS)?;
     Ok(())
 }
 
@@ -896,6 +912,15 @@ fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, jso
 
 fn stress(args: StressArgs) -> Result<()> {
     let StressArgs { files, model, precision, samples, seed, gpu, json, report } = args;
+    let cases = match &model {
+        _ if !files.is_empty() => ("BRDF Explorer files".to_string(), files.len()),
+        Some(m) => (format!("cases of {m}"), shadelab::stress::cases(m).len()),
+        None => ("cases".to_string(), shadelab::stress::models().iter().map(|m| shadelab::stress::cases(m).len()).sum()),
+    };
+    // A file is evaluated at all three precisions, whatever --precision says.
+    let precisions = if files.is_empty() { precision.len() } else { 3 };
+    let factors = [("samples".to_string(), samples), cases, ("precisions".to_string(), precisions)];
+    shadelab::limits::check("stress", "evaluations", &factors, shadelab::limits::MAX_STRESS_EVALUATIONS)?;
     if !files.is_empty() {
         return stress_files(&files, samples, seed, &gpu, json, report.as_deref());
     }

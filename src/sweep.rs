@@ -83,6 +83,8 @@ impl Plan {
     pub fn new(path: &Path, sets: &[Setting]) -> Result<Plan> {
         let text = crate::fsutil::read_input_text(path, 1 << 20).map_err(|e| Error::io(path, e))?;
         let doc: toml::Table = toml::from_str(&text).map_err(|e| Error::Setting { file: path.to_path_buf(), message: e.to_string() })?;
+        // The product first: the grid itself would take the memory.
+        crate::limits::check("sweep", "steps", &crate::limits::set_factors(sets), crate::limits::MAX_SWEEP_STEPS)?;
         let combos = setting::grid(sets);
         let texts = combos.iter().map(|c| edited(path, &doc, c)).collect::<Result<Vec<_>>>()?;
         let scenes =
@@ -90,6 +92,9 @@ impl Plan {
         Ok(Plan { path: path.to_path_buf(), sets: sets.to_vec(), combos, texts, scenes })
     }
 }
+
+/// The width of a contact sheet's tiles.
+const SHEET_TILE: u32 = 320;
 
 /// Renders every combination; writes `<n>.png` per step and `sheet.png` into `dir`.
 pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: &indicatif::ProgressBar) -> Result<SweepReport> {
@@ -135,13 +140,14 @@ pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: 
         let ms = t.elapsed().as_secs_f64() * 1e3;
         let label = combo_label(combo);
         steps.push(Step { label: label.clone(), file, ms, rasterized, pipelines_kept: kept, spirv_from_cache: from_cache });
-        tiles.push((label, img));
+        // A thumbnail, not the frame: a thousand 1080p frames would be 6 GB.
+        tiles.push((label, crate::report::plot::thumbnail(&img, SHEET_TILE)));
         bar.inc(1);
     }
     let stem = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
     let title = format!("{stem}: {}", sets.iter().map(|s| s.key.as_str()).collect::<Vec<_>>().join(" x "));
     let cols = sets.get(1).map_or(4, |s| s.values.len());
-    crate::report::plot::contact_sheet(&dir.join("sheet.png"), &title, &tiles, cols, 320)?;
+    crate::report::plot::contact_sheet(&dir.join("sheet.png"), &title, &tiles, cols, SHEET_TILE)?;
     let mut later: Vec<f64> = steps.iter().skip(1).map(|s| s.ms).collect();
     later.sort_by(f64::total_cmp);
     Ok(SweepReport {

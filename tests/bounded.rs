@@ -81,3 +81,31 @@ fn a_shader_that_never_finishes_ends_render_stress_and_explore_with_its_brdf_nam
         assert_eq!(listing(&dir), inputs, "{args:?} left files behind");
     }
 }
+
+#[test]
+fn multiplied_counts_are_refused_before_any_work_with_the_number_and_the_limit() {
+    let dir = scratch_dir("bounded-counts");
+    let demo = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/demo.toml");
+    let demo = demo.to_str().unwrap();
+    let walter = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/brdf-explorer/walter.brdf");
+    let walter = walter.to_str().unwrap();
+    let range = |key: &str| format!("{key}=0..1:1000");
+    let (a, b, c) = (range("materials.lambert.albedo"), range("lights.0.color.0"), range("lights.1.color.0"));
+    let mut files = vec!["stress", "--samples", "10000000"];
+    files.extend([walter; 34]);
+    let cases: [(&[&str], &str); 6] = [
+        // Each --set within its own 1,000; their product 10^9 (this aborted or took 5.7 GB).
+        (&["sweep", demo, "--set", &a, "--set", &b, "--set", &c, "-o", "sweep"], "sweep: 1000000000 steps (1000 values of materials.lambert.albedo x 1000 values of lights.0.color.0 x 1000 values of lights.1.color.0) is more than the 1000 allowed"),
+        (&["sweep", demo, "--set", &a, "--set", "lights.0.color.0=0,1", "-o", "sweep"], "sweep: 2000 steps"),
+        (&["explore", walter, "--set", "alphaG=0.1..0.9:501", "-o", "views"], "explore: 501 subjects (1 files x 501 values of alphaG) is more than the 500 allowed"),
+        (&["bench", demo, "--sizes", "10x10,20x20,30x30,40x40,50x50", "--runs", "1000"], "bench: 15000 timed renders (1 scenes x 5 sizes x 3 precisions x 1000 runs) is more than the 10000 allowed"),
+        (&["stress", "--samples", "10000000"], "evaluations (10000000 samples x "),
+        (&files, "stress: 1020000000 evaluations (10000000 samples x 34 BRDF Explorer files x 3 precisions) is more than the 1000000000 allowed"),
+    ];
+    for (args, want) in cases {
+        let (code, err) = run_bounded(&dir, args, Duration::from_secs(60));
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(listing(&dir).is_empty(), "{args:?} wrote {:?}", listing(&dir));
+    }
+}

@@ -127,6 +127,10 @@ pub fn load(path: &Path, sets: &[Setting]) -> Result<Vec<Subject>> {
 /// Subjects of several files; names that two subjects share get " (2)", " (3)" (their files
 /// are named for them).
 pub fn load_all(files: &[PathBuf], sets: &[Setting]) -> Result<Vec<Subject>> {
+    use crate::limits::{check, set_factors, MAX_EXPLORE_SUBJECTS};
+    let mut factors = vec![("files".to_string(), files.len())];
+    factors.extend(set_factors(sets));
+    check("explore", "subjects", &factors, MAX_EXPLORE_SUBJECTS)?;
     let mut out: Vec<Subject> = Vec::new();
     for f in files {
         for mut s in load(f, sets)? {
@@ -138,6 +142,8 @@ pub fn load_all(files: &[PathBuf], sets: &[Setting]) -> Result<Vec<Subject>> {
             }
             out.push(s);
         }
+        // A scene file gives one subject per BRDF of its materials.
+        check("explore", "subjects", &[("BRDFs of the files and --set values".into(), out.len())], MAX_EXPLORE_SUBJECTS)?;
     }
     Ok(out)
 }
@@ -157,6 +163,8 @@ pub fn slug(name: &str) -> String {
 /// Computes every view of every subject, then writes the plots, the lit spheres, explore.json,
 /// index.md and report.html into `dir` (a subject that fails on the device writes nothing).
 pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: &indicatif::ProgressBar) -> Result<ExploreReport> {
+    let factors = [("subjects".to_string(), subjects.len()), ("--angles".to_string(), o.angles.len())];
+    crate::limits::check("explore", "lobes", &factors, crate::limits::MAX_EXPLORE_LOBES)?;
     let e = Evaluator { gpu: Some(gpu) };
     let mut views = Vec::new();
     let mut spheres = Vec::new();

@@ -21,7 +21,7 @@ pub use legend::{Entry, Marker};
 pub use lines::{lines, LinePlot, Mark, Series};
 pub use polar::{polar, PolarPlot};
 pub use scatter::{pareto_front, scatter_panels, Panel, Point};
-pub use sheet::contact_sheet;
+pub use sheet::{contact_sheet, thumbnail};
 
 use crate::{Error, Result};
 use plotters::prelude::*;

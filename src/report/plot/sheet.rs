@@ -9,6 +9,19 @@ const LABEL_H: u32 = 30;
 const HEAD: u32 = 44;
 const GAP: u32 = 8;
 
+/// `img` as a tile `tile_w` wide (at most its own width), as `contact_sheet` scales it: a
+/// caller that keeps many tiles keeps these instead of whole frames.
+pub fn thumbnail(img: &RgbImage, tile_w: u32) -> RgbImage {
+    let (w0, h0) = img.dimensions();
+    let tw = tile_w.min(w0).max(1);
+    let th = ((h0 as u64 * tw as u64) / w0.max(1) as u64).max(1) as u32;
+    if (w0, h0) == (tw, th) {
+        img.clone()
+    } else {
+        imageops::resize(img, tw, th, imageops::FilterType::Triangle)
+    }
+}
+
 /// Writes the sheet: tiles scaled to at most `tile_w` pixels wide (aspect kept), `cols` per row.
 pub fn contact_sheet(path: &Path, title: &str, tiles: &[(String, RgbImage)], cols: usize, tile_w: u32) -> Result<()> {
     let cols = cols.clamp(1, tiles.len().max(1)) as u32;
