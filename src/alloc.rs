@@ -19,7 +19,31 @@ pub fn try_zeroed_vec<T: Zeroable>(n: usize) -> Option<Vec<T>> {
 
 /// `try_zeroed_vec`, or the library's out-of-memory error naming `what`.
 pub fn zeroed_or_error<T: Zeroable>(n: usize, what: &str) -> crate::Result<Vec<T>> {
-    try_zeroed_vec(n).ok_or_else(|| crate::Error::OutOfMemory { what: what.to_string(), bytes: n.saturating_mul(std::mem::size_of::<T>()) })
+    try_zeroed_vec(n).ok_or_else(|| out_of_memory(what, n.saturating_mul(std::mem::size_of::<T>())))
+}
+
+/// The error of a failed allocation of `bytes` for `what`.
+pub fn out_of_memory(what: &str, bytes: usize) -> crate::Error {
+    crate::Error::OutOfMemory { what: what.to_string(), bytes, available: None }
+}
+
+/// The tail of an out-of-memory message: what was to be had.
+pub fn show_available(available: Option<u64>) -> String {
+    match available {
+        Some(a) => format!("{:.2} GB available (MemAvailable and the address-space limit, ulimit -v)", a as f64 / 1e9),
+        None => "which could not be allocated".to_string(),
+    }
+}
+
+/// Refuses, before the work that needs them, `need` bytes for `what` where the process cannot
+/// get them (`available_bytes`): an error instead of an abort half way, with nothing written.
+pub fn fits(need: u64, what: impl FnOnce() -> String) -> crate::Result<()> {
+    match available_bytes() {
+        Some(have) if need > have => {
+            Err(crate::Error::OutOfMemory { what: what(), bytes: usize::try_from(need).unwrap_or(usize::MAX), available: Some(have) })
+        }
+        _ => Ok(()),
+    }
 }
 
 /// Memory the process can still get, in bytes: the smaller of the kernel's MemAvailable and
@@ -55,18 +79,7 @@ fn address_space_room() -> Option<u64> {
 /// Refuses, before any work, a frame whose fixed buffers alone (`bytes_per_pixel` for every
 /// pixel) exceed the memory the process can get.
 pub fn check_frame_fits(width: u32, height: u32, bytes_per_pixel: u64, what: &str) -> crate::Result<()> {
-    let need = width as u64 * height as u64 * bytes_per_pixel;
-    match available_bytes() {
-        Some(have) if need > have => Err(crate::Error::OutOfMemory {
-            what: format!(
-                "{what} at {width}x{height} (about {:.2} GiB needed, {:.2} GiB available)",
-                need as f64 / (1u64 << 30) as f64,
-                have as f64 / (1u64 << 30) as f64
-            ),
-            bytes: need as usize,
-        }),
-        _ => Ok(()),
-    }
+    fits(width as u64 * height as u64 * bytes_per_pixel, || format!("{what} at {width}x{height}"))
 }
 
 /// A zeroed, page-aligned array of plain-old-data items whose mapping is a whole number of
@@ -124,8 +137,7 @@ impl<T: bytemuck::Pod> PageVec<T> {
 
     /// `try_for_overwrite`, or the library's out-of-memory error naming `what`.
     pub fn for_overwrite_or_error(n: usize, what: &str) -> crate::Result<PageVec<T>> {
-        Self::try_for_overwrite(n)
-            .ok_or_else(|| crate::Error::OutOfMemory { what: what.to_string(), bytes: n.saturating_mul(std::mem::size_of::<T>()) })
+        Self::try_for_overwrite(n).ok_or_else(|| out_of_memory(what, n.saturating_mul(std::mem::size_of::<T>())))
     }
 
     /// A copy of `items`.

@@ -17,8 +17,10 @@ pub enum Error {
     Io { path: PathBuf, cause: std::io::Error },
     #[error("{}: {message}", path.display())]
     Image { path: PathBuf, message: String },
-    #[error("not enough memory for {what}: {bytes} bytes ({:.2} GiB) are not to be had", *bytes as f64 / (1u64 << 30) as f64)]
-    OutOfMemory { what: String, bytes: usize },
+    /// `available`: what the process could still get when it was checked (alloc.rs), where
+    /// known; None: an allocation of `bytes` failed.
+    #[error("not enough memory: {:.2} GB needed for {what}, {}", *bytes as f64 / 1e9, crate::alloc::show_available(*available))]
+    OutOfMemory { what: String, bytes: usize, available: Option<u64> },
     /// The CPU path of a scene whose model has no f64 twin.
     #[error("{}: {model} has no f64 CPU twin: render it on the device (--device gpu); its reference is the device's f64 result", scene.display())]
     NoCpuTwin { scene: PathBuf, model: String },

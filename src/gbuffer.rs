@@ -81,8 +81,8 @@ impl GBuffer {
     /// the files are renamed into place together, and a directory this call created is
     /// removed again when the dump fails.
     pub fn write_dir(&self, dir: &Path) -> Result<()> {
-        // The largest frame of the dump: RGBA f32 positions.
-        crate::alloc::check_frame_fits(self.width, self.height, 16, "the G-buffer dump's frames")?;
+        // The largest frame of the dump, RGBA f32 positions, and the EXR encoder's copy of it.
+        crate::alloc::check_frame_fits(self.width, self.height, 32, "the G-buffer dump's frames")?;
         let created = !dir.exists();
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         let written = self.write_files(dir);

@@ -119,7 +119,12 @@ pub fn try_rasterize(scene: &Scene, meshes: &[Mesh]) -> crate::Result<GBuffer> {
         .collect();
     // Pass 2: each band resolves its winners straight into its part of the output, in
     // parallel (both cores take the first-touch page faults of the output).
-    let covered = counts.iter().sum();
+    let covered: usize = counts.iter().sum();
+    // The index (and its shared copy) and the texels, checked before either is made: the copy
+    // into an Arc cannot fail softly.
+    crate::alloc::fits(covered as u64 * (4 + 4 + std::mem::size_of::<Texel>() as u64), || {
+        format!("the G-buffer of {w}x{h} ({covered} covered pixels)")
+    })?;
     let mut index: Vec<u32> = crate::alloc::zeroed_or_error(covered, "the G-buffer index")?;
     // Every texel is written below (resolve): recycled memory needs no zeroing.
     let mut texels = crate::alloc::PageVec::<Texel>::for_overwrite_or_error(covered, &format!("the G-buffer ({covered} covered pixels)"))?;

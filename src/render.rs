@@ -7,6 +7,7 @@
 //! dispatch per pipeline, so that lavapipe's on-first-use compile is paid beside the rasterizer
 //! too. Later scenes reuse the device, the compiler and the caches.
 use crate::error::Result;
+use crate::gbuffer::GBuffer;
 use crate::output::{Quantize, Radiance};
 use crate::pass::shade::FrameScratch;
 use crate::pass::shadergen::{PassOptions, Precision};
@@ -135,6 +136,35 @@ fn write(job: &Job, p: &Prepared, radiance: &Radiance, out: Output) -> Result<f6
     Ok(ms(t))
 }
 
+/// Bytes a GPU pass over `gb` takes beyond the G-buffer and `scratch`: the device's output
+/// where the scratch holds none, and the inputs: index lists (4 bytes an item) where the
+/// device reads the texels in place (host-memory import), else a copy of them.
+fn pass_bytes(gpu: &GpuShader, gb: &GBuffer, precision: Precision, scratch: &FrameScratch) -> u64 {
+    let input = if gpu.ctx.info().host_import_alignment > 0 { 4 } else { std::mem::size_of::<crate::gbuffer::Texel>() as u64 };
+    let output = if scratch.output.is_some() { 0 } else { precision.output_bytes() as u64 };
+    gb.covered_count() as u64 * (input + output)
+}
+
+/// Bytes the images of `gb` take while they are made and written: the 8-bit frame and its
+/// quantized values; with an EXR also the f64 radiance, its RGBA f32 frame and the planar copy.
+fn image_bytes(gb: &GBuffer, exr: bool) -> u64 {
+    let (covered, pixels) = (gb.covered_count() as u64, gb.pixel_count() as u64);
+    let png = pixels * 3 + covered * 3;
+    if exr {
+        png + covered * 24 + pixels * 32
+    } else {
+        png
+    }
+}
+
+/// Refuses the rest of `job` where `need` bytes cannot be had: before the shading, with
+/// nothing written.
+fn fits(job: &Job, gb: &GBuffer, need: u64) -> Result<()> {
+    crate::alloc::fits(need, || {
+        format!("shading and writing {} ({}x{}, {} covered pixels)", job.scene.display(), gb.width, gb.height, gb.covered_count())
+    })
+}
+
 /// The CPU path: rasterize, shade in f64, write.
 pub fn cpu(job: &Job, out: Output) -> Result<Stages> {
     let t0 = Instant::now();
@@ -144,6 +174,7 @@ pub fn cpu(job: &Job, out: Output) -> Result<Stages> {
         return Err(crate::error::Error::NoCpuTwin { scene: job.scene.clone(), model: m.summary.to_string() });
     }
     let p = prepare_scene(scene)?;
+    fits(job, &p.gbuffer, p.gbuffer.covered_count() as u64 * 24 + image_bytes(&p.gbuffer, job.exr.is_some()))?;
     let mut s = Stages { load_ms: p.load_ms, raster_ms: p.raster_ms, ready_ms: ms(t0), ..Stages::default() };
     let t = Instant::now();
     let radiance = crate::cpu::render(&p.scene, &p.gbuffer);
@@ -234,6 +265,10 @@ fn shade_and_write(
     out: Output,
     s: &mut Stages,
 ) -> anyhow::Result<()> {
+    // The 8-bit frame is in the scratch already where there is no EXR.
+    let frame = if scratch.image.is_some() { p.gbuffer.pixel_count() as u64 * 3 } else { 0 };
+    let images = image_bytes(&p.gbuffer, job.exr.is_some()).saturating_sub(frame);
+    fits(job, &p.gbuffer, pass_bytes(gpu, &p.gbuffer, sp.precision(), &scratch) + images)?;
     let mut pass = gpu.upload_into(sp, &p.scene, &p.gbuffer, scratch.output)?;
     pass.dispatch()?;
     let (q, tag) = out.png(job, p.scene.convention)?;

@@ -109,3 +109,53 @@ fn multiplied_counts_are_refused_before_any_work_with_the_number_and_the_limit()
         assert!(listing(&dir).is_empty(), "{args:?} wrote {:?}", listing(&dir));
     }
 }
+
+/// Runs shadelab in `dir` with its address space limited to `bytes` (RLIMIT_AS, as
+/// `ulimit -v`); returns (exit code, stderr).
+fn run_limited(dir: &Path, args: &[&str], bytes: u64) -> (i32, String) {
+    use std::os::unix::process::CommandExt;
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_shadelab"));
+    // Without the validation layer: its C++ code aborts on a failed allocation (bad_alloc).
+    cmd.args(args).current_dir(dir).env_remove("SHADELAB_VALIDATION").stdout(Stdio::null()).stderr(Stdio::piped());
+    // SAFETY: setrlimit is async-signal-safe; nothing else runs between fork and exec.
+    unsafe {
+        cmd.pre_exec(move || {
+            let lim = libc::rlimit { rlim_cur: bytes, rlim_max: bytes };
+            if libc::setrlimit(libc::RLIMIT_AS, &lim) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let out = cmd.output().expect("run shadelab");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn a_frame_the_memory_cannot_hold_is_an_error_that_leaves_nothing_behind() {
+    let dir = scratch_dir("bounded-memory");
+    let teapot = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/teapot.obj");
+    // 16384^2 with the teapot filling about half the frame: a G-buffer of about 5 GB.
+    let text = format!(
+        "convention = \"exact\"\n[image]\nwidth = 16384\nheight = 16384\n[camera]\neye = [0.0, 2.0, 9.0]\ntarget = [0.0, 0.0, 0.0]\nup = [0.0, 1.0, 0.0]\nfocal_px = [30000.0, 30000.0]\n[[lights]]\nposition = [-3.0, 4.0, 5.0]\ncolor = [1.0, 1.0, 1.0]\n[[objects]]\nmesh = \"{}\"\nmaterial = \"m\"\n[materials.m]\nshading = \"lambert\"\nalbedo = 0.8\n",
+        teapot.display()
+    );
+    std::fs::write(dir.join("big.toml"), text).unwrap();
+    let inputs = listing(&dir);
+    let commands: [&[&str]; 5] = [
+        &["render", "big.toml", "-o", "out.png"],
+        &["render", "big.toml", "-o", "out.png", "--exr", "out.exr"],
+        &["render", "big.toml", "-o", "out.png", "--device", "cpu"],
+        &["gbuffer", "big.toml", "-o", "g.exr"],
+        &["gbuffer", "big.toml", "-o", "gdir"],
+    ];
+    for args in commands {
+        // 1.5 GB: the test itself never needs more.
+        let (code, err) = run_limited(&dir, args, 1536 << 20);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(err.contains("error: not enough memory: ") && err.contains(" GB needed for "), "{args:?}: {err}");
+        assert!(!err.contains("memory allocation of") && !err.contains("panicked"), "{args:?} aborted: {err}");
+        // No image, no temporary, no empty directory.
+        assert_eq!(listing(&dir), inputs, "{args:?} left files behind");
+    }
+}

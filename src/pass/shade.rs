@@ -130,6 +130,10 @@ impl ScenePipelines {
         b
     }
 
+    pub fn precision(&self) -> Precision {
+        self.precision
+    }
+
     /// "f16", "f32" or "f64".
     pub fn precision_name(&self) -> &'static str {
         self.precision.name()

@@ -35,7 +35,7 @@ pub enum GpuError {
     Io { what: &'static str, path: PathBuf, cause: std::io::Error },
 
     /// A size over a device limit; the caller is expected to chunk the work.
-    #[error("not enough host memory for {what}: {bytes} bytes could not be allocated")]
+    #[error("not enough memory: {:.2} GB needed for {what}, which could not be allocated", *bytes as f64 / 1e9)]
     OutOfHostMemory { what: String, bytes: usize },
     #[error("{what} is too large: {size} > limit {limit} (split the work into smaller chunks)")]
     TooLarge { what: String, size: u64, limit: u64 },

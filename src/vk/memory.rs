@@ -91,7 +91,7 @@ impl Buffer {
             | address_usage(&shared);
         let info = vk::BufferCreateInfo::default().size(size_bytes).usage(usage).sharing_mode(vk::SharingMode::EXCLUSIVE);
         // SAFETY: valid device and create info. Each later failure destroys what exists.
-        let buffer = unsafe { dev.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
+        let buffer = unsafe { dev.create_buffer(&info, None) }.map_err(|r| out_of_memory(r, "vkCreateBuffer", label, size_bytes))?;
         let req = unsafe { dev.get_buffer_memory_requirements(buffer) };
         let Some(type_index) = choose_memory_type(&shared.memory_properties, req.memory_type_bits) else {
             unsafe { dev.destroy_buffer(buffer, None) };
@@ -167,7 +167,7 @@ impl Buffer {
             )
             .sharing_mode(vk::SharingMode::EXCLUSIVE)
             .push_next(&mut external);
-        let buffer = unsafe { dev.create_buffer(&info, None) }.vk("vkCreateBuffer")?;
+        let buffer = unsafe { dev.create_buffer(&info, None) }.map_err(|r| out_of_memory(r, "vkCreateBuffer", label, used))?;
         let req = unsafe { dev.get_buffer_memory_requirements(buffer) };
         let Some(type_index) = choose_memory_type(&shared.memory_properties, req.memory_type_bits & props.memory_type_bits) else {
             unsafe { dev.destroy_buffer(buffer, None) };
@@ -354,6 +354,17 @@ fn with_address<'a>(
 ///
 /// # Safety
 /// `buffer` is a fresh buffer of `shared`'s device and `alloc` valid for it.
+/// A failed call as the error a user can act on: out of (host or device) memory, or a failed
+/// mapping, names the buffer and its size; other results stay Vulkan errors.
+fn out_of_memory(result: vk::Result, call: &'static str, label: &str, bytes: u64) -> GpuError {
+    match result {
+        vk::Result::ERROR_OUT_OF_HOST_MEMORY | vk::Result::ERROR_OUT_OF_DEVICE_MEMORY | vk::Result::ERROR_MEMORY_MAP_FAILED => {
+            GpuError::OutOfHostMemory { what: format!("the device buffer '{label}'"), bytes: usize::try_from(bytes).unwrap_or(usize::MAX) }
+        }
+        _ => GpuError::Vulkan { call, result },
+    }
+}
+
 unsafe fn bind_new_memory(
     shared: &DeviceInner,
     buffer: vk::Buffer,
@@ -367,23 +378,23 @@ unsafe fn bind_new_memory(
         Ok(m) => m,
         Err(result) => {
             unsafe { dev.destroy_buffer(buffer, None) };
-            return Err(GpuError::Vulkan {
-                call: if import { "vkAllocateMemory (host pointer import)" } else { "vkAllocateMemory" },
-                result,
-            });
+            let call = if import { "vkAllocateMemory (host pointer import)" } else { "vkAllocateMemory" };
+            return Err(out_of_memory(result, call, label, alloc.allocation_size));
         }
     };
     let mapped = unsafe {
         dev.bind_buffer_memory(buffer, memory, 0).and_then(|_| dev.map_memory(memory, 0, vk::WHOLE_SIZE, vk::MemoryMapFlags::empty()))
     };
-    let mapped = match mapped {
+    // A null mapping is memory the driver could not map (seen under an address-space limit):
+    // viewed as items it read as a misalignment.
+    let mapped = match mapped.and_then(|p| if p.is_null() { Err(vk::Result::ERROR_MEMORY_MAP_FAILED) } else { Ok(p) }) {
         Ok(p) => p as *mut u8,
         Err(result) => {
             unsafe {
                 dev.destroy_buffer(buffer, None);
                 dev.free_memory(memory, None);
             }
-            return Err(GpuError::Vulkan { call: "vkBindBufferMemory/vkMapMemory", result });
+            return Err(out_of_memory(result, "vkBindBufferMemory/vkMapMemory", label, alloc.allocation_size));
         }
     };
     let coherent =
