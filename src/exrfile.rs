@@ -64,14 +64,18 @@ pub fn write(path: &Path, width: u32, height: u32, channels: Vec<Chan>, attrs: A
     batch.commit().map_err(|e| Error::io(path, e))
 }
 
-/// Interleaved f32 pixels of `n` channels as separate F32 channels named `names`.
-pub fn planar(names: &[&'static str], interleaved: &[f32]) -> Vec<Chan> {
+/// Interleaved f32 pixels of `n` channels as separate F32 channels named `names` (an
+/// out-of-memory error where a plane cannot be had).
+pub fn planar(names: &[&'static str], interleaved: &[f32]) -> Result<Vec<Chan>> {
     let n = names.len();
-    names
-        .iter()
-        .enumerate()
-        .map(|(c, name)| Chan { name, samples: FlatSamples::F32(interleaved.iter().skip(c).step_by(n).copied().collect()) })
-        .collect()
+    let plane = |c: usize, name: &'static str| -> Result<Chan> {
+        let mut v = Vec::new();
+        let len = interleaved.len() / n;
+        v.try_reserve_exact(len).map_err(|_| crate::alloc::out_of_memory(&format!("the EXR channel {name}"), len * 4))?;
+        v.extend(interleaved.iter().skip(c).step_by(n).copied());
+        Ok(Chan { name, samples: FlatSamples::F32(v) })
+    };
+    names.iter().enumerate().map(|(c, name)| plane(c, name)).collect()
 }
 
 /// The camera's view matrix (column vectors, f64): camera looking down -z, x right, y up

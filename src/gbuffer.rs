@@ -323,7 +323,7 @@ where
             _ => &["R", "G", "B", "A"],
         };
         let (w, h) = img.dimensions();
-        return crate::exrfile::write_in(batch, path, w, h, crate::exrfile::planar(names, floats), Default::default());
+        return crate::exrfile::write_in(batch, path, w, h, crate::exrfile::planar(names, floats)?, Default::default());
     }
     let mut encode_error = None;
     batch

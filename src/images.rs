@@ -174,5 +174,5 @@ pub fn compare_files(reference: &Path, test: &Path, t: Thresholds, keep_error: b
 
 /// The per-pixel absolute error (`Maps::abs_error`) as an EXR (R G B).
 pub fn write_error_map(out: &Path, width: u32, height: u32, abs_error: &[f32]) -> crate::Result<()> {
-    crate::exrfile::write(out, width, height, crate::exrfile::planar(&["R", "G", "B"], abs_error), Default::default())
+    crate::exrfile::write(out, width, height, crate::exrfile::planar(&["R", "G", "B"], abs_error)?, Default::default())
 }

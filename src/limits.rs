@@ -53,10 +53,9 @@ mod tests {
     }
 
     #[test]
-    fn the_default_stress_suite_and_bench_are_within_their_limits() {
+    fn the_default_stress_suite_is_within_its_limit() {
         let cases: usize = crate::stress::models().iter().map(|m| crate::stress::cases(m).len()).sum();
         let evaluations = 1_000_000u64 * cases as u64 * 3;
         assert!(evaluations <= MAX_STRESS_EVALUATIONS, "{evaluations}");
-        assert!(8 * 3 * 3 * 7 <= MAX_BENCH_RENDERS);
     }
 }

@@ -230,40 +230,45 @@ impl Radiance {
 
     /// 8-bit RGB, background black: what the PNG holds (opaque, so no alpha channel; a
     /// zeroed frame plus the covered pixels, no pass over the whole image).
-    pub fn to_rgb8(&self, q: Quantize) -> RgbImage {
-        let mut bytes = vec![0u8; self.width as usize * self.height as usize * 3];
-        let quantized: Vec<[u8; 3]> = self.values.par_iter().with_min_len(4096).map(|p| q.apply3(p.x, p.y, p.z)).collect();
+    pub fn to_rgb8(&self, q: Quantize) -> Result<RgbImage> {
+        let (w, h) = (self.width, self.height);
+        let mut bytes = crate::alloc::zeroed_or_error(w as usize * h as usize * 3, &format!("the {w}x{h} 8-bit image"))?;
+        let mut quantized: Vec<[u8; 3]> = Vec::new();
+        quantized.try_reserve_exact(self.values.len()).map_err(|_| crate::alloc::out_of_memory("the quantized pixels", self.values.len() * 3))?;
+        quantized.par_extend(self.values.par_iter().with_min_len(4096).map(|p| q.apply3(p.x, p.y, p.z)));
         place_rgb8(&mut bytes, self.index.iter().copied().zip(&quantized));
-        RgbImage::from_raw(self.width, self.height, bytes).expect("3 bytes per pixel")
+        Ok(RgbImage::from_raw(w, h, bytes).expect("3 bytes per pixel"))
     }
 
     /// The PNG into a batch of outputs renamed together.
     pub fn write_png_in(&self, batch: &mut crate::fsutil::Batch, path: &Path, q: Quantize, tag: PngTag) -> Result<()> {
-        crate::gbuffer::save_png_in(batch, path, &self.to_rgb8(q), tag)
+        crate::gbuffer::save_png_in(batch, path, &self.to_rgb8(q)?, tag)
     }
 
     /// The EXR, RGBA f32 linear radiance with A = coverage, into a batch of outputs renamed
     /// together.
     pub fn write_exr_in(&self, batch: &mut crate::fsutil::Batch, path: &Path) -> Result<()> {
-        let img = self.to_rgba32f();
+        let img = self.to_rgba32f()?;
         crate::exrfile::write_in(
             batch,
             path,
             self.width,
             self.height,
-            crate::exrfile::planar(&["R", "G", "B", "A"], img.as_raw()),
+            crate::exrfile::planar(&["R", "G", "B", "A"], img.as_raw())?,
             Default::default(),
         )
     }
 
-    fn to_rgba32f(&self) -> ImageBuffer<Rgba<f32>, Vec<f32>> {
-        let mut img = ImageBuffer::<Rgba<f32>, Vec<f32>>::new(self.width, self.height);
+    fn to_rgba32f(&self) -> Result<ImageBuffer<Rgba<f32>, Vec<f32>>> {
+        let (w, h) = (self.width, self.height);
+        let data = crate::alloc::zeroed_or_error(w as usize * h as usize * 4, &format!("the {w}x{h} RGBA f32 frame"))?;
+        let mut img = ImageBuffer::<Rgba<f32>, Vec<f32>>::from_raw(w, h, data).expect("4 floats per pixel");
         for (&i, p) in self.index.iter().zip(&self.values) {
             let (x, y) = (i % self.width, i / self.width);
             let p = p.as_vec3();
             img.put_pixel(x, y, Rgba([p.x, p.y, p.z, 1.0]));
         }
-        img
+        Ok(img)
     }
 
     /// Zero radiance over the covered pixels of `gb`.
