@@ -234,7 +234,9 @@ impl Radiance {
         let (w, h) = (self.width, self.height);
         let mut bytes = crate::alloc::zeroed_or_error(w as usize * h as usize * 3, &format!("the {w}x{h} 8-bit image"))?;
         let mut quantized: Vec<[u8; 3]> = Vec::new();
-        quantized.try_reserve_exact(self.values.len()).map_err(|_| crate::alloc::out_of_memory("the quantized pixels", self.values.len() * 3))?;
+        quantized
+            .try_reserve_exact(self.values.len())
+            .map_err(|_| crate::alloc::out_of_memory("the quantized pixels", self.values.len() * 3))?;
         quantized.par_extend(self.values.par_iter().with_min_len(4096).map(|p| q.apply3(p.x, p.y, p.z)));
         place_rgb8(&mut bytes, self.index.iter().copied().zip(&quantized));
         Ok(RgbImage::from_raw(w, h, bytes).expect("3 bytes per pixel"))

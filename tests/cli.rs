@@ -260,7 +260,7 @@ fn out_of_memory_is_an_error_that_names_the_allocation() {
     let o = std::process::Command::new("sh").args(["-c", &cmd]).output().unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("not enough memory for") && err.contains("16384x16384"), "{err}");
+    assert!(err.contains("not enough memory: ") && err.contains(" GB needed for ") && err.contains("16384x16384"), "{err}");
     assert!(!out.exists(), "the directory the failed dump created is removed");
 }
 
