@@ -217,5 +217,5 @@ fn figure<S: serde::Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
 
 /// The per-pixel absolute error (`Maps::abs_error`) as an EXR (R G B).
 pub fn write_error_map(out: &Path, width: u32, height: u32, abs_error: &[f32]) -> crate::Result<()> {
-    crate::exrfile::write(out, width, height, crate::exrfile::planar(&["R", "G", "B"], abs_error), Default::default())
+    crate::exrfile::write(out, width, height, crate::exrfile::planar(&["R", "G", "B"], abs_error)?, Default::default())
 }

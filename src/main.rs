@@ -324,6 +324,10 @@ struct GpuArgs {
     /// Enable the Khronos validation layer (also SHADELAB_VALIDATION=1).
     #[arg(long)]
     validate: bool,
+    /// The longest one device submission may take, in seconds (default: 60 s + 1 us per
+    /// pixel x light x term). Past it: "the shader did not finish", exit status 124.
+    #[arg(long, value_name = "SECONDS", value_parser = parse_seconds)]
+    timeout: Option<std::time::Duration>,
 }
 
 impl GpuArgs {
@@ -335,6 +339,7 @@ impl GpuArgs {
             pipeline_cache: cache.as_ref().map(|d| d.join("pipeline-cache.bin")),
             shader_binaries: cache.clone(),
             compute_pipelines: false,
+            timeout: self.timeout,
         };
         Ok(GpuShader::with_cache(&opts, cache)?)
     }
@@ -347,6 +352,13 @@ fn bounded<const LO: usize, const HI: usize>(s: &str) -> Result<usize, String> {
         return Err(format!("{n} is outside {LO}..={HI}"));
     }
     Ok(n)
+}
+
+fn parse_seconds(s: &str) -> Result<std::time::Duration, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t > 0.0 && t <= 1e6 => Ok(std::time::Duration::from_secs_f64(t)),
+        _ => Err(format!("\"{s}\": expected a number of seconds in (0, 1000000]")),
+    }
 }
 
 fn parse_tolerance(s: &str) -> Result<f64, String> {
@@ -472,7 +484,18 @@ fn main() {
         // SAFETY: ends the process; nothing runs after.
         unsafe { libc::_exit(130) }
     });
-    if let Err(e) = run(cli) {
+    let result = run(cli);
+    // A device wait ran out: the driver's threads may still run the shader, so nothing is torn
+    // down (exit handlers and destructors could wait for them): temporaries go, then _exit.
+    if let Some(timeout) = shadelab::vk::abandoned() {
+        shadelab::fsutil::remove_pending();
+        eprintln!("error: {}", result.err().map_or_else(|| timeout.to_string(), |e| format!("{e:#}")));
+        use std::io::Write;
+        let _ = std::io::stdout().flush();
+        // SAFETY: ends the process without running exit handlers; nothing is left to flush.
+        unsafe { libc::_exit(shadelab::vk::timeout::TIMEOUT_EXIT) };
+    }
+    if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }
@@ -768,6 +791,7 @@ fn bench(args: BenchArgs) -> Result<()> {
         }
     }
     let scenes = builtin.as_ref().map_or(scenes, |b| b.scenes.clone());
+    bench_limits(&scenes, &sizes, &precision, runs, switches)?;
     json.iter().try_for_each(|j| inputs.check_file(j))?;
     if let Some(dir) = report.as_ref().filter(|_| switches) {
         inputs.check_file(&dir.join("switches.md"))?;
@@ -831,6 +855,21 @@ fn json_path(json: &std::path::Path, set: Option<&OutputSet>) -> PathBuf {
     } else {
         json.to_path_buf()
     }
+}
+
+/// The bench's cells and timed renders against their limits, before any work.
+fn bench_limits(scenes: &[PathBuf], sizes: &[(u32, u32)], precision: &[Precision], runs: usize, switches: bool) -> Result<()> {
+    use shadelab::limits::{check, MAX_BENCH_CELLS, MAX_BENCH_RENDERS};
+    let mut f = vec![("scenes".to_string(), scenes.len())];
+    if switches {
+        f.push(("variants".into(), shadelab::bench::switch_variants().len() + shadelab::bench::CACHE_VARIANTS));
+    } else {
+        f.extend([("sizes".into(), sizes.len()), ("precisions".into(), precision.len())]);
+    }
+    check("bench", "cells", &f, MAX_BENCH_CELLS)?;
+    f.push(("runs".into(), runs));
+    check("bench", "timed renders", &f, MAX_BENCH_RENDERS)?;
+    Ok(())
 }
 
 /// report.md (`md`, the report's markdown), report.json (`json`), runtime-vs-error.png and
@@ -942,6 +981,15 @@ fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, jso
 
 fn stress(args: StressArgs) -> Result<()> {
     let StressArgs { files, model, precision, samples, seed, gpu, json, report } = args;
+    let cases = match &model {
+        _ if !files.is_empty() => ("BRDF Explorer files".to_string(), files.len()),
+        Some(m) => (format!("cases of {m}"), shadelab::stress::cases(m).len()),
+        None => ("cases".to_string(), shadelab::stress::models().iter().map(|m| shadelab::stress::cases(m).len()).sum()),
+    };
+    // A file is evaluated at all three precisions, whatever --precision says.
+    let precisions = if files.is_empty() { precision.len() } else { 3 };
+    let factors = [("samples".to_string(), samples), cases, ("precisions".to_string(), precisions)];
+    shadelab::limits::check("stress", "evaluations", &factors, shadelab::limits::MAX_STRESS_EVALUATIONS)?;
     if !files.is_empty() {
         return stress_files(&files, samples, seed, &gpu, json, report.as_deref());
     }

@@ -199,7 +199,7 @@ pub struct ShaderPlan {
 /// One `.brdf` file's code in a shader.
 #[derive(Clone, Debug)]
 pub struct UserCode {
-    /// `file:line` of the shader block, for messages.
+    /// `file:line` of its BRDF function, for messages.
     pub origin: String,
     pub path: std::path::PathBuf,
     /// The module `explorer::confine::check` proves (explorer::translate::check_module).
@@ -349,8 +349,10 @@ impl Gen {
             return;
         }
         self.regions.push_str(&translate::region(file, self.precision));
+        // Messages (a confinement refusal, a timeout) name the line of the BRDF function.
+        let at = file.shader.lines().position(|l| l.contains("BRDF")).map_or(file.shader_line, |k| file.shader_line + k);
         self.user_code.push(UserCode {
-            origin: format!("{}:{}", file.path.display(), file.shader_line),
+            origin: format!("{}:{at}", file.path.display()),
             path: file.path.clone(),
             check: translate::check_module(file, self.precision),
             params: translate::param_globals(file),

@@ -42,7 +42,7 @@ pub enum GpuError {
     Io { what: &'static str, path: PathBuf, cause: std::io::Error },
 
     /// A size over a device limit; the caller is expected to chunk the work.
-    #[error("not enough host memory for {what}: {bytes} bytes could not be allocated")]
+    #[error("not enough memory: {:.2} GB needed for {what}, which could not be allocated", *bytes as f64 / 1e9)]
     OutOfHostMemory { what: String, bytes: usize },
     #[error("{what} is too large: {size} > limit {limit} (split the work into smaller chunks)")]
     TooLarge { what: String, size: u64, limit: u64 },
@@ -51,6 +51,15 @@ pub enum GpuError {
     /// binding count mismatch...). Caught here instead of becoming undefined behaviour.
     #[error("invalid GPU request: {detail}")]
     Usage { detail: String },
+
+    /// A submission did not finish within its limit (`timeout::WaitLimit`); the device is
+    /// abandoned (`timeout::abandoned`), the process should end.
+    #[error(
+        "the shader did not finish in {} s{}; the device was abandoned (raise the limit with --timeout SECONDS)",
+        (seconds * 10.0).round() / 10.0,
+        super::timeout::naming(user_code)
+    )]
+    Timeout { seconds: f64, user_code: Vec<String> },
 
     /// The Khronos validation layer reported problems (only when validation is on).
     #[error("the Vulkan validation layer reported {} message(s):\n{}", messages.len(), messages.join("\n"))]
