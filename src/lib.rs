@@ -13,6 +13,7 @@ pub mod fsutil;
 pub mod gbuffer;
 pub mod images;
 pub mod limits;
+pub mod manpage;
 
 pub mod mesh;
 pub mod models;

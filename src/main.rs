@@ -76,8 +76,9 @@ enum Command {
     Models(ModelsArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to stdout.
     Completions(CompletionsArgs),
-    /// Print the man page (roff) to stdout: `shadelab man > shadelab.1`.
-    Man,
+    /// Print a man page (roff) to stdout: shadelab(1), or shadelab-COMMAND(1) for `man
+    /// COMMAND`; with --dir, write every page into a directory.
+    Man(ManArgs),
 }
 
 #[derive(clap::Args)]
@@ -312,8 +313,20 @@ struct CompletionsArgs {
 #[derive(clap::Args)]
 struct ModelsArgs {
     /// The tables of docs/models.md as markdown instead.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "json")]
     markdown: bool,
+    /// One JSON array instead: each model's role, name, id, summary, stress ids, keys and guards.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(clap::Args)]
+struct ManArgs {
+    /// The page of this subcommand (`render`: shadelab-render(1)); default shadelab(1).
+    command: Option<String>,
+    /// Write every page into DIR instead: shadelab.1 and shadelab-COMMAND.1 for each subcommand.
+    #[arg(long, value_name = "DIR", conflicts_with = "command")]
+    dir: Option<PathBuf>,
 }
 
 #[derive(clap::Args, Clone, Debug)]
@@ -414,8 +427,13 @@ fn print_metrics(title: &str, m: &shadelab::compare::Metrics) {
 fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>) -> Result<Vec<shadelab::render::Job>> {
     use image::ImageFormat::{OpenExr, Png};
     use shadelab::gbuffer::{image_format, output_format};
+    for p in output.iter().chain(&exr) {
+        refuse_terminal(p)?;
+    }
     if let [scene] = scenes {
-        let png = output.unwrap_or_else(|| PathBuf::from("out.png"));
+        // No -o: <stem>.png in the working directory, as several scenes write <stem>.png into
+        // DIR (not beside the scene, whose directory may be shared or read-only).
+        let png = output.unwrap_or_else(|| PathBuf::from(scene.file_stem().unwrap_or("scene".as_ref())).with_extension("png"));
         if !matches!(output_format(&png, Png), Ok(Png)) {
             bail!("{}: the 8-bit output is written as PNG; name it *.png (or - for stdout)", png.display());
         }
@@ -447,6 +465,36 @@ fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>
         jobs.push(shadelab::render::Job { scene: scene.clone(), png, exr });
     }
     Ok(jobs)
+}
+
+/// `-` (stdout) refused where stdout is a terminal, as gzip refuses: image bytes there are
+/// unreadable and can leave the terminal in a bad state.
+fn refuse_terminal(path: &std::path::Path) -> Result<()> {
+    use std::io::IsTerminal;
+    if path.as_os_str() == "-" && std::io::stdout().is_terminal() {
+        bail!("refusing to write image data to a terminal (-o -): redirect stdout (`> out.png`, `| display`) or name a file");
+    }
+    Ok(())
+}
+
+/// `man`: one page on stdout, or every page into --dir.
+fn man(args: ManArgs) -> Result<()> {
+    let pages = shadelab::manpage::pages(<Cli as clap::CommandFactory>::command())?;
+    if let Some(dir) = args.dir {
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        for (name, page) in &pages {
+            write_atomic(&dir.join(name), page)?;
+        }
+        note(format!("{} man pages in {}", pages.len(), dir.display()));
+        return Ok(());
+    }
+    let want = args.command.as_ref().map_or("shadelab.1".to_string(), |c| format!("shadelab-{c}.1"));
+    let Some((_, page)) = pages.iter().find(|(name, _)| *name == want) else {
+        let names: Vec<&str> = pages.iter().skip(1).map(|(n, _)| &n["shadelab-".len()..n.len() - 2]).collect();
+        bail!("no man page for \"{}\" (commands: {})", args.command.unwrap_or_default(), names.join(", "));
+    };
+    std::io::Write::write_all(&mut std::io::stdout(), page)?;
+    Ok(())
 }
 
 /// Writes a whole file or nothing (`fsutil::write_atomic`).
@@ -487,10 +535,7 @@ fn run(cli: Cli) -> Result<()> {
             clap_complete::generate(a.shell, &mut <Cli as clap::CommandFactory>::command(), "shadelab", &mut std::io::stdout());
             Ok(())
         }
-        Command::Man => {
-            clap_mangen::Man::new(<Cli as clap::CommandFactory>::command()).render(&mut std::io::stdout())?;
-            Ok(())
-        }
+        Command::Man(a) => man(a),
         Command::Eval(a) => eval(a),
         Command::Explore(a) => explore(a),
         Command::Sweep(a) => sweep(a),
@@ -501,7 +546,11 @@ fn run(cli: Cli) -> Result<()> {
 
 fn render(args: RenderArgs) -> Result<()> {
     let RenderArgs { scenes, device, gpu, precision, output, exr, srgb, linear, timings } = args;
+    let defaulted = output.is_none();
     let jobs = render_jobs(&scenes, output, exr)?;
+    // The default name is said, and so is the earlier render it replaces (a re-render in an
+    // edit loop is what replacing is for; -o names any other file).
+    let replaced = defaulted && jobs[0].png.exists();
     let out = shadelab::render::Output { srgb, linear };
     let t0 = Instant::now();
     // Several scenes: a progress bar (on a terminal only; hidden otherwise).
@@ -548,6 +597,9 @@ fn render(args: RenderArgs) -> Result<()> {
         }
     }
     bar.finish_and_clear();
+    if defaulted {
+        note(format!("wrote {}{}", jobs[0].png.display(), if replaced { " (replacing the one there)" } else { "" }));
+    }
     if timings && jobs.len() > 1 {
         let total = t0.elapsed().as_secs_f64() * 1e3;
         note(format!("{} scenes in {total:.1} ms ({:.1} ms per scene)", jobs.len(), total / jobs.len() as f64));
@@ -557,6 +609,7 @@ fn render(args: RenderArgs) -> Result<()> {
 
 fn gbuffer(args: GbufferArgs) -> Result<()> {
     let GbufferArgs { scene, output } = args;
+    refuse_terminal(&output)?;
     let prepared = prepare(&scene)?;
     if shadelab::gbuffer::image_format(&output).ok() == Some(image::ImageFormat::OpenExr) || output.as_os_str() == "-" {
         prepared.gbuffer.write_exr(&output, &prepared.scene)?;
@@ -638,8 +691,10 @@ fn compare(args: CompareArgs) -> Result<()> {
 }
 
 fn models(args: ModelsArgs) -> Result<()> {
-    let ModelsArgs { markdown } = args;
-    if markdown {
+    let ModelsArgs { markdown, json } = args;
+    if json {
+        println!("{}", serde_json::to_string_pretty(&shadelab::models::table::json())?);
+    } else if markdown {
         print!("{}", shadelab::models::table::markdown());
     } else {
         for m in shadelab::models::MODELS {
@@ -851,7 +906,7 @@ fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, jso
     );
     let r = shadelab::explorer::stress::run(&shader, files, samples, seed, &bar)?;
     bar.finish_and_clear();
-    let md = shadelab::report::explorer::markdown(&r);
+    let md = shadelab::report::explorer::markdown(&r, &shadelab::report::command_line(&std::env::args().collect::<Vec<_>>()));
     if json {
         println!("{}", serde_json::to_string(&r)?);
     } else {
@@ -873,7 +928,10 @@ fn stress(args: StressArgs) -> Result<()> {
     }
     let models: Vec<&str> = match &model {
         Some(m) if shadelab::stress::models().contains(&m.as_str()) => vec![m.as_str()],
-        Some(m) => bail!("unknown model \"{m}\" (expected one of {})", shadelab::stress::models().join(", ")),
+        Some(m) => bail!(
+            "unknown model \"{m}\" (expected one of {}; a BRDF Explorer file is given as a file: `shadelab stress FILE.brdf`)",
+            shadelab::stress::models().join(", ")
+        ),
         None => shadelab::stress::models(),
     };
     let shader = gpu.open()?;
@@ -890,7 +948,8 @@ fn stress(args: StressArgs) -> Result<()> {
     if let Some(dir) = &report {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         let plots = shadelab::report::stress::write_plots(&r, dir)?;
-        let md = shadelab::report::stress::markdown(&r, &plots);
+        let command = shadelab::report::command_line(&std::env::args().collect::<Vec<_>>());
+        let md = shadelab::report::stress::markdown(&r, &plots, &command);
         write_atomic(&dir.join("accuracy.md"), md.as_bytes())?;
         shadelab::report::html::write(&dir.join("accuracy.html"), "shadelab stress", &md, dir)?;
         note(format!("report in {}", dir.join("accuracy.md").display()));

@@ -11,10 +11,49 @@ pub struct Setting {
 
 /// One value of a setting as a label reads it ("0.05", "[1, 0, 0]", "azimuth").
 pub fn show(v: &toml::Value) -> String {
+    show_among(v, std::slice::from_ref(v))
+}
+
+/// `v` as a label among the setting's `values`: a float with the fewest significant digits
+/// (3 at least, 9 at most) that keep the values apart, so 0..1:4 reads 0, 0.333, 0.667, 1;
+/// a value written with up to 6 digits (0.123456) keeps them.
+pub fn show_among(v: &toml::Value, values: &[toml::Value]) -> String {
     match v {
         toml::Value::String(s) => s.clone(),
-        toml::Value::Float(f) => format!("{}", (f * 1e9).round() / 1e9),
+        toml::Value::Float(f) => {
+            let apart = apart_digits(values);
+            let exact = (1..=6).find(|&d| significant(*f, d).parse::<f64>() == Ok(*f)).unwrap_or(0);
+            significant(*f, apart.max(exact))
+        }
         other => other.to_string(),
+    }
+}
+
+/// The fewest significant digits, 3..=9, at which the distinct floats of `values` stay distinct.
+fn apart_digits(values: &[toml::Value]) -> usize {
+    let mut floats: Vec<f64> = values.iter().filter_map(toml::Value::as_float).collect();
+    floats.sort_by(f64::total_cmp);
+    floats.dedup();
+    (3..=9)
+        .find(|&d| {
+            let mut l: Vec<String> = floats.iter().map(|f| significant(*f, d)).collect();
+            l.dedup();
+            l.len() == floats.len()
+        })
+        .unwrap_or(9)
+}
+
+/// `f` rounded to `d` significant digits, in plain decimals, trailing zeros dropped.
+fn significant(f: f64, d: usize) -> String {
+    if f == 0.0 || !f.is_finite() {
+        return format!("{f}");
+    }
+    let decimals = (d as i32 - 1 - f.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{f:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
     }
 }
 
@@ -130,6 +169,20 @@ pub fn blame(e: crate::Error, combo: &[(String, toml::Value)]) -> crate::Error {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn labels_use_the_digits_that_tell_values_apart() {
+        let labels = |arg: &str| {
+            let s = parse(arg).unwrap();
+            s.values.iter().map(|v| show_among(v, &s.values)).collect::<Vec<_>>()
+        };
+        assert_eq!(labels("r=0..1:4"), ["0", "0.333", "0.667", "1"]);
+        assert_eq!(labels("r=0.05..0.75:8"), ["0.05", "0.15", "0.25", "0.35", "0.45", "0.55", "0.65", "0.75"]);
+        assert_eq!(labels("r=1..1.001:3"), ["1", "1.0005", "1.001"]);
+        assert_eq!(labels("r=0.123456,2e-7"), ["0.123456", "0.0000002"]);
+        assert_eq!(labels("phi=polar,azimuth"), ["polar", "azimuth"]);
+        assert_eq!(show(&toml::Value::Float(0.1 + 0.2)), "0.3");
+    }
 
     #[test]
     fn ranges_lists_and_single_values() {

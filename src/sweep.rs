@@ -122,7 +122,7 @@ pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: 
         if pass.timing.nonfinite > 0 {
             return Err(Error::Setting {
                 file: path.to_path_buf(),
-                message: format!("{} pixels came out NaN or Inf at {}", pass.timing.nonfinite, combo_label(combo)),
+                message: format!("{} pixels came out NaN or Inf at {}", pass.timing.nonfinite, combo_label(combo, &plan.sets)),
             });
         }
         let from_cache = sp.timing.spirv_from_cache;
@@ -133,7 +133,7 @@ pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: 
         crate::gbuffer::save_png_in(&mut batch, &dir.join(&file), &img, tag)?;
         batch.commit().map_err(|e| Error::io(dir.join(&file), e))?;
         let ms = t.elapsed().as_secs_f64() * 1e3;
-        let label = combo_label(combo);
+        let label = combo_label(combo, &plan.sets);
         steps.push(Step { label: label.clone(), file, ms, rasterized, pipelines_kept: kept, spirv_from_cache: from_cache });
         tiles.push((label, img));
         bar.inc(1);
@@ -156,8 +156,13 @@ pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: 
     })
 }
 
-fn combo_label(combo: &[(String, toml::Value)]) -> String {
-    combo.iter().map(|(k, v)| format!("{}={}", k.rsplit('.').next().unwrap_or(k), setting::show(v))).collect::<Vec<_>>().join(" ")
+/// "roughness=0.333": each value with the digits its setting needs (`setting::show_among`).
+fn combo_label(combo: &[(String, toml::Value)], sets: &[Setting]) -> String {
+    let show = |k: &String, v| match sets.iter().find(|s| s.key == *k) {
+        Some(s) => setting::show_among(v, &s.values),
+        None => setting::show(v),
+    };
+    combo.iter().map(|(k, v)| format!("{}={}", k.rsplit('.').next().unwrap_or(k), show(k, v))).collect::<Vec<_>>().join(" ")
 }
 
 /// The same renders, one `shadelab render` process each (the scene texts written to

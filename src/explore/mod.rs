@@ -106,7 +106,8 @@ pub fn load(path: &Path, sets: &[Setting]) -> Result<Vec<Subject>> {
                 (false, false, false) => format!("brdf.{key}"),
             };
             setting::apply(&mut d, &full, v).map_err(|m| setting_error(path, format!("--set {m}")))?;
-            label.push_str(&format!(" {key}={}", setting::show(v)));
+            let shown = sets.iter().find(|s| s.key == *key).map_or_else(|| setting::show(v), |s| setting::show_among(v, &s.values));
+            label.push_str(&format!(" {key}={shown}"));
         }
         let text = toml::to_string(&d).map_err(|e| setting_error(path, e.to_string()))?;
         if scene {
@@ -199,7 +200,7 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
     let (q, tag) = crate::output::png_encoding(Convention::Exact, false, false).expect("the exact convention's default encoding");
     let mut batch = crate::fsutil::Batch::new();
     for (file, radiance) in &spheres {
-        radiance.write_png_in(&mut batch, &dir.join(file), q, tag)?;
+        crate::gbuffer::save_png_in(&mut batch, &dir.join(file), &sphere::image(radiance, q), tag)?;
     }
     batch.commit().map_err(|e| Error::io(dir, e))?;
     let files = plots::write(&report, o, dir)?;

@@ -36,8 +36,8 @@ fn error_series(r: &ExploreReport, a: f64) -> Vec<Series> {
             let l = s.lobes.iter().find(|l| l.theta_i == a).expect("an error per lobe");
             // Below f64's resolution is as good as exact: drawn at 1e-17, so the axis shows
             // the errors that matter.
-            let pts = l.theta_o.iter().zip(&e.rel).map(|(&t, &v)| (t, if v > 0.0 { v.max(1e-17) } else { v })).collect();
-            let mut series = Series::curve(format!("{} {}", s.name, e.precision), color(i), pts);
+            let pts: Vec<(f64, f64)> = l.theta_o.iter().zip(&e.rel).map(|(&t, &v)| (t, if v > 0.0 { v.max(1e-17) } else { v })).collect();
+            let mut series = Series::curve(format!("{} {}", s.name, e.precision), color(i), envelope(&pts, ENVELOPE_DEG));
             if e.precision == "f16" {
                 series.marker = plot::Marker::Dashed;
             }
@@ -45,6 +45,23 @@ fn error_series(r: &ExploreReport, a: f64) -> Vec<Series> {
         }
     }
     out
+}
+
+/// The half width of the error plot's running maximum, degrees.
+const ENVELOPE_DEG: f64 = 2.0;
+
+/// Decades of the log lobe plot below its top: a grazing lobe's 1e-18 would squeeze the rest.
+pub const LOBE_LOG_DECADES: f64 = 6.0;
+
+/// The largest value within `half` of each point's x (NaN points stay NaN): the error along a
+/// lobe jumps from sample to sample, and a reader wants the level it reaches, not the noise.
+pub fn envelope(pts: &[(f64, f64)], half: f64) -> Vec<(f64, f64)> {
+    pts.iter()
+        .map(|&(x, y)| {
+            let m = pts.iter().filter(|q| (q.0 - x).abs() <= half + 1e-9 && !q.1.is_nan()).map(|q| q.1).fold(y, f64::max);
+            (x, if y.is_nan() { y } else { m })
+        })
+        .collect()
 }
 
 /// A plot against the outgoing angle across the plane of incidence, the mirror direction marked.
@@ -59,6 +76,7 @@ fn against_theta_o<'a>(title: &'a str, y_label: &'a str, y_scale: Scale, series:
         reference: None,
         marks: mirror,
         x_range: Some((-90.0, 90.0)),
+        y_decades: None,
     }
 }
 
@@ -82,7 +100,8 @@ fn write_angle(r: &ExploreReport, k: usize, a: f64, dir: &Path, files: &mut Vec<
     for (scale, suffix) in [(Scale::Linear, ""), (Scale::Log, "-log")] {
         let name = format!("lobe-{a}{suffix}.png");
         let title = format!("BRDF against outgoing angle, light at {a}°{}", if suffix.is_empty() { "" } else { " (log)" });
-        plot::lines(&dir.join(&name), &against_theta_o(&title, "f (mean of r, g, b)", scale, &series, mirror))?;
+        let p = LinePlot { y_decades: Some(LOBE_LOG_DECADES), ..against_theta_o(&title, "f (mean of r, g, b)", scale, &series, mirror) };
+        plot::lines(&dir.join(&name), &p)?;
         files.push((title, name));
     }
     let name = format!("lobe-{a}-3d.png");
@@ -102,7 +121,7 @@ fn write_angle(r: &ExploreReport, k: usize, a: f64, dir: &Path, files: &mut Vec<
     let name = format!("lobe-{a}-error.png");
     let title = format!("f32 and f16 on the device against f64 along the lobe, light at {a}°");
     let series = error_series(r, a);
-    let y_label = "relative error (floor 1e-3 of the peak; < 1e-17 drawn at 1e-17)";
+    let y_label = "relative error, largest within ±2° (floor 1e-3 of the peak; < 1e-17 at 1e-17)";
     plot::lines(&dir.join(&name), &against_theta_o(&title, y_label, Scale::Log, &series, mirror))?;
     files.push((title, name));
     Ok(())
@@ -138,6 +157,7 @@ pub fn write(r: &ExploreReport, o: &Options, dir: &Path) -> Result<Vec<(String, 
         reference: Some((1.0, "albedo = 1")),
         marks: &[],
         x_range: Some((0.0, 90.0)),
+        y_decades: None,
     };
     plot::lines(&dir.join("albedo.png"), &p)?;
     files.push(("directional albedo".into(), "albedo.png".into()));
@@ -221,4 +241,29 @@ pub fn markdown(r: &ExploreReport, files: &[(String, String)]) -> String {
         let _ = writeln!(s, "![{caption}]({file})\n");
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_envelope_is_the_running_maximum() {
+        let pts: Vec<(f64, f64)> = (0..9).map(|k| (k as f64 * 0.5, if k == 4 { 1e-3 } else { 1e-7 })).collect();
+        let e = envelope(&pts, 1.0);
+        // The spike at x = 2 covers 1..=3 and no more; NaN stays NaN.
+        let got: Vec<f64> = e.iter().map(|q| q.1).collect();
+        assert_eq!(got, [1e-7, 1e-7, 1e-3, 1e-3, 1e-3, 1e-3, 1e-3, 1e-7, 1e-7]);
+        assert!(envelope(&[(0.0, f64::NAN), (0.5, 1.0)], 1.0)[0].1.is_nan());
+    }
+
+    #[test]
+    fn the_log_lobe_axis_spans_six_decades_below_the_peak() {
+        let s = [Series::curve("grazing", [0, 0, 0], vec![(0.0, 30.0), (89.5, 1e-18)]), Series::curve("flat", [0, 0, 0], vec![(0.0, 0.3)])];
+        let p = LinePlot { y_decades: Some(LOBE_LOG_DECADES), ..against_theta_o("t", "f", Scale::Log, &s, &[]) };
+        let y = plot::y_axis(&p);
+        assert_eq!((y.lo, y.hi), (-4.0, 2.0), "1e-4 to 100, not 1e-18");
+        // Uncut, the same data reach 1e-18.
+        assert_eq!(plot::y_axis(&against_theta_o("t", "f", Scale::Log, &s, &[])).lo, -18.0);
+    }
 }

@@ -67,9 +67,37 @@ pub fn gbuffer(scene: &Scene) -> GBuffer {
     GBuffer::from_dense(w, h, &dense)
 }
 
+/// The background of the lit sphere's picture: a neutral grey (sRGB 110, about 0.16 linear),
+/// against which the shadow side's near-black still shows its edge, as the lit side's white does.
+pub const BACKGROUND: [u8; 3] = [110, 110, 110];
+
+/// The sphere's 8-bit picture: the shaded pixels as `q` encodes them, the rest BACKGROUND.
+pub fn image(radiance: &crate::output::Radiance, q: crate::output::Quantize) -> image::RgbImage {
+    let mut img = radiance.to_rgb8(q);
+    let mut covered = vec![false; img.pixels().len()];
+    for &i in radiance.index.iter() {
+        covered[i as usize] = true;
+    }
+    for (px, c) in img.pixels_mut().zip(covered) {
+        if !c {
+            px.0 = BACKGROUND;
+        }
+    }
+    img
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_background_is_grey_and_an_unlit_pixel_stays_black() {
+        let q = crate::output::png_encoding(Convention::Exact, false, false).unwrap().0;
+        // 3x1: a black shaded pixel, the background, a white shaded pixel.
+        let r = crate::output::Radiance { width: 3, height: 1, index: vec![0, 2].into(), values: vec![DVec3::ZERO, DVec3::ONE] };
+        let img = image(&r, q);
+        assert_eq!([img.get_pixel(0, 0).0, img.get_pixel(1, 0).0, img.get_pixel(2, 0).0], [[0; 3], BACKGROUND, [255; 3]]);
+    }
 
     #[test]
     fn the_sphere_fills_its_disc_with_unit_normals() {

@@ -52,6 +52,10 @@ pub fn names(role: Role) -> String {
     if role == Role::Shading {
         v.push("\"brdf\"".into());
     }
+    if role == Role::Brdf {
+        // Not in the registry (a file's GLSL is the model), so named here for the newcomer.
+        v.push("\"explorer\" (with file = \"NAME.brdf\", a BRDF Explorer file)".into());
+    }
     or_list(&v)
 }
 

@@ -60,3 +60,34 @@ impl std::fmt::Display for Sci {
         f.write_str(&s)
     }
 }
+
+/// `shadelab models --json`: one object per model, with the keys `describe` prints (default
+/// as numbers, null where the key is required) and the guards.
+pub fn json() -> serde_json::Value {
+    use serde_json::json;
+    // JSON has no infinity: an unbounded end is the string "inf", as compare's JSON writes it.
+    let num = |x: f64| if x.is_finite() { json!(x) } else { json!(if x > 0.0 { "inf" } else { "-inf" }) };
+    let model = |m: &super::registry::Model| {
+        let params: Vec<_> = m
+            .params
+            .iter()
+            .map(|p| {
+                let (kind, choices): (&str, &[&str]) = match p.kind {
+                    Kind::Color => ("colour", &[]),
+                    Kind::Range => ("range", &[]),
+                    Kind::Shape => ("shape", &[]),
+                    Kind::Enum(names) => ("choice", names),
+                    Kind::Bool => ("bool", &[]),
+                    Kind::Int => ("int", &[]),
+                };
+                json!({ "key": p.key, "kind": kind, "default": p.default, "default_text": p.default_text(), "min": num(p.min), "max": num(p.max),
+                    "zero_allowed": p.zero, "choices": choices, "accepted": p.interval(), "doc": p.doc })
+            })
+            .collect();
+        let guards: Vec<_> = m.guards.iter().map(|g| json!({ "name": g.name, "value": g.value, "why": g.why })).collect();
+        let role = if m.role == Role::Brdf { "model" } else { "shading" };
+        json!({ "role": role, "name": m.name, "id": m.id, "summary": m.summary,
+            "stress": m.stress.iter().map(|s| s.id).collect::<Vec<_>>(), "params": params, "guards": guards })
+    };
+    serde_json::Value::Array(MODELS.iter().map(|m| model(m)).collect())
+}

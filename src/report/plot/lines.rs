@@ -3,6 +3,7 @@ use super::legend::{self, Entry, Marker};
 use super::{axes_chart, draw_err, font, render_png, rgb, Area, AxesStyle, Axis, Scale};
 use crate::Result;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// A named, coloured polyline in data units. `marker` Circle also dots each point.
@@ -44,6 +45,21 @@ pub struct LinePlot<'a> {
     pub marks: &'a [Mark],
     /// Fixed x range in data units (None: fitted to the data).
     pub x_range: Option<(f64, f64)>,
+    /// A log y axis spans at most this many decades below its top (None: down to the smallest
+    /// value); smaller values are drawn on its bottom edge, and a note says so.
+    pub y_decades: Option<f64>,
+}
+
+/// The y axis of `p`: fitted to the values, cut to `y_decades` below its top on a log axis.
+pub fn y_axis(p: &LinePlot) -> Axis {
+    let ys = p.series.iter().flat_map(|s| s.points.iter().map(|q| q.1));
+    // A reference line gets room above it on a linear axis, so that it is not the frame's edge.
+    let headroom = p.reference.filter(|_| p.y_scale == Scale::Linear).map(|r| r.0 * 1.05);
+    let mut y = Axis::fit(p.y_label, p.y_scale, ys.chain(p.reference.map(|r| r.0)).chain(headroom)).with_ticks(10);
+    if let (Scale::Log, Some(d)) = (p.y_scale, p.y_decades) {
+        y.lo = y.lo.max(y.hi - d.round().max(1.0));
+    }
+    y
 }
 
 const W: u32 = 1000;
@@ -58,16 +74,18 @@ pub fn lines(path: &Path, p: &LinePlot) -> Result<()> {
         Some((a, b)) => Axis::fixed(p.x_label, p.x_scale, a, b).with_ticks(10),
         None => Axis::fit(p.x_label, p.x_scale, pts().map(|q| q.0)),
     };
-    // A reference line gets room above it on a linear axis, so that it is not the frame's edge.
-    let headroom = p.reference.filter(|_| p.y_scale == Scale::Linear).map(|r| r.0 * 1.05);
-    let y = Axis::fit(p.y_label, p.y_scale, pts().map(|q| q.1).chain(p.reference.map(|r| r.0)).chain(headroom)).with_ticks(10);
+    let y = y_axis(p);
     let zeros = p.y_scale == Scale::Log && pts().any(|q| q.1 == 0.0);
+    let clipped = pts().any(|q| y.to_plot(q.1).is_some_and(|v| v < y.lo));
     let mut entries: Vec<Entry> = p.series.iter().map(|s| Entry { name: s.name.clone(), color: s.color, marker: s.marker }).collect();
     // The reference line is named in the legend, not over the data.
     if let Some((_, label)) = p.reference {
         entries.push(Entry { name: label.to_string(), color: [110, 110, 110], marker: Marker::Dashed });
     }
-    let notes: Vec<String> = if zeros { vec!["rings on the x axis:".into(), "exactly 0".into()] } else { vec![] };
+    let mut notes: Vec<String> = if zeros { vec!["rings on the x axis:".into(), "exactly 0".into()] } else { vec![] };
+    if clipped {
+        notes.extend([format!("below {}:", y.label_of(y.lo)), "drawn on the bottom edge".into()]);
+    }
     let lw = legend::width(&entries, &notes);
     render_png(path, (W + lw, H), |root| {
         let (chart_area, legend_area) = root.split_horizontally(W);
@@ -84,7 +102,8 @@ fn draw_chart(area: &Area, p: &LinePlot, x: &Axis, y: &Axis) -> Result<()> {
         y,
         &style,
     )?;
-    let map = |&(a, b): &(f64, f64)| Some((x.to_plot(a)?, y.to_plot(b)?));
+    // Values below a cut log axis lie on its bottom edge.
+    let map = |&(a, b): &(f64, f64)| Some((x.to_plot(a)?, y.to_plot(b)?.max(y.lo)));
     if let Some((v, _)) = p.reference {
         if let Some(ry) = y.to_plot(v) {
             let grey = RGBColor(110, 110, 110);
@@ -95,7 +114,12 @@ fn draw_chart(area: &Area, p: &LinePlot, x: &Axis, y: &Axis) -> Result<()> {
         if let Some(mx) = x.to_plot(m.at) {
             let c = rgb(m.color);
             chart.draw_series(DashedLineSeries::new([(mx, y.lo), (mx, y.hi)], 6, 5, c.stroke_width(1))).map_err(draw_err)?;
-            chart.draw_series([Text::new(m.label.clone(), (mx, y.hi), font(14.0).color(&c))]).map_err(draw_err)?;
+            // Inside the frame, below its top edge, on the side of the line with more room.
+            let (dx, dy) = ((x.hi - x.lo) * 0.006, (y.hi - y.lo) * 0.015);
+            let right = mx > (x.lo + x.hi) / 2.0;
+            let (h, at) = if right { (HPos::Right, mx - dx) } else { (HPos::Left, mx + dx) };
+            let style = font(14.0).color(&c).pos(Pos::new(h, VPos::Top));
+            chart.draw_series([Text::new(m.label.clone(), (at, y.hi - dy), style)]).map_err(draw_err)?;
         }
     }
     for s in p.series {

@@ -18,7 +18,7 @@ pub use axis::{Axis, Scale};
 pub use colorbar::{heat_image, ramp, ColorBar, Grid, EXACT_ZERO};
 pub use hemisphere::{hemisphere, Surface};
 pub use legend::{Entry, Marker};
-pub use lines::{lines, LinePlot, Mark, Series};
+pub use lines::{lines, y_axis, LinePlot, Mark, Series};
 pub use polar::{polar, PolarPlot};
 pub use scatter::{pareto_front, scatter_panels, Panel, Point};
 pub use sheet::contact_sheet;

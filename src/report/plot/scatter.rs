@@ -39,6 +39,17 @@ pub fn pareto_front(points: &[Point]) -> Vec<usize> {
 const PW: u32 = 430;
 const PH: u32 = 330;
 const MARKERS: [Marker; 3] = [Marker::Circle, Marker::Triangle, Marker::Square];
+/// Each group's Pareto line: a colour apart from the precisions' orange, blue and green, and
+/// solid or dashed, so that the sizes' fronts are told apart.
+const FRONTS: [([u8; 3], Marker); 3] = [([200, 30, 30], Marker::Line), ([60, 60, 60], Marker::Dashed), ([150, 50, 170], Marker::Line)];
+const TITLE_PX: f64 = 22.0;
+
+/// The picture's width: the panels and legend, or the title where that is wider.
+pub fn picture_width(title: &str, panels_and_legend: u32) -> u32 {
+    let f = font(TITLE_PX);
+    let tw = f.font.box_size(title).map(|(w, _)| w).unwrap_or(12 * title.len() as u32);
+    panels_and_legend.max(tw + 32)
+}
 
 /// Writes the panels in a grid of up to four columns. `groups` names each group (its marker
 /// in the legend), `colors` the colours. An x of exactly 0 is drawn hollow on the left edge.
@@ -57,18 +68,21 @@ pub fn scatter_panels(
     let rows = (panels.len() as u32).div_ceil(cols).max(1);
     let mut entries: Vec<Entry> = colors.iter().map(|(n, c)| Entry { name: n.clone(), color: *c, marker: Marker::Circle }).collect();
     entries.extend(groups.iter().enumerate().map(|(i, g)| Entry { name: g.clone(), color: [60, 60, 60], marker: MARKERS[i % 3] }));
-    // Only where some front is a line: a group of one point has none to draw.
-    if panels.iter().any(|p| group_members(p).iter().any(|m| pareto_front(m).len() > 1)) {
-        entries.push(Entry { name: "pareto front (per size)".into(), color: [200, 30, 30], marker: Marker::Line });
+    // Only where the group's front is a line somewhere: a group of one point has none to draw.
+    for (g, name) in groups.iter().enumerate() {
+        if panels.iter().any(|p| group_members(p).get(g).is_some_and(|m| pareto_front(m).len() > 1)) {
+            let (color, marker) = FRONTS[g % FRONTS.len()];
+            entries.push(Entry { name: format!("pareto front, {name}"), color, marker });
+        }
     }
     let mut notes = vec![];
     if all().any(|p| p.x == 0.0) {
         notes = vec!["hollow, on the left edge:".into(), "error exactly 0".into()];
     }
     let lw = legend::width(&entries, &notes);
-    render_png(path, (cols * PW + lw, rows * PH + 50), |root| {
+    render_png(path, (picture_width(title, cols * PW + lw), rows * PH + 50), |root| {
         let (head, body) = root.split_vertically(50);
-        head.draw(&Text::new(title.to_string(), (16, 14), font(22.0))).map_err(draw_err)?;
+        head.draw(&Text::new(title.to_string(), (16, 14), font(TITLE_PX))).map_err(draw_err)?;
         let (grid, legend_area) = body.split_horizontally(cols * PW);
         let cells = grid.split_evenly((rows as usize, cols as usize));
         for (panel, cell) in panels.iter().zip(&cells) {
@@ -93,9 +107,15 @@ fn draw_panel(area: &Area, panel: &Panel, x: &Axis, y: &Axis) -> Result<()> {
         &style,
     )?;
     let at = |p: &Point| (x.to_plot(p.x).unwrap_or(x.lo), y.to_plot(p.y).unwrap_or(y.lo));
-    for members in group_members(panel) {
-        let front: Vec<(f64, f64)> = pareto_front(&members).into_iter().map(|i| at(&members[i])).collect();
-        chart.draw_series(LineSeries::new(front, RGBColor(200, 30, 30).stroke_width(1))).map_err(draw_err)?;
+    for (g, members) in group_members(panel).iter().enumerate() {
+        let front: Vec<(f64, f64)> = pareto_front(members).into_iter().map(|i| at(&members[i])).collect();
+        let ([r, gr, b], marker) = FRONTS[g % FRONTS.len()];
+        let style = RGBColor(r, gr, b).stroke_width(2);
+        match marker {
+            Marker::Dashed => chart.draw_series(DashedLineSeries::new(front, 7, 4, style)),
+            _ => chart.draw_series(LineSeries::new(front, style)),
+        }
+        .map_err(draw_err)?;
     }
     for p in &panel.points {
         draw_marker(chart.plotting_area(), at(p), MARKERS[p.group % 3], p.color, p.x != 0.0, 5)?;
@@ -112,5 +132,13 @@ mod tests {
         let p = |x, y| Point { x, y, color: [0; 3], group: 0 };
         let pts = [p(1.0, 5.0), p(2.0, 3.0), p(3.0, 4.0), p(0.5, 9.0), p(4.0, 1.0)];
         assert_eq!(pareto_front(&pts), vec![3, 0, 1, 4]);
+    }
+
+    #[test]
+    fn a_long_title_widens_the_picture() {
+        let long = "GPU pass time against max relative error: Mesa 25.2.3 (LLVM 19.1.7), 2 cores, 2026-12-20";
+        let w = picture_width(long, 2 * PW + 150);
+        assert!(w > 2 * PW + 150 && w < 1400, "{w}");
+        assert_eq!(picture_width("short", 2 * PW + 150), 2 * PW + 150);
     }
 }
