@@ -94,7 +94,9 @@ struct RenderArgs {
     /// Working precision of the GPU shading (the CPU path is always f64).
     #[arg(long, value_enum, default_value = "f32")]
     precision: Precision,
-    /// The PNG (one scene; default out.png) or the directory (several scenes).
+    /// The PNG (one scene; default: <scene stem>.png in the working directory, replaced if
+    /// there, the name said on stderr) or the directory (several scenes). `-` is stdout,
+    /// refused where that is a terminal.
     #[arg(short, long)]
     output: Option<PathBuf>,
     /// The EXR (one scene) or the directory for them (several scenes).

@@ -134,10 +134,19 @@ fn explore_writes_every_view_for_several_subjects() {
         assert!(out.join(f).is_file(), "{f}");
     }
     // The lit sphere, light from the upper left: its upper-left quarter is the brighter.
-    let sphere = image::open(out.join(subjects[0]["sphere"].as_str().unwrap())).unwrap().to_luma8();
+    let sphere = image::open(out.join(subjects[0]["sphere"].as_str().unwrap())).unwrap().to_rgb8();
     let (w, h) = sphere.dimensions();
+    // Around the sphere, the neutral grey background (the shadow side's black stands out).
+    let bg = shadelab::explore::sphere::BACKGROUND;
+    assert_eq!([sphere.get_pixel(0, 0).0, sphere.get_pixel(w - 1, h - 1).0], [bg, bg]);
+    // The sphere's own pixels only: the background would add the same to every quarter.
     let quarter = |x0: u32, y0: u32| {
-        (x0..x0 + w / 2).flat_map(|x| (y0..y0 + h / 2).map(move |y| (x, y))).map(|(x, y)| sphere.get_pixel(x, y)[0] as u64).sum::<u64>()
+        (x0..x0 + w / 2)
+            .flat_map(|x| (y0..y0 + h / 2).map(move |y| (x, y)))
+            .map(|(x, y)| sphere.get_pixel(x, y).0)
+            .filter(|p| *p != bg)
+            .map(|p| p.iter().map(|&c| c as u64).sum::<u64>())
+            .sum::<u64>()
     };
     assert!(quarter(0, 0) > 4 * quarter(w / 2, h / 2), "{} vs {}", quarter(0, 0), quarter(w / 2, h / 2));
     // A scene: each BRDF of its materials is a subject.

@@ -52,6 +52,8 @@ const ENVELOPE_DEG: f64 = 2.0;
 
 /// Decades of the log lobe plot below its top: a grazing lobe's 1e-18 would squeeze the rest.
 pub const LOBE_LOG_DECADES: f64 = 6.0;
+/// Decades of the error plot below its top: f16's 1e-3 and f32's 1e-7 with room, not f64's 1e-17.
+pub const ERROR_LOG_DECADES: f64 = 8.0;
 
 /// The largest value within `half` of each point's x (NaN points stay NaN): the error along a
 /// lobe jumps from sample to sample, and a reader wants the level it reaches, not the noise.
@@ -121,8 +123,9 @@ fn write_angle(r: &ExploreReport, k: usize, a: f64, dir: &Path, files: &mut Vec<
     let name = format!("lobe-{a}-error.png");
     let title = format!("f32 and f16 on the device against f64 along the lobe, light at {a}°");
     let series = error_series(r, a);
-    let y_label = "relative error, largest within ±2° (floor 1e-3 of the peak; < 1e-17 at 1e-17)";
-    plot::lines(&dir.join(&name), &against_theta_o(&title, y_label, Scale::Log, &series, mirror))?;
+    let y_label = "relative error, largest within ±2° (floor 1e-3 of the peak)";
+    let p = LinePlot { y_decades: Some(ERROR_LOG_DECADES), ..against_theta_o(&title, y_label, Scale::Log, &series, mirror) };
+    plot::lines(&dir.join(&name), &p)?;
     files.push((title, name));
     Ok(())
 }

@@ -8,7 +8,7 @@ use std::path::Path;
 
 const STYLE: &str = "body{font-family:DejaVu Sans,Helvetica,Arial,sans-serif;max-width:1400px;margin:2em auto;padding:0 1em;color:#222}\
 table{border-collapse:collapse;margin:1em 0;font-size:13px;display:block;overflow-x:auto;max-width:100%}\
-td,th{border:1px solid #ccc;padding:3px 7px}th{background:#f2f2f2}td[style*=right],th[style*=right]{white-space:nowrap}\
+td,th{border:1px solid #ccc;padding:3px 7px}th{background:#f2f2f2}td[style*=right],th[style*=right],td:first-child{white-space:nowrap}\
 tr:nth-child(even) td{background:#fafafa}img{max-width:100%;display:block;margin:0.5em 0 1.5em}code{background:#f4f4f4;padding:0 3px}";
 
 /// The page as a string: `markdown` rendered, images read from `dir` (a missing image is an

@@ -3,7 +3,6 @@ use super::legend::{self, Entry, Marker};
 use super::{axes_chart, draw_err, font, render_png, rgb, Area, AxesStyle, Axis, Scale};
 use crate::Result;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
 /// A named, coloured polyline in data units. `marker` Circle also dots each point.
@@ -78,7 +77,8 @@ pub fn lines(path: &Path, p: &LinePlot) -> Result<()> {
     let zeros = p.y_scale == Scale::Log && pts().any(|q| q.1 == 0.0);
     let clipped = pts().any(|q| y.to_plot(q.1).is_some_and(|v| v < y.lo));
     let mut entries: Vec<Entry> = p.series.iter().map(|s| Entry { name: s.name.clone(), color: s.color, marker: s.marker }).collect();
-    // The reference line is named in the legend, not over the data.
+    // The reference line and the marks are named in the legend, not over the data or the frame.
+    entries.extend(p.marks.iter().map(|m| Entry { name: m.label.clone(), color: m.color, marker: Marker::Dashed }));
     if let Some((_, label)) = p.reference {
         entries.push(Entry { name: label.to_string(), color: [110, 110, 110], marker: Marker::Dashed });
     }
@@ -114,12 +114,6 @@ fn draw_chart(area: &Area, p: &LinePlot, x: &Axis, y: &Axis) -> Result<()> {
         if let Some(mx) = x.to_plot(m.at) {
             let c = rgb(m.color);
             chart.draw_series(DashedLineSeries::new([(mx, y.lo), (mx, y.hi)], 6, 5, c.stroke_width(1))).map_err(draw_err)?;
-            // Inside the frame, below its top edge, on the side of the line with more room.
-            let (dx, dy) = ((x.hi - x.lo) * 0.006, (y.hi - y.lo) * 0.015);
-            let right = mx > (x.lo + x.hi) / 2.0;
-            let (h, at) = if right { (HPos::Right, mx - dx) } else { (HPos::Left, mx + dx) };
-            let style = font(14.0).color(&c).pos(Pos::new(h, VPos::Top));
-            chart.draw_series([Text::new(m.label.clone(), (at, y.hi - dy), style)]).map_err(draw_err)?;
         }
     }
     for s in p.series {
