@@ -99,6 +99,16 @@ mod tests {
     }
 
     #[test]
+    fn numeric_columns_are_the_cells_kept_on_one_line() {
+        // The nowrap rule selects right-aligned cells by the style pulldown-cmark writes for
+        // `---:` columns; a table wider than the page scrolls instead of wrapping 5.04e-7.
+        let p = page("t", "| scene | err |\n|---|---:|\n| a-b.toml | 5.04e-7 |\n", Path::new(".")).unwrap();
+        assert!(p.contains("<td style=\"text-align: right\">5.04e-7</td>"), "{p}");
+        assert!(STYLE.contains("td[style*=right],th[style*=right],td:first-child{white-space:nowrap}"));
+        assert!(STYLE.contains("table{") && STYLE.contains("overflow-x:auto"));
+    }
+
+    #[test]
     fn user_strings_never_become_live_html() {
         let dir = std::env::temp_dir().join(format!("shadelab-html-live-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
