@@ -150,8 +150,10 @@ fn a_frame_the_memory_cannot_hold_is_an_error_that_leaves_nothing_behind() {
         &["gbuffer", "big.toml", "-o", "gdir"],
     ];
     for args in commands {
-        // 1.5 GB: the test itself never needs more.
-        let (code, err) = run_limited(&dir, args, 1536 << 20);
+        // 2.5 GB: far below the 4.3 GB G-buffer, with room for what the driver maps while it
+        // starts beside the rasterizer (at 1.5 GB a loaded machine once saw the rasterizer's
+        // own 32 MB bins fail first, an abort the up-front estimate did not foresee).
+        let (code, err) = run_limited(&dir, args, 2560 << 20);
         assert_eq!(code, 1, "{args:?}: {err}");
         assert!(err.contains("error: not enough memory: ") && err.contains(" GB needed for "), "{args:?}: {err}");
         assert!(!err.contains("memory allocation of") && !err.contains("panicked"), "{args:?} aborted: {err}");

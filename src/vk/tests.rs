@@ -200,14 +200,18 @@ fn spirv_disk_cache_hits_and_survives_corruption() {
     assert!(!other.from_cache);
     assert_ne!(other.spirv, first.spirv);
 
-    // Corrupt files are recompiled (and rewritten), never used.
+    // A file at an entry's name that the cache did not write (no entry header) is never
+    // used, and never written over: the shader is compiled afresh each time.
     let file = dir.0.join(format!("{}.spv", sc.cache_key("double.comp", MAIN, &scale_define())));
     for junk in [vec![1u8, 2, 3], vec![0u8; 64]] {
-        std::fs::write(&file, junk).unwrap();
+        std::fs::write(&file, &junk).unwrap();
         let again = sc.compile("double.comp", &scale_define()).unwrap();
         assert!(!again.from_cache);
         assert_eq!(again.spirv, first.spirv);
+        assert_eq!(std::fs::read(&file).unwrap(), junk, "a file that is not the cache's is left as it is");
     }
+    std::fs::remove_file(&file).unwrap();
+    assert!(!sc.compile("double.comp", &scale_define()).unwrap().from_cache);
     // A flipped bit in a valid entry, a truncated one, and another shader's valid entry filed
     // under this key: each is discarded, recompiled and rewritten, never used.
     let good = std::fs::read(&file).unwrap();
@@ -330,8 +334,18 @@ fn pipeline_cache_file_round_trip() {
     }
     let data = std::fs::read(&path).unwrap();
     assert!(data.len() >= 32, "header present");
-    // Valid file: loaded; foreign or corrupt file: ignored, context still works.
-    for bytes in [data.clone(), vec![0xab; 100], {
+    // A file that is no pipeline cache is ignored and left as it is (not the cache's to
+    // replace); the context still works.
+    std::fs::write(&path, vec![0xab; 100]).unwrap();
+    {
+        let ctx = context_with(opts.clone());
+        let pipe = ComputePipeline::new(&ctx, &compile_main(), 2, 8, &[(0, LOCAL)]).unwrap();
+        run_scale(&ctx, &pipe);
+        ctx.save_pipeline_cache().unwrap();
+        assert_eq!(std::fs::read(&path).unwrap(), vec![0xab; 100]);
+    }
+    // Valid file: loaded; another device's cache: ignored, then replaced by this device's.
+    for bytes in [data.clone(), {
         let mut d = data.clone();
         d[16] ^= 0xff; // wrong pipelineCacheUUID
         d
@@ -341,7 +355,6 @@ fn pipeline_cache_file_round_trip() {
         let pipe = ComputePipeline::new(&ctx, &compile_main(), 2, 8, &[(0, LOCAL)]).unwrap();
         run_scale(&ctx, &pipe);
         ctx.save_pipeline_cache().unwrap();
-        // The foreign file was replaced by this device's cache.
         assert!(pipeline_cache_matches_device(&ctx, &std::fs::read(&path).unwrap()));
         // An unchanged cache is not written again (the atomic write would be a new inode).
         use std::os::unix::fs::MetadataExt;
