@@ -23,20 +23,30 @@ fn replay(target: &str, mut check: impl FnMut(&Path, &[u8])) {
     }
 }
 
+/// A refusal is a message that names the input, not an empty or internal error.
+fn clean_error(f: &Path, e: &shadelab::Error, name: &str) {
+    let m = e.to_string();
+    assert!(m.contains(name), "{}: the error does not name the file: {m}", f.display());
+}
+
 #[test]
 fn scene_inputs_parse_or_fail_cleanly() {
-    replay("scene", |_, data| {
+    replay("scene", |f, data| {
         if let Ok(text) = std::str::from_utf8(data) {
-            let _ = shadelab::scene::Scene::parse(text, Path::new("fuzz.toml"));
+            if let Err(e) = shadelab::scene::Scene::parse(text, Path::new("fuzz.toml")) {
+                clean_error(f, &e, "fuzz.toml");
+            }
         }
     });
 }
 
 #[test]
 fn brdf_inputs_parse_or_fail_cleanly() {
-    replay("brdf", |_, data| {
+    replay("brdf", |f, data| {
         if let Ok(text) = std::str::from_utf8(data) {
-            let _ = shadelab::scene::parse_brdf(text, Path::new("fuzz.toml"));
+            if let Err(e) = shadelab::scene::parse_brdf(text, Path::new("fuzz.toml")) {
+                clean_error(f, &e, "fuzz.toml");
+            }
         }
     });
 }
@@ -44,10 +54,14 @@ fn brdf_inputs_parse_or_fail_cleanly() {
 #[test]
 fn obj_inputs_load_valid_meshes_or_fail_cleanly() {
     replay("obj", |f, data| {
-        if let Ok(m) = shadelab::mesh::Mesh::parse(data, Path::new("fuzz.obj")) {
-            assert_eq!(m.positions.len(), m.normals.len(), "{}", f.display());
-            assert!(m.triangles.iter().flatten().all(|&i| (i as usize) < m.positions.len()), "{}", f.display());
-        }
+        let m = match shadelab::mesh::Mesh::parse(data, Path::new("fuzz.obj")) {
+            Ok(m) => m,
+            Err(e) => return clean_error(f, &e, "fuzz.obj"),
+        };
+        assert_eq!(m.positions.len(), m.normals.len(), "{}", f.display());
+        assert!(m.triangles.iter().flatten().all(|&i| (i as usize) < m.positions.len()), "{}", f.display());
+        assert!(m.positions.iter().all(|p| p.is_finite()), "{}: a non-finite position", f.display());
+        assert!(m.normals.iter().all(|n| n.is_finite()), "{}: a non-finite normal", f.display());
     });
 }
 

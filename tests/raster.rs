@@ -180,3 +180,79 @@ fn sub_pixel_triangles_cover_exactly_the_samples_they_hold() {
         }
     }
 }
+
+/// A 64x48 view in which a world point (x, y, 0) lands exactly (no rounding) on screen at
+/// (32 + x, 24 - y) in "exact" and at (32 - x, 24 - y) in "seed" (focal 4 at distance 4).
+fn screen_scene(convention: &str) -> Scene {
+    let text = format!(
+        "convention = \"{convention}\"\n[image]\nwidth = 64\nheight = 48\n[camera]\neye = [0.0, 0.0, 4.0]\ntarget = [0.0, 0.0, 0.0]\nup = [0.0, 1.0, 0.0]\nfocal_px = [4.0, 4.0]\n[[objects]]\nmesh = \"x.obj\"\nmaterial = \"m\"\n[materials.m]\nshading = \"lambert\"\nalbedo = 1.0\n"
+    );
+    Scene::parse(&text, Path::new("test.toml")).unwrap()
+}
+
+/// The triangle whose vertices land on the given screen points of `screen_scene(convention)`.
+fn screen_tri(convention: &str, p: [(f64, f64); 3]) -> Mesh {
+    let sign = if convention == "seed" { -1.0 } else { 1.0 };
+    tri(p.map(|(sx, sy)| DVec3::new(sign * (sx - 32.0), 24.0 - sy, 0.0)))
+}
+
+/// Eight triangles around (cx, cy), each with legs of 16 px along the axes and diagonals, so
+/// that its spokes and outer edges run through sample points and every screen-space
+/// determinant is +-256 (barycentrics on a sample are then exact binary fractions).
+fn fan(cx: f64, cy: f64) -> Vec<[(f64, f64); 3]> {
+    let ring = [(1.0, 0.0), (1.0, 1.0), (0.0, 1.0), (-1.0, 1.0), (-1.0, 0.0), (-1.0, -1.0), (0.0, -1.0), (1.0, -1.0)];
+    let at = |(dx, dy): (f64, f64)| (cx + 16.0 * dx, cy + 16.0 * dy);
+    (0..8).map(|k| [(cx, cy), at(ring[k]), at(ring[(k + 1) % 8])]).collect()
+}
+
+/// Twice the signed area of (a, b, p): exact for these small integer and half-integer points.
+fn cross(a: (f64, f64), b: (f64, f64), p: (f64, f64)) -> f64 {
+    (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0)
+}
+
+/// Exact convention: every pixel centre strictly inside the fan's square, including the
+/// shared centre vertex and the centres lying exactly on the eight shared spokes, is covered
+/// by exactly one triangle (the top-left rule); none is dropped by all.
+#[test]
+fn exact_shared_edges_and_vertices_through_pixel_centres_are_covered_exactly_once() {
+    let s = screen_scene("exact");
+    let tris = fan(32.5, 24.5);
+    let covers: Vec<Vec<bool>> =
+        tris.iter().map(|t| rasterize(&s, &[screen_tri("exact", *t)]).dense().iter().map(|x| x.covered()).collect()).collect();
+    let (mut inside, mut on_spoke) = (0, 0);
+    for i in 0..64 * 48 {
+        let p = ((i % 64) as f64 + 0.5, (i / 64) as f64 + 0.5);
+        if (p.0 - 32.5).abs() >= 16.0 || (p.1 - 24.5).abs() >= 16.0 {
+            continue;
+        }
+        inside += 1;
+        on_spoke += tris.iter().any(|t| cross(t[0], t[1], p) == 0.0 || cross(t[0], t[2], p) == 0.0) as usize;
+        let n = covers.iter().filter(|c| c[i]).count();
+        assert_eq!(n, 1, "pixel centre {p:?} covered by {n} triangles");
+    }
+    // 31x31 centres inside, 8 spokes of 15 centres plus the centre itself on the spokes.
+    assert_eq!((inside, on_spoke), (31 * 31, 8 * 15 + 1));
+}
+
+/// Seed convention (the design's rule): a pixel is inside when all three barycentrics are
+/// >= 0, so each triangle covers exactly the integer sample points of its closed area: those
+/// on its edges and vertices included, shared ones covered by every triangle holding them.
+#[test]
+fn seed_covers_the_closed_triangle_edges_and_vertices_included() {
+    let s = screen_scene("seed");
+    let mut on_boundary = 0;
+    for t in fan(32.0, 24.0) {
+        let got = rasterize(&s, &[screen_tri("seed", t)]).dense();
+        let area = cross(t[0], t[1], t[2]);
+        assert_eq!(area.abs(), 256.0);
+        for (i, texel) in got.iter().enumerate() {
+            let p = ((i % 64) as f64, (i / 64) as f64);
+            let e = [cross(t[1], t[2], p), cross(t[2], t[0], p), cross(t[0], t[1], p)].map(|e| e * area.signum());
+            let closed = e.iter().all(|&e| e >= 0.0);
+            on_boundary += (closed && e.contains(&0.0)) as usize;
+            assert_eq!(texel.covered(), closed, "triangle {t:?}, sample {p:?}, edge functions {e:?}");
+        }
+    }
+    // Each triangle has 16 + 16 + 16 samples on its boundary (three vertices, legs of 16).
+    assert_eq!(on_boundary, 8 * 48);
+}
