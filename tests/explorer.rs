@@ -48,6 +48,16 @@ fn directions() -> Vec<[DVec3; 5]> {
         .collect()
 }
 
+// Bounds, 10x the value measured on lavapipe (Mesa 25) beside each. The f32 ones depend on
+// lavapipe's f32 exp/pow/trigonometry inside the .brdf code (an accurate f32 math library for
+// .brdf files lowers them).
+const WALTER_F64: f64 = 5.2e-15; // measured 5.11e-16 (was 1e-9)
+const WALTER_BUILTIN_F64: f64 = 8.8e-15; // measured 8.73e-16 (was 1e-9)
+const WALTER_F32: f64 = 1.6e-5; // measured 1.52e-6 (was 2e-4)
+const DISNEY_F64: f64 = 1.1e-14; // measured 1.03e-15 (was 1e-9)
+const DISNEY_F32: f64 = 2.6e-6; // measured 2.53e-7 (was 2e-4)
+const SCENE_F32: f64 = 9.7e-6; // measured 9.63e-7 (was 1e-4)
+
 #[test]
 fn walter_and_disney_files_agree_with_their_formulas_and_the_built_in_models() {
     let dir = scratch_dir("explorer-eval");
@@ -78,10 +88,13 @@ fn walter_and_disney_files_agree_with_their_formulas_and_the_built_in_models() {
                 &p.instance().values,
                 &[col(&j, "l"), col(&j, "v"), col(&j, "n"), col(&j, "x"), col(&j, "y")],
             );
-            assert!(rel(col(&j, "gpu-f64"), want) <= 1e-9, "walter {tag} f64: {}", rel(col(&j, "gpu-f64"), want));
-            assert!(rel(col(&j, "gpu-f32"), want) <= 2e-4, "walter {tag} f32");
+            let (e64, e32) = (rel(col(&j, "gpu-f64"), want), rel(col(&j, "gpu-f32"), want));
             let b = eval_json(&builtin, &dir, &format!("g-{tag}-{k}"), d);
-            assert!(rel(col(&j, "gpu-f64"), col(&b, "cpu-f64")) <= 1e-9, "walter.brdf against the built-in ggx");
+            let eb = rel(col(&j, "gpu-f64"), col(&b, "cpu-f64"));
+            eprintln!("walter {tag} {k}: gpu-f64 {e64:.2e}, gpu-f32 {e32:.2e}, against the built-in {eb:.2e}");
+            assert!(e64 <= WALTER_F64, "walter {tag} f64: {e64:.3e}");
+            assert!(e32 <= WALTER_F32, "walter {tag} f32: {e32:.3e}");
+            assert!(eb <= WALTER_BUILTIN_F64, "walter.brdf against the built-in ggx: {eb:.3e}");
         }
     }
     let set = disney::Disney {
@@ -119,8 +132,10 @@ fn walter_and_disney_files_agree_with_their_formulas_and_the_built_in_models() {
                 &p.instance().values,
                 &[col(&j, "l"), col(&j, "v"), col(&j, "n"), col(&j, "x"), col(&j, "y")],
             );
-            assert!(rel(col(&j, "gpu-f64"), want) <= 1e-9, "disney {tag} f64: {}", rel(col(&j, "gpu-f64"), want));
-            assert!(rel(col(&j, "gpu-f32"), want) <= 2e-4, "disney {tag} f32");
+            let (e64, e32) = (rel(col(&j, "gpu-f64"), want), rel(col(&j, "gpu-f32"), want));
+            eprintln!("disney {tag} {k}: gpu-f64 {e64:.2e}, gpu-f32 {e32:.2e}");
+            assert!(e64 <= DISNEY_F64, "disney {tag} f64: {e64:.3e}");
+            assert!(e32 <= DISNEY_F32, "disney {tag} f32: {e32:.3e}");
         }
     }
 }
@@ -206,7 +221,8 @@ fn a_scene_with_an_explorer_model_renders_on_the_device_and_diffs_against_its_f6
     let j: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
     assert_eq!(j["reference"], "gpu-f64");
     let max_rel = j["metrics"]["overall"]["max_rel_significant"].as_f64().unwrap();
-    assert!(max_rel < 1e-4, "f32 against the device's f64: {max_rel}");
+    eprintln!("explorer scene: f32 against the device's f64 {max_rel:.3e}");
+    assert!(max_rel <= SCENE_F32, "f32 against the device's f64: {max_rel:.3e} > {SCENE_F32:e}");
 }
 
 /// The folder report's counts over all 40 files (at a small sample count).

@@ -1,6 +1,6 @@
 //! Every model that declares a source formula (`Model::reference`: BRDF Explorer's walter.brdf
 //! for `ggx`, disney.brdf for `disney`, transcribed literally) against it: the CPU twin and the
-//! device's f64 column to 1e-9 relative, the f32 column to 2e-4, over random directions in the
+//! device's f64 column to F64_BOUND relative, the f32 column to F32_BOUND, over random directions in the
 //! upper hemisphere, at the model's defaults and at its stress subjects' (non-default) base
 //! values; through the library and through `shadelab eval --json`. The declared defaults must
 //! be the files' own.
@@ -10,6 +10,12 @@ use glam::DVec3;
 use shadelab::models::{tangent_frame, Geometry, Instance, Kind, Lit, Model, MODELS};
 use shadelab::pass::shadergen::{EvalTarget, Precision};
 use shadelab::stress::Rng;
+
+// 10x the worst measured on lavapipe (Mesa 25) over both models and their parameter sets:
+// f64 ggx 8.22e-14 and 8.77e-15, disney 4.27e-15 and 9.14e-14 (cpu-f64 the same to 3 digits);
+// f32 ggx 3.84e-6 and 1.28e-6, disney 1.42e-6 and 2.56e-6. Before: 1e-9 and 2e-4.
+const F64_BOUND: f64 = 9.2e-13;
+const F32_BOUND: f64 = 3.9e-5;
 
 /// The models with a reference, each with its parameter sets.
 fn subjects() -> Vec<(&'static Model, Vec<Instance>)> {
@@ -67,10 +73,10 @@ fn the_f64_twins_and_the_device_agree_with_the_source_formulas() {
         let cpu = dirs.iter().map(|d| b.eval(&Lit::NONE, &Geometry::with_frame(d[1], d[0], d[2], d[3], d[4])));
         let worst = cpu.zip(&want).map(|(g, w)| rel(g, *w)).fold(0.0, f64::max);
         eprintln!("{} {:?} cpu-f64: {worst:.2e}", b.label(), b.values);
-        assert!(worst <= 1e-9, "{}: cpu-f64 {worst:.3e}", b.label());
+        assert!(worst <= F64_BOUND, "{}: cpu-f64 {worst:.3e}", b.label());
         // The device reads (V, L, N, X, Y).
         let samples: Vec<[DVec3; 5]> = dirs.iter().map(|d| [d[1], d[0], d[2], d[3], d[4]]).collect();
-        for (p, bound) in [(Precision::F64, 1e-9), (Precision::F32, 2e-4)] {
+        for (p, bound) in [(Precision::F64, F64_BOUND), (Precision::F32, F32_BOUND)] {
             let got = gpu.eval_framed(&EvalTarget::Brdf(b.clone()), &samples, p).unwrap();
             let worst = got.iter().zip(&want).map(|((g, _), w)| rel(*g, *w)).fold(0.0, f64::max);
             eprintln!("{} gpu-{}: {worst:.2e}", b.label(), p.name());
@@ -110,8 +116,9 @@ fn eval_json_agrees_with_the_source_formulas() {
             let vec = |key: &str| DVec3::from_slice(&j[key].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>());
             // The reference at the directions eval used (it normalizes what it is given).
             let want = reference(&b, &[vec("l"), vec("v"), vec("n"), vec("x"), vec("y")]);
-            for (col, bound) in [("cpu-f64", 1e-9), ("gpu-f64", 1e-9), ("gpu-f32", 2e-4)] {
+            for (col, bound) in [("cpu-f64", F64_BOUND), ("gpu-f64", F64_BOUND), ("gpu-f32", F32_BOUND)] {
                 let e = rel(vec(col), want);
+                eprintln!("{} {col}: {e:.2e}", b.label());
                 assert!(e <= bound, "{} {col}: {e:.3e} at {d:?}", b.label());
             }
         }

@@ -89,7 +89,8 @@ fn reciprocal_models_are_reciprocal_and_cook_torrance_is_not() {
         OrenNayar { albedo, sigma2: 0.4, phi: oren_nayar::AZIMUTH }.instance(),
         OrenNayar { albedo, sigma2: 0.4, phi: oren_nayar::POLAR }.instance(),
     ] {
-        assert!(reciprocity(&b, &s) <= 1e-12, "{b:?}: {}", reciprocity(&b, &s));
+        // Measured 0 for all three (tests/model_claims.rs measures the same); a few ulps allowed.
+        assert!(reciprocity(&b, &s) <= 1e-15, "{b:?}: {}", reciprocity(&b, &s));
     }
     let ct = CookTorrance { albedo, m: 0.4, r0: 0.2, denominator: 4.0 }.instance();
     assert!(reciprocity(&ct, &s) > 0.1, "the sheet's Cook-Torrance divides by <V,N> only");
@@ -162,4 +163,64 @@ fn every_subject_has_a_case_at_each_end_of_each_bounded_parameter() {
             }
         }
     }
+}
+
+/// 10x the larger of cpu-f64 and gpu-f64 measured (lavapipe, Mesa 25) against the source
+/// formula, per case where a case stands out; the rest measured 0 to 3.72e-14.
+fn formula_bound(subject: &str, case: &str) -> f64 {
+    match (subject, case) {
+        ("ggx", "alpha=0.01") => 1.1e-11,                // 1.01e-12
+        ("ggx", "alpha=0.0001") => 2.1e-12,              // 2.07e-13
+        ("disney", "roughness=0") => 1.3e-12,            // 1.22e-13
+        ("disney", "roughness=1") => 1.4e-12,            // 1.39e-13
+        ("disney", "edge clearcoat=1e6") => 1.9e-12,     // 1.84e-13
+        ("disney", "edge clearcoat_gloss=1") => 3.1e-12, // 3.02e-13
+        ("disney", "base_color=0") => 5.8e-13,           // 5.79e-14
+        _ => 3.8e-13,                                    // at most 3.72e-14 (disney anisotropic=1)
+    }
+}
+
+/// The stress suite's truth (the CPU twin, `reference`) and the device's f64 on the same
+/// inputs, for every model with a source formula (ggx, disney), in every case, against that
+/// formula: both sides consume the host-side derived terms, so only an independent
+/// transcription catches an error there (Disney's diffuse losing its 1/pi passed the rest).
+#[test]
+fn the_stress_reference_and_the_device_f64_agree_with_the_source_formulas() {
+    let gpu = lavapipe();
+    // The random pairs of the suite's well-conditioned region (the files are 0/0 on the
+    // horizon and take <V,H> apart from <L,H> where L nears -V).
+    // Renormalized in f64: the suite rounds its samples to f32, off unit length by up to 6e-8,
+    // and the twins (unlike the files' formulas) take L and V as unit vectors.
+    let s: Vec<Sample> = sample_set()
+        .into_iter()
+        .filter(|x| x.family == Family::Random && well_conditioned(x))
+        .map(|x| Sample { l: x.l.normalize(), v: x.v.normalize(), ..x })
+        .collect();
+    assert!(s.len() > 4000, "{}", s.len());
+    let frame = |x: &Sample| {
+        let (tx, ty) = shadelab::models::tangent_frame(x.n);
+        [x.l, x.v, x.n, tx, ty]
+    };
+    let mut checked = 0;
+    for (m, subject) in shadelab::models::stress_subjects().filter(|(m, _)| m.reference.is_some()) {
+        let formula = m.reference.as_ref().unwrap().formula;
+        for case in cases(subject.id) {
+            let EvalTarget::Brdf(b) = &case.target else { continue };
+            let want: Vec<DVec3> = s.iter().map(|x| formula(&b.values, &frame(x))).collect();
+            let floor = 1e-3 * want.iter().map(|w| w.abs().max_element()).fold(0.0, f64::max);
+            let rel = |got: &[DVec3]| {
+                got.iter().zip(&want).map(|(g, w)| (*g - *w).abs().max_element() / w.abs().max_element().max(floor)).fold(0.0, f64::max)
+            };
+            let cpu: Vec<DVec3> = reference(&case, &s).into_iter().map(|r| r.0).collect();
+            let triples: Vec<[DVec3; 3]> = s.iter().map(|x| [x.v, x.l, x.n]).collect();
+            let dev: Vec<DVec3> = gpu.eval_points(&case.target, &triples, Precision::F64).unwrap().into_iter().map(|r| r.0).collect();
+            let (ec, ed) = (rel(&cpu), rel(&dev));
+            eprintln!("{} {}: cpu-f64 {ec:.2e}, gpu-f64 {ed:.2e}", subject.id, case.label);
+            let b = formula_bound(subject.id, &case.label);
+            assert!(ec <= b && ed <= b, "{} {}: cpu-f64 {ec:.3e}, gpu-f64 {ed:.3e} > {b:e}", subject.id, case.label);
+            checked += 1;
+        }
+    }
+    assert!(checked >= 10, "{checked} cases");
+    finish(&gpu);
 }
