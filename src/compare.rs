@@ -55,6 +55,11 @@ pub fn ulp_distance(a: f32, b: f32) -> u64 {
     key(a).abs_diff(key(b))
 }
 
+/// The statistics of (got, want) pairs of one channel.
+pub fn channel_stats(pairs: &mut [(f64, f64)]) -> ChannelStats {
+    stats(pairs)
+}
+
 fn stats(pairs: &mut [(f64, f64)]) -> ChannelStats {
     let mut s = ChannelStats::default();
     let mut sq = 0.0;

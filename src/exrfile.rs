@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// One channel of a whole frame, row-major from the top.
 pub struct Chan {
-    pub name: &'static str,
+    pub name: String,
     pub samples: FlatSamples,
 }
 
@@ -31,7 +31,7 @@ pub fn write_in(
 ) -> Result<()> {
     crate::gbuffer::output_format(path, image::ImageFormat::OpenExr)?;
     let size = (width as usize, height as usize);
-    let list: Vec<AnyChannel<FlatSamples>> = channels.into_iter().map(|c| AnyChannel::new(c.name, c.samples)).collect();
+    let list: Vec<AnyChannel<FlatSamples>> = channels.into_iter().map(|c| AnyChannel::new(c.name.as_str(), c.samples)).collect();
     let mut la = LayerAttributes {
         software_name: Some(Text::from(concat!("shadelab ", env!("CARGO_PKG_VERSION")))),
         world_to_camera: attrs.world_to_camera,
@@ -65,12 +65,15 @@ pub fn write(path: &Path, width: u32, height: u32, channels: Vec<Chan>, attrs: A
 }
 
 /// Interleaved f32 pixels of `n` channels as separate F32 channels named `names`.
-pub fn planar(names: &[&'static str], interleaved: &[f32]) -> Vec<Chan> {
+pub fn planar(names: &[&str], interleaved: &[f32]) -> Vec<Chan> {
     let n = names.len();
     names
         .iter()
         .enumerate()
-        .map(|(c, name)| Chan { name, samples: FlatSamples::F32(interleaved.iter().skip(c).step_by(n).copied().collect()) })
+        .map(|(c, name)| Chan {
+            name: name.to_string(),
+            samples: FlatSamples::F32(interleaved.iter().skip(c).step_by(n).copied().collect()),
+        })
         .collect()
 }
 

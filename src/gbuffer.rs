@@ -128,10 +128,10 @@ impl GBuffer {
         }
         let names = ["P.X", "P.Y", "P.Z", "N.X", "N.Y", "N.Z"];
         let mut channels: Vec<crate::exrfile::Chan> =
-            names.iter().zip(f).map(|(name, v)| crate::exrfile::Chan { name, samples: FlatSamples::F32(v) }).collect();
-        channels.push(crate::exrfile::Chan { name: "Z", samples: FlatSamples::F32(z) });
-        channels.push(crate::exrfile::Chan { name: "materialId", samples: FlatSamples::U32(id) });
-        channels.push(crate::exrfile::Chan { name: "A", samples: FlatSamples::F16(a) });
+            names.iter().zip(f).map(|(name, v)| crate::exrfile::Chan { name: name.to_string(), samples: FlatSamples::F32(v) }).collect();
+        channels.push(crate::exrfile::Chan { name: "Z".into(), samples: FlatSamples::F32(z) });
+        channels.push(crate::exrfile::Chan { name: "materialId".into(), samples: FlatSamples::U32(id) });
+        channels.push(crate::exrfile::Chan { name: "A".into(), samples: FlatSamples::F16(a) });
         let c = &scene.camera;
         let convention = if scene.convention == crate::scene::Convention::Seed { "seed" } else { "exact" };
         let projection = match scene.convention {
@@ -172,7 +172,7 @@ impl GBuffer {
         for (&i, t) in self.index.iter().zip(&self.texels) {
             z[i as usize] = t.depth;
         }
-        let chan = vec![crate::exrfile::Chan { name: "Z", samples: exr::prelude::FlatSamples::F32(z) }];
+        let chan = vec![crate::exrfile::Chan { name: "Z".into(), samples: exr::prelude::FlatSamples::F32(z) }];
         crate::exrfile::write_in(b, &dir.join("depth.exr"), self.width, self.height, chan, Default::default())?;
         self.save_frame::<Rgb<u8>>(b, dir, "normal.png", |t, px| {
             px.copy_from_slice(&t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8))

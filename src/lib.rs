@@ -9,9 +9,12 @@ pub mod error;
 pub mod explore;
 pub mod explorer;
 pub mod exrfile;
+pub mod flipscore;
 pub mod fsutil;
 pub mod gbuffer;
+pub mod imagefile;
 pub mod images;
+pub mod images_layer;
 pub mod limits;
 
 pub mod mesh;

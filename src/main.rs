@@ -301,6 +301,20 @@ struct CompareArgs {
     /// Print the result as one JSON object.
     #[arg(long)]
     json: bool,
+    /// The layer to compare: RGBA (R G B A, or Y), a channel prefix (P for P.X P.Y P.Z, N),
+    /// a plain channel (Z, materialId), or all. Default: RGBA where both files have it, else all.
+    #[arg(long)]
+    layer: Option<String>,
+    /// PSNR's convention: peak1 (colour channels, peak 1) or idiff (every channel, peak = the
+    /// images' largest value).
+    #[arg(long, value_enum, default_value_t = shadelab::images::PsnrConvention::Peak1)]
+    psnr: shadelab::images::PsnrConvention,
+    /// Which FLIP: auto (HDR-FLIP for two EXRs, else LDR-FLIP), ldr or hdr.
+    #[arg(long, value_enum, default_value_t = shadelab::flipscore::FlipKind::Auto)]
+    flip_kind: shadelab::flipscore::FlipKind,
+    /// How a PNG without sRGB or gAMA chunk is decoded: srgb or linear (seed-convention renders).
+    #[arg(long, value_enum, default_value_t = shadelab::imagefile::Untagged::Srgb)]
+    untagged_png: shadelab::imagefile::Untagged,
 }
 
 #[derive(clap::Args)]
@@ -612,29 +626,67 @@ fn diff(args: DiffArgs) -> Result<()> {
 }
 
 fn compare(args: CompareArgs) -> Result<()> {
-    let CompareArgs { reference, test, fail, warn, fail_percent, warn_percent, error_map, flip, json } = args;
-    let t = shadelab::images::Thresholds { fail, warn, fail_percent, warn_percent };
-    let (c, maps) = match shadelab::images::compare_files(&reference, &test, t, error_map.is_some()) {
+    let CompareArgs {
+        reference,
+        test,
+        fail,
+        warn,
+        fail_percent,
+        warn_percent,
+        error_map,
+        flip,
+        json,
+        layer,
+        psnr,
+        flip_kind,
+        untagged_png,
+    } = args;
+    let thresholds = shadelab::images::Thresholds { fail, warn, fail_percent, warn_percent };
+    let o = shadelab::images::Options { thresholds, layer, psnr, flip: flip_kind, untagged_png, keep_error: error_map.is_some() };
+    let (c, maps) = match shadelab::images::compare_files(&reference, &test, &o) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
             std::process::exit(e.exit_code());
         }
     };
-    if let (Some(p), Some(e)) = (&error_map, &maps.abs_error) {
-        shadelab::images::write_error_map(p, c.width, c.height, e)?;
+    if let (Some(p), Some((names, e))) = (&error_map, &maps.abs_error) {
+        shadelab::images::write_error_map(p, c.width, c.height, names, e)?;
     }
-    if let Some(p) = &flip {
-        shadelab::gbuffer::save_as(p, &maps.flip)?;
+    if let (Some(p), Some(map)) = (&flip, &maps.flip) {
+        shadelab::gbuffer::save_as(p, map)?;
     }
     if json {
-        println!("{}", serde_json::to_string(&c)?);
+        println!("{}", c.to_json());
     } else {
-        print_metrics(&format!("{} against {} ({}x{})", test.display(), reference.display(), c.width, c.height), &c.metrics);
-        println!("MSE {:.3e}  relMSE {:.3e}  PSNR {:.2} dB  FLIP {:.3e}", c.mse, c.rel_mse, c.psnr_db, c.flip_mean);
-        println!("{} pixels over --fail {:e}, {} over --warn {:e}: {:?}", c.failing_pixels, t.fail, c.warning_pixels, t.warn, c.verdict);
+        print_comparison(&c);
     }
     std::process::exit(c.verdict.exit_code());
+}
+
+fn print_comparison(c: &shadelab::images::Comparison) {
+    println!("{} against {} ({}x{}), both decoded to linear values:", c.test.display(), c.reference.display(), c.width, c.height);
+    println!("  reference: {}\n  test: {}", c.decoding.reference, c.decoding.test);
+    for l in &c.layers {
+        let skipped = if l.not_compared.is_empty() { String::new() } else { format!(" (in one file only: {})", l.not_compared.join(" ")) };
+        println!("layer {}: channels {}{skipped}", l.layer, l.channels.join(" "));
+        if let Some(m) = &l.metrics {
+            print_metrics("  diff's metrics (8-bit: the sRGB encoding)", m);
+        } else {
+            for s in &l.channel_stats {
+                println!(
+                    "  {:<10} max abs {:.3e}  rmse {:.3e}  nan {}  inf {}",
+                    s.channel, s.stats.max_abs, s.stats.rmse, s.stats.nan, s.stats.inf
+                );
+            }
+        }
+        println!("MSE {:.3e}  relMSE {:.3e}  PSNR {:.2} dB [{}]", l.mse, l.rel_mse, l.psnr_db, l.psnr_definition);
+        if let (Some(f), Some(d)) = (l.flip_mean, &l.flip_definition) {
+            println!("FLIP {f:.3e} [{d}]");
+        }
+        let t = c.thresholds;
+        println!("{} pixels over --fail {:e}, {} over --warn {:e}: {:?}", l.failing_pixels, t.fail, l.warning_pixels, t.warn, l.verdict);
+    }
 }
 
 fn models(args: ModelsArgs) -> Result<()> {
