@@ -42,8 +42,10 @@ demo: build mesa
 	@echo "wrote demo.png and demo.exr"
 
 # The report-page test renders in Debian's headless Chromium; the .brdf translation's tests
-# compile its output with glslang's own command-line compiler and SPIRV-Tools (spirv-tools).
-test: DEBS += chromium glslang-tools
+# compile its output with glslang's own command-line compiler and SPIRV-Tools (spirv-tools);
+# tests/field_tools.rs checks compare against OpenImageIO's idiff (openimageio-tools) and
+# NVIDIA's FLIP (flip-evaluator from PyPI, in a venv the test makes under target/).
+test: DEBS += chromium glslang-tools openimageio-tools
 test: deps mesa
 	env $(MESA_ENV) $(TEST_ENV) $(CARGO) test --release
 

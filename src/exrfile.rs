@@ -16,6 +16,8 @@ pub struct Chan {
 pub struct Attributes {
     pub world_to_camera: Option<[f32; 16]>,
     pub world_to_ndc: Option<[f32; 16]>,
+    /// Typed v2f attributes (focalPx, principalPx).
+    pub v2f: Vec<(&'static str, [f32; 2])>,
     /// Other named text attributes (convention, precision, device, ...).
     pub text: Vec<(&'static str, String)>,
 }
@@ -38,6 +40,9 @@ pub fn write_in(
         world_to_normalized_device: attrs.world_to_ndc,
         ..Default::default()
     };
+    for (k, [x, y]) in attrs.v2f {
+        la.other.insert(Text::from(k), AttributeValue::FloatVec2(Vec2(x, y)));
+    }
     for (k, v) in attrs.text {
         la.other.insert(Text::from(k), AttributeValue::Text(Text::from(v.as_str())));
     }

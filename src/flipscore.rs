@@ -50,8 +50,10 @@ pub fn exposures(reference: &[DVec3]) -> (f64, f64, usize) {
     }
     y.sort_by(f64::total_cmp);
     let m = y.len() / 2 - 1;
-    let median = 0.5 * (y[m] + y[m + 1]);
-    let y_max = y[y.len() - 1];
+    // No lower than f32's epsilon, as NVIDIA's tool has it: a render on a black background
+    // has median 0 (its bracket then runs to about 24 stops).
+    let median = (0.5 * (y[m] + y[m + 1])).max(f32::EPSILON as f64);
+    let y_max = y[y.len() - 1].max(f32::EPSILON as f64);
     let (start, stop) = ((x_max / y_max).log2(), (x_max / median).log2());
     let n = (stop - start).ceil().max(2.0);
     let n = if n.is_finite() { n as usize } else { 2 };

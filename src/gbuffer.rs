@@ -145,11 +145,12 @@ impl GBuffer {
             // The seed's projection is not a pinhole in these terms: its text attribute says it.
             world_to_ndc: (scene.convention == crate::scene::Convention::Exact)
                 .then(|| crate::exrfile::world_to_ndc(c, self.width, self.height)),
+            // Typed as OpenEXR's v2f (they were text).
+            v2f: vec![("focalPx", c.focal.map(|v| v as f32)), ("principalPx", c.principal.map(|v| v as f32))],
             text: vec![
+                ("background", "uncovered pixels: Z = +inf, materialId = 4294967295 (0xFFFFFFFF), A = 0, P and N = 0".to_string()),
                 ("convention", convention.to_string()),
                 ("projection", projection.to_string()),
-                ("focalPx", format!("{} {}", c.focal[0], c.focal[1])),
-                ("principalPx", format!("{} {}", c.principal[0], c.principal[1])),
                 ("precision", "f32 (rasterized in f64)".to_string()),
                 ("device", "shadelab CPU rasterizer".to_string()),
                 ("materials", scene.materials.iter().enumerate().map(|(i, m)| format!("{i}={}", m.name)).collect::<Vec<_>>().join(" ")),
@@ -253,7 +254,16 @@ where
     batch.commit().map_err(|e| Error::io(path, e))
 }
 
-/// An 8-bit image as PNG through the `png` crate, with `tag`'s colour chunk. Fast deflate: a
+/// How a PNG is encoded: colour type, 8 or 16 bits (big-endian samples), colour chunk, filter.
+#[derive(Clone, Copy, Debug)]
+pub struct PngSpec {
+    pub color: png::ColorType,
+    pub sixteen: bool,
+    pub tag: crate::output::PngTag,
+    pub filter: png::Filter,
+}
+
+/// An image as PNG through the `png` crate, with `tag`'s colour chunk. Fast deflate: a
 /// 1080p render in a few ms instead of ~40 (the default level), at a file about 20 % larger.
 /// `filter`: Paeth for renders (within 2 % of adaptive filtering's size, 20 % faster: a 1080p
 /// heavy render in 3.1 against 3.9 ms, 201 against 198 KB; examples/png_probe.rs), adaptive
@@ -262,20 +272,28 @@ pub fn encode_png(
     w: impl std::io::Write,
     width: u32,
     height: u32,
-    color: png::ColorType,
     bytes: &[u8],
-    tag: crate::output::PngTag,
-    filter: png::Filter,
+    spec: PngSpec,
+    text: &[(&str, String)],
 ) -> std::result::Result<(), png::EncodingError> {
+    let PngSpec { color, sixteen, tag, filter } = spec;
     let mut enc = png::Encoder::new(w, width, height);
     enc.set_color(color);
-    enc.set_depth(png::BitDepth::Eight);
+    enc.set_depth(if sixteen { png::BitDepth::Sixteen } else { png::BitDepth::Eight });
     enc.set_compression(png::Compression::Fast);
     enc.set_filter(filter);
     match tag {
         crate::output::PngTag::Untagged => {}
-        crate::output::PngTag::Srgb => enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual),
+        crate::output::PngTag::Srgb => {
+            // gAMA and cHRM beside sRGB, PNG's fallback values, for readers that ignore sRGB.
+            enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+            enc.set_source_gamma(png::ScaledFloat::from_scaled(45455));
+            enc.set_source_chromaticities(png::SourceChromaticities::new((0.3127, 0.329), (0.64, 0.33), (0.3, 0.6), (0.15, 0.06)));
+        }
         crate::output::PngTag::Linear => enc.set_source_gamma(png::ScaledFloat::new(1.0)),
+    }
+    for (k, v) in text {
+        enc.add_text_chunk(k.to_string(), v.clone())?;
     }
     let mut writer = enc.write_header()?;
     writer.write_image_data(bytes)?;
@@ -284,12 +302,36 @@ pub fn encode_png(
 
 /// A render's PNG into `batch`, tagged as `tag` says.
 pub fn save_png_in(batch: &mut crate::fsutil::Batch, path: &Path, img: &image::RgbImage, tag: crate::output::PngTag) -> Result<()> {
+    save_png_text_in(batch, path, img, tag, &[])
+}
+
+/// `save_png_in` with tEXt chunks (a render's facts).
+pub fn save_png_text_in(
+    batch: &mut crate::fsutil::Batch,
+    path: &Path,
+    img: &image::RgbImage,
+    tag: crate::output::PngTag,
+    text: &[(&str, String)],
+) -> Result<()> {
+    let spec = PngSpec { color: png::ColorType::Rgb, sixteen: false, tag, filter: png::Filter::Paeth };
+    save_png_bytes_in(batch, path, (img.width(), img.height()), img.as_raw(), spec, text)
+}
+
+/// Encoded samples (8-bit, or 16-bit big-endian) as a PNG into `batch`.
+pub fn save_png_bytes_in(
+    batch: &mut crate::fsutil::Batch,
+    path: &Path,
+    (width, height): (u32, u32),
+    bytes: &[u8],
+    spec: PngSpec,
+    text: &[(&str, String)],
+) -> Result<()> {
     output_format(path, image::ImageFormat::Png)?;
     let mut encode_error = None;
     batch
         .write(path, |f| {
             let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-            encode_png(&mut w, img.width(), img.height(), png::ColorType::Rgb, img.as_raw(), tag, png::Filter::Paeth).map_err(|e| {
+            encode_png(&mut w, width, height, bytes, spec, text).map_err(|e| {
                 encode_error = Some(e.to_string());
                 std::io::Error::other(e.to_string())
             })?;
@@ -335,15 +377,8 @@ where
                 _ => png::ColorType::Rgb,
             };
             let (w_px, h_px) = img.dimensions();
-            let encoded = encode_png(
-                &mut w,
-                w_px,
-                h_px,
-                color,
-                image::EncodableLayout::as_bytes(&**img),
-                crate::output::PngTag::Srgb,
-                png::Filter::Adaptive,
-            );
+            let spec = PngSpec { color, sixteen: false, tag: crate::output::PngTag::Srgb, filter: png::Filter::Adaptive };
+            let encoded = encode_png(&mut w, w_px, h_px, image::EncodableLayout::as_bytes(&**img), spec, &[]);
             encoded.map_err(|e| {
                 let io = std::io::Error::other(e.to_string());
                 encode_error = Some(e.to_string());

@@ -52,6 +52,9 @@ pub struct LayerComparison {
     pub flip_mean: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub flip_definition: Option<String>,
+    /// HDR-FLIP's exposures: start and stop (stops), count.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub flip_exposures: Option<(f64, f64, usize)>,
     pub failing_pixels: usize,
     pub warning_pixels: usize,
     pub verdict: Verdict,
@@ -168,6 +171,7 @@ pub fn compare_layer(r: &Decoded, t: &Decoded, layer: &str, o: &Options, hdr: bo
         psnr_definition,
         flip_mean: flip.as_ref().map(|f| f.mean),
         flip_definition: flip.as_ref().map(|f| f.definition.clone()),
+        flip_exposures: flip.as_ref().and_then(|f| f.exposures),
         failing_pixels: failing,
         warning_pixels: warning,
         verdict,

@@ -26,6 +26,7 @@ pub mod pipeline;
 pub mod precision;
 pub mod raster;
 pub mod render;
+pub mod render_facts;
 pub mod report;
 pub mod scene;
 pub mod setting;

@@ -105,6 +105,9 @@ struct RenderArgs {
     /// Exact convention only: the PNG's values linear, tagged gAMA 1.0.
     #[arg(long)]
     linear: bool,
+    /// Exact convention only: 16-bit PNG samples (sRGB-encoded, or linear with --linear).
+    #[arg(long)]
+    png16: bool,
     /// Print timings of each stage to stderr.
     #[arg(long)]
     timings: bool,
@@ -514,9 +517,9 @@ fn run(cli: Cli) -> Result<()> {
 }
 
 fn render(args: RenderArgs) -> Result<()> {
-    let RenderArgs { scenes, device, gpu, precision, output, exr, srgb, linear, timings } = args;
+    let RenderArgs { scenes, device, gpu, precision, output, exr, srgb, linear, png16, timings } = args;
     let jobs = render_jobs(&scenes, output, exr)?;
-    let out = shadelab::render::Output { srgb, linear };
+    let out = shadelab::render::Output { srgb, linear, png16 };
     let t0 = Instant::now();
     // Several scenes: a progress bar (on a terminal only; hidden otherwise).
     let bar = if jobs.len() > 1 { progress(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };

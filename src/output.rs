@@ -95,6 +95,15 @@ impl Quantize {
     }
 }
 
+/// The sRGB curve (IEC 61966-2-1) of a linear value in [0, 1].
+pub fn linear_to_srgb(v: f64) -> f64 {
+    if v <= 0.0031308 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
+}
+
 /// f32 values fall into buckets of their top bits (sign, exponent, 8 mantissa bits: 1/256 of
 /// an octave). sRGB levels are at least 3e-4 apart, more than the widest bucket below 1 holds,
 /// so no bucket spans more than one threshold.
@@ -238,13 +247,33 @@ impl Radiance {
     }
 
     /// The PNG into a batch of outputs renamed together.
-    pub fn write_png_in(&self, batch: &mut crate::fsutil::Batch, path: &Path, q: Quantize, tag: PngTag) -> Result<()> {
-        crate::gbuffer::save_png_in(batch, path, &self.to_rgb8(q), tag)
+    pub fn write_png_in(&self, batch: &mut crate::fsutil::Batch, path: &Path, q: Quantize, tag: PngTag, text: &[(&str, String)]) -> Result<()> {
+        crate::gbuffer::save_png_text_in(batch, path, &self.to_rgb8(q), tag, text)
+    }
+
+    /// The 16-bit PNG (`--png16`): sRGB-encoded (`PngTag::Srgb`) or linear (`PngTag::Linear`)
+    /// values, round(65535 v) after clamping to [0, 1].
+    pub fn write_png16_in(&self, batch: &mut crate::fsutil::Batch, path: &Path, tag: PngTag, text: &[(&str, String)]) -> Result<()> {
+        crate::alloc::check_frame_fits(self.width, self.height, 6, "the 16-bit PNG")?;
+        let mut bytes = vec![0u8; self.width as usize * self.height as usize * 6];
+        let encode = |v: f64| -> [u8; 2] {
+            let v = if v.is_nan() { 0.0 } else { v.clamp(0.0, 1.0) };
+            let e = if tag == PngTag::Srgb { linear_to_srgb(v) } else { v };
+            ((e * 65535.0).round() as u16).to_be_bytes()
+        };
+        for (&i, p) in self.index.iter().zip(&self.values) {
+            let at = i as usize * 6;
+            for c in 0..3 {
+                bytes[at + 2 * c..at + 2 * c + 2].copy_from_slice(&encode(p[c]));
+            }
+        }
+        let spec = crate::gbuffer::PngSpec { color: png::ColorType::Rgb, sixteen: true, tag, filter: png::Filter::Paeth };
+        crate::gbuffer::save_png_bytes_in(batch, path, (self.width, self.height), &bytes, spec, text)
     }
 
     /// The EXR, RGBA f32 linear radiance with A = coverage, into a batch of outputs renamed
     /// together.
-    pub fn write_exr_in(&self, batch: &mut crate::fsutil::Batch, path: &Path) -> Result<()> {
+    pub fn write_exr_in(&self, batch: &mut crate::fsutil::Batch, path: &Path, attrs: crate::exrfile::Attributes) -> Result<()> {
         let img = self.to_rgba32f();
         crate::exrfile::write_in(
             batch,
@@ -252,7 +281,7 @@ impl Radiance {
             self.width,
             self.height,
             crate::exrfile::planar(&["R", "G", "B", "A"], img.as_raw()),
-            Default::default(),
+            attrs,
         )
     }
 

@@ -114,25 +114,36 @@ fn ms(t: Instant) -> f64 {
 pub struct Output {
     pub srgb: bool,
     pub linear: bool,
+    /// 16-bit PNG samples (exact convention only).
+    pub png16: bool,
 }
 
 impl Output {
     /// This output's PNG encoding for a scene of convention `c` (an error where a flag does
     /// not apply to it).
     pub fn png(&self, job: &Job, c: crate::scene::Convention) -> crate::error::Result<(Quantize, crate::output::PngTag)> {
+        let refused = |m: String| crate::error::Error::io(&job.scene, std::io::Error::new(std::io::ErrorKind::InvalidInput, m));
+        if self.png16 && c == crate::scene::Convention::Seed {
+            return Err(refused("--png16 applies to the exact convention; a seed-convention scene is written as the framework writes it (8-bit)".into()));
+        }
         crate::output::png_encoding(c, self.srgb, self.linear)
             .map_err(|m| crate::error::Error::io(&job.scene, std::io::Error::new(std::io::ErrorKind::InvalidInput, m)))
     }
 }
 
 /// The job's PNG and EXR, renamed into place together (neither is replaced if either fails).
-fn write(job: &Job, p: &Prepared, radiance: &Radiance, out: Output) -> Result<f64> {
+fn write(job: &Job, p: &Prepared, radiance: &Radiance, out: Output, facts: &crate::render_facts::Facts) -> Result<f64> {
     let t = Instant::now();
     let mut batch = crate::fsutil::Batch::new();
     let (q, tag) = out.png(job, p.scene.convention)?;
-    radiance.write_png_in(&mut batch, &job.png, q, tag)?;
+    let text = crate::render_facts::text(&p.scene, facts);
+    if out.png16 {
+        radiance.write_png16_in(&mut batch, &job.png, tag, &text)?;
+    } else {
+        radiance.write_png_in(&mut batch, &job.png, q, tag, &text)?;
+    }
     if let Some(exr) = &job.exr {
-        radiance.write_exr_in(&mut batch, exr)?;
+        radiance.write_exr_in(&mut batch, exr, crate::render_facts::exr_attributes(&p.scene, p.gbuffer.width, p.gbuffer.height, facts))?;
     }
     batch.commit().map_err(|e| crate::error::Error::io(&job.png, e))?;
     Ok(ms(t))
@@ -161,7 +172,14 @@ pub fn cpu(job: &Job, out: Output) -> Result<Stages> {
             )),
         ));
     }
-    s.write_ms = write(job, &p, &radiance, out)?;
+    let facts = crate::render_facts::Facts {
+        precision: "f64 (CPU reference)".into(),
+        device: "shadelab CPU reference".into(),
+        driver: "none".into(),
+        models: p.scene.materials.iter().map(|m| m.name.clone()).collect(),
+        render_ms: ms(t0),
+    };
+    s.write_ms = write(job, &p, &radiance, out, &facts)?;
     s.total_ms = ms(t0);
     Ok(s)
 }
@@ -205,7 +223,8 @@ pub fn gpu(
             || -> anyhow::Result<(Prepared, FrameScratch, f64)> {
                 let p = prepare_scene(scene.clone())?;
                 let t = Instant::now();
-                let scratch = FrameScratch::new(&p.gbuffer, &p.scene, precision, job.exr.is_none())?;
+                // (A 16-bit PNG is encoded from the radiance, as an EXR is.)
+                let scratch = FrameScratch::new(&p.gbuffer, &p.scene, precision, job.exr.is_none() && !out.png16)?;
                 Ok((p, scratch, ms(t)))
             },
         );
@@ -237,6 +256,7 @@ fn shade_and_write(
     out: Output,
     s: &mut Stages,
 ) -> anyhow::Result<()> {
+    let shading = Instant::now();
     let mut pass = gpu.upload_into(sp, &p.scene, &p.gbuffer, scratch.output)?;
     pass.dispatch()?;
     let (q, tag) = out.png(job, p.scene.convention)?;
@@ -244,12 +264,12 @@ fn shade_and_write(
         Png(image::RgbImage),
         Radiance(Radiance),
     }
-    let read = match job.exr {
-        None => Read::Png(match scratch.image {
+    let read = match (&job.exr, out.png16) {
+        (None, false) => Read::Png(match scratch.image {
             Some(bytes) => pass.readback_rgb8_into(&p.gbuffer, q, bytes)?,
             None => pass.readback_rgb8(&p.gbuffer, q)?,
         }),
-        Some(_) => Read::Radiance(pass.readback(&p.gbuffer)?),
+        _ => Read::Radiance(pass.readback(&p.gbuffer)?),
     };
     let t = &pass.timing;
     if t.nonfinite > 0 {
@@ -264,15 +284,24 @@ fn shade_and_write(
     s.pass_ms = t.gpu_ms;
     s.readback_ms = Some(t.readback_ms);
     s.models = t.models.clone();
+    let info = gpu.ctx.info();
+    let facts = crate::render_facts::Facts {
+        precision: sp.precision_name().to_string(),
+        device: format!("{} ({})", info.name, info.device_type),
+        driver: info.driver.clone(),
+        models: t.models.iter().map(|m| m.to_string()).collect(),
+        // (ready_ms is the time from the scene's load until shading began.)
+        render_ms: s.ready_ms + ms(shading),
+    };
     s.write_ms = match read {
         Read::Png(img) => {
             let t = Instant::now();
             let mut batch = crate::fsutil::Batch::new();
-            crate::gbuffer::save_png_in(&mut batch, &job.png, &img, tag)?;
+            crate::gbuffer::save_png_text_in(&mut batch, &job.png, &img, tag, &crate::render_facts::text(&p.scene, &facts))?;
             batch.commit().map_err(|e| crate::error::Error::io(&job.png, e))?;
             ms(t)
         }
-        Read::Radiance(r) => write(job, p, &r, out)?,
+        Read::Radiance(r) => write(job, p, &r, out, &facts)?,
     };
     Ok(())
 }

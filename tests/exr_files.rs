@@ -106,3 +106,43 @@ fn world_to_ndc_takes_each_position_to_its_pixel() {
     }
     assert!(checked > 1000, "{checked} covered pixels");
 }
+
+#[test]
+fn a_render_exr_and_png_carry_the_renders_facts() {
+    use sha2::Digest;
+    let dir = scratch_dir("exr-facts");
+    let (png, exr) = (dir.join("r.png"), dir.join("r.exr"));
+    let path = scene("two-lights.toml");
+    let (code, _, err) = shadelab(&["render", path.to_str().unwrap(), "-o", png.to_str().unwrap(), "--exr", exr.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let img = read(&exr);
+    let attrs = &img.layer_data[0].attributes;
+    assert!(attrs.world_to_camera.is_some() && attrs.world_to_normalized_device.is_some());
+    let p = shadelab::pipeline::prepare(&path).unwrap();
+    let c = &p.scene.camera;
+    // Typed v2f, as OpenEXR has them, with the scene's values.
+    let v2f = |k: &str| match attrs.other.get(&Text::from(k)) {
+        Some(AttributeValue::FloatVec2(v)) => [v.0, v.1],
+        other => panic!("{k}: {other:?}"),
+    };
+    assert_eq!(v2f("focalPx"), c.focal.map(|v| v as f32));
+    assert_eq!(v2f("principalPx"), c.principal.map(|v| v as f32));
+    let text = |k: &str| match attrs.other.get(&Text::from(k)) {
+        Some(AttributeValue::Text(t)) => t.to_string(),
+        other => panic!("{k}: {other:?}"),
+    };
+    let hash = format!("sha256:{:x}", sha2::Sha256::digest(std::fs::read(&path).unwrap()));
+    assert_eq!(text("sceneHash"), hash);
+    assert_eq!(text("sceneFile"), "two-lights.toml");
+    for k in ["precision", "device", "driver", "models", "renderTimeMs"] {
+        assert!(!text(k).is_empty(), "{k}");
+    }
+    // The PNG: the same facts as tEXt, and gAMA/cHRM beside its sRGB chunk.
+    let d = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap())).read_info().unwrap();
+    let info = d.info();
+    assert!(info.srgb.is_some());
+    assert_eq!(info.gama_chunk.map(|g| g.into_scaled()), Some(45455));
+    assert!(info.chrm_chunk.is_some());
+    let t: Vec<(&str, &str)> = info.uncompressed_latin1_text.iter().map(|c| (c.keyword.as_str(), c.text.as_str())).collect();
+    assert!(t.contains(&("sceneHash", hash.as_str())), "{t:?}");
+}

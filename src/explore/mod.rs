@@ -199,7 +199,7 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
     let (q, tag) = crate::output::png_encoding(Convention::Exact, false, false).expect("the exact convention's default encoding");
     let mut batch = crate::fsutil::Batch::new();
     for (file, radiance) in &spheres {
-        radiance.write_png_in(&mut batch, &dir.join(file), q, tag)?;
+        radiance.write_png_in(&mut batch, &dir.join(file), q, tag, &[])?;
     }
     batch.commit().map_err(|e| Error::io(dir, e))?;
     let files = plots::write(&report, o, dir)?;
