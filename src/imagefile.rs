@@ -1,7 +1,6 @@
 //! Reading any PNG or EXR as named channels of linear values: the png crate for PNG, the exr
 //! crate for EXR (one codec per format). Each file is decoded by its own tags, so that a PNG
 //! and an EXR of one render hold the same numbers.
-use std::path::Path;
 
 /// One channel of a whole frame, row-major from the top.
 pub struct Channel {
@@ -46,7 +45,7 @@ impl Transfer {
     fn decode(self, e: f64) -> f64 {
         match self {
             Transfer::Srgb => srgb_to_linear(e),
-            Transfer::Gamma(g) if g == 1.0 => e,
+            Transfer::Gamma(1.0) => e,
             Transfer::Gamma(g) => e.powf(1.0 / g),
         }
     }
@@ -61,13 +60,14 @@ pub fn srgb_to_linear(e: f64) -> f64 {
     }
 }
 
-pub fn read(path: &Path, bytes: &[u8], untagged: Untagged) -> Result<Decoded, String> {
+/// Decodes a PNG or EXR by its signature (the caller names the file in errors).
+pub fn read(bytes: &[u8], untagged: Untagged) -> Result<Decoded, String> {
     if bytes.starts_with(b"\x89PNG") {
         read_png(bytes, untagged)
     } else if bytes.starts_with(&[0x76, 0x2f, 0x31, 0x01]) {
         read_exr(bytes)
     } else {
-        Err(format!("{} is neither a PNG nor an OpenEXR file", path.display()))
+        Err("neither a PNG nor an OpenEXR file (no PNG or EXR signature)".to_string())
     }
 }
 

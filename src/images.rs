@@ -142,7 +142,7 @@ pub struct Maps {
 fn load(path: &Path, untagged: Untagged) -> Result<Decoded, CompareError> {
     let unreadable = |message: String| CompareError::Unreadable { path: path.to_path_buf(), message };
     let bytes = crate::fsutil::read_input(path, 1 << 32).map_err(|e| unreadable(e.to_string()))?;
-    crate::imagefile::read(path, &bytes, untagged).map_err(unreadable)
+    crate::imagefile::read(&bytes, untagged).map_err(unreadable)
 }
 
 /// The layers to compare: the one asked for, every one (`all`), or by default the colour

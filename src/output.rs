@@ -247,7 +247,14 @@ impl Radiance {
     }
 
     /// The PNG into a batch of outputs renamed together.
-    pub fn write_png_in(&self, batch: &mut crate::fsutil::Batch, path: &Path, q: Quantize, tag: PngTag, text: &[(&str, String)]) -> Result<()> {
+    pub fn write_png_in(
+        &self,
+        batch: &mut crate::fsutil::Batch,
+        path: &Path,
+        q: Quantize,
+        tag: PngTag,
+        text: &[(&str, String)],
+    ) -> Result<()> {
         crate::gbuffer::save_png_text_in(batch, path, &self.to_rgb8(q), tag, text)
     }
 
@@ -275,14 +282,7 @@ impl Radiance {
     /// together.
     pub fn write_exr_in(&self, batch: &mut crate::fsutil::Batch, path: &Path, attrs: crate::exrfile::Attributes) -> Result<()> {
         let img = self.to_rgba32f();
-        crate::exrfile::write_in(
-            batch,
-            path,
-            self.width,
-            self.height,
-            crate::exrfile::planar(&["R", "G", "B", "A"], img.as_raw()),
-            attrs,
-        )
+        crate::exrfile::write_in(batch, path, self.width, self.height, crate::exrfile::planar(&["R", "G", "B", "A"], img.as_raw()), attrs)
     }
 
     fn to_rgba32f(&self) -> ImageBuffer<Rgba<f32>, Vec<f32>> {

@@ -124,7 +124,9 @@ impl Output {
     pub fn png(&self, job: &Job, c: crate::scene::Convention) -> crate::error::Result<(Quantize, crate::output::PngTag)> {
         let refused = |m: String| crate::error::Error::io(&job.scene, std::io::Error::new(std::io::ErrorKind::InvalidInput, m));
         if self.png16 && c == crate::scene::Convention::Seed {
-            return Err(refused("--png16 applies to the exact convention; a seed-convention scene is written as the framework writes it (8-bit)".into()));
+            return Err(refused(
+                "--png16 applies to the exact convention; a seed-convention scene is written as the framework writes it (8-bit)".into(),
+            ));
         }
         crate::output::png_encoding(c, self.srgb, self.linear)
             .map_err(|m| crate::error::Error::io(&job.scene, std::io::Error::new(std::io::ErrorKind::InvalidInput, m)))

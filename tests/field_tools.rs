@@ -32,7 +32,12 @@ fn compare(args: &[&str]) -> serde_json::Value {
 
 /// idiff's output: (Peak SNR, pixels over the failure threshold).
 fn idiff(a: &Path, b: &Path) -> (f64, usize) {
-    let out = Command::new("idiff").arg("-v").arg(a).arg(b).output().expect("idiff not found: apt-get install openimageio-tools (`make test` does)");
+    let out = Command::new("idiff")
+        .arg("-v")
+        .arg(a)
+        .arg(b)
+        .output()
+        .expect("idiff not found: apt-get install openimageio-tools (`make test` does)");
     let text = String::from_utf8_lossy(&out.stdout).to_string();
     let psnr = text.lines().find_map(|l| l.trim().strip_prefix("Peak SNR = ")).map(|v| v.trim().parse().unwrap());
     let over = text.lines().find_map(|l| l.trim().split_once(" pixels (").map(|(n, _)| n.parse::<usize>().unwrap())).unwrap_or(0);
@@ -168,4 +173,32 @@ fn a_renders_png_and_exr_give_the_same_figures() {
     assert!(num(&j["psnr_db"]) > 40.0 && num(&j["flip_mean"]) < 0.05, "{j}");
     let j2 = compare(&[&s(&p("linear.png")), &s(&p("render.exr")), "--untagged-png", "linear", "--flip-kind", "ldr"]);
     assert_eq!(j["psnr_db"], j2["psnr_db"], "the tag decides, not the flag");
+}
+
+#[test]
+fn a_16_bit_png_holds_the_render_to_16_bits() {
+    let dir = scratch_dir("field-png16");
+    let p = |n: &str| dir.join(n);
+    let ct = scene("cook-torrance.toml");
+    render(&ct, &["--png16"], &p("16.png"), &p("render.exr"));
+    render(&ct, &[], &p("8.png"), &p("render8.exr"));
+    // The EXR clamped to [0, 1] (what a PNG holds), by OpenImageIO.
+    let ok = Command::new("oiiotool").arg(p("render.exr")).args(["--clamp:min=0:max=1", "-o"]).arg(p("clamped.exr")).status();
+    assert!(ok.is_ok_and(|s| s.success()), "oiiotool (openimageio-tools)");
+    // Half a 16-bit step through the sRGB curve's steepest slope above 0.04 (2.27): 1.7e-5;
+    // the 8-bit PNG is 257 times coarser.
+    let j = compare(&[&s(&p("16.png")), &s(&p("clamped.exr")), "--layer", "RGBA"]);
+    assert!(j["decoding"]["reference"].as_str().unwrap().starts_with("PNG 16-bit RGB, sRGB chunk"), "{j}");
+    let max16 = num(&j["metrics"]["overall"]["max_abs"]);
+    assert!(max16 < 2e-5, "{max16}");
+    let j = compare(&[&s(&p("8.png")), &s(&p("clamped.exr")), "--layer", "RGBA"]);
+    let max8 = num(&j["metrics"]["overall"]["max_abs"]);
+    assert!(max8 > 50.0 * max16, "8-bit {max8}, 16-bit {max16}");
+    // The seed convention keeps the framework's 8-bit PNG.
+    if let Some(seed) = seed_dir() {
+        let scene = seed.join("scenes/lambert-renderer.toml");
+        let (code, _, err) = shadelab(&["render", &s(&scene), "--png16", "-o", &s(&p("seed.png"))]);
+        assert_eq!(code, 1, "{err}");
+        assert!(err.contains("--png16 applies to the exact convention"), "{err}");
+    }
 }
