@@ -102,26 +102,8 @@ pub fn compare_layer(r: &Decoded, t: &Decoded, layer: &str, o: &Options, hdr: bo
     // Alpha stays out of shadelab's PSNR and relMSE, unless it is all the layer holds.
     let alone = names.iter().all(|n| n == "A");
     let is_alpha: Vec<bool> = names.iter().map(|n| layer == COLOUR && n == "A" && !alone).collect();
-    // Squared errors per channel, relMSE terms, the largest finite value (idiff's peak).
-    let (mut sq, mut rel, mut peak) = (vec![0.0; names.len()], 0.0, 0f64);
-    let (mut failing, mut warning) = (0, 0);
+    let Sums { sq, rel, peak, failing, warning } = sums(&rc, &tc, &is_alpha, th);
     let colour_count = is_alpha.iter().filter(|a| !**a).count().max(1) as f64;
-    for i in 0..n {
-        let mut e_max = 0f64;
-        for c in 0..names.len() {
-            let (a, b) = (tc[c][i], rc[c][i]);
-            let d = difference(a, b);
-            sq[c] += d * d;
-            if !is_alpha[c] {
-                rel += d * d / (b * b + 0.01) / colour_count;
-            }
-            // (f64::max would pass over a NaN channel: a NaN anywhere fails the pixel.)
-            e_max = if d.is_nan() { f64::INFINITY } else { e_max.max(d.abs()) };
-            peak = [a, b].iter().filter(|v| v.is_finite()).fold(peak, |p, v| p.max(*v));
-        }
-        failing += (e_max > th.fail) as usize;
-        warning += (e_max > th.warn) as usize;
-    }
     let nf = n.max(1) as f64;
     let mse = sq.iter().zip(&is_alpha).filter(|(_, a)| !**a).map(|(s, _)| s).sum::<f64>() / (nf * colour_count);
     let (psnr_db, psnr_definition) = match o.psnr {
@@ -177,6 +159,38 @@ pub fn compare_layer(r: &Decoded, t: &Decoded, layer: &str, o: &Options, hdr: bo
         verdict,
     };
     Ok((c, flip.map(|f| f.map), abs_error))
+}
+
+/// Per-channel squared errors, the relMSE sum, the largest finite value (idiff's peak), and
+/// the pixels over the fail and warn thresholds.
+struct Sums {
+    sq: Vec<f64>,
+    rel: f64,
+    peak: f64,
+    failing: usize,
+    warning: usize,
+}
+
+fn sums(rc: &[&[f64]], tc: &[&[f64]], is_alpha: &[bool], th: crate::images::Thresholds) -> Sums {
+    let mut s = Sums { sq: vec![0.0; rc.len()], rel: 0.0, peak: 0.0, failing: 0, warning: 0 };
+    let colour_count = is_alpha.iter().filter(|a| !**a).count().max(1) as f64;
+    for i in 0..rc.first().map_or(0, |c| c.len()) {
+        let mut e_max = 0f64;
+        for c in 0..rc.len() {
+            let (a, b) = (tc[c][i], rc[c][i]);
+            let d = difference(a, b);
+            s.sq[c] += d * d;
+            if !is_alpha[c] {
+                s.rel += d * d / (b * b + 0.01) / colour_count;
+            }
+            // (f64::max would pass over a NaN channel: a NaN anywhere fails the pixel.)
+            e_max = if d.is_nan() { f64::INFINITY } else { e_max.max(d.abs()) };
+            s.peak = [a, b].iter().filter(|v| v.is_finite()).fold(s.peak, |p, v| p.max(*v));
+        }
+        s.failing += (e_max > th.fail) as usize;
+        s.warning += (e_max > th.warn) as usize;
+    }
+    s
 }
 
 fn colour_names(names: &[String], is_alpha: &[bool]) -> String {
