@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// One channel of a whole frame, row-major from the top.
 pub struct Chan {
-    pub name: &'static str,
+    pub name: String,
     pub samples: FlatSamples,
 }
 
@@ -16,6 +16,8 @@ pub struct Chan {
 pub struct Attributes {
     pub world_to_camera: Option<[f32; 16]>,
     pub world_to_ndc: Option<[f32; 16]>,
+    /// Typed v2f attributes (focalPx, principalPx).
+    pub v2f: Vec<(&'static str, [f32; 2])>,
     /// Other named text attributes (convention, precision, device, ...).
     pub text: Vec<(&'static str, String)>,
 }
@@ -31,13 +33,16 @@ pub fn write_in(
 ) -> Result<()> {
     crate::gbuffer::output_format(path, image::ImageFormat::OpenExr)?;
     let size = (width as usize, height as usize);
-    let list: Vec<AnyChannel<FlatSamples>> = channels.into_iter().map(|c| AnyChannel::new(c.name, c.samples)).collect();
+    let list: Vec<AnyChannel<FlatSamples>> = channels.into_iter().map(|c| AnyChannel::new(c.name.as_str(), c.samples)).collect();
     let mut la = LayerAttributes {
         software_name: Some(Text::from(concat!("shadelab ", env!("CARGO_PKG_VERSION")))),
         world_to_camera: attrs.world_to_camera,
         world_to_normalized_device: attrs.world_to_ndc,
         ..Default::default()
     };
+    for (k, [x, y]) in attrs.v2f {
+        la.other.insert(Text::from(k), AttributeValue::FloatVec2(Vec2(x, y)));
+    }
     for (k, v) in attrs.text {
         la.other.insert(Text::from(k), AttributeValue::Text(Text::from(v.as_str())));
     }
@@ -66,14 +71,14 @@ pub fn write(path: &Path, width: u32, height: u32, channels: Vec<Chan>, attrs: A
 
 /// Interleaved f32 pixels of `n` channels as separate F32 channels named `names` (an
 /// out-of-memory error where a plane cannot be had).
-pub fn planar(names: &[&'static str], interleaved: &[f32]) -> Result<Vec<Chan>> {
+pub fn planar(names: &[&str], interleaved: &[f32]) -> Result<Vec<Chan>> {
     let n = names.len();
-    let plane = |c: usize, name: &'static str| -> Result<Chan> {
+    let plane = |c: usize, name: &str| -> Result<Chan> {
         let mut v = Vec::new();
         let len = interleaved.len() / n;
         v.try_reserve_exact(len).map_err(|_| crate::alloc::out_of_memory(&format!("the EXR channel {name}"), len * 4))?;
         v.extend(interleaved.iter().skip(c).step_by(n).copied());
-        Ok(Chan { name, samples: FlatSamples::F32(v) })
+        Ok(Chan { name: name.to_string(), samples: FlatSamples::F32(v) })
     };
     names.iter().enumerate().map(|(c, name)| plane(c, name)).collect()
 }

@@ -128,10 +128,10 @@ impl GBuffer {
         }
         let names = ["P.X", "P.Y", "P.Z", "N.X", "N.Y", "N.Z"];
         let mut channels: Vec<crate::exrfile::Chan> =
-            names.iter().zip(f).map(|(name, v)| crate::exrfile::Chan { name, samples: FlatSamples::F32(v) }).collect();
-        channels.push(crate::exrfile::Chan { name: "Z", samples: FlatSamples::F32(z) });
-        channels.push(crate::exrfile::Chan { name: "materialId", samples: FlatSamples::U32(id) });
-        channels.push(crate::exrfile::Chan { name: "A", samples: FlatSamples::F16(a) });
+            names.iter().zip(f).map(|(name, v)| crate::exrfile::Chan { name: name.to_string(), samples: FlatSamples::F32(v) }).collect();
+        channels.push(crate::exrfile::Chan { name: "Z".into(), samples: FlatSamples::F32(z) });
+        channels.push(crate::exrfile::Chan { name: "materialId".into(), samples: FlatSamples::U32(id) });
+        channels.push(crate::exrfile::Chan { name: "A".into(), samples: FlatSamples::F16(a) });
         let c = &scene.camera;
         let convention = if scene.convention == crate::scene::Convention::Seed { "seed" } else { "exact" };
         let projection = match scene.convention {
@@ -145,11 +145,12 @@ impl GBuffer {
             // The seed's projection is not a pinhole in these terms: its text attribute says it.
             world_to_ndc: (scene.convention == crate::scene::Convention::Exact)
                 .then(|| crate::exrfile::world_to_ndc(c, self.width, self.height)),
+            // Typed as OpenEXR's v2f (they were text).
+            v2f: vec![("focalPx", c.focal.map(|v| v as f32)), ("principalPx", c.principal.map(|v| v as f32))],
             text: vec![
+                ("background", "uncovered pixels: Z = +inf, materialId = 4294967295 (0xFFFFFFFF), A = 0, P and N = 0".to_string()),
                 ("convention", convention.to_string()),
                 ("projection", projection.to_string()),
-                ("focalPx", format!("{} {}", c.focal[0], c.focal[1])),
-                ("principalPx", format!("{} {}", c.principal[0], c.principal[1])),
                 ("precision", "f32 (rasterized in f64)".to_string()),
                 ("device", "shadelab CPU rasterizer".to_string()),
                 ("materials", scene.materials.iter().enumerate().map(|(i, m)| format!("{i}={}", m.name)).collect::<Vec<_>>().join(" ")),
@@ -173,7 +174,7 @@ impl GBuffer {
         for (&i, t) in self.index.iter().zip(&self.texels) {
             z[i as usize] = t.depth;
         }
-        let chan = vec![crate::exrfile::Chan { name: "Z", samples: exr::prelude::FlatSamples::F32(z) }];
+        let chan = vec![crate::exrfile::Chan { name: "Z".into(), samples: exr::prelude::FlatSamples::F32(z) }];
         crate::exrfile::write_in(b, &dir.join("depth.exr"), self.width, self.height, chan, Default::default())?;
         self.save_frame::<Rgb<u8>>(b, dir, "normal.png", |t, px| {
             px.copy_from_slice(&t.normal.map(|c| ((c.clamp(-1.0, 1.0) * 0.5 + 0.5) * 255.0).round() as u8))
@@ -257,7 +258,16 @@ where
     batch.commit().map_err(|e| Error::io(path, e))
 }
 
-/// An 8-bit image as PNG through the `png` crate, with `tag`'s colour chunk. Fast deflate: a
+/// How a PNG is encoded: colour type, 8 or 16 bits (big-endian samples), colour chunk, filter.
+#[derive(Clone, Copy, Debug)]
+pub struct PngSpec {
+    pub color: png::ColorType,
+    pub sixteen: bool,
+    pub tag: crate::output::PngTag,
+    pub filter: png::Filter,
+}
+
+/// An image as PNG through the `png` crate, with `tag`'s colour chunk. Fast deflate: a
 /// 1080p render in a few ms instead of ~40 (the default level), at a file about 20 % larger.
 /// `filter`: Paeth for renders (within 2 % of adaptive filtering's size, 20 % faster: a 1080p
 /// heavy render in 3.1 against 3.9 ms, 201 against 198 KB; examples/png_probe.rs), adaptive
@@ -266,20 +276,28 @@ pub fn encode_png(
     w: impl std::io::Write,
     width: u32,
     height: u32,
-    color: png::ColorType,
     bytes: &[u8],
-    tag: crate::output::PngTag,
-    filter: png::Filter,
+    spec: PngSpec,
+    text: &[(&str, String)],
 ) -> std::result::Result<(), png::EncodingError> {
+    let PngSpec { color, sixteen, tag, filter } = spec;
     let mut enc = png::Encoder::new(w, width, height);
     enc.set_color(color);
-    enc.set_depth(png::BitDepth::Eight);
+    enc.set_depth(if sixteen { png::BitDepth::Sixteen } else { png::BitDepth::Eight });
     enc.set_compression(png::Compression::Fast);
     enc.set_filter(filter);
     match tag {
         crate::output::PngTag::Untagged => {}
-        crate::output::PngTag::Srgb => enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual),
+        crate::output::PngTag::Srgb => {
+            // gAMA and cHRM beside sRGB, PNG's fallback values, for readers that ignore sRGB.
+            enc.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+            enc.set_source_gamma(png::ScaledFloat::from_scaled(45455));
+            enc.set_source_chromaticities(png::SourceChromaticities::new((0.3127, 0.329), (0.64, 0.33), (0.3, 0.6), (0.15, 0.06)));
+        }
         crate::output::PngTag::Linear => enc.set_source_gamma(png::ScaledFloat::new(1.0)),
+    }
+    for (k, v) in text {
+        enc.add_text_chunk(k.to_string(), v.clone())?;
     }
     let mut writer = enc.write_header()?;
     writer.write_image_data(bytes)?;
@@ -288,12 +306,36 @@ pub fn encode_png(
 
 /// A render's PNG into `batch`, tagged as `tag` says.
 pub fn save_png_in(batch: &mut crate::fsutil::Batch, path: &Path, img: &image::RgbImage, tag: crate::output::PngTag) -> Result<()> {
+    save_png_text_in(batch, path, img, tag, &[])
+}
+
+/// `save_png_in` with tEXt chunks (a render's facts).
+pub fn save_png_text_in(
+    batch: &mut crate::fsutil::Batch,
+    path: &Path,
+    img: &image::RgbImage,
+    tag: crate::output::PngTag,
+    text: &[(&str, String)],
+) -> Result<()> {
+    let spec = PngSpec { color: png::ColorType::Rgb, sixteen: false, tag, filter: png::Filter::Paeth };
+    save_png_bytes_in(batch, path, (img.width(), img.height()), img.as_raw(), spec, text)
+}
+
+/// Encoded samples (8-bit, or 16-bit big-endian) as a PNG into `batch`.
+pub fn save_png_bytes_in(
+    batch: &mut crate::fsutil::Batch,
+    path: &Path,
+    (width, height): (u32, u32),
+    bytes: &[u8],
+    spec: PngSpec,
+    text: &[(&str, String)],
+) -> Result<()> {
     output_format(path, image::ImageFormat::Png)?;
     let mut encode_error = None;
     batch
         .write(path, |f| {
             let mut w = std::io::BufWriter::with_capacity(1 << 20, f);
-            encode_png(&mut w, img.width(), img.height(), png::ColorType::Rgb, img.as_raw(), tag, png::Filter::Paeth).map_err(|e| {
+            encode_png(&mut w, width, height, bytes, spec, text).map_err(|e| {
                 encode_error = Some(e.to_string());
                 std::io::Error::other(e.to_string())
             })?;
@@ -339,15 +381,8 @@ where
                 _ => png::ColorType::Rgb,
             };
             let (w_px, h_px) = img.dimensions();
-            let encoded = encode_png(
-                &mut w,
-                w_px,
-                h_px,
-                color,
-                image::EncodableLayout::as_bytes(&**img),
-                crate::output::PngTag::Srgb,
-                png::Filter::Adaptive,
-            );
+            let spec = PngSpec { color, sixteen: false, tag: crate::output::PngTag::Srgb, filter: png::Filter::Adaptive };
+            let encoded = encode_png(&mut w, w_px, h_px, image::EncodableLayout::as_bytes(&**img), spec, &[]);
             encoded.map_err(|e| {
                 let io = std::io::Error::other(e.to_string());
                 encode_error = Some(e.to_string());
