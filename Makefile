@@ -86,14 +86,17 @@ views: build mesa
 # the nightly toolchain and installs cargo-fuzz when absent. Not part of `make test`, which
 # replays the committed corpus and crash reproducers (tests/fuzz_corpus.rs).
 # The confinement target (mutated .brdf shader bodies, each accepted one compiled and its
-# SPIR-V checked twice) also starts from BRDF Explorer's 40 files, read where they lie.
+# SPIR-V checked twice) also starts from BRDF Explorer's 40 files, read where they lie; it runs
+# without LeakSanitizer, since glslang (C++, inside libshaderc) leaks about 500 bytes on every
+# shader that fails to compile.
 FUZZ_TARGETS := scene brdf obj spirv_cache explorer_file confine
 FUZZ_SECONDS ?= 30
 fuzz:
 	@command -v cargo-fuzz >/dev/null || $(CARGO) install cargo-fuzz --locked
 	cd fuzz && for t in $(FUZZ_TARGETS); do \
-	  seeds=""; [ $$t = confine ] && seeds=$(CURDIR)/../shared/brdf-explorer; \
-	  cargo +nightly fuzz run -O $$t corpus/$$t $$seeds -- -max_total_time=$(FUZZ_SECONDS) -max_len=4096 || exit 1; \
+	  seeds=""; leaks=""; \
+	  if [ $$t = confine ]; then seeds=$(CURDIR)/../shared/brdf-explorer; leaks=-detect_leaks=0; fi; \
+	  cargo +nightly fuzz run -O $$t corpus/$$t $$seeds -- -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $$leaks || exit 1; \
 	done
 
 clippy:

@@ -185,6 +185,11 @@ impl ShaderCompiler {
         level: shaderc::OptimizationLevel,
     ) -> Result<Compiled, GpuError> {
         let start = Instant::now();
+        // shaderc takes C strings: a NUL would end them (and panics its Rust binding).
+        if let Some(at) = text.find('\0').or_else(|| entry.find('\0').map(|_| 0)) {
+            let message = format!("the shader text holds a NUL character (byte {at})");
+            return Err(GpuError::Compile { file: entry.replace('\0', "?"), line: 0, message });
+        }
         let mut key = self.cache_key(entry, text, defines);
         if level == shaderc::OptimizationLevel::Zero {
             key = cache::key_of(&[key.as_bytes(), b"unoptimized"]);

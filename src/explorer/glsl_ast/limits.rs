@@ -22,6 +22,11 @@ pub fn check(src: &str) -> Result<(), SourceError> {
         let msg = format!("the shader is {} bytes long; a .brdf shader may have at most {MAX_BYTES} bytes (64 KiB)", src.len());
         return Err(SourceError::new(1, 1, msg));
     }
+    // A NUL or other control character has no place in GLSL source (glslang's C interface
+    // would take a NUL for the end of the text), comments included.
+    if let Some((at, c)) = src.char_indices().find(|&(_, c)| c.is_control() && !matches!(c, '\n' | '\r' | '\t')) {
+        return Err(SourceError::at(src, at, format!("a control character (U+{:04X}) is not accepted in a .brdf shader", c as u32)));
+    }
     let lines = src.lines().count();
     if lines > MAX_LINES {
         let msg = format!("the shader has {lines} lines; a .brdf shader may have at most {MAX_LINES}");
