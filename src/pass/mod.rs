@@ -2,6 +2,7 @@
 //! its execution on a Vulkan device (`shade`: compile, pipelines, upload, dispatch, readback),
 //! built on the generic compute infrastructure in `vk`.
 pub mod math_check;
+pub mod math_check_f32;
 pub mod shade;
 pub mod shadergen;
 

@@ -104,6 +104,7 @@ const COMMON_GLSL: &[(&str, &str)] = &[
     ("prelude.glsl", include_str!("../../glsl/prelude.glsl")),
     ("math.glsl", include_str!("../../glsl/math.glsl")),
     ("math_f64.glsl", include_str!("../../glsl/math_f64.glsl")),
+    ("math_f32.glsl", include_str!("../../glsl/math_f32.glsl")),
     ("guards.glsl", include_str!("../../glsl/guards.glsl")),
     ("geometry.glsl", include_str!("../../glsl/geometry.glsl")),
     ("generic.glsl", include_str!("../../glsl/generic.glsl")),

@@ -1,0 +1,118 @@
+//! The f32 elementary functions on the device, one call per argument pair: the driver's
+//! built-ins and glsl/math_f32.glsl's replacements side by side, how tests/math_f32.rs measures
+//! both against Rust's f64 functions rounded to f32.
+use super::shade::GpuShader;
+use crate::vk::{run, Buffer, BufferRange, ComputePipeline, Dispatch, GpuError};
+
+/// Every GLSL float function measured, by name, with its argument count.
+pub const FUNCTIONS: &[(&str, usize)] = &[
+    ("exp", 1),
+    ("exp2", 1),
+    ("log", 1),
+    ("log2", 1),
+    ("pow", 2),
+    ("sqrt", 1),
+    ("inversesqrt", 1),
+    ("sin", 1),
+    ("cos", 1),
+    ("tan", 1),
+    ("asin", 1),
+    ("acos", 1),
+    ("atan", 1),
+    ("atan2", 2),
+    ("sinh", 1),
+    ("cosh", 1),
+    ("tanh", 1),
+    ("asinh", 1),
+    ("acosh", 1),
+    ("atanh", 1),
+    ("div", 2),
+];
+
+/// The functions glsl/math_f32.glsl replaces (`NAME_f`): those whose lavapipe error is above
+/// 2 ulp somewhere in their domain (tests/math_f32.rs measures both).
+pub const REPLACED: &[&str] = &[
+    "exp", "exp2", "log", "log2", "pow", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh", "acosh",
+    "atanh",
+];
+
+/// Which implementation of the f32 functions a shader calls.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub enum F32Math {
+    /// glsl/math_f32.glsl's NAME_f for the REPLACED functions.
+    #[default]
+    Accurate,
+    /// The driver's built-ins.
+    Driver,
+}
+
+impl F32Math {
+    pub fn name(self) -> &'static str {
+        match self {
+            F32Math::Accurate => "accurate",
+            F32Math::Driver => "driver",
+        }
+    }
+}
+
+/// The GLSL call of `function` on (a.x, a.y): the library's NAME_f for the REPLACED ones
+/// (the driver's built-in under MATH_F32_DRIVER), else the built-in.
+fn call(function: &str, args: usize) -> String {
+    let name = match function {
+        "div" => return "a.x / a.y".into(),
+        f if REPLACED.contains(&f) => format!("{f}_f"),
+        f => f.to_string(),
+    };
+    if args == 2 {
+        format!("{name}(a.x, a.y)")
+    } else {
+        format!("{name}(a.x)")
+    }
+}
+
+const ENTRY: &str = "#version 450
+layout(local_size_x = 64) in;
+layout(std430, binding = 0) readonly buffer Args { vec2 args[]; };
+layout(std430, binding = 1) writeonly buffer Results { float results[]; };
+layout(push_constant) uniform Push { uint count; } pc;
+#include \"math_f32.glsl\"
+void main() {
+    uint i = gl_GlobalInvocationID.x;
+    if (i >= pc.count) return;
+    vec2 a = args[i];
+    results[i] = CALL;
+}
+";
+
+impl GpuShader {
+    /// `function` (a name of FUNCTIONS) at each argument pair (the second is used by the
+    /// two-argument functions only), on the device in f32 by `math`'s implementation.
+    pub fn eval_f32_math(&self, function: &str, args: &[[f32; 2]], math: F32Math) -> Result<Vec<f32>, GpuError> {
+        let n = FUNCTIONS
+            .iter()
+            .find(|f| f.0 == function)
+            .map(|f| f.1)
+            .ok_or_else(|| crate::vk::error::usage(format!("no f32 function {function}")))?;
+        if args.is_empty() {
+            return Ok(Vec::new());
+        }
+        let mut defines = vec![("CALL".to_string(), call(function, n))];
+        if math == F32Math::Driver {
+            defines.push(("MATH_F32_DRIVER".to_string(), "1".to_string()));
+        }
+        let spirv = self.compiler().compile_source("math_f32.comp", ENTRY, &defines)?.spirv;
+        let pipeline = ComputePipeline::new(&self.ctx, &spirv, 2, 4, crate::vk::pipeline::Specialization::new())?;
+        let mut input = Buffer::new(&self.ctx, (args.len() * 8) as u64, "math args")?;
+        input.write(args)?;
+        let output = Buffer::new(&self.ctx, (args.len() * 4) as u64, "math results")?;
+        let count = args.len() as u32;
+        let dispatch = Dispatch {
+            bindings: vec![BufferRange::whole(&input).read_only(), BufferRange::whole(&output)],
+            push: count.to_le_bytes().to_vec(),
+            groups: [count.div_ceil(64), 1, 1],
+        };
+        run(&self.ctx, &pipeline, &[dispatch])?;
+        self.check_validation()?;
+        output.read(args.len())
+    }
+}
