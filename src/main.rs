@@ -324,6 +324,17 @@ struct GpuArgs {
     /// Enable the Khronos validation layer (also SHADELAB_VALIDATION=1).
     #[arg(long)]
     validate: bool,
+    /// The f32 elementary functions (exp, log, pow, trigonometry, hyperbolic) that BRDF
+    /// Explorer files call at f32: accurate (within 1 ulp, glsl/math_f32.glsl) or the driver's
+    /// built-ins.
+    #[arg(long = "f32-math", value_enum, default_value = "accurate")]
+    f32_math: F32MathArg,
+}
+
+#[derive(Clone, Copy, ValueEnum, PartialEq, Eq, Debug)]
+enum F32MathArg {
+    Accurate,
+    Driver,
 }
 
 impl GpuArgs {
@@ -336,7 +347,12 @@ impl GpuArgs {
             shader_binaries: cache.clone(),
             compute_pipelines: false,
         };
-        Ok(GpuShader::with_cache(&opts, cache)?)
+        let gpu = GpuShader::with_cache(&opts, cache)?;
+        gpu.set_f32_math(match self.f32_math {
+            F32MathArg::Accurate => shadelab::pass::shadergen::F32Math::Accurate,
+            F32MathArg::Driver => shadelab::pass::shadergen::F32Math::Driver,
+        });
+        Ok(gpu)
     }
 }
 

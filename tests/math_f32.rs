@@ -190,7 +190,8 @@ fn every_f32_function_is_within_2_ulp_and_the_driver_is_not() {
 #[test]
 fn every_library_function_is_tested() {
     let src = include_str!("../glsl/math_f32.glsl");
-    let defined: Vec<&str> = src.lines().filter_map(|l| l.strip_prefix("MATH_F_VEC")).map(|l| l.split(['(', ')']).nth(1).unwrap()).collect();
+    let defined: Vec<&str> =
+        src.lines().filter_map(|l| l.strip_prefix("MATH_F_VEC")).map(|l| l.split(['(', ')']).nth(1).unwrap()).collect();
     let tested: Vec<String> = REPLACED.iter().map(|f| format!("{f}_f")).collect();
     assert_eq!(defined, tested);
 }

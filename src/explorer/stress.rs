@@ -28,6 +28,32 @@ pub struct PrecisionRow {
     /// Largest relative error against f64 where both directions are well above the horizon
     /// (stress::well_conditioned) and f64 is finite; floor 1e-3 x the largest |f64| there.
     pub wc_max_rel: f64,
+    /// At f32, the same with the driver's elementary functions in place of the accurate
+    /// library (`--f32-math`): what the driver's math adds to the formula's own f32 error.
+    /// None at f16 and f64, and where it does not compile.
+    pub driver_wc_max_rel: Option<f64>,
+}
+
+/// The largest relative error of `got` against `reference` over the well-conditioned samples
+/// where f64 is finite, each channel's difference over max(|f64|, floor); NaN counts as inf.
+fn wc_max_rel(set: &[Sample], got: &[DVec3], reference: &[DVec3], floor: f64) -> f64 {
+    let mut m: f64 = 0.0;
+    for ((s, g), w) in set.iter().zip(got).zip(reference) {
+        if well_conditioned(s) && w.is_finite() {
+            let e = (0..3).map(|c| (g[c] - w[c]).abs() / w[c].abs().max(floor)).fold(0.0, f64::max);
+            m = m.max(if e.is_nan() { f64::INFINITY } else { e });
+        }
+    }
+    m
+}
+
+/// `eval` at f32 with the driver's functions, the shader's setting restored after.
+fn with_driver_math<T>(gpu: &GpuShader, eval: impl FnOnce() -> T) -> T {
+    let kept = gpu.f32_math();
+    gpu.set_f32_math(crate::pass::shadergen::F32Math::Driver);
+    let r = eval();
+    gpu.set_f32_math(kept);
+    r
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -57,6 +83,8 @@ pub struct FolderReport {
     #[serde(flatten)]
     pub run: crate::stress::RunInfo,
     pub rows: Vec<FileRow>,
+    /// The f32 functions of the "worst f32" column: "accurate" or "driver".
+    pub f32_math: &'static str,
 }
 
 const ANGLES: [f64; 5] = [0.0, 30.0, 60.0, 80.0, 89.0];
@@ -72,7 +100,7 @@ pub fn run(gpu: &GpuShader, files: &[PathBuf], random: usize, seed: u64, bar: &i
         rows.push(file_row(gpu, path, &name, &set));
         bar.inc(1);
     }
-    Ok(FolderReport { run: crate::stress::RunInfo::now(gpu, random, seed), rows })
+    Ok(FolderReport { run: crate::stress::RunInfo::now(gpu, random, seed), rows, f32_math: gpu.f32_math().name() })
 }
 
 fn failed(name: &str, status: String) -> FileRow {
@@ -129,7 +157,13 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
                 }
             }
         };
-        let mut row = PrecisionRow { precision: p.name(), singular: Bad::default(), random: Bad::default(), wc_max_rel: 0.0 };
+        let mut row = PrecisionRow {
+            precision: p.name(),
+            singular: Bad::default(),
+            random: Bad::default(),
+            wc_max_rel: 0.0,
+            driver_wc_max_rel: None,
+        };
         for (s, g) in set.iter().zip(got) {
             let bad = match s.family {
                 Family::Singular => &mut row.singular,
@@ -139,11 +173,9 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
             bad.nan += g.is_nan() as usize;
             bad.inf += g.to_array().iter().any(|c| c.is_infinite()) as usize;
         }
-        for ((s, g), w) in set.iter().zip(got).zip(&reference) {
-            if well_conditioned(s) && w.is_finite() {
-                let e = (0..3).map(|c| (g[c] - w[c]).abs() / w[c].abs().max(floor)).fold(0.0, f64::max);
-                row.wc_max_rel = row.wc_max_rel.max(if e.is_nan() { f64::INFINITY } else { e });
-            }
+        row.wc_max_rel = wc_max_rel(set, got, &reference, floor);
+        if p == Precision::F32 {
+            row.driver_wc_max_rel = with_driver_math(gpu, || eval(p, &triples)).ok().map(|d| wc_max_rel(set, &d, &reference, floor));
         }
         precisions.push(row);
     }

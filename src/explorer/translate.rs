@@ -7,6 +7,7 @@
 //! pass reaches the file through a wrapper, after its own declarations, that sets the
 //! parameters from the scene constants and calls the file's BRDF.
 use super::file::{BrdfFile, ParamKind};
+use crate::pass::math_check_f32::F32Math;
 use crate::precision::Precision;
 use std::fmt::Write;
 
@@ -20,9 +21,10 @@ pub fn types(p: Precision) -> (&'static str, &'static str) {
 }
 
 /// The start of every shader that carries user code, and of its confinement check: the
-/// version, the precision's arithmetic and the f64 path's functions, which the translated code
-/// calls. Nothing here is a resource.
-pub fn confined_prefix(p: Precision, with_user_code: bool) -> String {
+/// version, the precision's arithmetic and the f64 and f32 paths' functions, which the
+/// translated code calls (at f32 `math`'s: the library's or, under MATH_F32_DRIVER, the
+/// driver's built-ins). Nothing here is a resource.
+pub fn confined_prefix(p: Precision, with_user_code: bool, math: F32Math) -> String {
     let mut s = String::from("#version 450\n");
     if p == Precision::F16 {
         s.push_str("#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n");
@@ -30,6 +32,12 @@ pub fn confined_prefix(p: Precision, with_user_code: bool) -> String {
     s.push_str("#extension GL_GOOGLE_cpp_style_line_directive : enable\n");
     if with_user_code && p == Precision::F64 {
         s.push_str("#include \"math_f64.glsl\"\n");
+    }
+    if with_user_code && p == Precision::F32 {
+        if math == F32Math::Driver {
+            s.push_str("#define MATH_F32_DRIVER 1\n");
+        }
+        s.push_str("#include \"math_f32.glsl\"\n");
     }
     s
 }
@@ -69,8 +77,13 @@ pub fn region(file: &BrdfFile, p: Precision) -> String {
 /// The confinement check's module: the region exactly as the pass has it, under a `main` that
 /// calls the file's BRDF and nothing else.
 pub fn check_module(file: &BrdfFile, p: Precision) -> String {
+    check_module_with(file, p, F32Math::Accurate)
+}
+
+/// `check_module` with the f32 functions of `math`.
+pub fn check_module_with(file: &BrdfFile, p: Precision, math: F32Math) -> String {
     let (_, vt) = types(p);
-    let mut s = confined_prefix(p, true);
+    let mut s = confined_prefix(p, true, math);
     s.push_str(&region(file, p));
     let _ = writeln!(s, "void main() {{\n    {vt} d = {vt}(0, 0, 1);\n    {vt} r = {}_BRDF(d, d, d, d, d);\n}}", file.prefix);
     s
@@ -116,9 +129,12 @@ mod tests {
     fn the_check_module_is_the_region_under_the_prefix() {
         let f = BrdfFile::parse(FILE, Path::new("t.brdf")).unwrap();
         for p in Precision::ALL {
+            for math in [F32Math::Accurate, F32Math::Driver] {
+                let m = check_module_with(&f, p, math);
+                let region = format!("{}{}", confined_prefix(p, true, math), region(&f, p));
+                assert!(m.starts_with(&region), "{p:?}");
+            }
             let m = check_module(&f, p);
-            let region = format!("{}{}", confined_prefix(p, true), region(&f, p));
-            assert!(m.starts_with(&region), "{p:?}");
             assert!(m.contains(&format!("{}_BRDF(", f.prefix)));
             assert!(wrapper(&f, "explorer0", 4, p).contains(&format!("{}_a = ", f.prefix)));
         }

@@ -90,6 +90,9 @@ pub struct GpuShader {
     /// explorer's views evaluate one BRDF many times (every lobe, every albedo angle), and
     /// each would otherwise build the same pipeline again. At most EVAL_CACHE entries.
     eval_cache: std::sync::Mutex<Vec<(EvalKey, std::sync::Arc<ScenePipelines>)>>,
+    /// The f32 functions BRDF Explorer files call in every pass and evaluation of this shader
+    /// (`--f32-math`; `set_f32_math`): true for the driver's.
+    f32_driver_math: std::sync::atomic::AtomicBool,
 }
 
 /// What makes two point-evaluation pipelines the same.
@@ -197,7 +200,7 @@ impl GpuShader {
     pub fn with_cache(opts: &ContextOptions, cache: Option<std::path::PathBuf>) -> Result<GpuShader, GpuError> {
         let ctx = GpuContext::new(opts)?;
         let compiler = ShaderCompiler::new(glsl_sources(), cache)?;
-        Ok(GpuShader { ctx, compiler, pool: Default::default(), eval_cache: Default::default() })
+        Ok(GpuShader { ctx, compiler, pool: Default::default(), eval_cache: Default::default(), f32_driver_math: Default::default() })
     }
 
     pub fn supports(&self, p: Precision) -> bool {
@@ -295,7 +298,10 @@ impl GpuShader {
     /// plan unless its SPIR-V only computes (explorer::confine).
     fn confine(&self, plan: &ShaderPlan) -> Result<(), GpuError> {
         for u in &plan.user_code {
-            let entry = format!("{} (confinement check)", u.origin);
+            // glslang writes the entry's name into the `#line` it puts after an #include (the
+            // f32 and f64 libraries): a quote or newline in a file name would break it.
+            let origin: String = u.origin.chars().map(|c| if c.is_ascii_graphic() && c != '"' && c != '\\' { c } else { '_' }).collect();
+            let entry = format!("{origin} (confinement check)");
             let compiled = self.compiler.compile_unoptimized(&entry, &u.check)?;
             crate::explorer::confine::check(&compiled.spirv, &u.params)
                 .map_err(|message| GpuError::Confined { origin: u.origin.clone(), message })?;
@@ -443,6 +449,20 @@ impl GpuShader {
         self.compile_plan(shadergen::generate_with(scene, precision, &self.device_options(options)), precision)
     }
 
+    /// The f32 functions BRDF Explorer files call from now on in this shader's passes and
+    /// evaluations (compiled plans keep theirs).
+    pub fn set_f32_math(&self, math: shadergen::F32Math) {
+        self.f32_driver_math.store(math == shadergen::F32Math::Driver, std::sync::atomic::Ordering::Relaxed);
+    }
+
+    pub fn f32_math(&self) -> shadergen::F32Math {
+        if self.f32_driver_math.load(std::sync::atomic::Ordering::Relaxed) {
+            shadergen::F32Math::Driver
+        } else {
+            shadergen::F32Math::Accurate
+        }
+    }
+
     /// `o` as this device runs it: values in a uniform buffer only where the driver can hand
     /// its binaries back (shader objects offered). There an edited value reuses the kept
     /// binary; elsewhere (lavapipe 22) every process compiles anyway, and specialization
@@ -453,6 +473,7 @@ impl GpuShader {
         PassOptions {
             uniform_values: o.uniform_values && info.shader_objects_offered,
             device_addresses: o.device_addresses && info.fast_device_addresses(),
+            f32_math: self.f32_math(),
             ..*o
         }
     }
@@ -683,7 +704,7 @@ impl GpuShader {
         if samples.is_empty() {
             return Ok(Vec::new());
         }
-        let sp = self.eval_pipelines(shadergen::generate_eval(target, precision), precision)?;
+        let sp = self.eval_pipelines(shadergen::generate_eval_with(target, precision, self.f32_math()), precision)?;
         let per = shadergen::SAMPLE_VECS;
         let chunks = if precision == Precision::F64 {
             let packed: Vec<[f64; 4]> = samples.iter().flat_map(|s| s.map(|d| [d.x, d.y, d.z, 0.0])).collect();

@@ -3,6 +3,7 @@
 //! parameters are read at offsets fixed in the generated code. Parameter *values* live in a
 //! buffer, so editing a colour or roughness reuses the cached SPIR-V.
 use crate::models::{guards, reflectance, Brdf, Convention, Instance, Kind, Role, Shading, MODELS};
+pub use crate::pass::math_check_f32::F32Math;
 pub use crate::precision::Precision;
 use crate::scene::Scene;
 use std::collections::BTreeSet;
@@ -63,6 +64,9 @@ pub struct PassOptions {
     /// scatters such stores, where it reads a storage buffer lane by lane with a bounds
     /// check per component. Only where the device has bufferDeviceAddress.
     pub device_addresses: bool,
+    /// The f32 elementary functions BRDF Explorer files call: glsl/math_f32.glsl's, or the
+    /// driver's built-ins (`--f32-math driver`).
+    pub f32_math: F32Math,
 }
 
 impl Default for PassOptions {
@@ -78,6 +82,7 @@ impl Default for PassOptions {
             max_unrolled_lights: DEFAULT_UNROLLED_LIGHTS,
             uniform_values: true,
             device_addresses: true,
+            f32_math: F32Math::Accurate,
         }
     }
 }
@@ -266,6 +271,7 @@ struct Gen {
     /// The files' user regions (before everything of the pass) and what to check of them.
     regions: String,
     user_code: Vec<UserCode>,
+    f32_math: F32Math,
 }
 
 impl Gen {
@@ -277,6 +283,7 @@ impl Gen {
             frame: false,
             pixels: BTreeSet::new(),
             precision,
+            f32_math: F32Math::Accurate,
             snippets: String::new(),
             explorers: 0,
             regions: String::new(),
@@ -353,7 +360,7 @@ impl Gen {
         self.user_code.push(UserCode {
             origin: format!("{}:{}", file.path.display(), file.shader_line),
             path: file.path.clone(),
-            check: translate::check_module(file, self.precision),
+            check: translate::check_module_with(file, self.precision, self.f32_math),
             params: translate::param_globals(file),
         });
     }
@@ -442,7 +449,7 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bo
     // Device addresses are never on with user code (bounded_cost), so the text before the
     // regions is exactly what their confinement check compiled.
     assert!(regions.is_empty() || !o.device_addresses, "user code in a pass with device addresses");
-    let mut src = crate::explorer::translate::confined_prefix(precision, !regions.is_empty());
+    let mut src = crate::explorer::translate::confined_prefix(precision, !regions.is_empty(), o.f32_math);
     src.push_str(regions);
     if o.device_addresses {
         src.push_str("#extension GL_EXT_buffer_reference : require\n");
@@ -536,6 +543,7 @@ pub fn generate_with(scene: &Scene, precision: Precision, o: &PassOptions) -> Sh
         return generate_generic(scene, precision, &o);
     }
     let mut g = Gen::new(o.early_exit, precision);
+    g.f32_math = o.f32_math;
     g.push3(scene.camera.eye);
     for l in &scene.lights {
         g.push3(l.position);
@@ -767,7 +775,13 @@ pub enum EvalTarget {
 
 /// Generates the point-evaluation shader of `target`: one result per (V, L, N) sample.
 pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
+    generate_eval_with(target, precision, F32Math::Accurate)
+}
+
+/// `generate_eval` with BRDF Explorer files calling `f32_math`'s functions at f32.
+pub fn generate_eval_with(target: &EvalTarget, precision: Precision, f32_math: F32Math) -> ShaderPlan {
     let mut g = Gen::new(true, precision);
+    g.f32_math = f32_math;
     let body = match target {
         EvalTarget::Brdf(b) => format!("    return {};", g.brdf_term(b)),
         EvalTarget::Material { shading, color, ambient } => {
@@ -779,7 +793,7 @@ pub fn generate_eval(target: &EvalTarget, precision: Precision) -> ShaderPlan {
             format!("    CVEC3 acc = CVEC3(0);\n    CVEC3 lc = {};\n    CVEC3 la = {};\n    {code}\n    return acc;", c3(6), c3(9))
         }
     };
-    let o = PassOptions { device_addresses: false, ..PassOptions::default() };
+    let o = PassOptions { device_addresses: false, f32_math, ..PassOptions::default() };
     let mut src = header(precision, false, 1, true, g.frame, &o, &g.regions);
     src.push_str("#define PHONG_AMBIENT 1\n");
     includes(&mut src, &g.used);

@@ -37,12 +37,12 @@ pub fn markdown(r: &FolderReport) -> String {
     let gain: Vec<&str> =
         r.rows.iter().filter(|x| x.max_albedo.is_some_and(|a| a > ALBEDO_GAIN) && x.status == "ok").map(|x| x.file.as_str()).collect();
     let _ = writeln!(s, "**{} files: {compiled} compile at every precision the device has ({diag} of them diagnostic views); {} produce NaN or Inf somewhere; {} reflect more than they receive (albedo > 1).**\n", r.rows.len(), nonfinite.len(), gain.len());
-    let _ = writeln!(s, "Each file at its own default parameters, N = +z with BRDF Explorer's frame, the stress suite's inputs: sweeps, the singular configurations (L = V, L = -V, L = N, V = N, <N,H> -> 0, |L+V| -> 0, <V,N> <= 0 with <L,N> > 0, grazing pairs) and {} seeded random pairs over the whole sphere (below-horizon included). These files have no CPU twin: **the device's f64 evaluation is the reference** (f64 through the project's double exp, log, pow and trigonometry, glsl/math_f64.glsl). NaN/Inf columns: singular NaN/Inf · random NaN/Inf of the device's output. Errors: largest relative error against f64 where <L,N>, <V,N>, <N,H> >= 0.01 and |L+V| >= 0.1, floor 1e-3 of the largest |f64| there. Reciprocity: max |f(V,L) - f(L,V)| / max(|f|, floor), f64, upper hemisphere. Albedo: the largest channel of the directional albedo at 0, 30, 60, 80, 89 degrees (f64, 90 x 180 midpoint rule); bold above {ALBEDO_GAIN} (the quadrature's error is below 1e-4), NaN where the BRDF is not finite over the hemisphere.\n", r.run.random_samples);
+    let _ = writeln!(s, "Each file at its own default parameters, N = +z with BRDF Explorer's frame, the stress suite's inputs: sweeps, the singular configurations (L = V, L = -V, L = N, V = N, <N,H> -> 0, |L+V| -> 0, <V,N> <= 0 with <L,N> > 0, grazing pairs) and {} seeded random pairs over the whole sphere (below-horizon included). These files have no CPU twin: **the device's f64 evaluation is the reference** (f64 through the project's double exp, log, pow and trigonometry, glsl/math_f64.glsl). NaN/Inf columns: singular NaN/Inf · random NaN/Inf of the device's output. Errors: largest relative error against f64 (worst f32: with the {} f32 elementary functions, --f32-math; the next column with the driver's built-ins: what the driver's math adds to the formula's own f32 error) where <L,N>, <V,N>, <N,H> >= 0.01 and |L+V| >= 0.1, floor 1e-3 of the largest |f64| there. Reciprocity: max |f(V,L) - f(L,V)| / max(|f|, floor), f64, upper hemisphere. Albedo: the largest channel of the directional albedo at 0, 30, 60, 80, 89 degrees (f64, 90 x 180 midpoint rule); bold above {ALBEDO_GAIN} (the quadrature's error is below 1e-4), NaN where the BRDF is not finite over the hemisphere.\n", r.run.random_samples, r.f32_math);
     let _ = writeln!(
         s,
-        "| file | status | f64 NaN/Inf | f32 NaN/Inf | f16 NaN/Inf | worst f32 | worst f16 | reciprocity | albedo 0/30/60/80/89 deg |"
+        "| file | status | f64 NaN/Inf | f32 NaN/Inf | f16 NaN/Inf | worst f32 | worst f32, driver's functions | worst f16 | reciprocity | albedo 0/30/60/80/89 deg |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---:|---:|---:|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---:|---:|---:|---:|---|");
     for row in &r.rows {
         let p = |n: &str| row.precisions.iter().find(|p| p.precision == n);
         let albedo: Vec<String> = row
@@ -58,12 +58,13 @@ pub fn markdown(r: &FolderReport) -> String {
         let status = if status.len() > 160 { format!("{}...", &status[..160]) } else { status };
         let _ = writeln!(
             s,
-            "| {} | {status} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {status} | {} | {} | {} | {} | {} | {} | {} | {} |",
             row.file,
             bad(p("f64")),
             bad(p("f32")),
             bad(p("f16")),
             p("f32").map_or("-".into(), |r| e(r.wc_max_rel)),
+            p("f32").and_then(|r| r.driver_wc_max_rel).map_or("-".into(), e),
             p("f16").map_or("-".into(), |r| e(r.wc_max_rel)),
             row.reciprocity.map_or("-".into(), e),
             albedo.join(" / ")

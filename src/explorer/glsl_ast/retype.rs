@@ -2,7 +2,8 @@
 //! `matNxM` wherever they appear become double / dvecN / dmatN (f64) or float16_t / f16vecN /
 //! f16matN (f16); float literals get `lf` / `hf` (an `f` / `F` suffix replaced), their digits
 //! kept as written; at f64 the built-ins that the project implements in double are called by
-//! their `_d` names (`atan` by its argument count). Precision statements and qualifiers, which
+//! their `_d` names (`atan` by its argument count), at f32 those glsl/math_f32.glsl replaces by
+//! their `_f` names (nothing else changes at f32). Precision statements and qualifiers, which
 //! do nothing in desktop GLSL and would name the wrong type, become blanks. Integer literals
 //! are never touched here: integer arithmetic stays integer (f16 conversions: `convert`).
 
@@ -17,9 +18,6 @@ const DOUBLE_FUNCS: [&str; 15] =
     ["exp", "log", "pow", "sin", "cos", "tan", "asin", "acos", "exp2", "log2", "sinh", "cosh", "tanh", "radians", "degrees"];
 
 pub fn edits(tu: &ast::TranslationUnit, src: &str, p: Precision, decls: &Decls, out: &mut Vec<Edit>) {
-    if p == Precision::F32 {
-        return;
-    }
     tu.visit(&mut Retyper { src, p, decls, out });
 }
 
@@ -56,17 +54,22 @@ impl Retyper<'_, '_> {
         self.out.push(Edit::replace(at.0, at.1, format!("{digits}{suffix}")));
     }
 
-    /// At f64, `exp(x)` -> `exp_d(x)`, `atan(y)` -> `atan_d(y)`, `atan(y, x)` -> `atan2_d(y, x)`.
-    fn double_call(&mut self, f: &ast::FunIdentifier, args: usize) {
+    /// At f64, `exp(x)` -> `exp_d(x)`, `atan(y)` -> `atan_d(y)`, `atan(y, x)` -> `atan2_d(y, x)`;
+    /// at f32 the same with `_f` for glsl/math_f32.glsl's functions.
+    fn library_call(&mut self, f: &ast::FunIdentifier, args: usize) {
         let Some(id) = f.as_ident() else { return };
         let name = id.0.as_str();
-        if self.p != Precision::F64 || self.decls.declares(name) {
+        let (suffix, funcs): (&str, &[&str]) = match self.p {
+            Precision::F64 => ("_d", &DOUBLE_FUNCS),
+            Precision::F32 => ("_f", crate::pass::math_check_f32::REPLACED),
+            Precision::F16 => return,
+        };
+        if self.decls.declares(name) {
             return;
         }
         let new = match name {
-            "atan" if args == 2 => "atan2_d".to_string(),
-            "atan" => "atan_d".to_string(),
-            n if DOUBLE_FUNCS.contains(&n) => format!("{n}_d"),
+            "atan" if args == 2 => format!("atan2{suffix}"),
+            n if funcs.contains(&n) && n != "atan2" => format!("{n}{suffix}"),
             _ => return,
         };
         if let Some((a, b)) = span(id) {
@@ -107,15 +110,15 @@ impl Visitor for Retyper<'_, '_> {
 
     fn visit_expr(&mut self, e: &ast::Expr) -> Visit {
         match &**e {
-            ast::ExprData::FloatConst(_) => self.float_literal(e),
-            ast::ExprData::FunCall(f, args) => self.double_call(f, args.len()),
+            ast::ExprData::FloatConst(_) if self.p != Precision::F32 => self.float_literal(e),
+            ast::ExprData::FunCall(f, args) => self.library_call(f, args.len()),
             _ => {}
         }
         Visit::Children
     }
 
     fn visit_declaration(&mut self, d: &ast::Declaration) -> Visit {
-        if !matches!(**d, ast::DeclarationData::Precision(..)) {
+        if self.p == Precision::F32 || !matches!(**d, ast::DeclarationData::Precision(..)) {
             return Visit::Children;
         }
         if let Some((a, b)) = span(d) {
@@ -128,6 +131,9 @@ impl Visitor for Retyper<'_, '_> {
     }
 
     fn visit_precision_qualifier(&mut self, q: &ast::PrecisionQualifier) -> Visit {
+        if self.p == Precision::F32 {
+            return Visit::Parent;
+        }
         if let Some(at) = span(q) {
             self.blank(at);
         }
