@@ -84,6 +84,12 @@ fn double_stubs() -> String {
     s
 }
 
+/// The f32 library as the driver's built-ins (MATH_F32_DRIVER: no #include, which
+/// glslangValidator would not resolve): the `_f` names the translation calls at f32.
+pub fn float_library() -> String {
+    format!("#define MATH_F32_DRIVER 1\n{}\n", include_str!("../../../glsl/math_f32.glsl"))
+}
+
 /// One translated snippet in a test shader: its code, prefix and parameters.
 pub type Unit<'a> = (&'a str, &'a str, &'a [(&'a str, ParamType)]);
 
@@ -97,6 +103,9 @@ pub fn shader(units: &[Unit], p: Precision) -> String {
     s += "layout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer Out { float result[]; };\n";
     if p == Precision::F64 {
         s += &double_stubs();
+    }
+    if p == Precision::F32 {
+        s += &float_library();
     }
     let mut main = String::from("void main() {\n");
     for (k, (code, prefix, params)) in units.iter().enumerate() {
@@ -152,11 +161,20 @@ fn name_of(p: Precision) -> &'static str {
     }
 }
 
-/// At f32 each line is the original one but for the prefixes (and `const ` before an
-/// unqualified global).
+/// `code` with glsl/math_f32.glsl's calls back under the built-ins' names.
+pub fn without_library_names(code: &str) -> String {
+    let mut s = code.replace("atan2_f(", "atan(").replace("atan2_f (", "atan (");
+    for f in crate::pass::math_check_f32::REPLACED {
+        s = s.replace(&format!("{f}_f("), &format!("{f}(")).replace(&format!("{f}_f ("), &format!("{f} ("));
+    }
+    s
+}
+
+/// At f32 each line is the original one but for the prefixes, the library's names of the
+/// built-ins (and `const ` before an unqualified global).
 fn same_lines_but_prefixes(name: &str, shader: &str, code: &str) {
     for (k, (a, b)) in shader.lines().zip(code.lines()).enumerate() {
-        let b = b.replace("brdfX_", "");
+        let b = without_library_names(&b.replace("brdfX_", ""));
         assert!(b == a || b.strip_prefix("const ") == Some(a), "{name} line {}: {a:?} became {b:?}", k + 1);
     }
 }

@@ -18,7 +18,11 @@ fn run(tool: &str, args: &[&str]) -> String {
 /// The value `main` stores: `f()` of `code` translated at `p`.
 fn value_of(code: &str, p: Precision, name: &str) -> f64 {
     let out = translate(&format!("{code}\nvec3 BRDF(vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y) {{ return L; }}"), &[], "P", p).unwrap();
-    let ext = if p == Precision::F16 { "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n" } else { "" };
+    let ext = match p {
+        Precision::F16 => "#extension GL_EXT_shader_explicit_arithmetic_types_float16 : require\n".to_string(),
+        Precision::F32 => super::compile_tests::float_library(),
+        Precision::F64 => String::new(),
+    };
     let src = format!(
         "#version 450\n{ext}layout(local_size_x = 1) in;\nlayout(std430, binding = 0) buffer Out {{ float result[]; }};\n{out}\nvoid main() {{ result[0] = float(P_f()); }}\n"
     );

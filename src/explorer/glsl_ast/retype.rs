@@ -18,13 +18,25 @@ const DOUBLE_FUNCS: [&str; 15] =
     ["exp", "log", "pow", "sin", "cos", "tan", "asin", "acos", "exp2", "log2", "sinh", "cosh", "tanh", "radians", "degrees"];
 
 pub fn edits(tu: &ast::TranslationUnit, src: &str, p: Precision, decls: &Decls, out: &mut Vec<Edit>) {
-    tu.visit(&mut Retyper { src, p, decls, out });
+    // File-scope declarations (consts) need constant initializers: a built-in there is folded
+    // by the compiler, and a library function would not be constant.
+    let globals = tu
+        .0
+        .iter()
+        .filter_map(|d| match &**d {
+            ast::ExternalDeclarationData::Declaration(d) => span(d),
+            _ => None,
+        })
+        .collect();
+    tu.visit(&mut Retyper { src, p, decls, globals, out });
 }
 
 struct Retyper<'a, 'o> {
     src: &'a str,
     p: Precision,
     decls: &'a Decls,
+    /// The spans of the file-scope declarations.
+    globals: Vec<(usize, usize)>,
     out: &'o mut Vec<Edit>,
 }
 
@@ -64,15 +76,17 @@ impl Retyper<'_, '_> {
             Precision::F32 => ("_f", crate::pass::math_check_f32::REPLACED),
             Precision::F16 => return,
         };
-        if self.decls.declares(name) {
+        let at = span(id);
+        if self.decls.declares(name) || at.is_some_and(|(a, b)| self.globals.iter().any(|g| g.0 <= a && b <= g.1)) {
             return;
         }
         let new = match name {
             "atan" if args == 2 => format!("atan2{suffix}"),
+            "atan" => format!("atan{suffix}"),
             n if funcs.contains(&n) && n != "atan2" => format!("{n}{suffix}"),
             _ => return,
         };
-        if let Some((a, b)) = span(id) {
+        if let Some((a, b)) = at {
             self.out.push(Edit::replace(a, b, new));
         }
     }

@@ -201,7 +201,9 @@ fn types_literals_and_functions_follow_the_precision() {
     assert_eq!(head(code, Precision::F64), d);
     let h = "float16_t P_f(f16vec3 v, f16mat3 m, f16mat2x3 n) { float16_t a[2] = float16_t[2](1.5hf, 2.hf); return 2.0hf*pow(v[0], 2.2hf) + atan(v.y, v.x) + atan(.5hf) + 1e-3hf + 3.0hf + exp(1.0hf) + a[1] + 1.0lf; }";
     assert_eq!(head(code, Precision::F16), h);
-    assert_eq!(head(code, Precision::F32), code.replace("float f(", "float P_f("));
+    // At f32 only the calls change: glsl/math_f32.glsl's names.
+    let f = "float P_f(vec3 v, mat3 m, mat2x3 n) { float a[2] = float[2](1.5, 2.); return 2*pow_f(v[0], 2.2) + atan2_f(v.y, v.x) + atan_f(.5) + 1e-3 + 3.0f + exp_f(1.0F) + a[1] + 1.0lf; }";
+    assert_eq!(head(code, Precision::F32), f);
     // A user function named like a double built-in is the user's at f64.
     assert_eq!(
         head("float exp(float x) { return x; }\nfloat g() { return exp(1.0); }", Precision::F64),
@@ -271,7 +273,7 @@ fn integer_arithmetic_stays_integer_at_f16() {
         assert_eq!(head(&code, Precision::F16), format!("void P_f() {{ {want} }}"), "{body}");
         // And GLSL at f32 needs no conversion: the code is kept.
         let f32 = code.replace("void f(", "void P_f(").replace("on ?", "P_on ?").replace("rough", "P_rough").replace("= c ", "= P_c ");
-        assert_eq!(head(&code, Precision::F32), f32);
+        assert_eq!(super::compile_tests::without_library_names(&head(&code, Precision::F32)), f32);
     }
 }
 
@@ -326,4 +328,14 @@ fn integer_cases_compile_at_f16_with_the_f32_values() {
         let wrong = src.replace("(P_a == ", "(P_a != ");
         assert!(compile(&wrong, &format!("wrong_{p:?}")).is_err());
     }
+}
+
+#[test]
+fn library_names_at_f32_but_not_in_global_initializers() {
+    // A file-scope const needs a constant initializer: the built-in stays (the compiler folds
+    // it); inside a function the call is the library's.
+    let code = "const float K = pow(2.0, 3.0);\nfloat g(float x) { return pow(x, K) + atan(x, 1.0) + atan(x); }";
+    let want = "const float P_K = pow(2.0, 3.0);\nfloat P_g(float x) { return pow_f(x, P_K) + atan2_f(x, 1.0) + atan_f(x); }";
+    assert_eq!(head(code, Precision::F32), want);
+    assert!(head(code, Precision::F64).starts_with("const double P_K = pow(2.0lf, 3.0lf);\n"), "{}", head(code, Precision::F64));
 }
