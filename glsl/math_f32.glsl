@@ -5,7 +5,8 @@
 // 1 ulp over the GLSL domains (tests/math_f32.rs measures each against Rust's f64 functions
 // rounded to f32). Each is glsl/math_f64.glsl's function of the exact double of the argument,
 // rounded once to float: the f64 result is within 2 ulp of f64, so the float is within 1 ulp
-// (correctly rounded but where the exact value lies within 2^-28 ulp of a midpoint).
+// (correctly rounded but where the exact value lies within 2^-28 ulp of a midpoint); pow
+// takes a cheaper road, as accurate for a float.
 // With MATH_F32_DRIVER defined, every NAME_f is the driver's built-in (--f32-math driver).
 // Included once, before a .brdf file's code (explorer::translate::confined_prefix); at f32 the
 // translation calls these names for the built-ins (explorer::glsl_ast::retype).
@@ -25,7 +26,6 @@ MATH_F_1(exp_f, exp)
 MATH_F_1(exp2_f, exp2)
 MATH_F_1(log_f, log)
 MATH_F_1(log2_f, log2)
-MATH_F_2(pow_f, pow)
 MATH_F_1(sin_f, sin)
 MATH_F_1(cos_f, cos)
 MATH_F_1(tan_f, tan)
@@ -41,8 +41,14 @@ float atan2_f(float y, float x) { return atan(y, x); }
 float asinh_f(float x) { return asinh(x); }
 float acosh_f(float x) { return acosh(x); }
 float atanh_f(float x) { return atanh(x); }
+float pow_f(float x, float y) { return pow(x, y); }
 #else
 float atan2_f(float y, float x) { return float(atan2_d(double(y), double(x))); }
+
+// exp(y log x) in plain double: a float result has |y log x| < 104, whose absolute error
+// (about 104 x 2^-53) is 2e-14 of the result, far below half a float ulp (6e-8); pow_d's
+// double-double log (the f64 result's accuracy) cost the pass 10x here.
+float pow_f(float x, float y) { return float(exp_d(double(y) * log_d(double(x)))); }
 
 // Below 2^-12 the cubic term is under 2^-25 of x: x is the rounded value (and keeps -0).
 float asinh_f(float x) {

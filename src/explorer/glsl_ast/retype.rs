@@ -20,14 +20,13 @@ const DOUBLE_FUNCS: [&str; 15] =
 pub fn edits(tu: &ast::TranslationUnit, src: &str, p: Precision, decls: &Decls, out: &mut Vec<Edit>) {
     // File-scope declarations (consts) need constant initializers: a built-in there is folded
     // by the compiler, and a library function would not be constant.
-    let globals = tu
-        .0
-        .iter()
-        .filter_map(|d| match &**d {
-            ast::ExternalDeclarationData::Declaration(d) => span(d),
-            _ => None,
-        })
-        .collect();
+    let globals =
+        tu.0.iter()
+            .filter_map(|d| match &**d {
+                ast::ExternalDeclarationData::Declaration(d) => span(d),
+                _ => None,
+            })
+            .collect();
     tu.visit(&mut Retyper { src, p, decls, globals, out });
 }
 
