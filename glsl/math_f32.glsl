@@ -47,8 +47,17 @@ float atan2_f(float y, float x) { return float(atan2_d(double(y), double(x))); }
 
 // exp(y log x) in plain double: a float result has |y log x| < 104, whose absolute error
 // (about 104 x 2^-53) is 2e-14 of the result, far below half a float ulp (6e-8); pow_d's
-// double-double log (the f64 result's accuracy) cost the pass 10x here.
-float pow_f(float x, float y) { return float(exp_d(double(y) * log_d(double(x)))); }
+// double-double log (the f64 result's accuracy) cost the pass 10x here. A negative base with
+// an integer exponent is pow_d's (and the files' pow(g - c, 2)): the sign by parity; with
+// any other exponent NaN.
+float pow_f(float x, float y) {
+    if (y == 0.0) return 1.0;
+    float r = float(exp_d(double(y) * log_d(abs(double(x)))));
+    if (x >= 0.0) return r;
+    if (floor(y) != y) return uintBitsToFloat(0x7fc00000u);
+    // |y| >= 2^24 is even.
+    return abs(y) < 16777216.0 && mod(y, 2.0) == 1.0 ? -r : r;
+}
 
 // Below 2^-12 the cubic term is under 2^-25 of x: x is the rounded value (and keeps -0).
 float asinh_f(float x) {

@@ -23,7 +23,12 @@ fn eval_json(toml: &str, dir: &std::path::Path, tag: &str, d: [DVec3; 5]) -> ser
 
 fn col(j: &serde_json::Value, key: &str) -> DVec3 {
     DVec3::from_slice(
-        &j[key].as_array().unwrap_or_else(|| panic!("no {key} in {j}")).iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>(),
+        &j[key]
+            .as_array()
+            .unwrap_or_else(|| panic!("no {key} in {j}"))
+            .iter()
+            .map(|x| x.as_f64().unwrap_or_else(|| panic!("{key} of {j} is not a number")))
+            .collect::<Vec<_>>(),
     )
 }
 

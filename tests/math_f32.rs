@@ -57,9 +57,12 @@ fn random(name: &str, rng: &mut Rng) -> [f32; 2] {
         "acosh" => [1.0 + any(rng, -23, 126, false), 0.0],
         "log" | "log2" | "sqrt" | "inversesqrt" => [any(rng, -126, 127, false), 0.0],
         "pow" => {
-            let x = any(rng, -126, 127, false);
-            let lim = 127.0 / (x as f64).log2().abs().max(1e-30);
-            [x, ((rng.uniform() * 2.0 - 1.0) * lim.min(1e4)) as f32]
+            // Integer exponents of negative bases too (the files' pow(g - c, 2)).
+            let negative = rng.next_u64().is_multiple_of(8);
+            let x = any(rng, -126, 127, negative);
+            let lim = 127.0 / (x as f64).abs().log2().abs().max(1e-30);
+            let y = ((rng.uniform() * 2.0 - 1.0) * lim.min(1e4)) as f32;
+            [x, if negative { y.round() } else { y }]
         }
         "atan2" | "div" => [any(rng, -126, 127, true), any(rng, -126, 127, true)],
         _ => [any(rng, -126, 127, true), 0.0],
@@ -96,7 +99,7 @@ fn in_domain(name: &str, a: f32, b: f32) -> bool {
     match name {
         "log" | "log2" | "sqrt" => a >= 0.0,
         "inversesqrt" => a > 0.0,
-        "pow" => a > 0.0 || (a == 0.0 && b > 0.0),
+        "pow" => a > 0.0 || (a == 0.0 && b > 0.0) || (a < 0.0 && b.fract() == 0.0),
         "asin" | "acos" => a.abs() <= 1.0,
         "acosh" => a >= 1.0,
         "atanh" => a.abs() < 1.0,
