@@ -103,8 +103,10 @@ fn errors(gpu: &shadelab::pass::GpuShader, values: Vec<f64>) -> Errors {
 #[test]
 fn orennayar_f32_is_within_10x_of_correctly_rounded_f32_and_the_driver_is_not() {
     let gpu = lavapipe();
-    // Measured (lavapipe, Mesa 25): defaults emulated 1.1e-7, accurate 1.3e-7, driver 4.4e-4;
-    // rho 0.6, sigma 75: emulated 1.0e-5, accurate 1.0e-5, driver 1.4e-3.
+    // Measured (lavapipe, Mesa 25): defaults emulated 6.05e-6, accurate 7.08e-6 (bounds 6.05e-5
+    // and 1e-5), driver 4.53e-4; rho 0.6, sigma 75: emulated 7.01e-5, accurate 6.30e-5 (bound
+    // 7.01e-4), driver 1.38e-3. The emulation's own error is the formula's: near V = N or L = N
+    // the azimuth (normalize of a small V - N<V,N>) loses digits in any f32.
     for (what, values) in [("defaults (rho 0.9, sigma 30)", vec![0.9, 30.0]), ("rho 0.6, sigma 75", vec![0.6, 75.0])] {
         let e = errors(&gpu, values);
         eprintln!("{what}: emulated f32 {:.3e}, device accurate {:.3e}, device driver {:.3e}", e.emulated, e.accurate, e.driver);
