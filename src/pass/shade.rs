@@ -455,8 +455,10 @@ impl GpuShader {
         self.f32_driver_math.store(math == shadergen::F32Math::Driver, std::sync::atomic::Ordering::Relaxed);
     }
 
+    /// The driver's functions where the device has no shaderFloat64: the accurate library
+    /// computes in double.
     pub fn f32_math(&self) -> shadergen::F32Math {
-        if self.f32_driver_math.load(std::sync::atomic::Ordering::Relaxed) {
+        if self.f32_driver_math.load(std::sync::atomic::Ordering::Relaxed) || !self.supports(Precision::F64) {
             shadergen::F32Math::Driver
         } else {
             shadergen::F32Math::Accurate
