@@ -8,6 +8,7 @@ pub const ENVIRONMENT: &[(&str, &str)] = &[
     ("SHADELAB_CACHE_MAX_MB", "Size cap of that cache in MiB (least recently used entries are removed past it). Default 64."),
     ("SHADELAB_VALIDATION", "1, true, yes or on: enable the Khronos validation layer, as --validate does."),
     ("SHADELAB_SYSTEM_MESA", "1, true, yes or on: pin the system's lavapipe (/usr/share/vulkan/icd.d) instead of the project-local Mesa in target/mesa25 beside the executable."),
+    ("SHADELAB_NO_ROBUST_ACCESS", "1, true, yes or on: leave the device's robustBufferAccess off (to measure what its bounds checks cost; the other walls around .brdf code hold without it)."),
     ("SHADELAB_COMPUTE_PIPELINES", "1, true, yes or on: dispatch through compute pipelines instead of shader objects (VK_EXT_shader_object)."),
     ("VK_DRIVER_FILES", "The Vulkan loader's list of driver manifests. Unset (and VK_ICD_FILENAMES unset): shadelab pins lavapipe itself, unless --gpu names a device."),
     ("VK_ICD_FILENAMES", "The loader's older name for VK_DRIVER_FILES, read where that is unset."),

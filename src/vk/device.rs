@@ -294,7 +294,9 @@ pub(crate) fn create_device(
     let use_bda = is_12 && bda.buffer_device_address == vk::TRUE;
 
     // Enable exactly what is supported of what the shaders may use.
-    let robust = core.robust_buffer_access == vk::TRUE;
+    // SHADELAB_NO_ROBUST_ACCESS measures what the bounds checks cost (bench); the other walls
+    // around user code hold without it.
+    let robust = core.robust_buffer_access == vk::TRUE && !super::instance::env_flag("SHADELAB_NO_ROBUST_ACCESS");
     let enabled_core = vk::PhysicalDeviceFeatures::default()
         .robust_buffer_access(robust)
         .shader_float64(supports_f64)
