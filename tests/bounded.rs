@@ -9,7 +9,9 @@ use std::time::{Duration, Instant};
 
 /// A BRDF whose loop never ends (its exit condition is never met; the result reads `x`, so
 /// the compiler may not drop the loop). The BRDF function is on line `BRDF_LINE`.
-const LOOPING: &str = "analytic\n\n::begin parameters\nfloat reflectance 0.0 1.0 1.0\n::end parameters\n\n::begin shader\n\nvec3 BRDF( vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y )\n{\n    float x = 0.0;\n    while (x >= 0.0) { x += 1.0; }\n    return vec3(reflectance / 3.14159265 + x);\n}\n\n::end shader\n";
+// Two billion dependent steps per pixel: finite, so no compiler may drop it (Mesa 22 removed an
+// endless loop without side effects), and far beyond any limit.
+const LOOPING: &str = "analytic\n\n::begin parameters\nfloat reflectance 0.0 1.0 1.0\n::end parameters\n\n::begin shader\n\nvec3 BRDF( vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y )\n{\n    float x = L.x;\n    for (int i = 0; i < 2000000000; i++) { x = x * 0.999 + V.y; }\n    return vec3(reflectance / 3.14159265 + x);\n}\n\n::end shader\n";
 
 /// The line of `LOOPING` that opens the BRDF function, counted from 1.
 fn brdf_line() -> usize {
