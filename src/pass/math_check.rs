@@ -53,11 +53,23 @@ impl GpuShader {
         if args.is_empty() {
             return Ok(Vec::new());
         }
-        let spirv = self.compiler().compile_source("math_f64.comp", ENTRY, &[("CALL".into(), call.into())])?.spirv;
+        self.run_math_entry("math_f64.comp", ENTRY, &[("CALL".into(), call.into())], args)
+    }
+
+    /// One invocation per argument pair of `entry` (a math check shader: arguments at binding
+    /// 0, results at binding 1, the count as a push constant), shared by the f64 and f32 checks.
+    pub(crate) fn run_math_entry<A: bytemuck::Pod, R: bytemuck::Pod>(
+        &self,
+        name: &str,
+        entry: &str,
+        defines: &[(String, String)],
+        args: &[A],
+    ) -> Result<Vec<R>, GpuError> {
+        let spirv = self.compiler().compile_source(name, entry, defines)?.spirv;
         let pipeline = ComputePipeline::new(&self.ctx, &spirv, 2, 4, crate::vk::pipeline::Specialization::new())?;
-        let mut input = Buffer::new(&self.ctx, (args.len() * 16) as u64, "math args")?;
+        let mut input = Buffer::new(&self.ctx, std::mem::size_of_val(args) as u64, "math args")?;
         input.write(args)?;
-        let output = Buffer::new(&self.ctx, (args.len() * 8) as u64, "math results")?;
+        let output = Buffer::new(&self.ctx, (args.len() * std::mem::size_of::<R>()) as u64, "math results")?;
         let count = args.len() as u32;
         let dispatch = Dispatch {
             bindings: vec![BufferRange::whole(&input).read_only(), BufferRange::whole(&output)],

@@ -2,7 +2,7 @@
 //! built-ins and glsl/math_f32.glsl's replacements side by side, how tests/math_f32.rs measures
 //! both against Rust's f64 functions rounded to f32.
 use super::shade::GpuShader;
-use crate::vk::{run, Buffer, BufferRange, ComputePipeline, Dispatch, GpuError};
+use crate::vk::GpuError;
 
 /// Every GLSL float function measured, by name, with its argument count.
 pub const FUNCTIONS: &[(&str, usize)] = &[
@@ -100,19 +100,6 @@ impl GpuShader {
         if math == F32Math::Driver {
             defines.push(("MATH_F32_DRIVER".to_string(), "1".to_string()));
         }
-        let spirv = self.compiler().compile_source("math_f32.comp", ENTRY, &defines)?.spirv;
-        let pipeline = ComputePipeline::new(&self.ctx, &spirv, 2, 4, crate::vk::pipeline::Specialization::new())?;
-        let mut input = Buffer::new(&self.ctx, (args.len() * 8) as u64, "math args")?;
-        input.write(args)?;
-        let output = Buffer::new(&self.ctx, (args.len() * 4) as u64, "math results")?;
-        let count = args.len() as u32;
-        let dispatch = Dispatch {
-            bindings: vec![BufferRange::whole(&input).read_only(), BufferRange::whole(&output)],
-            push: count.to_le_bytes().to_vec(),
-            groups: [count.div_ceil(64), 1, 1],
-        };
-        run(&self.ctx, &pipeline, &[dispatch])?;
-        self.check_validation()?;
-        output.read(args.len())
+        self.run_math_entry("math_f32.comp", ENTRY, &defines, args)
     }
 }
