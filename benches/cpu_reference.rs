@@ -4,7 +4,7 @@
 mod common;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput};
 use shadelab::cpu::render;
-use shadelab::pipeline::prepare_scene;
+use shadelab::scene::pipeline::prepare_scene;
 use shadelab::scene::Scene;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};

@@ -2,8 +2,8 @@
 //! own size and at 3840x2160. Meshes are loaded once, outside the timed loop.
 mod common;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput};
-use shadelab::pipeline::load_meshes;
-use shadelab::raster::rasterize;
+use shadelab::scene::pipeline::load_meshes;
+use shadelab::scene::raster::rasterize;
 use shadelab::scene::Scene;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};

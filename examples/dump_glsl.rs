@@ -6,7 +6,7 @@
 //! `cargo run --release --example dump_glsl SCENE.toml`
 fn main() {
     let path = std::env::args().nth(1).expect("a scene file");
-    let p = shadelab::pipeline::prepare(std::path::Path::new(&path)).expect("the scene");
+    let p = shadelab::scene::pipeline::prepare(std::path::Path::new(&path)).expect("the scene");
     let plan = shadelab::pass::shadergen::generate(&p.scene, shadelab::pass::shadergen::Precision::F32);
     print!("{}", plan.source);
 }

@@ -37,7 +37,7 @@ fn main() {
     };
     let shader = GpuShader::new(&Default::default()).expect("a device");
     for path in scenes {
-        let p = shadelab::pipeline::prepare(std::path::Path::new(path)).expect("the scene");
+        let p = shadelab::scene::pipeline::prepare(std::path::Path::new(path)).expect("the scene");
         let compiled: Vec<_> = names
             .iter()
             .map(|n| {
@@ -59,10 +59,10 @@ fn main() {
         }
         println!("{path}");
         let reference = shadelab::cpu::render(&p.scene, &p.gbuffer);
-        let q = shadelab::output::Quantize::for_convention(p.scene.convention, true);
+        let q = shadelab::imageio::radiance::Quantize::for_convention(p.scene.convention, true);
         for (k, n) in names.iter().enumerate() {
             times[k].sort_by(f64::total_cmp);
-            let m = shadelab::compare::compare(images[k].as_ref().expect("a round"), &reference, &p.gbuffer, q);
+            let m = shadelab::lab::compare::compare(images[k].as_ref().expect("a round"), &reference, &p.gbuffer, q);
             println!(
                 "  {n:24} median {:7.2} ms  min {:7.2}  max rel err {:.2e}  max abs err {:.2e}",
                 times[k][rounds / 2],

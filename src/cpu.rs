@@ -1,9 +1,9 @@
 //! The f64 CPU reference: every covered pixel of a G-buffer shaded with the formulas of
 //! `models`, in parallel over pixels.
-use crate::gbuffer::GBuffer;
+use crate::imageio::radiance::Radiance;
 use crate::models::Model;
 use crate::models::{shade_light, Convention, Lit, Shading, Surface};
-use crate::output::Radiance;
+use crate::scene::gbuffer::GBuffer;
 use crate::scene::{Light, Scene};
 use glam::DVec3;
 use glam::Vec3;

@@ -19,7 +19,7 @@ pub enum Error {
     Image { path: PathBuf, message: String },
     /// `available`: what the process could still get when it was checked (alloc.rs), where
     /// known; None: an allocation of `bytes` failed.
-    #[error("not enough memory: {:.2} GB needed for {what}, {}", *bytes as f64 / 1e9, crate::alloc::show_available(*available))]
+    #[error("not enough memory: {:.2} GB needed for {what}, {}", *bytes as f64 / 1e9, crate::base::alloc::show_available(*available))]
     OutOfMemory { what: String, bytes: usize, available: Option<u64> },
     /// The CPU path of a scene whose model has no f64 twin.
     #[error("{}: {model} has no f64 CPU twin: render it on the device (--device gpu); its reference is the device's f64 result", scene.display())]

@@ -2,8 +2,8 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand, ValueEnum};
 use glam::DVec3;
-use shadelab::fsutil::OutputSet;
-use shadelab::output::Quantize;
+use shadelab::base::fsutil::OutputSet;
+use shadelab::imageio::radiance::Quantize;
 use shadelab::pass::shadergen::Precision;
 use shadelab::pass::GpuShader;
 use shadelab::vk::ContextOptions;
@@ -246,10 +246,10 @@ struct ExploreArgs {
     output: PathBuf,
     /// KEY=A..B:N, KEY=a,b,c or KEY=x: each value becomes a further subject, overlaid (KEY as
     /// in the [brdf] table: `roughness`; a scene's full path: materials.NAME.brdfs.1.roughness).
-    #[arg(long = "set", value_parser = shadelab::setting::parse)]
-    set: Vec<shadelab::setting::Setting>,
+    #[arg(long = "set", value_parser = shadelab::scene::setting::parse)]
+    set: Vec<shadelab::scene::setting::Setting>,
     /// Incidence angles of the lobe plots, degrees, comma separated.
-    #[arg(long, value_delimiter = ',', default_values_t = shadelab::explore::Options::default().angles)]
+    #[arg(long, value_delimiter = ',', default_values_t = shadelab::lab::explore::Options::default().angles)]
     angles: Vec<f64>,
     // The default is explore::Options's; tests::explore_defaults_are_the_librarys holds them equal.
     /// Direction to the light of the lit sphere, x,y,z (camera on +z, y up).
@@ -265,8 +265,8 @@ struct SweepArgs {
     scene: PathBuf,
     /// KEY=A..B:N, KEY=a,b,c or KEY=x, KEY a dotted path into the scene file, array entries by
     /// index (materials.teapot.brdfs.1.roughness). Several --set: every combination.
-    #[arg(long = "set", required = true, value_parser = shadelab::setting::parse)]
-    set: Vec<shadelab::setting::Setting>,
+    #[arg(long = "set", required = true, value_parser = shadelab::scene::setting::parse)]
+    set: Vec<shadelab::scene::setting::Setting>,
     /// The output directory: NN.png per value, sheet.png, sweep.json.
     #[arg(short, long)]
     output: PathBuf,
@@ -313,14 +313,14 @@ struct CompareArgs {
     layer: Option<String>,
     /// PSNR's convention: peak1 (colour channels, peak 1) or idiff (every channel, peak = the
     /// images' largest value).
-    #[arg(long, value_enum, default_value_t = shadelab::images::PsnrConvention::Peak1)]
-    psnr: shadelab::images::PsnrConvention,
+    #[arg(long, value_enum, default_value_t = shadelab::lab::images::PsnrConvention::Peak1)]
+    psnr: shadelab::lab::images::PsnrConvention,
     /// Which FLIP: auto (HDR-FLIP for two EXRs, else LDR-FLIP), ldr or hdr.
-    #[arg(long, value_enum, default_value_t = shadelab::flipscore::FlipKind::Auto)]
-    flip_kind: shadelab::flipscore::FlipKind,
+    #[arg(long, value_enum, default_value_t = shadelab::lab::images::flip::FlipKind::Auto)]
+    flip_kind: shadelab::lab::images::flip::FlipKind,
     /// How a PNG without sRGB or gAMA chunk is decoded: srgb or linear (seed-convention renders).
-    #[arg(long, value_enum, default_value_t = shadelab::imagefile::Untagged::Srgb)]
-    untagged_png: shadelab::imagefile::Untagged,
+    #[arg(long, value_enum, default_value_t = shadelab::imageio::decode::Untagged::Srgb)]
+    untagged_png: shadelab::imageio::decode::Untagged,
 }
 
 #[derive(clap::Args)]
@@ -375,7 +375,7 @@ enum F32MathArg {
 
 impl GpuArgs {
     fn open(&self) -> Result<GpuShader> {
-        let cache = shadelab::cache::default_dir();
+        let cache = shadelab::base::cache::default_dir();
         let opts = ContextOptions {
             gpu: self.name.clone(),
             validation: if self.validate { shadelab::vk::Validation::Required } else { shadelab::vk::Validation::Off },
@@ -453,7 +453,7 @@ fn parse_vec3(s: &str) -> Result<DVec3, String> {
     Ok(d)
 }
 
-fn print_metrics(title: &str, m: &shadelab::compare::Metrics) {
+fn print_metrics(title: &str, m: &shadelab::lab::compare::Metrics) {
     println!("{title}: {} covered pixels", m.pixels);
     println!(
         "{:<8} {:>11} {:>11} {:>11} {:>11} {:>11} {:>9} {:>5} {:>5}",
@@ -471,9 +471,9 @@ fn print_metrics(title: &str, m: &shadelab::compare::Metrics) {
 /// Output paths of `render`: one scene writes the named files, several scenes write
 /// <stem>.png (and <stem>.exr) into the named directories. Refuses unwritable formats and
 /// clashing names before any work is done.
-fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>) -> Result<Vec<shadelab::render::Job>> {
+fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>) -> Result<Vec<shadelab::lab::render::Job>> {
     use image::ImageFormat::{OpenExr, Png};
-    use shadelab::gbuffer::{image_format, output_format};
+    use shadelab::scene::gbuffer::{image_format, output_format};
     for p in output.iter().chain(&exr) {
         refuse_terminal(p)?;
     }
@@ -488,11 +488,11 @@ fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>
             if !matches!(output_format(e, OpenExr), Ok(OpenExr)) {
                 bail!("{}: --exr needs a *.exr file name (or - for stdout)", e.display());
             }
-            if shadelab::fsutil::destination(e).ok() == shadelab::fsutil::destination(&png).ok() {
+            if shadelab::base::fsutil::destination(e).ok() == shadelab::base::fsutil::destination(&png).ok() {
                 bail!("-o and --exr name the same destination {}", e.display());
             }
         }
-        return Ok(vec![shadelab::render::Job { scene: scene.clone(), png, exr }]);
+        return Ok(vec![shadelab::lab::render::Job { scene: scene.clone(), png, exr }]);
     }
     let Some(dir) = output else { bail!("{} scenes: name an output directory with -o DIR", scenes.len()) };
     for d in std::iter::once(&dir).chain(&exr) {
@@ -501,7 +501,7 @@ fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>
         }
         std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
     }
-    let mut jobs: Vec<shadelab::render::Job> = Vec::new();
+    let mut jobs: Vec<shadelab::lab::render::Job> = Vec::new();
     for scene in scenes {
         let stem = scene.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
         let png = dir.join(format!("{stem}.png"));
@@ -509,7 +509,7 @@ fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>
             bail!("{} and {} would both write {}: render them separately", other.scene.display(), scene.display(), png.display());
         }
         let exr = exr.as_ref().map(|d| d.join(format!("{stem}.exr")));
-        jobs.push(shadelab::render::Job { scene: scene.clone(), png, exr });
+        jobs.push(shadelab::lab::render::Job { scene: scene.clone(), png, exr });
     }
     Ok(jobs)
 }
@@ -526,7 +526,7 @@ fn refuse_terminal(path: &std::path::Path) -> Result<()> {
 
 /// `man`: one page on stdout, or every page into --dir.
 fn man(args: ManArgs) -> Result<()> {
-    let pages = shadelab::manpage::pages(<Cli as clap::CommandFactory>::command())?;
+    let pages = shadelab::lab::manpage::pages(<Cli as clap::CommandFactory>::command())?;
     if let Some(dir) = args.dir {
         std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
         for (name, page) in &pages {
@@ -546,7 +546,7 @@ fn man(args: ManArgs) -> Result<()> {
 
 /// Writes a whole file or nothing (`fsutil::write_atomic`).
 fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> Result<()> {
-    shadelab::fsutil::write_atomic(path, bytes).map_err(|e| shadelab::Error::io(path, e).into())
+    shadelab::base::fsutil::write_atomic(path, bytes).map_err(|e| shadelab::Error::io(path, e).into())
 }
 
 fn main() {
@@ -560,7 +560,7 @@ fn main() {
     // SIGINT, SIGTERM, SIGHUP: remove this run's temporaries (the previous outputs stay as
     // they were) and exit as interrupted.
     let _ = ctrlc::set_handler(|| {
-        shadelab::fsutil::remove_pending();
+        shadelab::base::fsutil::remove_pending();
         eprintln!("interrupted: the files being written were not replaced");
         // _exit, not exit: the C library's exit handlers (the Vulkan driver's among them)
         // would run while the main thread still uses the device, and crash it.
@@ -571,7 +571,7 @@ fn main() {
     // A device wait ran out: the driver's threads may still run the shader, so nothing is torn
     // down (exit handlers and destructors could wait for them): temporaries go, then _exit.
     if let Some(timeout) = shadelab::vk::abandoned() {
-        shadelab::fsutil::remove_pending();
+        shadelab::base::fsutil::remove_pending();
         eprintln!("error: {}", result.err().map_or_else(|| timeout.to_string(), |e| format!("{e:#}")));
         use std::io::Write;
         let _ = std::io::stdout().flush();
@@ -610,12 +610,12 @@ fn render(args: RenderArgs) -> Result<()> {
     let defaulted = output.is_none();
     let jobs = render_jobs(&scenes, output, exr)?;
     if jobs.len() > 1 {
-        shadelab::render::check_jobs(&jobs)?;
+        shadelab::lab::render::check_jobs(&jobs)?;
     }
     // The default name is said, and so is the earlier render it replaces (a re-render in an
     // edit loop is what replacing is for; -o names any other file).
     let replaced = defaulted && jobs[0].png.exists();
-    let out = shadelab::render::Output { srgb, linear, png16 };
+    let out = shadelab::lab::render::Output { srgb, linear, png16 };
     let t0 = Instant::now();
     // Several scenes: a progress bar (on a terminal only; hidden otherwise).
     let bar = if jobs.len() > 1 { progress(jobs.len() as u64) } else { indicatif::ProgressBar::hidden() };
@@ -628,7 +628,7 @@ fn render(args: RenderArgs) -> Result<()> {
         Device::Cpu => {
             for job in &jobs {
                 bar.set_message(job.scene.display().to_string());
-                let s = shadelab::render::cpu(job, out)?;
+                let s = shadelab::lab::render::cpu(job, out)?;
                 if timings {
                     report(format!("{}: cpu-f64: {}", job.scene.display(), s.line()));
                 }
@@ -636,7 +636,7 @@ fn render(args: RenderArgs) -> Result<()> {
             }
         }
         Device::Gpu => {
-            let shader = shadelab::render::gpu(
+            let shader = shadelab::lab::render::gpu(
                 &jobs,
                 || gpu.open(),
                 precision,
@@ -675,14 +675,14 @@ fn gbuffer(args: GbufferArgs) -> Result<()> {
     let GbufferArgs { scene, output } = args;
     refuse_terminal(&output)?;
     let scene = shadelab::scene::Scene::load(&scene)?;
-    let inputs = shadelab::fsutil::Inputs::of_scenes("gbuffer", std::slice::from_ref(&scene));
-    let one_file = shadelab::gbuffer::image_format(&output).ok() == Some(image::ImageFormat::OpenExr) || output.as_os_str() == "-";
+    let inputs = shadelab::base::fsutil::Inputs::of_scenes("gbuffer", std::slice::from_ref(&scene));
+    let one_file = shadelab::scene::gbuffer::image_format(&output).ok() == Some(image::ImageFormat::OpenExr) || output.as_os_str() == "-";
     if one_file {
         inputs.check_file(&output)?;
     } else {
-        inputs.check_names(&output, &shadelab::gbuffer::DIR_FILES)?;
+        inputs.check_names(&output, &shadelab::scene::gbuffer::DIR_FILES)?;
     }
-    let prepared = shadelab::pipeline::prepare_scene(scene)?;
+    let prepared = shadelab::scene::pipeline::prepare_scene(scene)?;
     if one_file {
         prepared.gbuffer.write_exr(&output, &prepared.scene)?;
     } else {
@@ -695,15 +695,15 @@ fn gbuffer(args: GbufferArgs) -> Result<()> {
 fn diff(args: DiffArgs) -> Result<()> {
     let DiffArgs { scene, gpu, precision, heatmap, json, tolerance } = args;
     if let Some(h) = &heatmap {
-        if !matches!(shadelab::gbuffer::image_format(h), Ok(image::ImageFormat::Png)) {
+        if !matches!(shadelab::scene::gbuffer::image_format(h), Ok(image::ImageFormat::Png)) {
             bail!("{}: the heatmap is an 8-bit colour image; name it *.png", h.display());
         }
     }
     let loaded = shadelab::scene::Scene::load(&scene)?;
     if let Some(h) = &heatmap {
-        shadelab::fsutil::Inputs::of_scenes("diff", std::slice::from_ref(&loaded)).check_file(h)?;
+        shadelab::base::fsutil::Inputs::of_scenes("diff", std::slice::from_ref(&loaded)).check_file(h)?;
     }
-    let (shader, prepared) = rayon::join(|| gpu.open(), || shadelab::pipeline::prepare_scene(loaded));
+    let (shader, prepared) = rayon::join(|| gpu.open(), || shadelab::scene::pipeline::prepare_scene(loaded));
     let (shader, p) = (shader?, prepared?);
     let (got, _) = shader.render(&p.scene, &p.gbuffer, precision)?;
     // Models without a CPU twin (BRDF Explorer files) are held to the device's f64 result.
@@ -712,9 +712,9 @@ fn diff(args: DiffArgs) -> Result<()> {
         Some(_) => (shader.render(&p.scene, &p.gbuffer, Precision::F64)?.0, "gpu-f64"),
     };
     let q = Quantize::for_convention(p.scene.convention, false);
-    let m = shadelab::compare::compare(&got, &reference, &p.gbuffer, q);
+    let m = shadelab::lab::compare::compare(&got, &reference, &p.gbuffer, q);
     if let Some(h) = &heatmap {
-        shadelab::compare::write_heatmap(h, &got, &reference, &p.gbuffer)?;
+        shadelab::lab::compare::write_heatmap(h, &got, &reference, &p.gbuffer)?;
     }
     if json {
         let out = serde_json::json!({
@@ -756,9 +756,9 @@ fn compare(args: CompareArgs) -> Result<()> {
         flip_kind,
         untagged_png,
     } = args;
-    let thresholds = shadelab::images::Thresholds { fail, warn, fail_percent, warn_percent };
-    let o = shadelab::images::Options { thresholds, layer, psnr, flip: flip_kind, untagged_png, keep_error: error_map.is_some() };
-    let mut inputs = shadelab::fsutil::Inputs::new("compare");
+    let thresholds = shadelab::lab::images::Thresholds { fail, warn, fail_percent, warn_percent };
+    let o = shadelab::lab::images::Options { thresholds, layer, psnr, flip: flip_kind, untagged_png, keep_error: error_map.is_some() };
+    let mut inputs = shadelab::base::fsutil::Inputs::new("compare");
     inputs.add(&reference);
     inputs.add(&test);
     if let Err(e) = error_map.iter().chain(&flip).try_for_each(|out| inputs.check_file(out)) {
@@ -766,7 +766,7 @@ fn compare(args: CompareArgs) -> Result<()> {
         eprintln!("error: {e}");
         std::process::exit(4);
     }
-    let (c, maps) = match shadelab::images::compare_files(&reference, &test, &o) {
+    let (c, maps) = match shadelab::lab::images::compare_files(&reference, &test, &o) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
@@ -774,10 +774,10 @@ fn compare(args: CompareArgs) -> Result<()> {
         }
     };
     if let (Some(p), Some((names, e))) = (&error_map, &maps.abs_error) {
-        shadelab::images::write_error_map(p, c.width, c.height, names, e)?;
+        shadelab::lab::images::write_error_map(p, c.width, c.height, names, e)?;
     }
     if let (Some(p), Some(map)) = (&flip, &maps.flip) {
-        shadelab::gbuffer::save_as(p, map)?;
+        shadelab::scene::gbuffer::save_as(p, map)?;
     }
     if json {
         println!("{}", c.to_json());
@@ -787,7 +787,7 @@ fn compare(args: CompareArgs) -> Result<()> {
     std::process::exit(c.verdict.exit_code());
 }
 
-fn print_comparison(c: &shadelab::images::Comparison) {
+fn print_comparison(c: &shadelab::lab::images::Comparison) {
     println!("{} against {} ({}x{}), both decoded to linear values:", c.test.display(), c.reference.display(), c.width, c.height);
     println!("  reference: {}\n  test: {}", c.decoding.reference, c.decoding.test);
     for l in &c.layers {
@@ -828,7 +828,7 @@ fn models(args: ModelsArgs) -> Result<()> {
                 m.stress.iter().map(|s| s.id).collect::<Vec<_>>().join(", "),
                 m.summary
             );
-            for k in shadelab::params::describe(m) {
+            for k in shadelab::models::params::describe(m) {
                 println!("    {k}");
             }
         }
@@ -897,13 +897,16 @@ fn bench(args: BenchArgs) -> Result<()> {
     if let Some(dir) = replot {
         let path = dir.join("report.json");
         let text = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
-        let r: shadelab::bench::Report =
+        let r: shadelab::lab::bench::Report =
             serde_json::from_slice(&text).with_context(|| format!("{}: not a bench report", path.display()))?;
         // report.json stays as it is (its bytes, carried into the new set, as are the set's
         // other files): it is what the report is rebuilt from, so it is no input to guard the
         // directory against.
-        let out =
-            OutputSet::begin(&dir, &shadelab::fsutil::Inputs::new("bench"), &shadelab::report::bench::REPORT_FILES.map(String::from))?;
+        let out = OutputSet::begin(
+            &dir,
+            &shadelab::base::fsutil::Inputs::new("bench"),
+            &shadelab::report::bench::REPORT_FILES.map(String::from),
+        )?;
         write_bench_report(&r, out.dir(), &shadelab::report::bench::markdown(&r), &text)?;
         out.keep_previous()?;
         out.commit()?;
@@ -911,8 +914,8 @@ fn bench(args: BenchArgs) -> Result<()> {
         return Ok(());
     }
     // Without scene arguments: the project's scenes, built into the binary.
-    let builtin = if scenes.is_empty() { Some(shadelab::bench::BuiltinScenes::write()?) } else { None };
-    let mut inputs = shadelab::fsutil::Inputs::new("bench");
+    let builtin = if scenes.is_empty() { Some(shadelab::lab::bench::BuiltinScenes::write()?) } else { None };
+    let mut inputs = shadelab::base::fsutil::Inputs::new("bench");
     if builtin.is_none() {
         for s in &scenes {
             inputs.add_scene(&shadelab::scene::Scene::load(s)?);
@@ -933,9 +936,9 @@ fn bench(args: BenchArgs) -> Result<()> {
     let shader = gpu.open()?;
     if switches {
         let (size, p) = (sizes[0], precision[0]);
-        let n = scenes.len() * (shadelab::bench::switch_variants().len() + shadelab::bench::CACHE_VARIANTS);
+        let n = scenes.len() * (shadelab::lab::bench::switch_variants().len() + shadelab::lab::bench::CACHE_VARIANTS);
         let bar = progress(n as u64);
-        let rows = shadelab::bench::switches(&shader, &scenes, size, p, runs, &bar)?;
+        let rows = shadelab::lab::bench::switches(&shader, &scenes, size, p, runs, &bar)?;
         bar.finish_and_clear();
         let md = shadelab::report::bench::switches_markdown(&rows, size, p);
         println!("{md}");
@@ -948,15 +951,15 @@ fn bench(args: BenchArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let cfg = shadelab::bench::BenchConfig { scenes, resolutions: sizes, precisions: precision, runs };
+    let cfg = shadelab::lab::bench::BenchConfig { scenes, resolutions: sizes, precisions: precision, runs };
     let bar = progress((cfg.scenes.len() * cfg.resolutions.len() * cfg.precisions.len()) as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cells, {elapsed} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let mut r = shadelab::bench::run(&shader, &cfg, &bar)?;
+    let mut r = shadelab::lab::bench::run(&shader, &cfg, &bar)?;
     bar.set_message("fresh-process renders, one process against one per scene");
-    (r.processes, r.batch) = shadelab::bench::process_costs(&cfg.scenes, runs.max(11), gpu.name.as_deref())?;
+    (r.processes, r.batch) = shadelab::lab::bench::process_costs(&cfg.scenes, runs.max(11), gpu.name.as_deref())?;
     bar.finish_and_clear();
     let md = shadelab::report::bench::markdown(&r);
     println!("{md}");
@@ -987,10 +990,10 @@ fn json_path(json: &std::path::Path, set: Option<&OutputSet>) -> PathBuf {
 
 /// The bench's cells and timed renders against their limits, before any work.
 fn bench_limits(scenes: &[PathBuf], sizes: &[(u32, u32)], precision: &[Precision], runs: usize, switches: bool) -> Result<()> {
-    use shadelab::limits::{check, MAX_BENCH_CELLS, MAX_BENCH_RENDERS};
+    use shadelab::lab::limits::{check, MAX_BENCH_CELLS, MAX_BENCH_RENDERS};
     let mut f = vec![("scenes".to_string(), scenes.len())];
     if switches {
-        f.push(("variants".into(), shadelab::bench::switch_variants().len() + shadelab::bench::CACHE_VARIANTS));
+        f.push(("variants".into(), shadelab::lab::bench::switch_variants().len() + shadelab::lab::bench::CACHE_VARIANTS));
     } else {
         f.extend([("sizes".into(), sizes.len()), ("precisions".into(), precision.len())]);
     }
@@ -1002,12 +1005,12 @@ fn bench_limits(scenes: &[PathBuf], sizes: &[(u32, u32)], precision: &[Precision
 
 /// report.md (`md`, the report's markdown), report.json (`json`), runtime-vs-error.png and
 /// report.html of a bench run into `dir`.
-fn write_bench_report(r: &shadelab::bench::Report, dir: &std::path::Path, md: &str, json: &[u8]) -> Result<()> {
+fn write_bench_report(r: &shadelab::lab::bench::Report, dir: &std::path::Path, md: &str, json: &[u8]) -> Result<()> {
     write_atomic(&dir.join("report.md"), md.as_bytes())?;
     write_atomic(&dir.join("report.json"), json)?;
     shadelab::report::bench::plot(r, &dir.join("runtime-vs-error.png"))?;
     let page = format!("# shadelab bench\n\n{md}\n![run time against error](runtime-vs-error.png)\n");
-    shadelab::report::html::write(&dir.join("report.html"), "shadelab bench", &page, dir)?;
+    shadelab::figure::html::write(&dir.join("report.html"), "shadelab bench", &page, dir)?;
     Ok(())
 }
 
@@ -1019,15 +1022,15 @@ fn explore(args: ExploreArgs) -> Result<()> {
     if let Some(a) = angles.iter().find(|a| !(0.0..90.0).contains(*a)) {
         bail!("--angles: {a} is not an incidence angle in [0, 90) degrees");
     }
-    let subjects = shadelab::explore::load_all(&files, &set)?;
-    let mut inputs = shadelab::fsutil::Inputs::new("explore");
+    let subjects = shadelab::lab::explore::load_all(&files, &set)?;
+    let mut inputs = shadelab::base::fsutil::Inputs::new("explore");
     files.iter().for_each(|f| inputs.add(f));
     subjects.iter().for_each(|s| inputs.add_brdfs(std::slice::from_ref(&s.brdf)));
-    let opts = shadelab::explore::Options { angles, light, ..Default::default() };
-    let out = OutputSet::begin(&output, &inputs, &shadelab::explore::file_names(&subjects, &opts))?;
+    let opts = shadelab::lab::explore::Options { angles, light, ..Default::default() };
+    let out = OutputSet::begin(&output, &inputs, &shadelab::lab::explore::file_names(&subjects, &opts))?;
     let shader = gpu.open()?;
     let bar = progress(0);
-    let r = shadelab::explore::run(&shader, &subjects, &opts, out.dir(), &bar)?;
+    let r = shadelab::lab::explore::run(&shader, &subjects, &opts, out.dir(), &bar)?;
     out.commit()?;
     bar.finish_and_clear();
     for s in &r.subjects {
@@ -1041,21 +1044,21 @@ fn explore(args: ExploreArgs) -> Result<()> {
 fn sweep(args: SweepArgs) -> Result<()> {
     let SweepArgs { scene, set, output, precision, vs_processes, gpu } = args;
     // Every value checked before the device starts.
-    let plan = shadelab::sweep::Plan::new(&scene, &set)?;
+    let plan = shadelab::lab::sweep::Plan::new(&scene, &set)?;
     let out = OutputSet::begin(
         &output,
-        &shadelab::fsutil::Inputs::of_scenes("sweep", &plan.scenes),
-        &shadelab::sweep::file_names(plan.combos.len()),
+        &shadelab::base::fsutil::Inputs::of_scenes("sweep", &plan.scenes),
+        &shadelab::lab::sweep::file_names(plan.combos.len()),
     )?;
     let shader = gpu.open()?;
     let bar = progress(0);
-    let mut r = shadelab::sweep::run(&shader, &plan, precision, out.dir(), &bar)?;
+    let mut r = shadelab::lab::sweep::run(&shader, &plan, precision, out.dir(), &bar)?;
     bar.finish_and_clear();
     if vs_processes {
         note("timing the same renders as separate processes ...");
         let exe = std::env::current_exe().context("finding this executable")?;
         let scratch = out.dir().join("processes");
-        let (median, total) = shadelab::sweep::separate_processes(&exe, &plan, precision, &scratch)?;
+        let (median, total) = shadelab::lab::sweep::separate_processes(&exe, &plan, precision, &scratch)?;
         std::fs::remove_dir_all(&scratch).with_context(|| format!("removing {}", scratch.display()))?;
         (r.process_median_ms, r.processes_total_ms) = (Some(median), Some(total));
     }
@@ -1080,7 +1083,7 @@ fn sweep(args: SweepArgs) -> Result<()> {
 
 /// `stress FILE.brdf ...`: the BRDF Explorer folder report.
 fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, json: bool, report: Option<&std::path::Path>) -> Result<()> {
-    let mut inputs = shadelab::fsutil::Inputs::new("stress");
+    let mut inputs = shadelab::base::fsutil::Inputs::new("stress");
     files.iter().for_each(|f| inputs.add(f));
     let names = ["report.md", "report.json"].map(String::from);
     let out = report.map(|dir| OutputSet::begin(dir, &inputs, &names)).transpose()?;
@@ -1090,7 +1093,7 @@ fn stress_files(files: &[PathBuf], samples: usize, seed: u64, gpu: &GpuArgs, jso
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let r = shadelab::explorer::stress::run(&shader, files, samples, seed, &bar)?;
+    let r = shadelab::lab::folder::run(&shader, files, samples, seed, &bar)?;
     bar.finish_and_clear();
     let md = shadelab::report::explorer::markdown(&r, &shadelab::report::command_line(&std::env::args().collect::<Vec<_>>()));
     if json {
@@ -1111,33 +1114,33 @@ fn stress(args: StressArgs) -> Result<()> {
     let StressArgs { files, model, precision, samples, seed, gpu, json, report } = args;
     let cases = match &model {
         _ if !files.is_empty() => ("BRDF Explorer files".to_string(), files.len()),
-        Some(m) => (format!("cases of {m}"), shadelab::stress::cases(m).len()),
-        None => ("cases".to_string(), shadelab::stress::models().iter().map(|m| shadelab::stress::cases(m).len()).sum()),
+        Some(m) => (format!("cases of {m}"), shadelab::lab::stress::cases(m).len()),
+        None => ("cases".to_string(), shadelab::lab::stress::models().iter().map(|m| shadelab::lab::stress::cases(m).len()).sum()),
     };
     // A file is evaluated at all three precisions, whatever --precision says.
     let precisions = if files.is_empty() { precision.len() } else { 3 };
     let factors = [("samples".to_string(), samples), cases, ("precisions".to_string(), precisions)];
-    shadelab::limits::check("stress", "evaluations", &factors, shadelab::limits::MAX_STRESS_EVALUATIONS)?;
+    shadelab::lab::limits::check("stress", "evaluations", &factors, shadelab::lab::limits::MAX_STRESS_EVALUATIONS)?;
     if !files.is_empty() {
         return stress_files(&files, samples, seed, &gpu, json, report.as_deref());
     }
     let models: Vec<&str> = match &model {
-        Some(m) if shadelab::stress::models().contains(&m.as_str()) => vec![m.as_str()],
+        Some(m) if shadelab::lab::stress::models().contains(&m.as_str()) => vec![m.as_str()],
         Some(m) => bail!(
             "unknown model \"{m}\" (expected one of {}; a BRDF Explorer file is given as a file: `shadelab stress FILE.brdf`)",
-            shadelab::stress::models().join(", ")
+            shadelab::lab::stress::models().join(", ")
         ),
-        None => shadelab::stress::models(),
+        None => shadelab::lab::stress::models(),
     };
     let names = shadelab::report::stress::REPORT_FILES.map(String::from);
-    let out = report.as_ref().map(|d| OutputSet::begin(d, &shadelab::fsutil::Inputs::new("stress"), &names)).transpose()?;
+    let out = report.as_ref().map(|d| OutputSet::begin(d, &shadelab::base::fsutil::Inputs::new("stress"), &names)).transpose()?;
     let shader = gpu.open()?;
     let bar = progress(0);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} {elapsed} {msg}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let r = shadelab::stress::run_suite(&shader, &models, &precision, samples, seed, &bar)?;
+    let r = shadelab::lab::stress::run_suite(&shader, &models, &precision, samples, seed, &bar)?;
     bar.finish_and_clear();
     if json {
         println!("{}", serde_json::to_string(&r)?);
@@ -1147,7 +1150,7 @@ fn stress(args: StressArgs) -> Result<()> {
         let command = shadelab::report::command_line(&std::env::args().collect::<Vec<_>>());
         let md = shadelab::report::stress::markdown(&r, &plots, &command);
         write_atomic(&out.dir().join("accuracy.md"), md.as_bytes())?;
-        shadelab::report::html::write(&out.dir().join("accuracy.html"), "shadelab stress", &md, out.dir())?;
+        shadelab::figure::html::write(&out.dir().join("accuracy.html"), "shadelab stress", &md, out.dir())?;
         out.commit()?;
         note(format!("report in {}", dir.join("accuracy.md").display()));
     }
@@ -1179,7 +1182,7 @@ fn stress(args: StressArgs) -> Result<()> {
         .iter()
         .filter_map(|row| {
             let p = Precision::from_name(row.precision)?;
-            let b = shadelab::stress::bound(row.model, p);
+            let b = shadelab::lab::stress::bound(row.model, p);
             (row.params == "default" && row.wc_max_rel > b)
                 .then(|| format!("{} {}: {:.3e} > {b:e}", row.model, row.precision, row.wc_max_rel))
         })
@@ -1199,7 +1202,7 @@ mod tests {
     fn explore_defaults_are_the_librarys() {
         let cli = Cli::try_parse_from(["shadelab", "explore", "a.brdf", "-o", "out"]).unwrap();
         let Command::Explore(a) = cli.command else { panic!("parsed as another command") };
-        let d = shadelab::explore::Options::default();
+        let d = shadelab::lab::explore::Options::default();
         assert_eq!(a.angles, d.angles);
         assert_eq!(a.light, d.light);
     }

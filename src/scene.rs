@@ -1,9 +1,14 @@
 //! Scene files (TOML, design.md's contract): parsing with serde, then validation that names the
 //! file, the line and the key of every problem.
+pub mod gbuffer;
+pub mod mesh;
+pub mod pipeline;
+pub mod raster;
+pub mod setting;
 use crate::error::{Error, Result};
+use crate::models::params::{instance, num, show3, Source, Table};
 use crate::models::Role;
 pub use crate::models::{Brdf, Convention, Material, Shading};
-use crate::params::{instance, num, show3, Source, Table};
 use glam::DVec3;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -78,7 +83,7 @@ pub struct Scene {
 
 impl Scene {
     pub fn load(path: &Path) -> Result<Scene> {
-        let text = crate::fsutil::read_input_text(path, MAX_SCENE_BYTES).map_err(|e| Error::io(path, e))?;
+        let text = crate::base::fsutil::read_input_text(path, MAX_SCENE_BYTES).map_err(|e| Error::io(path, e))?;
         Scene::parse(&text, path)
     }
 
@@ -277,7 +282,7 @@ impl RawScene {
             .zip(origins)
             .flat_map(|(m, at)| at.into_iter().zip(m.shading.instances()).map(|((key, span), i)| (key, span, i)))
             .collect();
-        crate::limits::check_scene(src, &mut entries)?;
+        crate::models::limits::check_scene(src, &mut entries)?;
         if self.objects.is_empty() {
             return Err(src.error(0..0, "the scene has no [[objects]]: nothing to render"));
         }
@@ -386,7 +391,7 @@ impl RawObject {
 pub const MAX_SCENE_BYTES: u64 = 16 << 20;
 
 pub fn load_brdf(path: &Path) -> Result<Brdf> {
-    let text = crate::fsutil::read_input_text(path, MAX_SCENE_BYTES).map_err(|e| Error::io(path, e))?;
+    let text = crate::base::fsutil::read_input_text(path, MAX_SCENE_BYTES).map_err(|e| Error::io(path, e))?;
     parse_brdf(&text, path)
 }
 

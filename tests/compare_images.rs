@@ -67,7 +67,8 @@ fn compare_gives_idiffs_verdicts_and_exit_codes() {
 /// An 8x4 R G B EXR of `pixel(i)` for pixel i.
 fn exr(path: &Path, pixel: impl Fn(usize) -> [f32; 3]) {
     let samples: Vec<f32> = (0..32).flat_map(&pixel).collect();
-    shadelab::exrfile::write(path, 8, 4, shadelab::exrfile::planar(&["R", "G", "B"], &samples).unwrap(), Default::default()).unwrap();
+    shadelab::imageio::exr::write(path, 8, 4, shadelab::imageio::exr::planar(&["R", "G", "B"], &samples).unwrap(), Default::default())
+        .unwrap();
 }
 
 #[test]

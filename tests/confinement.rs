@@ -163,12 +163,12 @@ fn the_spirv_wall_alone_refuses_every_way_out() {
     ];
     for (name, body, needle) in cases {
         let words = spirv(&format!("{head}{body}\n"));
-        let e = shadelab::explorer::confine::check(&words, &[]).expect_err(name);
+        let e = shadelab::models::brdf_file::confine::check(&words, &[]).expect_err(name);
         assert!(e.contains(needle), "{name}: {e}");
     }
     // What a BRDF does passes: arithmetic, loops, a small local array, a parameter global.
     let ok = "#version 450\nfloat brdf_p;\nfloat f(float x) { float a[4] = float[](1.0, 2.0, 3.0, x); float s = 0.0; for (int i = 0; i < 4; i++) s += a[i] * brdf_p; return sqrt(s); }\nvoid main() { float r = f(2.0); }\n";
-    assert_eq!(shadelab::explorer::confine::check(&spirv(ok), &["brdf_p".into()]), Ok(()));
+    assert_eq!(shadelab::models::brdf_file::confine::check(&spirv(ok), &["brdf_p".into()]), Ok(()));
 }
 
 #[test]
@@ -176,11 +176,11 @@ fn every_brdf_explorer_file_passes_the_wall_at_every_precision() {
     let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/brdf-explorer");
     let mut n = 0;
     for e in std::fs::read_dir(&dir).unwrap().flatten().filter(|e| e.path().extension().is_some_and(|x| x == "brdf")) {
-        let f = shadelab::explorer::file::BrdfFile::load(&e.path()).unwrap();
-        for p in shadelab::precision::Precision::ALL {
-            let words = spirv(&shadelab::explorer::translate::check_module(&f, p));
-            let params = shadelab::explorer::translate::param_globals(&f);
-            shadelab::explorer::confine::check(&words, &params).unwrap_or_else(|m| panic!("{}: {p:?}: {m}", f.name()));
+        let f = shadelab::models::brdf_file::file::BrdfFile::load(&e.path()).unwrap();
+        for p in shadelab::base::precision::Precision::ALL {
+            let words = spirv(&shadelab::models::brdf_file::translate::check_module(&f, p));
+            let params = shadelab::models::brdf_file::translate::param_globals(&f);
+            shadelab::models::brdf_file::confine::check(&words, &params).unwrap_or_else(|m| panic!("{}: {p:?}: {m}", f.name()));
         }
         n += 1;
     }

@@ -5,7 +5,7 @@
 mod common;
 use common::{scratch_dir, shadelab};
 use glam::DVec3;
-use shadelab::explore::views::{self, Evaluator};
+use shadelab::lab::explore::views::{self, Evaluator};
 use shadelab::models::{find, Brdf, Role};
 use std::path::PathBuf;
 
@@ -52,7 +52,7 @@ fn lambert_is_a_half_circle_with_albedo_pi_a() {
         assert!(l3.f.iter().all(|f| *f == a));
     }
     // The sheet's getRadiance is not divided by pi: its directional albedo is pi * albedo.
-    for (theta, alb) in views::albedo(&CPU, &b, &shadelab::explore::ALBEDO_ANGLES).unwrap() {
+    for (theta, alb) in views::albedo(&CPU, &b, &shadelab::lab::explore::ALBEDO_ANGLES).unwrap() {
         for c in 0..3 {
             let want = std::f64::consts::PI * a[c];
             assert!((alb[c] / want - 1.0).abs() < 1e-3, "theta_l {theta}: channel {c} {} vs {want}", alb[c]);
@@ -137,7 +137,7 @@ fn explore_writes_every_view_for_several_subjects() {
     let sphere = image::open(out.join(subjects[0]["sphere"].as_str().unwrap())).unwrap().to_rgb8();
     let (w, h) = sphere.dimensions();
     // Around the sphere, the neutral grey background (the shadow side's black stands out).
-    let bg = shadelab::explore::sphere::BACKGROUND;
+    let bg = shadelab::lab::explore::sphere::BACKGROUND;
     assert_eq!([sphere.get_pixel(0, 0).0, sphere.get_pixel(w - 1, h - 1).0], [bg, bg]);
     // The sphere's own pixels only: the background would add the same to every quarter.
     let quarter = |x0: u32, y0: u32| {

@@ -38,7 +38,7 @@ fn rel(a: DVec3, b: DVec3) -> f64 {
 
 /// A few upper-hemisphere direction sets with N = +z and BRDF Explorer's frame.
 fn directions() -> Vec<[DVec3; 5]> {
-    let mut rng = shadelab::stress::Rng::new(9);
+    let mut rng = shadelab::lab::stress::Rng::new(9);
     (0..6)
         .map(|_| {
             let mut up = || loop {
@@ -241,7 +241,7 @@ fn the_folder_report_covers_every_file() {
         .collect();
     files.sort();
     assert_eq!(files.len(), 40);
-    let r = shadelab::explorer::stress::run(&gpu, &files, 2000, 1, &indicatif::ProgressBar::hidden()).unwrap();
+    let r = shadelab::lab::folder::run(&gpu, &files, 2000, 1, &indicatif::ProgressBar::hidden()).unwrap();
     assert_eq!(r.rows.len(), 40);
     assert_eq!(r.rows.iter().filter(|x| x.compiles).count(), 40, "every file compiles at every precision");
     let diag: Vec<&str> = r.rows.iter().filter(|x| x.status == "diagnostic view").map(|x| x.file.as_str()).collect();

@@ -4,9 +4,9 @@
 mod common;
 use common::*;
 use glam::DVec3;
+use shadelab::lab::stress::Rng;
 use shadelab::models::tangent_frame;
 use shadelab::pass::shadergen::{EvalTarget, Precision};
-use shadelab::stress::Rng;
 use std::path::PathBuf;
 
 /// The file's formula at its defaults (a = 0.75, tint = (1, 0.5, 0.25)).

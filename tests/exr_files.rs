@@ -66,7 +66,7 @@ fn the_gbuffer_exr_holds_every_channel_and_the_camera() {
         assert!(attrs.other.contains_key(&Text::from(key)), "attribute {key}");
     }
     // The values are the G-buffer's.
-    let p = shadelab::pipeline::prepare(&path).unwrap();
+    let p = shadelab::scene::pipeline::prepare(&path).unwrap();
     let g = &p.gbuffer;
     let f = |n: &str| chan(n).sample_data.values_as_f32().collect::<Vec<f32>>();
     let (px, nz, z, a) = (f("P.X"), f("N.Z"), f("Z"), f("A"));
@@ -118,7 +118,7 @@ fn a_render_exr_and_png_carry_the_renders_facts() {
     let img = read(&exr);
     let attrs = &img.layer_data[0].attributes;
     assert!(attrs.world_to_camera.is_some() && attrs.world_to_normalized_device.is_some());
-    let p = shadelab::pipeline::prepare(&path).unwrap();
+    let p = shadelab::scene::pipeline::prepare(&path).unwrap();
     let c = &p.scene.camera;
     // Typed v2f, as OpenEXR has them, with the scene's values.
     let v2f = |k: &str| match attrs.other.get(&Text::from(k)) {

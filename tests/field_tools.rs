@@ -75,7 +75,7 @@ fn num(v: &serde_json::Value) -> f64 {
 /// An 8x4 EXR of the named channels, channel c of pixel i = f(i, c).
 fn exr(path: &Path, names: &[&str], f: impl Fn(usize, usize) -> f32) {
     let samples: Vec<f32> = (0..32).flat_map(|i| (0..names.len()).map(move |c| (i, c))).map(|(i, c)| f(i, c)).collect();
-    shadelab::exrfile::write(path, 8, 4, shadelab::exrfile::planar(names, &samples).unwrap(), Default::default()).unwrap();
+    shadelab::imageio::exr::write(path, 8, 4, shadelab::imageio::exr::planar(names, &samples).unwrap(), Default::default()).unwrap();
 }
 
 #[test]

@@ -54,7 +54,7 @@ fn brdf_inputs_parse_or_fail_cleanly() {
 #[test]
 fn obj_inputs_load_valid_meshes_or_fail_cleanly() {
     replay("obj", |f, data| {
-        let m = match shadelab::mesh::Mesh::parse(data, Path::new("fuzz.obj")) {
+        let m = match shadelab::scene::mesh::Mesh::parse(data, Path::new("fuzz.obj")) {
             Ok(m) => m,
             Err(e) => return clean_error(f, &e, "fuzz.obj"),
         };
@@ -78,8 +78,8 @@ fn spirv_cache_inputs_are_accepted_only_whole() {
 fn explorer_file_inputs_parse_and_translate_or_fail_cleanly() {
     replay("explorer_file", |path, data| {
         if let Ok(text) = std::str::from_utf8(data) {
-            if let Ok(f) = shadelab::explorer::file::BrdfFile::parse(text, Path::new("fuzz.brdf")) {
-                for p in shadelab::precision::Precision::ALL {
+            if let Ok(f) = shadelab::models::brdf_file::file::BrdfFile::parse(text, Path::new("fuzz.brdf")) {
+                for p in shadelab::base::precision::Precision::ALL {
                     let code = f.code(p);
                     assert_eq!(code.lines().count(), f.shader.lines().count(), "{}: {p:?}", path.display());
                     assert!(!code.lines().any(|l| l.trim_start().starts_with('#')), "{}: {p:?}", path.display());
@@ -94,7 +94,7 @@ fn explorer_file_inputs_parse_and_translate_or_fail_cleanly() {
 /// as well as passes, so both sides are exercised.
 #[test]
 fn confine_inputs_are_refused_or_only_compute() {
-    use shadelab::explorer::{confine, file::BrdfFile, translate};
+    use shadelab::models::brdf_file::{confine, file::BrdfFile, translate};
     let sc = shadelab::vk::ShaderCompiler::new(shadelab::pass::shadergen::glsl_sources(), None).unwrap();
     let (mut passed, mut refused) = (0, 0);
     replay("confine", |path, data| {
@@ -111,7 +111,7 @@ fn confine_inputs_are_refused_or_only_compute() {
             refused += 1;
             return;
         };
-        let Ok(c) = sc.compile_unoptimized("fuzz.comp", &translate::check_module(&f, shadelab::precision::Precision::F32)) else {
+        let Ok(c) = sc.compile_unoptimized("fuzz.comp", &translate::check_module(&f, shadelab::base::precision::Precision::F32)) else {
             refused += 1;
             return;
         };

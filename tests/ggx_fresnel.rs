@@ -3,9 +3,9 @@
 //! cancellation-free form against the file's literal form in f64 where that one is accurate.
 mod common;
 use common::*;
+use shadelab::lab::stress::{reference, run_case, samples, Case};
 use shadelab::models::ggx::{self, Ggx};
 use shadelab::pass::shadergen::{EvalTarget, Precision};
-use shadelab::stress::{reference, run_case, samples, Case};
 
 /// The file's form: (g - c)^2 / (g + c)^2 (1 + ...), g = sqrt(ior^2 + c^2 - 1).
 fn literal(c: f64, ior: f64) -> f64 {

@@ -3,10 +3,10 @@
 mod common;
 use common::*;
 use glam::DVec3;
-use shadelab::compare::compare;
-use shadelab::output::Quantize;
+use shadelab::imageio::radiance::Quantize;
+use shadelab::lab::compare::compare;
 use shadelab::pass::shadergen::{PassOptions, Precision};
-use shadelab::pipeline::prepare;
+use shadelab::scene::pipeline::prepare;
 
 /// Bounds this suite holds each precision to (relative error where |ref| >= 1e-3).
 fn bound(p: Precision) -> f64 {
@@ -166,7 +166,7 @@ fn an_8k_render_is_split_over_dispatches_and_matches_the_cpu() {
     scene.camera.principal = [3840.0, 2160.0];
     scene.width = 7680;
     scene.height = 4320;
-    let p = shadelab::pipeline::prepare_scene(scene).unwrap();
+    let p = shadelab::scene::pipeline::prepare_scene(scene).unwrap();
     let gpu = lavapipe();
     let (got, timing) = gpu.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
     let covered_bytes = p.gbuffer.covered_count() * 32;
@@ -187,7 +187,7 @@ fn an_8k_render_is_split_over_dispatches_and_matches_the_cpu() {
 fn in_place_against_copies(scene: &str, copied: PassOptions) -> (bool, usize, shadelab::vk::DeviceInfo) {
     let gpu = lavapipe();
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes").join(scene);
-    let p = shadelab::pipeline::prepare_scene(shadelab::scene::Scene::load(&path).unwrap().resized(320, 180)).unwrap();
+    let p = shadelab::scene::pipeline::prepare_scene(shadelab::scene::Scene::load(&path).unwrap().resized(320, 180)).unwrap();
     let shade = |o: &PassOptions| {
         let mut pass = gpu.prepare_with(&p.scene, &p.gbuffer, Precision::F32, o).unwrap();
         pass.dispatch().unwrap();
@@ -231,7 +231,7 @@ fn compiled_scene_pipelines_serve_several_gbuffers() {
     gpu.warm_up(&sp).unwrap();
     for (w, h) in [(320, 180), (640, 360)] {
         let scene = base.resized(w, h);
-        let p = shadelab::pipeline::prepare_scene(scene).unwrap();
+        let p = shadelab::scene::pipeline::prepare_scene(scene).unwrap();
         let mut pass = gpu.upload(&sp, &p.scene, &p.gbuffer).unwrap();
         pass.dispatch().unwrap();
         let reused = pass.readback(&p.gbuffer).unwrap();

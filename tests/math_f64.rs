@@ -6,7 +6,7 @@
 //! underflow edges) and at the IEEE special values, the sign of a zero included.
 mod common;
 use common::*;
-use shadelab::stress::Rng;
+use shadelab::lab::stress::Rng;
 
 /// Distance in units in the last place; NaN against NaN is 0, NaN against a number is max.
 fn ulps(a: f64, b: f64) -> u64 {
@@ -200,7 +200,7 @@ fn distance(got: f64, want: f64) -> u64 {
 #[test]
 fn every_f64_function_is_within_2_ulp_of_rusts() {
     let gpu = lavapipe();
-    if !gpu.supports(shadelab::precision::Precision::F64) {
+    if !gpu.supports(shadelab::base::precision::Precision::F64) {
         panic!("the device has no shaderFloat64");
     }
     let mut report = Vec::new();

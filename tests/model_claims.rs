@@ -5,13 +5,13 @@
 //! Lambert BRDF, Oren-Nayar up to 3.8, Disney up to 1.18 (1.26 without metal, clearcoat and
 //! sheen) at grazing incidence, GGX below 1.
 use glam::DVec3;
+use shadelab::lab::stress::Rng;
 use shadelab::models::{brdf_radiance, Brdf};
-use shadelab::stress::Rng;
 use std::f64::consts::PI;
 
 /// The energy tables' BRDFs by label (the labels of docs/accuracy.md).
 fn brdfs() -> Vec<(String, Brdf)> {
-    shadelab::stress::energy_brdfs().into_iter().map(|(label, _, b)| (label, b)).collect()
+    shadelab::lab::stress::energy_brdfs().into_iter().map(|(label, _, b)| (label, b)).collect()
 }
 
 fn brdf(label: &str) -> Brdf {

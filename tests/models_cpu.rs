@@ -196,7 +196,7 @@ fn a_light_behind_the_surface_contributes_nothing() {
 fn two_lights_equal_the_sum_of_one_light_renders() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes");
     let path = dir.join("two-lights.toml");
-    let p = shadelab::pipeline::prepare(&path).unwrap();
+    let p = shadelab::scene::pipeline::prepare(&path).unwrap();
     assert_eq!(p.scene.lights.len(), 2);
     let both = shadelab::cpu::render(&p.scene, &p.gbuffer);
     let mut sum = vec![DVec3::ZERO; both.values.len()];

@@ -2,8 +2,8 @@
 mod common;
 use common::*;
 use glam::DVec3;
-use shadelab::mesh::Mesh;
-use shadelab::raster::{rasterize, Frame};
+use shadelab::scene::mesh::Mesh;
+use shadelab::scene::raster::{rasterize, Frame};
 use shadelab::scene::Scene;
 use std::path::Path;
 
@@ -116,7 +116,7 @@ fn seed_normals_are_interpolated_raw_not_renormalized() {
 #[test]
 fn gbuffer_dump_is_readable_exr_with_coverage_in_alpha() {
     let Some(seed) = seed_dir() else { return };
-    let p = shadelab::pipeline::prepare(&seed.join("scenes/lambert-renderer.toml")).unwrap();
+    let p = shadelab::scene::pipeline::prepare(&seed.join("scenes/lambert-renderer.toml")).unwrap();
     let dir = scratch_dir("gbuffer-dump");
     p.gbuffer.write_dir(&dir).unwrap();
     let pos = image::open(dir.join("position.exr")).unwrap().to_rgba32f();

@@ -7,9 +7,9 @@
 mod common;
 use common::*;
 use glam::DVec3;
+use shadelab::lab::stress::Rng;
 use shadelab::models::{tangent_frame, Geometry, Instance, Kind, Lit, Model, MODELS};
 use shadelab::pass::shadergen::{EvalTarget, Precision};
-use shadelab::stress::Rng;
 
 // 10x the worst measured on lavapipe (Mesa 25) over both models and their parameter sets:
 // f64 ggx 8.22e-14 and 8.77e-15, disney 4.27e-15 and 9.14e-14 (cpu-f64 the same to 3 digits);

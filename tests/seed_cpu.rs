@@ -2,8 +2,8 @@
 #[macro_use]
 mod common;
 use common::*;
-use shadelab::output::Quantize;
-use shadelab::pipeline::prepare;
+use shadelab::imageio::radiance::Quantize;
+use shadelab::scene::pipeline::prepare;
 
 fn run(index: usize) {
     let Some(dir) = seed_dir() else { return };

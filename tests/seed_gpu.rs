@@ -2,9 +2,9 @@
 #[macro_use]
 mod common;
 use common::*;
-use shadelab::output::Quantize;
+use shadelab::imageio::radiance::Quantize;
 use shadelab::pass::shadergen::Precision;
-use shadelab::pipeline::prepare;
+use shadelab::scene::pipeline::prepare;
 
 fn run(index: usize) {
     let Some(dir) = seed_dir() else { return };

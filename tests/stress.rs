@@ -5,11 +5,11 @@
 mod common;
 use common::*;
 use glam::DVec3;
+use shadelab::lab::stress::*;
 use shadelab::models::cook_torrance::{self, CookTorrance};
 use shadelab::models::lambert_brdf;
 use shadelab::models::oren_nayar::{self, OrenNayar};
 use shadelab::pass::shadergen::{EvalTarget, Precision};
-use shadelab::stress::*;
 
 /// 20 000 random pairs plus the sweeps and singular sets (seed 1, as docs/accuracy.md).
 fn sample_set() -> Vec<Sample> {

@@ -2,10 +2,10 @@
 //! error the variant is documented to cost: switches change speed, not results.
 mod common;
 use common::*;
-use shadelab::compare::compare;
-use shadelab::output::Quantize;
+use shadelab::imageio::radiance::Quantize;
+use shadelab::lab::compare::compare;
 use shadelab::pass::shadergen::{MathVariant, Precision};
-use shadelab::pipeline::prepare;
+use shadelab::scene::pipeline::prepare;
 
 #[test]
 fn every_variant_matches_the_reference_within_its_cost() {
@@ -18,7 +18,7 @@ fn every_variant_matches_the_reference_within_its_cost() {
         let p = prepare(&path).unwrap();
         let reference = shadelab::cpu::render(&p.scene, &p.gbuffer);
         let (baseline, _) = gpu.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
-        for (label, o) in shadelab::bench::switch_variants() {
+        for (label, o) in shadelab::lab::bench::switch_variants() {
             let (got, t) = gpu.render_with(&p.scene, &p.gbuffer, Precision::F32, &o).unwrap();
             let m = compare(&got, &reference, &p.gbuffer, Quantize::Floor);
             // Against the default pass too: a switch may only move the image by rounding.

@@ -20,7 +20,7 @@ fn the_committed_teapot_is_reproducible() {
     let fresh = std::fs::read(&out).unwrap();
     let committed = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/teapot.obj")).unwrap();
     assert!(fresh == committed, "assets/teapot.obj differs from a fresh generation");
-    let mesh = shadelab::mesh::Mesh::load(&out).unwrap();
+    let mesh = shadelab::scene::mesh::Mesh::load(&out).unwrap();
     assert_eq!(mesh.triangles.len(), 9120);
 }
 

@@ -96,7 +96,7 @@ fn brdf_of(floats: usize) -> String {
 
 #[test]
 fn parameter_counts_past_the_shaders_limit_are_refused_when_read() {
-    use shadelab::limits::{MAX_FILE_PARAMS, MAX_SCENE_BRDF_VALUES};
+    use shadelab::models::limits::{MAX_FILE_PARAMS, MAX_SCENE_BRDF_VALUES};
     let dir = scratch_dir("untrusted-limits");
     // One file of too many sliders (the had 5,000): refused at the first one too many,
     // parameter k sitting on line k + 2.

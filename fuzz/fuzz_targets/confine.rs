@@ -4,7 +4,7 @@
 //! it that reaches beyond the invocation. A crash or an accepted escape fails the target.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use shadelab::explorer::{confine, file::BrdfFile, translate};
+use shadelab::models::brdf_file::{confine, file::BrdfFile, translate};
 use std::sync::OnceLock;
 
 fn compiler() -> &'static shadelab::vk::ShaderCompiler {
@@ -23,7 +23,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(f) = BrdfFile::parse(&text, std::path::Path::new("fuzz.brdf")) else { return };
     // One precision per input (glslang's compile is most of an execution's time); the
     // translation above ran at all three.
-    let p = shadelab::precision::Precision::ALL[data.len() % 3];
+    let p = shadelab::base::precision::Precision::ALL[data.len() % 3];
     let Ok(c) = compiler().compile_unoptimized("fuzz.comp", &translate::check_module(&f, p)) else { return };
     if confine::check(&c.spirv, &translate::param_globals(&f)).is_ok() {
         assert_eq!(confine::raw_scan(&c.spirv), None, "{p:?}: an escape passed the check:\n{body}");

@@ -27,8 +27,8 @@ fn escape(code: &str) -> Option<String> {
 
 fuzz_target!(|data: &[u8]| {
     if let Ok(text) = std::str::from_utf8(data) {
-        if let Ok(f) = shadelab::explorer::file::BrdfFile::parse(text, std::path::Path::new("fuzz.brdf")) {
-            for p in shadelab::precision::Precision::ALL {
+        if let Ok(f) = shadelab::models::brdf_file::file::BrdfFile::parse(text, std::path::Path::new("fuzz.brdf")) {
+            for p in shadelab::base::precision::Precision::ALL {
                 let code = f.code(p);
                 assert_eq!(code.lines().count(), f.shader.lines().count(), "{p:?}");
                 // Comments may say anything: the scan reads the code without them.

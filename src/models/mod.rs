@@ -1,8 +1,11 @@
 //! The lighting models, one unit each (`<name>/mod.rs`: the declaration, the f64 twin, the
 //! typed parameters; `<name>/<name>.glsl`: the GPU twin), evaluated in f64: the trusted
 //! reference. `registry!` below is the one line a new model adds.
+pub mod brdf_file;
 pub mod geometry;
 pub mod guards;
+pub mod limits;
+pub mod params;
 pub mod reflectance;
 pub mod registry;
 pub mod table;

@@ -185,7 +185,7 @@ pub struct Model {
     pub reference: Option<Reference>,
     /// A BRDF Explorer file: its GLSL is the model (translated per precision), and there is no
     /// f64 CPU twin: the device's f64 result is its reference.
-    pub snippet: Option<&'static crate::explorer::file::BrdfFile>,
+    pub snippet: Option<&'static crate::models::brdf_file::file::BrdfFile>,
 }
 
 /// A model's source formula transcribed literally (the same operations in the same order, in

@@ -44,7 +44,7 @@ impl GpuShader {
     /// `function` (a name of FUNCTIONS) at each argument pair (the second is used by pow and
     /// atan2 only), on the device in f64.
     pub fn eval_f64_math(&self, function: &str, args: &[[f64; 2]]) -> Result<Vec<f64>, GpuError> {
-        self.require(crate::precision::Precision::F64)?;
+        self.require(crate::base::precision::Precision::F64)?;
         let call = FUNCTIONS
             .iter()
             .find(|f| f.0 == function)

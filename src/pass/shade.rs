@@ -1,9 +1,9 @@
 //! The shading pass on the device: upload the covered pixels of a G-buffer, run the scene's
 //! specialised compute shader, read the radiance back. Also the point evaluations of one BRDF.
-use crate::alloc::PageVec;
-use crate::gbuffer::{GBuffer, Texel};
-use crate::output::{Quantize, Radiance};
+use crate::base::alloc::PageVec;
+use crate::imageio::radiance::{Quantize, Radiance};
 use crate::pass::shadergen::{self, glsl_sources, EvalTarget, PassOptions, Precision, ShaderPlan};
+use crate::scene::gbuffer::{GBuffer, Texel};
 use crate::scene::{Brdf, Scene};
 use crate::vk::pipeline::Specialization;
 use crate::vk::{run, run_within, Buffer, BufferRange, ComputePipeline, ContextOptions, Dispatch, GpuContext, GpuError, ShaderCompiler};
@@ -64,7 +64,7 @@ impl FrameScratch {
         let image = image
             .then(|| {
                 let mut bytes = Self::image_bytes(gb)?;
-                crate::alloc::prefault_zeroed(&mut bytes);
+                crate::base::alloc::prefault_zeroed(&mut bytes);
                 Ok::<_, GpuError>(bytes)
             })
             .transpose()?;
@@ -73,7 +73,7 @@ impl FrameScratch {
 
     fn image_bytes(gb: &GBuffer) -> Result<Vec<u8>, GpuError> {
         let n = gb.pixel_count() * 3;
-        crate::alloc::try_zeroed_vec(n)
+        crate::base::alloc::try_zeroed_vec(n)
             .ok_or_else(|| GpuError::OutOfHostMemory { what: format!("the {}x{} image", gb.width, gb.height), bytes: n })
     }
 }
@@ -212,7 +212,7 @@ fn terms(s: &crate::models::Shading) -> u64 {
 
 impl GpuShader {
     pub fn new(opts: &ContextOptions) -> Result<GpuShader, GpuError> {
-        Self::with_cache(opts, crate::cache::default_dir())
+        Self::with_cache(opts, crate::base::cache::default_dir())
     }
 
     pub fn with_cache(opts: &ContextOptions, cache: Option<std::path::PathBuf>) -> Result<GpuShader, GpuError> {
@@ -321,7 +321,7 @@ impl GpuShader {
             let origin: String = u.origin.chars().map(|c| if c.is_ascii_graphic() && c != '"' && c != '\\' { c } else { '_' }).collect();
             let entry = format!("{origin} (confinement check)");
             let compiled = self.compiler.compile_unoptimized(&entry, &u.check)?;
-            crate::explorer::confine::check(&compiled.spirv, &u.params)
+            crate::models::brdf_file::confine::check(&compiled.spirv, &u.params)
                 .map_err(|message| GpuError::Confined { origin: u.origin.clone(), message })?;
         }
         Ok(())
@@ -916,7 +916,7 @@ fn quantize_chunk<V: Sync>(
     }
     let (quantized, bad) = quantize_outputs(src, quantize);
     let covered = order.iter().zip(&quantized).filter(|(&k, _)| k != u32::MAX);
-    crate::output::place_rgb8(frame, covered.map(|(&k, c)| (gb.index[k as usize], c)));
+    crate::imageio::radiance::place_rgb8(frame, covered.map(|(&k, c)| (gb.index[k as usize], c)));
     bad
 }
 
@@ -1002,7 +1002,7 @@ mod unit {
         }
         for scene in ["cook-torrance", "oren-nayar", "principled", "two-lights"] {
             let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("assets/scenes/{scene}.toml"));
-            let p = crate::pipeline::prepare(&path).unwrap();
+            let p = crate::scene::pipeline::prepare(&path).unwrap();
             for precision in Precision::ALL.into_iter().filter(|&pr| objects.supports(pr)) {
                 let (a, _) = objects.render(&p.scene, &p.gbuffer, precision).unwrap();
                 let (b, _) = pipelines.render(&p.scene, &p.gbuffer, precision).unwrap();
@@ -1016,7 +1016,7 @@ mod unit {
         let shader = GpuShader::with_cache(&ContextOptions::default(), None).unwrap();
         let uniform = shader.ctx.info().shader_objects_offered;
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/two-lights.toml");
-        let p = crate::pipeline::prepare(&path).unwrap();
+        let p = crate::scene::pipeline::prepare(&path).unwrap();
         let sp = shader.compile_scene(&p.scene, Precision::F32, &PassOptions::default()).unwrap();
         assert_eq!(sp.plan.values_uniform, uniform, "values in the uniform buffer exactly where binaries are kept");
         let mut moved = p.scene.clone();
@@ -1027,7 +1027,12 @@ mod unit {
         let mut pass = shader.upload(&sp, &moved, &p.gbuffer).unwrap();
         pass.dispatch().unwrap();
         let got = pass.readback(&p.gbuffer).unwrap();
-        let m = crate::compare::compare(&got, &crate::cpu::render(&moved, &p.gbuffer), &p.gbuffer, crate::output::Quantize::Round);
+        let m = crate::lab::compare::compare(
+            &got,
+            &crate::cpu::render(&moved, &p.gbuffer),
+            &p.gbuffer,
+            crate::imageio::radiance::Quantize::Round,
+        );
         assert!(m.overall.max_rel_significant <= Precision::F32.pixel_bound(), "{:.3e}", m.overall.max_rel_significant);
         drop(pass);
         // A material value likewise; a structural change (another model) always recompiles.
@@ -1053,7 +1058,7 @@ mod unit {
         let opts = ContextOptions { validation: Validation::Never, ..Default::default() };
         let shader = GpuShader::with_cache(&opts, Some(dir.0.clone())).unwrap();
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/scenes/lambert.toml");
-        let p = crate::pipeline::prepare(&path).unwrap();
+        let p = crate::scene::pipeline::prepare(&path).unwrap();
         let (first, t) = shader.render(&p.scene, &p.gbuffer, Precision::F32).unwrap();
         assert!(!t.spirv_from_cache);
         // Every entry replaced by a well-formed one (right key, right checksum) holding a module

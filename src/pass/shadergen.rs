@@ -2,9 +2,9 @@
 //! scene uses are included, the light count is a compile-time constant, and each material's
 //! parameters are read at offsets fixed in the generated code. Parameter *values* live in a
 //! buffer, so editing a colour or roughness reuses the cached SPIR-V.
+pub use crate::base::precision::Precision;
 use crate::models::{guards, reflectance, Brdf, Convention, Instance, Kind, Role, Shading, MODELS};
 pub use crate::pass::math_check_f32::F32Math;
-pub use crate::precision::Precision;
 use crate::scene::Scene;
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -157,7 +157,7 @@ pub const LIGHT_STRIDE: usize = 9;
 /// Vectors per point-evaluation sample: V, L, N, X, Y (prelude.glsl's SAMPLE_VECS).
 pub const SAMPLE_VECS: usize = 5;
 // prelude.glsl's `struct Texel { vec4 pd; vec4 nm; }`.
-const _: () = assert!(std::mem::size_of::<crate::gbuffer::Texel>() == 32);
+const _: () = assert!(std::mem::size_of::<crate::scene::gbuffer::Texel>() == 32);
 
 /// maxUniformBufferRange every Vulkan device offers: a larger block of values stays in
 /// specialization constants.
@@ -325,7 +325,7 @@ impl Gen {
             self.explorers += 1;
             self.frame = true;
             self.add_user_code(file);
-            self.snippets.push_str(&crate::explorer::translate::wrapper(file, &name, first, self.precision));
+            self.snippets.push_str(&crate::models::brdf_file::translate::wrapper(file, &name, first, self.precision));
             return format!("{name}(g)");
         }
         self.used.insert(m.glsl.0);
@@ -351,8 +351,8 @@ impl Gen {
     }
 
     /// A file's user region, once per shader however many materials use the file.
-    fn add_user_code(&mut self, file: &crate::explorer::file::BrdfFile) {
-        use crate::explorer::translate;
+    fn add_user_code(&mut self, file: &crate::models::brdf_file::file::BrdfFile) {
+        use crate::models::brdf_file::translate;
         if self.user_code.iter().any(|u| u.params == translate::param_globals(file) && u.path == file.path) {
             return;
         }
@@ -451,7 +451,7 @@ fn header(precision: Precision, seed: bool, lights: usize, eval: bool, frame: bo
     // Device addresses are never on with user code (bounded_cost), so the text before the
     // regions is exactly what their confinement check compiled.
     assert!(regions.is_empty() || !o.device_addresses, "user code in a pass with device addresses");
-    let mut src = crate::explorer::translate::confined_prefix(precision, !regions.is_empty(), o.f32_math);
+    let mut src = crate::models::brdf_file::translate::confined_prefix(precision, !regions.is_empty(), o.f32_math);
     src.push_str(regions);
     if o.device_addresses {
         src.push_str("#extension GL_EXT_buffer_reference : require\n");

@@ -1,6 +1,6 @@
 //! The benchmark's report: report.md, switches.md and the run-time-against-error plot.
-use crate::bench::{Report, SwitchRow};
-use crate::precision::Precision;
+use crate::base::precision::Precision;
+use crate::lab::bench::{Report, SwitchRow};
 use crate::Result;
 
 /// The report as markdown tables.
@@ -57,7 +57,7 @@ pub const REPORT_FILES: [&str; 5] = ["report.md", "report.json", "runtime-vs-err
 /// per covered pixel, so that sizes compare; max relative error), coloured by precision, its
 /// marker the size, and the Pareto front of each size.
 pub fn plot(r: &Report, path: &std::path::Path) -> Result<()> {
-    use crate::report::plot::{scatter_panels, series_color, Panel, Point};
+    use crate::figure::plot::{scatter_panels, series_color, Panel, Point};
     let mut sizes: Vec<(u32, u32)> = r.cells.iter().map(|c| (c.width, c.height)).collect();
     sizes.sort_by_key(|&(w, h)| w as u64 * h as u64);
     sizes.dedup();

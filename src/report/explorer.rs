@@ -1,5 +1,5 @@
 //! The BRDF Explorer folder report: one row per file (explorer::stress).
-use crate::explorer::stress::{FolderReport, PrecisionRow, ALBEDO_GAIN};
+use crate::lab::folder::{FolderReport, PrecisionRow, ALBEDO_GAIN};
 use std::fmt::Write;
 
 fn e(x: f64) -> String {

@@ -1,6 +1,6 @@
 //! The stress suite's report: accuracy.md and its plots.
-use crate::precision::Precision;
-use crate::stress::{bound, StressReport};
+use crate::base::precision::Precision;
+use crate::lab::stress::{bound, StressReport};
 use crate::Result;
 
 fn e(x: f64) -> String {
@@ -118,7 +118,7 @@ pub const REPORT_FILES: [&str; 5] =
 /// The report's plots: error against light angle (Cook-Torrance and Oren-Nayar, default
 /// parameters), error against roughness, directional albedo against incidence.
 pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'static str, &'static str)>> {
-    use crate::report::plot::{lines, series_color, LinePlot, Scale, Series, PALETTE};
+    use crate::figure::plot::{lines, series_color, LinePlot, Scale, Series, PALETTE};
     let mut series = Vec::new();
     for row in
         r.rows.iter().filter(|x| x.params == "default" && x.precision != "f64" && (x.model == "cook-torrance" || x.model == "oren-nayar"))

@@ -5,7 +5,7 @@
 //! table. A compile costs 100+ ms; a cache hit costs well under 1 ms.
 
 use super::error::GpuError;
-use crate::cache::{self, decode_entry_as};
+use crate::base::cache::{self, decode_entry_as};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -112,7 +112,7 @@ pub fn decode_entry(key: &str, bytes: &[u8]) -> Option<Vec<u32>> {
 
 impl ShaderCompiler {
     /// `cache_dir`: where compiled SPIR-V is kept; `None` disables the disk cache. Use
-    /// `crate::cache::default_dir()` for the standard location.
+    /// `crate::base::cache::default_dir()` for the standard location.
     pub fn new(sources: SourceTable, cache_dir: Option<PathBuf>) -> Result<ShaderCompiler, GpuError> {
         let compiler = shaderc::Compiler::new().map_err(|e| GpuError::Compile {
             file: "<shaderc>".into(),

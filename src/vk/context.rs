@@ -7,7 +7,7 @@ pub use super::instance::Validation;
 use super::instance::{create_instance, env_flag, pin_driver, vulkan_env_lock, Messages};
 use super::pipeline_cache::create_pipeline_cache;
 use super::shader_object::ShaderObjects;
-use crate::fsutil::write_atomic_in_new_dirs;
+use crate::base::fsutil::write_atomic_in_new_dirs;
 use ash::vk;
 use std::path::PathBuf;
 use std::sync::{Arc, Mutex, MutexGuard};

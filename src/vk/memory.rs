@@ -40,7 +40,7 @@ enum Host {
     Borrowed,
     /// Memory the buffer owns (`import_owned`): unmapped after the device memory is freed
     /// (fields drop after `Drop::drop`).
-    Owned(#[allow(dead_code)] crate::alloc::PageVec<u8>),
+    Owned(#[allow(dead_code)] crate::base::alloc::PageVec<u8>),
 }
 
 impl std::fmt::Debug for Buffer {
@@ -124,10 +124,10 @@ impl Buffer {
     /// back where the device cannot import it.
     pub fn import_owned(
         ctx: &GpuContext,
-        mem: crate::alloc::PageVec<u8>,
+        mem: crate::base::alloc::PageVec<u8>,
         used: u64,
         label: &str,
-    ) -> Result<Result<Buffer, crate::alloc::PageVec<u8>>, GpuError> {
+    ) -> Result<Result<Buffer, crate::base::alloc::PageVec<u8>>, GpuError> {
         // SAFETY: the buffer keeps `mem` alive until after its memory is freed, and nothing
         // else can reach `mem` any more.
         match unsafe { Self::import(ctx, mem.page_bytes(), used, label, false) }? {

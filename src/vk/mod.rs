@@ -5,7 +5,7 @@
 //! Typical use:
 //! ```ignore
 //! let ctx = GpuContext::new(&ContextOptions::default())?;
-//! let sc = ShaderCompiler::new(SOURCES, shadelab::cache::default_dir())?;
+//! let sc = ShaderCompiler::new(SOURCES, shadelab::base::cache::default_dir())?;
 //! let spv = sc.compile("shade.comp", &[("PRECISION".into(), "1".into())])?;
 //! let pipe = ComputePipeline::new(&ctx, &spv.spirv, 2, 16, &[(0, 64)])?;
 //! let timing = run(&ctx, &pipe, &[Dispatch { bindings, push, groups: [n / 64, 1, 1] }])?;

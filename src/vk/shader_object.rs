@@ -10,7 +10,7 @@
 
 use super::error::{GpuError, VkCall};
 use super::pipeline::Specialization;
-use crate::cache;
+use crate::base::cache;
 use ash::vk;
 use std::path::PathBuf;
 

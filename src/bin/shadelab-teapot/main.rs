@@ -23,7 +23,7 @@ fn main() {
     let segments = args.segments as usize;
     let mesh = tessellate::tessellate(segments);
     let text = tessellate::to_obj(&mesh, &tessellate::obj_header(segments));
-    if let Err(e) = shadelab::fsutil::write_atomic(&args.output, text.as_bytes()) {
+    if let Err(e) = shadelab::base::fsutil::write_atomic(&args.output, text.as_bytes()) {
         eprintln!("error: {}: {e}", args.output.display());
         std::process::exit(1);
     }

@@ -1,0 +1,6 @@
+//! Foundations that know nothing about shading: fallible allocations, output files, the on-disk
+//! cache, the precisions.
+pub mod alloc;
+pub mod cache;
+pub mod fsutil;
+pub mod precision;

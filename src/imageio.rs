@@ -1,0 +1,6 @@
+//! Image files: EXR through the `exr` crate, PNG and EXR decoded to linear, the radiance
+//! images a render writes, and the metadata render files carry.
+pub mod decode;
+pub mod exr;
+pub mod facts;
+pub mod radiance;

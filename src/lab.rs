@@ -1,0 +1,12 @@
+//! The lab's commands: render, compare, sweep, bench, stress, explore and the BRDF folder
+//! report, with the work limits they check before starting and their man pages.
+pub mod bench;
+pub mod compare;
+pub mod explore;
+pub mod folder;
+pub mod images;
+pub mod limits;
+pub mod manpage;
+pub mod render;
+pub mod stress;
+pub mod sweep;

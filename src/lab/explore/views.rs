@@ -1,0 +1,238 @@
+//! The numbers behind BRDF Explorer's views, for one BRDF at N = +z with the tangent frame of
+//! `models::geometry::tangent_frame`: the lobe in the plane of incidence (the X-N plane), the
+//! theta_h/theta_d image slice (Burley 2012, phi_d = 90 degrees) and the directional albedo.
+use crate::base::precision::Precision;
+use crate::models::geometry::tangent_frame;
+use crate::models::{Brdf, Geometry, Lit};
+use crate::pass::shade::GpuShader;
+use crate::Result;
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::Serialize;
+
+/// Evaluates a BRDF at (V, L) pairs with N = +z: the f64 CPU twin where the model has one,
+/// else the device at f64 (f32 where the device has no f64).
+pub struct Evaluator<'a> {
+    pub gpu: Option<&'a GpuShader>,
+}
+
+/// The frame every view is drawn in.
+pub fn frame() -> (DVec3, DVec3, DVec3) {
+    let (x, y) = tangent_frame(DVec3::Z);
+    (x, y, DVec3::Z)
+}
+
+impl Evaluator<'_> {
+    pub fn eval(&self, b: &Brdf, pairs: &[(DVec3, DVec3)]) -> Result<Vec<DVec3>> {
+        let (x, y, n) = frame();
+        let Some(p) = self.reference(b) else {
+            return Ok(pairs.par_iter().map(|&(v, l)| b.eval(&Lit::NONE, &Geometry::with_frame(v, l, n, x, y))).collect());
+        };
+        let gpu = self.gpu.ok_or_else(|| crate::Error::NoCpuTwin { scene: "explore".into(), model: b.model.summary.to_string() })?;
+        let framed: Vec<[DVec3; 5]> = pairs.iter().map(|&(v, l)| [v, l, n, x, y]).collect();
+        Ok(gpu.eval_brdf(b, &framed, p)?)
+    }
+
+    /// The device precision of the reference values, None where the CPU twin gives them: f64
+    /// where the device has it, else f32.
+    fn reference(&self, b: &Brdf) -> Option<Precision> {
+        if b.model.has_cpu_twin() {
+            return None;
+        }
+        Some(if self.gpu.is_some_and(|g| g.supports(Precision::F64)) { Precision::F64 } else { Precision::F32 })
+    }
+
+    /// Where the reference values come from, for reports.
+    pub fn source(&self, b: &Brdf) -> &'static str {
+        match self.reference(b) {
+            None => "cpu-f64",
+            Some(Precision::F64) => "gpu-f64",
+            Some(_) => "gpu-f32",
+        }
+    }
+}
+
+/// The direction at polar angle `t` and azimuth `p` (radians) in the frame (X, Y, N).
+fn hemisphere_direction((x, y, n): (DVec3, DVec3, DVec3), t: f64, p: f64) -> DVec3 {
+    x * (t.sin() * p.cos()) + y * (t.sin() * p.sin()) + n * t.cos()
+}
+
+/// A direction in the frame at polar angle `theta` (degrees, negative: toward -X) in the
+/// X-N plane.
+pub fn in_plane(theta_deg: f64) -> DVec3 {
+    let (x, _, n) = frame();
+    let t = theta_deg.to_radians();
+    x * t.sin() + n * t.cos()
+}
+
+/// The scalar a plot shows of an RGB value: the mean of the channels.
+pub fn mean(c: DVec3) -> f64 {
+    (c.x + c.y + c.z) / 3.0
+}
+
+/// The lobe for light at incidence `theta_i` (on the -X side): f(V, L) for V across the plane
+/// of incidence, theta_o from -90 to 90 degrees in `step` (positive: the mirror side).
+#[derive(Clone, Debug, Serialize)]
+pub struct Lobe {
+    pub theta_i: f64,
+    pub theta_o: Vec<f64>,
+    pub f: Vec<[f64; 3]>,
+    /// The outgoing angle of the largest mean value (the lobe's peak).
+    pub peak_theta_o: f64,
+}
+
+pub fn lobe(e: &Evaluator, b: &Brdf, theta_i: f64, step: f64) -> Result<Lobe> {
+    let n = (180.0 / step).round() as usize;
+    let theta_o: Vec<f64> = (0..=n).map(|k| -90.0 + k as f64 * step).collect();
+    let l = in_plane(-theta_i);
+    let pairs: Vec<(DVec3, DVec3)> = theta_o.iter().map(|&t| (in_plane(t), l)).collect();
+    let f = e.eval(b, &pairs)?;
+    Ok(Lobe { theta_i, peak_theta_o: peak(theta_i, &theta_o, &f), theta_o, f: f.iter().map(|v| v.to_array()).collect() })
+}
+
+/// The outgoing angle of the largest finite mean value; among equal ones (a flat lobe) the
+/// one nearest the mirror direction; NaN where nothing is reflected.
+fn peak(theta_i: f64, theta_o: &[f64], f: &[DVec3]) -> f64 {
+    let mut best = (f64::NAN, 0.0);
+    for (&t, v) in theta_o.iter().zip(f).filter(|(_, v)| v.is_finite()) {
+        let m = mean(*v);
+        let tie = (m - best.1).abs() <= 1e-12 * m.abs();
+        if (m > best.1 && !tie) || (tie && m > 0.0 && (t - theta_i).abs() < (best.0 - theta_i).abs()) {
+            best = (t, m);
+        }
+    }
+    best.0
+}
+
+/// The lobe over the whole view hemisphere (BRDF Explorer's 3D view): f at V(theta, phi) for
+/// light at incidence `theta_i` on the -X side, `f[i * phi.len() + j]`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Lobe3d {
+    pub theta_i: f64,
+    pub theta: Vec<f64>,
+    pub phi: Vec<f64>,
+    pub f: Vec<[f64; 3]>,
+}
+
+pub fn lobe3d(e: &Evaluator, b: &Brdf, theta_i: f64, d_theta: f64, d_phi: f64) -> Result<Lobe3d> {
+    let theta: Vec<f64> = (0..=(90.0 / d_theta).round() as usize).map(|k| k as f64 * d_theta).collect();
+    let phi: Vec<f64> = (0..=(360.0 / d_phi).round() as usize).map(|k| k as f64 * d_phi).collect();
+    let (x, y, n) = frame();
+    let l = in_plane(-theta_i);
+    let mut pairs = Vec::with_capacity(theta.len() * phi.len());
+    for &t in &theta {
+        for &p in &phi {
+            pairs.push((hemisphere_direction((x, y, n), t.to_radians(), p.to_radians()), l));
+        }
+    }
+    let f = e.eval(b, &pairs)?.iter().map(|v| v.to_array()).collect();
+    Ok(Lobe3d { theta_i, theta, phi, f })
+}
+
+/// What a working precision costs along a lobe: the device's f16 or f32 result against the
+/// lobe's f64 values, relative (largest channel; values below 1e-3 of the lobe's largest are
+/// measured against that floor; NaN or Inf against a finite value is infinite).
+#[derive(Clone, Debug, Serialize)]
+pub struct LobeError {
+    pub precision: &'static str,
+    pub theta_i: f64,
+    pub rel: Vec<f64>,
+}
+
+pub fn lobe_errors(gpu: &GpuShader, b: &Brdf, lobe: &Lobe) -> Result<Vec<LobeError>> {
+    let (x, y, n) = frame();
+    let l = in_plane(-lobe.theta_i);
+    let framed: Vec<[DVec3; 5]> = lobe.theta_o.iter().map(|&t| [in_plane(t), l, n, x, y]).collect();
+    let want: Vec<DVec3> = lobe.f.iter().map(|v| DVec3::from_array(*v)).collect();
+    let scale = want.iter().filter(|v| v.is_finite()).map(|v| v.abs().max_element()).fold(0.0, f64::max);
+    let floor = 1e-3 * if scale > 0.0 { scale } else { 1.0 };
+    let mut out = Vec::new();
+    for p in [Precision::F32, Precision::F16].into_iter().filter(|&p| gpu.supports(p)) {
+        let got = gpu.eval_brdf(b, &framed, p)?;
+        let rel = got
+            .iter()
+            .zip(&want)
+            .map(|(g, w)| match (g.is_finite(), w.is_finite()) {
+                (_, false) => f64::NAN,
+                (false, true) => f64::INFINITY,
+                _ => (0..3).map(|c| (g[c] - w[c]).abs() / w[c].abs().max(floor)).fold(0.0, f64::max),
+            })
+            .collect();
+        out.push(LobeError { precision: p.name(), theta_i: lobe.theta_i, rel });
+    }
+    Ok(out)
+}
+
+/// The image slice: f at (theta_h, theta_d) cell centres, `cells` per side over [0, 90)
+/// degrees, phi_d = 90 degrees. Row r holds theta_d = (r + 0.5) * 90 / cells, column c theta_h.
+/// None where L or V falls below the horizon.
+#[derive(Clone, Debug, Serialize)]
+pub struct Slice {
+    pub cells: usize,
+    pub phi_d: f64,
+    pub f: Vec<Option<[f64; 3]>>,
+}
+
+/// L and V from the half vector at theta_h (phi_h = 0) and the difference vector at
+/// (theta_d, phi_d) in the half vector's frame (Rusinkiewicz's change of variables).
+pub fn half_diff(theta_h: f64, theta_d: f64, phi_d: f64) -> (DVec3, DVec3) {
+    let (th, td, pd) = (theta_h.to_radians(), theta_d.to_radians(), phi_d.to_radians());
+    let d = DVec3::new(td.sin() * pd.cos(), td.sin() * pd.sin(), td.cos());
+    // Rotate the difference vector from the half vector's frame: by theta_h about Y.
+    let l = DVec3::new(d.x * th.cos() + d.z * th.sin(), d.y, -d.x * th.sin() + d.z * th.cos());
+    let h = DVec3::new(th.sin(), 0.0, th.cos());
+    let v = 2.0 * h.dot(l) * h - l;
+    let (x, y, n) = frame();
+    let to = |w: DVec3| x * w.x + y * w.y + n * w.z;
+    (to(v), to(l))
+}
+
+pub fn slice(e: &Evaluator, b: &Brdf, cells: usize, phi_d: f64) -> Result<Slice> {
+    let w = 90.0 / cells as f64;
+    let mut pairs = Vec::new();
+    let mut at = Vec::new();
+    for r in 0..cells {
+        for c in 0..cells {
+            let (v, l) = half_diff((c as f64 + 0.5) * w, (r as f64 + 0.5) * w, phi_d);
+            let ok = v.z > 0.0 && l.z > 0.0;
+            at.push(ok.then_some(pairs.len()));
+            if ok {
+                pairs.push((v, l));
+            }
+        }
+    }
+    let f = e.eval(b, &pairs)?;
+    Ok(Slice { cells, phi_d, f: at.iter().map(|i| i.map(|i| f[i].to_array())).collect() })
+}
+
+/// The integral of f cos(theta_v) over the view hemisphere (midpoint rule on a `grid` =
+/// (theta, phi) grid; 90 x 180 for the views), light at `theta_l_deg`, per channel. A white furnace: above 1 the BRDF
+/// reflects more than it receives.
+/// The views' albedo grid (theta x phi cells).
+pub const ALBEDO_GRID: (usize, usize) = (90, 180);
+
+/// A batch evaluation of one BRDF at (V, L) pairs in `frame()`.
+pub type PairEval<'a> = dyn Fn(&[(DVec3, DVec3)]) -> Result<Vec<DVec3>> + 'a;
+
+pub fn directional_albedo(eval: &PairEval, theta_l_deg: f64, (nt, np): (usize, usize)) -> Result<DVec3> {
+    let l = in_plane(-theta_l_deg);
+    let (dt, dp) = (std::f64::consts::FRAC_PI_2 / nt as f64, std::f64::consts::TAU / np as f64);
+    let (x, y, n) = frame();
+    let mut pairs = Vec::with_capacity(nt * np);
+    let mut weights = Vec::with_capacity(nt * np);
+    for i in 0..nt {
+        let t = (i as f64 + 0.5) * dt;
+        for j in 0..np {
+            let p = (j as f64 + 0.5) * dp;
+            pairs.push((hemisphere_direction((x, y, n), t, p), l));
+            weights.push(t.cos() * t.sin() * dt * dp);
+        }
+    }
+    let f = eval(&pairs)?;
+    Ok(f.iter().zip(&weights).map(|(v, w)| *v * *w).sum())
+}
+
+/// Directional albedo at each of `angles`.
+pub fn albedo(e: &Evaluator, b: &Brdf, angles: &[f64]) -> Result<Vec<(f64, [f64; 3])>> {
+    angles.iter().map(|&a| Ok((a, directional_albedo(&|p| e.eval(b, p), a, ALBEDO_GRID)?.to_array()))).collect()
+}
