@@ -1,4 +1,7 @@
-//! The library's error type: every failure a user can cause names the file, the line and the key.
+//! The library's error types: every failure a user can cause names the file, the line and the key.
+//! `Error` is the crate's; `GpuError` is the device layer's (src/vk/), kept here so that every
+//! layer can name both and this file imports nothing of the crate.
+use ash::vk;
 use std::path::PathBuf;
 
 #[derive(thiserror::Error, Debug)]
@@ -19,7 +22,7 @@ pub enum Error {
     Image { path: PathBuf, message: String },
     /// `available`: what the process could still get when it was checked (alloc.rs), where
     /// known; None: an allocation of `bytes` failed.
-    #[error("not enough memory: {:.2} GB needed for {what}, {}", *bytes as f64 / 1e9, crate::base::alloc::show_available(*available))]
+    #[error("not enough memory: {:.2} GB needed for {what}, {}", *bytes as f64 / 1e9, show_available(*available))]
     OutOfMemory { what: String, bytes: usize, available: Option<u64> },
     /// The CPU path of a scene whose model has no f64 twin.
     #[error("{}: {model} has no f64 CPU twin: render it on the device (--device gpu); its reference is the device's f64 result", scene.display())]
@@ -35,7 +38,7 @@ pub enum Error {
     #[error("{what}: {count} {unit} ({how}) is more than the {limit} allowed")]
     TooMuchWork { what: String, count: u128, unit: String, how: String, limit: u64 },
     #[error(transparent)]
-    Gpu(#[from] crate::vk::GpuError),
+    Gpu(#[from] GpuError),
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;
@@ -43,5 +46,110 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 impl Error {
     pub fn io(path: impl Into<PathBuf>, cause: std::io::Error) -> Self {
         Error::Io { path: path.into(), cause }
+    }
+}
+
+/// The tail of an out-of-memory message: what was to be had.
+pub fn show_available(available: Option<u64>) -> String {
+    match available {
+        Some(a) => format!("{:.2} GB available (MemAvailable and the address-space limit, ulimit -v)", a as f64 / 1e9),
+        None => "which could not be allocated".to_string(),
+    }
+}
+
+#[derive(thiserror::Error, Debug)]
+pub enum GpuError {
+    /// The loader, the instance or the device list is missing: nothing to run shaders on.
+    #[error(
+        "no Vulkan driver/device found: {detail}\n\
+         hint: install a Vulkan driver, e.g. `apt-get install mesa-vulkan-drivers libvulkan1` \
+         (lavapipe, Mesa's CPU Vulkan driver), or use `--device cpu`"
+    )]
+    NoDriver { detail: String },
+
+    /// `--gpu`/`ContextOptions::gpu` named a device that is not there.
+    #[error("no Vulkan device matches {wanted:?}; available devices:\n{}", list_devices(available))]
+    NoSuchDevice { wanted: String, available: Vec<String> },
+
+    /// The device lacks something this operation needs (f64, a compute queue, a layer...).
+    #[error("{feature} is not supported by {device}")]
+    MissingFeature { feature: String, device: String },
+
+    /// A Vulkan call failed; `call` is the entry point's name (e.g. "vkCreateBuffer").
+    #[error("Vulkan call {call} failed: {result:?}\nhint: {}", vk_hint(*result))]
+    Vulkan { call: &'static str, result: vk::Result },
+
+    /// A GLSL compile error, mapped to the embedded source file (an included file when the
+    /// error is in one) and its 1-based line (0 when glslang gives none).
+    #[error("shader compile error in {file}:{line}: {message}")]
+    Compile { file: String, line: u32, message: String },
+
+    /// A `.brdf` file's compiled code does more than compute (models::brdf_file::confine).
+    #[error(
+        "{origin}: refused: {message}. A .brdf shader may only read its arguments, its parameters \
+         and its locals, call its own functions and GLSL's built-ins, and return a colour"
+    )]
+    Confined { origin: String, message: String },
+
+    #[error("{what} {}: {cause}", path.display())]
+    Io { what: &'static str, path: PathBuf, cause: std::io::Error },
+
+    /// A size over a device limit; the caller is expected to chunk the work.
+    #[error("not enough memory: {:.2} GB needed for {what}, which could not be allocated", *bytes as f64 / 1e9)]
+    OutOfHostMemory { what: String, bytes: usize },
+    #[error("{what} is too large: {size} > limit {limit} (split the work into smaller chunks)")]
+    TooLarge { what: String, size: u64, limit: u64 },
+
+    /// The API was used in a way Vulkan forbids (misaligned offset, wrong push-constant size,
+    /// binding count mismatch...). Caught here instead of becoming undefined behaviour.
+    #[error("invalid GPU request: {detail}")]
+    Usage { detail: String },
+
+    /// A submission did not finish within its limit (`timeout::WaitLimit`); the device is
+    /// abandoned (`timeout::abandoned`), the process should end.
+    #[error(
+        "the shader did not finish in {} s{}; the device was abandoned (raise the limit with --timeout SECONDS)",
+        (seconds * 10.0).round() / 10.0,
+        naming(user_code)
+    )]
+    Timeout { seconds: f64, user_code: Vec<String> },
+
+    /// The Khronos validation layer reported problems (only when validation is on).
+    #[error("the Vulkan validation layer reported {} message(s):\n{}", messages.len(), messages.join("\n"))]
+    Validation { messages: Vec<String> },
+}
+
+fn list_devices(available: &[String]) -> String {
+    if available.is_empty() {
+        return "  (none)".into();
+    }
+    available.iter().map(|d| format!("  {d}")).collect::<Vec<_>>().join("\n")
+}
+
+/// What a user can do about a failed call; generic advice where Vulkan gives no clue.
+fn vk_hint(result: vk::Result) -> &'static str {
+    match result {
+        vk::Result::ERROR_OUT_OF_HOST_MEMORY => "the host ran out of memory",
+        vk::Result::ERROR_OUT_OF_DEVICE_MEMORY => "the device ran out of memory; use a smaller image or smaller chunks",
+        vk::Result::ERROR_DEVICE_LOST => "the device was lost (driver crash or timeout); rerun with SHADELAB_VALIDATION=1",
+        vk::Result::ERROR_INCOMPATIBLE_DRIVER | vk::Result::ERROR_INITIALIZATION_FAILED => {
+            "the Vulkan driver could not be initialised; install mesa-vulkan-drivers or use --device cpu"
+        }
+        vk::Result::ERROR_LAYER_NOT_PRESENT => "a requested layer is missing; install vulkan-validationlayers or disable validation",
+        vk::Result::ERROR_EXTENSION_NOT_PRESENT | vk::Result::ERROR_FEATURE_NOT_PRESENT => {
+            "the driver lacks a required extension or feature; try another device (--gpu)"
+        }
+        vk::Result::ERROR_TOO_MANY_OBJECTS => "too many objects; use fewer, larger dispatches",
+        vk::Result::ERROR_INVALID_SHADER_NV => "the driver rejected the shader module",
+        _ => "rerun with SHADELAB_VALIDATION=1 for details",
+    }
+}
+
+/// The message's "in ..." part: the user functions the shader runs.
+fn naming(user_code: &[String]) -> String {
+    match user_code {
+        [] => String::new(),
+        [one] => format!(" (it runs the BRDF function of {one}: a loop that never ends?)"),
+        many => format!(" (it runs the BRDF functions of {}: a loop that never ends?)", many.join(", ")),
     }
 }

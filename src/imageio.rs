@@ -3,4 +3,7 @@
 pub mod decode;
 pub mod exr;
 pub mod facts;
+pub mod format;
+pub mod gbuffer_files;
+pub mod png;
 pub mod radiance;

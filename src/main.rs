@@ -473,7 +473,7 @@ fn print_metrics(title: &str, m: &shadelab::lab::compare::Metrics) {
 /// clashing names before any work is done.
 fn render_jobs(scenes: &[PathBuf], output: Option<PathBuf>, exr: Option<PathBuf>) -> Result<Vec<shadelab::lab::render::Job>> {
     use image::ImageFormat::{OpenExr, Png};
-    use shadelab::scene::gbuffer::{image_format, output_format};
+    use shadelab::imageio::format::{image_format, output_format};
     for p in output.iter().chain(&exr) {
         refuse_terminal(p)?;
     }
@@ -676,11 +676,11 @@ fn gbuffer(args: GbufferArgs) -> Result<()> {
     refuse_terminal(&output)?;
     let scene = shadelab::scene::Scene::load(&scene)?;
     let inputs = shadelab::base::fsutil::Inputs::of_scenes("gbuffer", std::slice::from_ref(&scene));
-    let one_file = shadelab::scene::gbuffer::image_format(&output).ok() == Some(image::ImageFormat::OpenExr) || output.as_os_str() == "-";
+    let one_file = shadelab::imageio::format::image_format(&output).ok() == Some(image::ImageFormat::OpenExr) || output.as_os_str() == "-";
     if one_file {
         inputs.check_file(&output)?;
     } else {
-        inputs.check_names(&output, &shadelab::scene::gbuffer::DIR_FILES)?;
+        inputs.check_names(&output, &shadelab::imageio::gbuffer_files::DIR_FILES)?;
     }
     let prepared = shadelab::scene::pipeline::prepare_scene(scene)?;
     if one_file {
@@ -695,7 +695,7 @@ fn gbuffer(args: GbufferArgs) -> Result<()> {
 fn diff(args: DiffArgs) -> Result<()> {
     let DiffArgs { scene, gpu, precision, heatmap, json, tolerance } = args;
     if let Some(h) = &heatmap {
-        if !matches!(shadelab::scene::gbuffer::image_format(h), Ok(image::ImageFormat::Png)) {
+        if !matches!(shadelab::imageio::format::image_format(h), Ok(image::ImageFormat::Png)) {
             bail!("{}: the heatmap is an 8-bit colour image; name it *.png", h.display());
         }
     }
@@ -777,7 +777,7 @@ fn compare(args: CompareArgs) -> Result<()> {
         shadelab::lab::images::write_error_map(p, c.width, c.height, names, e)?;
     }
     if let (Some(p), Some(map)) = (&flip, &maps.flip) {
-        shadelab::scene::gbuffer::save_as(p, map)?;
+        shadelab::imageio::png::save_as(p, map)?;
     }
     if json {
         println!("{}", c.to_json());

@@ -282,7 +282,7 @@ impl RawScene {
             .zip(origins)
             .flat_map(|(m, at)| at.into_iter().zip(m.shading.instances()).map(|((key, span), i)| (key, span, i)))
             .collect();
-        crate::models::limits::check_scene(src, &mut entries)?;
+        check_brdf_values(src, &mut entries)?;
         if self.objects.is_empty() {
             return Err(src.error(0..0, "the scene has no [[objects]]: nothing to render"));
         }
@@ -429,4 +429,54 @@ fn material(src: &Source, name: &str, t: &Table, span: Range<usize>) -> Result<(
     let at: Origins = list.iter().enumerate().map(|(i, (_, s))| (format!("{prefix}.brdfs[{i}]"), s.clone())).collect();
     let brdfs = list.iter().zip(&at).map(|((b, _), (key, s))| instance(src, key, b, s.clone(), Role::Brdf)).collect::<Result<_>>()?;
     Ok((Shading::Brdf { brdfs }, at))
+}
+
+/// Checks a scene's BRDF entries (`key`, the span of its table, the instance), in any order,
+/// against MAX_SCENE_BRDF_VALUES where one of them is a BRDF Explorer file; the error names
+/// the entry, in file order, at which the count passes the limit. Scenes of registry models
+/// only need no limit: past MAX_SPECIALISED_TERMS terms they take the generic shader, which
+/// has no scene constants (the test `registry_scenes_fit` holds the rest).
+fn check_brdf_values(src: &Source, entries: &mut [(String, Range<usize>, &crate::models::Instance)]) -> Result<()> {
+    use crate::models::limits::{shader_values, MAX_SCENE_BRDF_VALUES, SHADER_CONSTANTS};
+    if !entries.iter().any(|(_, _, i)| i.model.snippet.is_some()) {
+        return Ok(());
+    }
+    entries.sort_by_key(|(_, span, _)| span.start);
+    let mut total = 0;
+    for (key, span, i) in entries.iter() {
+        total += shader_values(i);
+        if total > MAX_SCENE_BRDF_VALUES {
+            return Err(src.error(
+                span.clone(),
+                format!(
+                    "{key}: the scene's BRDF parameters pass {MAX_SCENE_BRDF_VALUES} values here ({total} with this entry; a number counts 1, a colour 3): \
+                     a scene with a BRDF Explorer file hands each to the shader as a specialization constant, of which it takes {SHADER_CONSTANTS}; \
+                     use fewer BRDFs or parameters, or split the materials over several scenes"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The files a scene reads, as the inputs its command's outputs are checked against (the
+/// output guard lives below the scene layer and knows no scenes).
+impl crate::base::fsutil::Inputs {
+    /// The inputs of a command that reads `scenes` (`add_scene`).
+    pub fn of_scenes(command: &'static str, scenes: &[Scene]) -> crate::base::fsutil::Inputs {
+        let mut inputs = crate::base::fsutil::Inputs::new(command);
+        scenes.iter().for_each(|s| inputs.add_scene(s));
+        inputs
+    }
+
+    /// Adds every file a scene reads: itself, its meshes, the `.brdf` files its materials name.
+    pub fn add_scene(&mut self, scene: &Scene) {
+        self.add(&scene.path);
+        for o in &scene.objects {
+            self.add(&o.mesh);
+        }
+        for m in &scene.materials {
+            self.add_brdfs(m.shading.instances());
+        }
+    }
 }

@@ -27,14 +27,6 @@ pub fn out_of_memory(what: &str, bytes: usize) -> crate::Error {
     crate::Error::OutOfMemory { what: what.to_string(), bytes, available: None }
 }
 
-/// The tail of an out-of-memory message: what was to be had.
-pub fn show_available(available: Option<u64>) -> String {
-    match available {
-        Some(a) => format!("{:.2} GB available (MemAvailable and the address-space limit, ulimit -v)", a as f64 / 1e9),
-        None => "which could not be allocated".to_string(),
-    }
-}
-
 /// Refuses, before the work that needs them, `need` bytes for `what` where the process cannot
 /// get them (`available_bytes`): an error instead of an abort half way, with nothing written.
 pub fn fits(need: u64, what: impl FnOnce() -> String) -> crate::Result<()> {
@@ -214,7 +206,7 @@ fn unmap(ptr: *mut u8, bytes: usize) {
 impl<T: bytemuck::Pod> Drop for PageVec<T> {
     fn drop(&mut self) {
         // A device wait ran out: the driver may still read or write this (imported) memory.
-        if crate::vk::timeout::is_abandoned() {
+        if crate::base::abandon::is_abandoned() {
             return;
         }
         if self.bytes > 0 {

@@ -31,7 +31,7 @@ pub fn write_in(
     channels: Vec<Chan>,
     attrs: Attributes,
 ) -> Result<()> {
-    crate::scene::gbuffer::output_format(path, image::ImageFormat::OpenExr)?;
+    crate::imageio::format::output_format(path, image::ImageFormat::OpenExr)?;
     let size = (width as usize, height as usize);
     let list: Vec<AnyChannel<FlatSamples>> = channels.into_iter().map(|c| AnyChannel::new(c.name.as_str(), c.samples)).collect();
     let mut la = LayerAttributes {

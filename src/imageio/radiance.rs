@@ -1,5 +1,6 @@
 //! Radiance images and their files: 8-bit PNG in the convention's quantization, float EXR.
 use crate::error::Result;
+use crate::imageio::png::PngTag;
 use crate::scene::gbuffer::GBuffer;
 use crate::scene::Convention;
 use glam::DVec3;
@@ -28,17 +29,6 @@ pub enum Quantize {
     Round,
     /// The sRGB transfer curve, then rounded.
     Srgb,
-}
-
-/// How a render's PNG is encoded and tagged (the `png` chunk that tells a viewer).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum PngTag {
-    /// No colour chunk: the seed convention's floor(255 v), byte for byte the framework's.
-    Untagged,
-    /// sRGB-encoded values with an sRGB chunk (the exact convention's default).
-    Srgb,
-    /// Linear values with gAMA 1.0 (`--linear`).
-    Linear,
 }
 
 /// The PNG encoding of a render: the convention's, with `--srgb` or `--linear` where they
@@ -260,7 +250,7 @@ impl Radiance {
         tag: PngTag,
         text: &[(&str, String)],
     ) -> Result<()> {
-        crate::scene::gbuffer::save_png_text_in(batch, path, &self.to_rgb8(q)?, tag, text)
+        crate::imageio::png::save_png_text_in(batch, path, &self.to_rgb8(q)?, tag, text)
     }
 
     /// The 16-bit PNG (`--png16`): sRGB-encoded (`PngTag::Srgb`) or linear (`PngTag::Linear`)
@@ -279,8 +269,8 @@ impl Radiance {
                 bytes[at + 2 * c..at + 2 * c + 2].copy_from_slice(&encode(p[c]));
             }
         }
-        let spec = crate::scene::gbuffer::PngSpec { color: png::ColorType::Rgb, sixteen: true, tag, filter: png::Filter::Paeth };
-        crate::scene::gbuffer::save_png_bytes_in(batch, path, (self.width, self.height), &bytes, spec, text)
+        let spec = crate::imageio::png::PngSpec { color: png::ColorType::Rgb, sixteen: true, tag, filter: png::Filter::Paeth };
+        crate::imageio::png::save_png_bytes_in(batch, path, (self.width, self.height), &bytes, spec, text)
     }
 
     /// The EXR, RGBA f32 linear radiance with A = coverage, into a batch of outputs renamed

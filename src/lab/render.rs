@@ -124,7 +124,7 @@ pub struct Output {
 impl Output {
     /// This output's PNG encoding for a scene of convention `c` (an error where a flag does
     /// not apply to it).
-    pub fn png(&self, job: &Job, c: crate::scene::Convention) -> crate::error::Result<(Quantize, crate::imageio::radiance::PngTag)> {
+    pub fn png(&self, job: &Job, c: crate::scene::Convention) -> crate::error::Result<(Quantize, crate::imageio::png::PngTag)> {
         let refused = |m: String| crate::error::Error::io(&job.scene, std::io::Error::new(std::io::ErrorKind::InvalidInput, m));
         if self.png16 && c == crate::scene::Convention::Seed {
             return Err(refused(
@@ -340,7 +340,7 @@ fn shade_and_write(
         Read::Png(img) => {
             let t = Instant::now();
             let mut batch = crate::base::fsutil::Batch::new();
-            crate::scene::gbuffer::save_png_text_in(&mut batch, &job.png, &img, tag, &crate::imageio::facts::text(&p.scene, &facts))?;
+            crate::imageio::png::save_png_text_in(&mut batch, &job.png, &img, tag, &crate::imageio::facts::text(&p.scene, &facts))?;
             batch.commit().map_err(|e| crate::error::Error::io(&job.png, e))?;
             ms(t)
         }

@@ -136,7 +136,7 @@ pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: 
         pipelines = Some(sp);
         let file = step_file(k);
         let mut batch = crate::base::fsutil::Batch::new();
-        crate::scene::gbuffer::save_png_in(&mut batch, &dir.join(&file), &img, tag)?;
+        crate::imageio::png::save_png_in(&mut batch, &dir.join(&file), &img, tag)?;
         batch.commit().map_err(|e| Error::io(dir.join(&file), e))?;
         let ms = t.elapsed().as_secs_f64() * 1e3;
         let label = combo_label(combo, &plan.sets);

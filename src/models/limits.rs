@@ -1,11 +1,8 @@
 //! How many parameters the generated shader can take, checked when a file is read: past the
 //! limit glslang fails with "specialization-constant id is too large" for every constant over
 //! it, thousands of lines that do not say what to change.
-use crate::models::params::Source;
 use crate::models::{Instance, Kind, Model};
 use crate::pass::shadergen::{MAX_CONSTANT_LIGHTS, SPEC_PARAM_BASE};
-use crate::Result;
-use std::ops::Range;
 
 /// glslang accepts `layout(constant_id = N)` for N below 0x7FF (TQualifier::
 /// layoutSpecConstantIdEnd); scene constant i is id SPEC_PARAM_BASE + i (shadergen).
@@ -45,33 +42,6 @@ fn registry_values(m: &Model) -> usize {
         Kind::Enum(_) | Kind::Bool | Kind::Int => 0,
     };
     m.gpu_kinds().iter().map(width).sum()
-}
-
-/// Checks a scene's BRDF entries (`key`, the span of its table, the instance), in any order,
-/// against MAX_SCENE_BRDF_VALUES where one of them is a BRDF Explorer file; the error names
-/// the entry, in file order, at which the count passes the limit. Scenes of registry models
-/// only need no limit: past MAX_SPECIALISED_TERMS terms they take the generic shader, which
-/// has no scene constants (the test `registry_scenes_fit` holds the rest).
-pub fn check_scene(src: &Source, entries: &mut [(String, Range<usize>, &Instance)]) -> Result<()> {
-    if !entries.iter().any(|(_, _, i)| i.model.snippet.is_some()) {
-        return Ok(());
-    }
-    entries.sort_by_key(|(_, span, _)| span.start);
-    let mut total = 0;
-    for (key, span, i) in entries.iter() {
-        total += shader_values(i);
-        if total > MAX_SCENE_BRDF_VALUES {
-            return Err(src.error(
-                span.clone(),
-                format!(
-                    "{key}: the scene's BRDF parameters pass {MAX_SCENE_BRDF_VALUES} values here ({total} with this entry; a number counts 1, a colour 3): \
-                     a scene with a BRDF Explorer file hands each to the shader as a specialization constant, of which it takes {SHADER_CONSTANTS}; \
-                     use fewer BRDFs or parameters, or split the materials over several scenes"
-                ),
-            ));
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]

@@ -136,3 +136,15 @@ mod tests {
         }
     }
 }
+
+/// The files behind instances, as inputs a command's outputs are checked against.
+impl crate::base::fsutil::Inputs {
+    /// Adds the `.brdf` files behind BRDF Explorer instances.
+    pub fn add_brdfs(&mut self, brdfs: &[Instance]) {
+        for b in brdfs {
+            if let Some(f) = b.model.snippet {
+                self.add(&f.path);
+            }
+        }
+    }
+}

@@ -21,6 +21,7 @@ pub mod memory;
 pub mod pipeline;
 mod pipeline_cache;
 mod shader_object;
+pub mod specialization;
 pub mod timeout;
 
 pub use compile::{Compiled, ShaderCompiler, SourceTable};

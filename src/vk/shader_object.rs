@@ -9,7 +9,7 @@
 //! refuses anyway is dropped and made anew from SPIR-V.
 
 use super::error::{GpuError, VkCall};
-use super::pipeline::Specialization;
+use super::specialization::Specialization;
 use crate::base::cache;
 use ash::vk;
 use std::path::PathBuf;

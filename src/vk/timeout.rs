@@ -5,7 +5,7 @@
 //! vkDeviceWaitIdle would hang, a freed buffer would crash the shader's threads) and the
 //! process is expected to end (the CLI exits at once with status `TIMEOUT_EXIT`).
 use super::error::GpuError;
-use std::sync::atomic::{AtomicBool, Ordering};
+pub use crate::base::abandon::is_abandoned;
 use std::sync::Mutex;
 use std::time::Duration;
 
@@ -43,15 +43,8 @@ impl WaitLimit {
     }
 }
 
-/// Set once a wait ran out; read by every Drop that would touch the device.
-static ABANDONED: AtomicBool = AtomicBool::new(false);
 /// The limit that ran out, for `abandoned()`.
 static FIRST: Mutex<Option<WaitLimit>> = Mutex::new(None);
-
-/// Whether some wait of this process ran out (cheap: for Drop impls).
-pub fn is_abandoned() -> bool {
-    ABANDONED.load(Ordering::Acquire)
-}
 
 /// The timeout error of the wait that ran out, if one did: for callers that record errors
 /// instead of returning them, and for the CLI, which must then exit without tearing down.
@@ -66,21 +59,12 @@ pub fn abandoned() -> Option<GpuError> {
 pub(crate) fn abandon(limit: &WaitLimit) -> GpuError {
     let mut first = FIRST.lock().unwrap_or_else(|p| p.into_inner());
     first.get_or_insert_with(|| limit.clone());
-    ABANDONED.store(true, Ordering::Release);
+    crate::base::abandon::set_abandoned();
     timeout_error(limit)
 }
 
 fn timeout_error(l: &WaitLimit) -> GpuError {
     GpuError::Timeout { seconds: l.limit.as_secs_f64(), user_code: l.user_code.clone() }
-}
-
-/// The message's "in ..." part: the user functions the shader runs.
-pub(crate) fn naming(user_code: &[String]) -> String {
-    match user_code {
-        [] => String::new(),
-        [one] => format!(" (it runs the BRDF function of {one}: a loop that never ends?)"),
-        many => format!(" (it runs the BRDF functions of {}: a loop that never ends?)", many.join(", ")),
-    }
 }
 
 #[cfg(test)]

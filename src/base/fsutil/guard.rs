@@ -30,39 +30,12 @@ impl Inputs {
         Inputs { command, files: Vec::new() }
     }
 
-    /// The inputs of a command that reads `scenes` (`add_scene`).
-    pub fn of_scenes(command: &'static str, scenes: &[crate::scene::Scene]) -> Inputs {
-        let mut inputs = Inputs::new(command);
-        scenes.iter().for_each(|s| inputs.add_scene(s));
-        inputs
-    }
-
     /// Adds an input (one that does not exist is left out: it fails where it is read, and
     /// nothing can be written over it).
     pub fn add(&mut self, path: &Path) {
         if let Some(id) = file_id(path) {
             if !self.files.iter().any(|(_, i)| *i == id) {
                 self.files.push((path.to_path_buf(), id));
-            }
-        }
-    }
-
-    /// Adds every file a scene reads: itself, its meshes, the `.brdf` files its materials name.
-    pub fn add_scene(&mut self, scene: &crate::scene::Scene) {
-        self.add(&scene.path);
-        for o in &scene.objects {
-            self.add(&o.mesh);
-        }
-        for m in &scene.materials {
-            self.add_brdfs(m.shading.instances());
-        }
-    }
-
-    /// Adds the `.brdf` files behind BRDF Explorer instances.
-    pub fn add_brdfs(&mut self, brdfs: &[crate::models::Instance]) {
-        for b in brdfs {
-            if let Some(f) = b.model.snippet {
-                self.add(&f.path);
             }
         }
     }

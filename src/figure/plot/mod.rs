@@ -102,7 +102,7 @@ pub(crate) fn render_png_on(path: &Path, base: image::RgbImage, draw: impl FnOnc
         root.present().map_err(|e| plot_error(path, e))?;
     }
     let img = image::RgbImage::from_raw(w, h, buf).expect("the buffer is w*h*3 bytes");
-    crate::scene::gbuffer::save_as(path, &img)
+    crate::imageio::png::save_as(path, &img)
 }
 
 /// A drawing failure (plotters reports them as its own error type).

@@ -221,7 +221,7 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
         crate::imageio::radiance::png_encoding(Convention::Exact, false, false).expect("the exact convention's default encoding");
     let mut batch = crate::base::fsutil::Batch::new();
     for (file, radiance) in &spheres {
-        crate::scene::gbuffer::save_png_in(&mut batch, &dir.join(file), &sphere::image(radiance, q)?, tag)?;
+        crate::imageio::png::save_png_in(&mut batch, &dir.join(file), &sphere::image(radiance, q)?, tag)?;
     }
     batch.commit().map_err(|e| Error::io(dir, e))?;
     let files = plots::write(&report, o, dir)?;
