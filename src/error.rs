@@ -34,6 +34,13 @@ pub enum Error {
     /// A product of counts the user controls past its limit (limits.rs), refused before any work.
     #[error("{what}: {count} {unit} ({how}) is more than the {limit} allowed")]
     TooMuchWork { what: String, count: u128, unit: String, how: String, limit: u64 },
+    /// The GPU path of `render` given no scene.
+    #[error("no scene to render")]
+    NoScene,
+    /// Device pixels that came out NaN or Inf for a scene inside the numeric contract (a bug):
+    /// nothing was written.
+    #[error("{}: {nonfinite} of {covered} pixels came out NaN or Inf at {precision}; nothing was written. The scene's values are inside the numeric contract, so this is a bug: please report the scene", scene.display())]
+    NonFinitePixels { scene: PathBuf, nonfinite: usize, covered: usize, precision: &'static str },
     #[error(transparent)]
     Gpu(#[from] crate::vk::GpuError),
 }

@@ -223,11 +223,11 @@ pub fn cpu(job: &Job, out: Output) -> Result<Stages> {
 /// scene, beside its rasterizer. `done` hears about each finished scene.
 pub fn gpu(
     jobs: &[Job],
-    open: impl FnOnce() -> anyhow::Result<GpuShader> + Send,
+    open: impl FnOnce() -> Result<GpuShader> + Send,
     precision: Precision,
     out: Output,
     mut done: impl FnMut(&Job, &GpuShader, &Stages),
-) -> anyhow::Result<GpuShader> {
+) -> Result<GpuShader> {
     let mut open = Some(open);
     let mut shader: Option<GpuShader> = None;
     for job in jobs {
@@ -238,7 +238,7 @@ pub fn gpu(
         let opened = shader.take();
         // Device side (open on the first scene, compile, warm up) beside loading + raster.
         let (device, prepared) = rayon::join(
-            || -> anyhow::Result<(GpuShader, Option<f64>, ScenePipelines, f64)> {
+            || -> Result<(GpuShader, Option<f64>, ScenePipelines, f64)> {
                 let (gpu, device_ms) = match opened {
                     Some(g) => (g, None),
                     None => {
@@ -255,7 +255,7 @@ pub fn gpu(
             },
             // Then the memory the pass and the readback will write, prefaulted while the
             // device side is still busy.
-            || -> anyhow::Result<(Prepared, FrameScratch, f64)> {
+            || -> Result<(Prepared, FrameScratch, f64)> {
                 let p = prepare_scene(scene.clone())?;
                 let t = Instant::now();
                 // (A 16-bit PNG is encoded from the radiance, as an EXR is.)
@@ -277,7 +277,7 @@ pub fn gpu(
         done(job, &gpu, &s);
         shader = Some(gpu);
     }
-    shader.ok_or_else(|| anyhow::anyhow!("no scene to render"))
+    shader.ok_or(crate::error::Error::NoScene)
 }
 
 /// Upload, dispatch, read back with compiled pipelines, write; records the stages. Without an
@@ -290,7 +290,7 @@ fn shade_and_write(
     scratch: FrameScratch,
     out: Output,
     s: &mut Stages,
-) -> anyhow::Result<()> {
+) -> Result<()> {
     // The 8-bit frame is in the scratch already where there is no EXR.
     let frame = if scratch.image.is_some() { p.gbuffer.pixel_count() as u64 * 3 } else { 0 };
     let images = image_bytes(&p.gbuffer, job.exr.is_some()).saturating_sub(frame);
@@ -312,7 +312,12 @@ fn shade_and_write(
     };
     let t = &pass.timing;
     if t.nonfinite > 0 {
-        anyhow::bail!("{}: {} of {} pixels came out NaN or Inf at {}; nothing was written. The scene's values are inside the numeric contract, so this is a bug: please report the scene", job.scene.display(), t.nonfinite, p.gbuffer.covered_count(), sp.precision_name());
+        return Err(crate::error::Error::NonFinitePixels {
+            scene: job.scene.clone(),
+            nonfinite: t.nonfinite,
+            covered: p.gbuffer.covered_count(),
+            precision: sp.precision_name(),
+        });
     }
     s.confine_ms = sp.user_code().next().map(|_| t.confine_ms);
     s.compile_ms = Some(t.compile_ms);

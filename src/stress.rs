@@ -485,6 +485,54 @@ pub struct StressReport {
     pub error_vs_roughness: Vec<(String, Vec<(f64, f64)>)>,
 }
 
+/// A documented bound exceeded: a row of default parameters whose largest relative error in
+/// the well-conditioned region is over its subject's bound (`bound`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OverBound {
+    pub model: &'static str,
+    pub precision: &'static str,
+    pub wc_max_rel: f64,
+    pub bound: f64,
+}
+
+/// What a suite's report says of the models.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Verdict {
+    Pass,
+    /// This many outputs (cases and hazards) were NaN or Inf: an error.
+    NonFinite(usize),
+    /// Bounds exceeded: a result (the check failed), not an error.
+    OverBounds(Vec<OverBound>),
+}
+
+impl StressReport {
+    pub fn verdict(&self) -> Verdict {
+        let bad: usize = self.rows.iter().map(|x| x.nan + x.inf).sum::<usize>() + self.hazards.iter().map(|h| h.nan + h.inf).sum::<usize>();
+        if bad > 0 {
+            return Verdict::NonFinite(bad);
+        }
+        let over: Vec<OverBound> = self
+            .rows
+            .iter()
+            .filter_map(|row| {
+                let p = Precision::from_name(row.precision)?;
+                let b = bound(row.model, p);
+                (row.params == "default" && row.wc_max_rel > b).then_some(OverBound {
+                    model: row.model,
+                    precision: row.precision,
+                    wc_max_rel: row.wc_max_rel,
+                    bound: b,
+                })
+            })
+            .collect();
+        if over.is_empty() {
+            Verdict::Pass
+        } else {
+            Verdict::OverBounds(over)
+        }
+    }
+}
+
 /// The whole suite: every case of every model at every precision, hazards, reciprocity,
 /// directional albedo, error against roughness.
 pub fn run_suite(

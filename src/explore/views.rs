@@ -1,6 +1,7 @@
 //! The numbers behind BRDF Explorer's views, for one BRDF at N = +z with the tangent frame of
 //! `models::geometry::tangent_frame`: the lobe in the plane of incidence (the X-N plane), the
 //! theta_h/theta_d image slice (Burley 2012, phi_d = 90 degrees) and the directional albedo.
+use crate::cpu::Reference;
 use crate::models::geometry::tangent_frame;
 use crate::models::{Brdf, Geometry, Lit};
 use crate::pass::shade::GpuShader;
@@ -25,7 +26,7 @@ pub fn frame() -> (DVec3, DVec3, DVec3) {
 impl Evaluator<'_> {
     pub fn eval(&self, b: &Brdf, pairs: &[(DVec3, DVec3)]) -> Result<Vec<DVec3>> {
         let (x, y, n) = frame();
-        let Some(p) = self.reference(b) else {
+        let Reference::Device(p) = self.reference(b) else {
             return Ok(pairs.par_iter().map(|&(v, l)| b.eval(&Lit::NONE, &Geometry::with_frame(v, l, n, x, y))).collect());
         };
         let gpu = self.gpu.ok_or_else(|| crate::Error::NoCpuTwin { scene: "explore".into(), model: b.model.summary.to_string() })?;
@@ -33,22 +34,15 @@ impl Evaluator<'_> {
         Ok(gpu.eval_brdf(b, &framed, p)?)
     }
 
-    /// The device precision of the reference values, None where the CPU twin gives them: f64
-    /// where the device has it, else f32.
-    fn reference(&self, b: &Brdf) -> Option<Precision> {
-        if b.model.has_cpu_twin() {
-            return None;
-        }
-        Some(if self.gpu.is_some_and(|g| g.supports(Precision::F64)) { Precision::F64 } else { Precision::F32 })
+    /// Where the reference values come from (`cpu::reference_for`): f64 where the device has
+    /// it, else f32.
+    fn reference(&self, b: &Brdf) -> Reference {
+        crate::cpu::reference_for([b.model], self.gpu.is_some_and(|g| g.supports(Precision::F64)))
     }
 
     /// Where the reference values come from, for reports.
     pub fn source(&self, b: &Brdf) -> &'static str {
-        match self.reference(b) {
-            None => "cpu-f64",
-            Some(Precision::F64) => "gpu-f64",
-            Some(_) => "gpu-f32",
-        }
+        self.reference(b).name()
     }
 }
 

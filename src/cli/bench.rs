@@ -1,0 +1,159 @@
+//! `bench`: run time against error, the skip switches, and rebuilding a report.
+use super::{bounded, note, parse_size, progress, write_atomic, GpuArgs};
+use anyhow::{Context, Result};
+use shadelab::fsutil::OutputSet;
+use shadelab::pass::shadergen::Precision;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    /// Scene files (default: the project's assets/scenes, built into the binary).
+    scenes: Vec<PathBuf>,
+    #[command(flatten)]
+    gpu: GpuArgs,
+    /// Resolutions as WxH, comma separated.
+    #[arg(long, default_value = "500x480,1920x1080,3840x2160", value_delimiter = ',', value_parser = parse_size)]
+    sizes: Vec<(u32, u32)>,
+    /// Working precisions to measure, comma separated.
+    #[arg(long, value_enum, default_value = "f16,f32,f64", value_delimiter = ',')]
+    precision: Vec<Precision>,
+    /// Timed runs per measurement (medians are reported), 1..=1000.
+    #[arg(long, default_value_t = 7, value_parser = bounded::<1, 1000>)]
+    runs: usize,
+    /// Write the whole report as JSON here.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Write report.md, report.json and runtime-vs-error.png into this directory.
+    #[arg(long)]
+    report: Option<PathBuf>,
+    /// Measure each skip switch instead (first size, first precision): report.md gets
+    /// switches.md beside it.
+    #[arg(long)]
+    switches: bool,
+    /// Measure nothing: rebuild report.md, report.html and runtime-vs-error.png in DIR from
+    /// its report.json (after an upgrade of shadelab's reports).
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["scenes", "report", "json", "switches"])]
+    replot: Option<PathBuf>,
+}
+
+pub fn run(args: BenchArgs) -> Result<()> {
+    let BenchArgs { scenes, gpu, sizes, precision, runs, json, report, switches, replot } = args;
+    if let Some(dir) = replot {
+        return rebuild(&dir);
+    }
+    // Without scene arguments: the project's scenes, built into the binary.
+    let builtin = if scenes.is_empty() { Some(shadelab::bench::BuiltinScenes::write()?) } else { None };
+    let mut inputs = shadelab::fsutil::Inputs::new("bench");
+    if builtin.is_none() {
+        for s in &scenes {
+            inputs.add_scene(&shadelab::scene::Scene::load(s)?);
+        }
+    }
+    let scenes = builtin.as_ref().map_or(scenes, |b| b.scenes.clone());
+    bench_limits(&scenes, &sizes, &precision, runs, switches)?;
+    json.iter().try_for_each(|j| inputs.check_file(j))?;
+    if let Some(dir) = report.as_ref().filter(|_| switches) {
+        inputs.check_file(&dir.join("switches.md"))?;
+    }
+    // --switches adds switches.md to a report directory; a full run replaces the set.
+    let out = report
+        .as_ref()
+        .filter(|_| !switches)
+        .map(|d| OutputSet::begin(d, &inputs, &shadelab::report::bench::REPORT_FILES.map(String::from)))
+        .transpose()?;
+    let shader = gpu.open()?;
+    if switches {
+        let (size, p) = (sizes[0], precision[0]);
+        let n = scenes.len() * (shadelab::bench::switch_variants().len() + shadelab::bench::CACHE_VARIANTS);
+        let bar = progress(n as u64);
+        let rows = shadelab::bench::switches(&shader, &scenes, size, p, runs, &bar)?;
+        bar.finish_and_clear();
+        let md = shadelab::report::bench::switches_markdown(&rows, size, p);
+        println!("{md}");
+        if let Some(j) = &json {
+            write_atomic(j, serde_json::to_string_pretty(&rows)?.as_bytes())?;
+        }
+        if let Some(dir) = &report {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+            write_atomic(&dir.join("switches.md"), md.as_bytes())?;
+        }
+        return Ok(());
+    }
+    let cfg = shadelab::bench::BenchConfig { scenes, resolutions: sizes, precisions: precision, runs };
+    let bar = progress((cfg.scenes.len() * cfg.resolutions.len() * cfg.precisions.len()) as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} cells, {elapsed} {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let mut r = shadelab::bench::run(&shader, &cfg, &bar)?;
+    bar.set_message("fresh-process renders, one process against one per scene");
+    (r.processes, r.batch) = shadelab::bench::process_costs(&cfg.scenes, runs.max(11), gpu.name.as_deref())?;
+    bar.finish_and_clear();
+    let md = shadelab::report::bench::markdown(&r);
+    println!("{md}");
+    let text = serde_json::to_string_pretty(&r)?;
+    if let Some(j) = &json {
+        write_atomic(&json_path(j, out.as_ref()), text.as_bytes())?;
+    }
+    if let (Some(out), Some(dir)) = (out, &report) {
+        write_bench_report(&r, out.dir(), &md, text.as_bytes())?;
+        out.commit()?;
+        note(format!("report in {} (report.md, report.html)", dir.display()));
+    }
+    Ok(())
+}
+
+/// `--replot DIR`: report.md, report.html and the plot rebuilt from DIR's report.json.
+fn rebuild(dir: &std::path::Path) -> Result<()> {
+    let path = dir.join("report.json");
+    let text = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
+    let r: shadelab::bench::Report = serde_json::from_slice(&text).with_context(|| format!("{}: not a bench report", path.display()))?;
+    // report.json stays as it is (its bytes, carried into the new set, as are the set's
+    // other files): it is what the report is rebuilt from, so it is no input to guard the
+    // directory against.
+    let out = OutputSet::begin(dir, &shadelab::fsutil::Inputs::new("bench"), &shadelab::report::bench::REPORT_FILES.map(String::from))?;
+    write_bench_report(&r, out.dir(), &shadelab::report::bench::markdown(&r), &text)?;
+    out.keep_previous()?;
+    out.commit()?;
+    note(format!("rebuilt the report in {} from report.json", dir.display()));
+    Ok(())
+}
+
+/// Where --json goes: into the report's set where it names a file of the report directory (the
+/// set then owns it, and the next run may replace it), else where it names.
+fn json_path(json: &std::path::Path, set: Option<&OutputSet>) -> PathBuf {
+    let (Some(set), Some(name), Some(parent)) = (set, json.file_name(), json.parent()) else { return json.to_path_buf() };
+    let parent = if parent.as_os_str().is_empty() { std::path::Path::new(".") } else { parent };
+    let resolved = std::fs::canonicalize(parent).or_else(|_| std::path::absolute(parent));
+    if resolved.is_ok_and(|p| p == set.target()) {
+        set.dir().join(name)
+    } else {
+        json.to_path_buf()
+    }
+}
+
+/// The bench's cells and timed renders against their limits, before any work.
+fn bench_limits(scenes: &[PathBuf], sizes: &[(u32, u32)], precision: &[Precision], runs: usize, switches: bool) -> Result<()> {
+    use shadelab::limits::{check, MAX_BENCH_CELLS, MAX_BENCH_RENDERS};
+    let mut f = vec![("scenes".to_string(), scenes.len())];
+    if switches {
+        f.push(("variants".into(), shadelab::bench::switch_variants().len() + shadelab::bench::CACHE_VARIANTS));
+    } else {
+        f.extend([("sizes".into(), sizes.len()), ("precisions".into(), precision.len())]);
+    }
+    check("bench", "cells", &f, MAX_BENCH_CELLS)?;
+    f.push(("runs".into(), runs));
+    check("bench", "timed renders", &f, MAX_BENCH_RENDERS)?;
+    Ok(())
+}
+
+/// report.md (`md`, the report's markdown), report.json (`json`), runtime-vs-error.png and
+/// report.html of a bench run into `dir`.
+fn write_bench_report(r: &shadelab::bench::Report, dir: &std::path::Path, md: &str, json: &[u8]) -> Result<()> {
+    write_atomic(&dir.join("report.md"), md.as_bytes())?;
+    write_atomic(&dir.join("report.json"), json)?;
+    shadelab::report::bench::plot(r, &dir.join("runtime-vs-error.png"))?;
+    let page = format!("# shadelab bench\n\n{md}\n![run time against error](runtime-vs-error.png)\n");
+    shadelab::report::html::write(&dir.join("report.html"), "shadelab bench", &page, dir)?;
+    Ok(())
+}
