@@ -7,8 +7,8 @@
 //! loop over constant arrays), spec-values (values as specialization constants), buffer
 //! (values from the params storage buffer), no-exit (lights behind evaluated), literal (values as
 //! GLSL literals), literal-fast (literals and plain f32 cosines: the fastest shader at f32).
-use shadelab::pass::shade::GpuShader;
 use shadelab::pass::shadergen::{Constants, MathVariant, PassOptions, Precision};
+use shadelab::pass::GpuShader;
 
 fn variant(name: &str) -> PassOptions {
     let base = PassOptions::default();

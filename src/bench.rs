@@ -237,7 +237,7 @@ mod date_tests {
 }
 
 pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar) -> Result<Report> {
-    let stream_gbps = gpu.stream_bandwidth_gbps(cfg.runs)?;
+    let stream_gbps = crate::bench_probe::stream_bandwidth_gbps(gpu, cfg.runs)?;
     let mut cells = Vec::new();
     for (k, path) in cfg.scenes.iter().enumerate() {
         let base = Scene::load(path)?;

@@ -2,6 +2,7 @@
 //! run as Vulkan compute shaders, and an f64 CPU evaluation of the same formulas checks them.
 pub mod alloc;
 pub mod bench;
+pub mod bench_probe;
 pub mod cache;
 pub mod compare;
 pub mod cpu;

@@ -213,6 +213,68 @@ pub fn place_rgb8<'a>(frame: &mut [u8], pixels: impl Iterator<Item = (u32, &'a [
     }
 }
 
+/// One chunk's outputs (`order`: the texel of each) into the 8-bit `frame`; `quantize` gives
+/// an output's bytes and whether it was finite. Returns how many were NaN or Inf. Outputs in
+/// texel order (one material, or one pipeline) are quantized straight into the frame in
+/// parallel over bands of rows; others are quantized, then placed.
+pub(crate) fn quantize_chunk<V: Sync>(
+    frame: &mut [u8],
+    gb: &GBuffer,
+    order: &[u32],
+    src: &[V],
+    quantize: impl Fn(&V) -> ([u8; 3], bool) + Sync,
+) -> usize {
+    if let Some(first) = contiguous(order) {
+        return quantize_into_frame(frame, gb.width as usize, &gb.index[first..first + order.len()], src, quantize);
+    }
+    let (quantized, bad) = quantize_outputs(src, quantize);
+    let covered = order.iter().zip(&quantized).filter(|(&k, _)| k != u32::MAX);
+    place_rgb8(frame, covered.map(|(&k, c)| (gb.index[k as usize], c)));
+    bad
+}
+
+/// The first texel of `order` where it is a run of consecutive texels (first, first + 1, ...).
+fn contiguous(order: &[u32]) -> Option<usize> {
+    let first = *order.first()?;
+    (first != u32::MAX && order.iter().zip(first..).all(|(&o, k)| o == k)).then_some(first as usize)
+}
+
+/// Quantizes `src[k]` into pixel `pix[k]` of the 8-bit RGB `frame` (`pix` ascending, one per
+/// output), in parallel over bands of rows; returns how many outputs were NaN or Inf.
+fn quantize_into_frame<V: Sync>(
+    frame: &mut [u8],
+    w: usize,
+    pix: &[u32],
+    src: &[V],
+    quantize: impl Fn(&V) -> ([u8; 3], bool) + Sync,
+) -> usize {
+    const ROWS: usize = 16;
+    frame
+        .par_chunks_mut(3 * w * ROWS)
+        .enumerate()
+        .map(|(c, band)| {
+            let lo = c * w * ROWS;
+            let hi = lo + band.len() / 3;
+            let (a, b) = (pix.partition_point(|&i| (i as usize) < lo), pix.partition_point(|&i| (i as usize) < hi));
+            let mut bad = 0;
+            for (&i, v) in pix[a..b].iter().zip(&src[a..b]) {
+                let (bytes, ok) = quantize(v);
+                bad += !ok as usize;
+                let o = 3 * (i as usize - lo);
+                band[o..o + 3].copy_from_slice(&bytes);
+            }
+            bad
+        })
+        .sum()
+}
+
+/// Quantized RGB triples of device outputs, in parallel, and how many were not finite.
+fn quantize_outputs<V: Sync>(src: &[V], quantize: impl Fn(&V) -> ([u8; 3], bool) + Sync) -> (Vec<[u8; 3]>, usize) {
+    let out: Vec<([u8; 3], bool)> = src.par_iter().with_min_len(4096).map(&quantize).collect();
+    let bad = out.iter().filter(|(_, ok)| !*ok).count();
+    (out.into_iter().map(|(c, _)| c).collect(), bad)
+}
+
 /// floor(y) for y in [0, 255] (truncation is the floor of a non-negative number).
 fn floor_u8(y: f64) -> u8 {
     y as u8
@@ -320,6 +382,15 @@ impl Radiance {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quantized_outputs_count_what_is_not_finite() {
+        let src = [[0.5f32, 0.25, 1.0, 0.0], [f32::NAN, 0.0, 0.0, 0.0], [0.0, f32::INFINITY, 0.0, 0.0], [2.0, -1.0, 0.0, 0.0]];
+        let (q, bad) = quantize_outputs(&src, |v| (Quantize::Round.apply3_f32([v[0], v[1], v[2]]), v[..3].iter().all(|c| c.is_finite())));
+        assert_eq!(bad, 2);
+        assert_eq!(q[0], [128, 64, 255]);
+        assert_eq!(q[3], [255, 0, 0]);
+    }
 
     #[test]
     fn the_srgb_table_is_the_formula() {

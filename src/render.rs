@@ -9,8 +9,8 @@
 use crate::error::Result;
 use crate::gbuffer::GBuffer;
 use crate::output::{Quantize, Radiance};
-use crate::pass::shade::FrameScratch;
 use crate::pass::shadergen::{PassOptions, Precision};
+use crate::pass::FrameScratch;
 use crate::pass::{GpuShader, ScenePipelines};
 use crate::pipeline::{prepare_scene, Prepared};
 use crate::scene::Scene;

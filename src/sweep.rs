@@ -4,8 +4,8 @@
 //! (the uniform one where the device runs it, else the params storage buffer:
 //! `GpuShader::value_free_options`), so the code is compiled and its pipelines built once,
 //! and a step that changes only values rewrites only that buffer.
-use crate::pass::shade::GpuShader;
-use crate::pass::shade::ScenePipelines;
+use crate::pass::GpuShader;
+use crate::pass::ScenePipelines;
 use crate::pipeline::{prepare_scene, Prepared};
 use crate::precision::Precision;
 use crate::scene::Scene;

@@ -6,7 +6,7 @@ pub mod sphere;
 pub mod views;
 
 use crate::models::{Brdf, Convention, Shading};
-use crate::pass::shade::GpuShader;
+use crate::pass::GpuShader;
 use crate::precision::Precision;
 use crate::setting::{self, Setting};
 use crate::{Error, Result};

@@ -3,7 +3,7 @@
 //! theta_h/theta_d image slice (Burley 2012, phi_d = 90 degrees) and the directional albedo.
 use crate::models::geometry::tangent_frame;
 use crate::models::{Brdf, Geometry, Lit};
-use crate::pass::shade::GpuShader;
+use crate::pass::GpuShader;
 use crate::precision::Precision;
 use crate::Result;
 use glam::DVec3;

@@ -1,7 +1,7 @@
 //! The f64 elementary functions of glsl/math_f64.glsl evaluated on the device, one call per
 //! argument pair: how tests/math_f64.rs measures them against Rust's f64 functions (all 17 GLSL
 //! functions the library supplies in double, and the expm1 that sinh and tanh are built on).
-use super::shade::GpuShader;
+use super::session::GpuShader;
 use crate::vk::{run, Buffer, BufferRange, ComputePipeline, Dispatch, GpuError};
 
 /// The functions, by the names `eval_f64_math` takes, and their GLSL calls on (a.x, a.y).

@@ -1,7 +1,7 @@
 //! The f32 elementary functions on the device, one call per argument pair: the driver's
 //! built-ins and glsl/math_f32.glsl's replacements side by side, how tests/math_f32.rs measures
 //! both against Rust's f64 functions rounded to f32.
-use super::shade::GpuShader;
+use super::session::GpuShader;
 use crate::vk::GpuError;
 
 /// Every GLSL float function measured, by name, with its argument count.

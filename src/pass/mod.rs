@@ -1,9 +1,18 @@
 //! The shading pass: the per-scene compute shader generated from the models (`shadergen`) and
-//! its execution on a Vulkan device (`shade`: compile, pipelines, upload, dispatch, readback),
-//! built on the generic compute infrastructure in `vk`.
+//! its execution on a Vulkan device (`GpuShader`: its session, `compile`, `upload`,
+//! `dispatch`, `readback`, point evaluations in `eval`), built on the generic compute
+//! infrastructure in `vk`.
+pub mod compile;
+pub mod dispatch;
+pub mod eval;
 pub mod math_check;
 pub mod math_check_f32;
-pub mod shade;
+pub mod readback;
+pub mod session;
 pub mod shadergen;
+pub mod upload;
 
-pub use shade::{GpuShader, GpuTiming, PreparedPass, ScenePipelines};
+pub use compile::ScenePipelines;
+pub use dispatch::PreparedPass;
+pub use session::{GpuShader, GpuTiming};
+pub use upload::FrameScratch;

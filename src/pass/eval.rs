@@ -1,0 +1,91 @@
+//! Point evaluations on the device: one BRDF or one lit material at given (V, L, N) samples,
+//! with the pipelines of recent evaluation plans kept for the next.
+use super::compile::ScenePipelines;
+use super::dispatch::{Group, Pipelines, PreparedPass};
+use super::session::{GpuShader, GpuTiming};
+use super::shadergen::{self, EvalTarget, Precision, ShaderPlan};
+use super::upload::terms;
+use crate::scene::Brdf;
+use crate::vk::GpuError;
+use glam::DVec3;
+
+/// What makes two point-evaluation pipelines the same.
+#[derive(PartialEq)]
+pub(super) struct EvalKey {
+    source: String,
+    params: Vec<u64>,
+    spec_params: Vec<usize>,
+    precision: Precision,
+}
+
+pub(super) const EVAL_CACHE: usize = 16;
+
+impl GpuShader {
+    /// getRadiance of `brdf` at each (V, L, N, X, Y), on the device. The directions travel as
+    /// f32 at f16 and f32 (a reference should be computed from the f32-rounded values), as f64
+    /// at f64.
+    pub fn eval_brdf(&self, brdf: &Brdf, samples: &[[DVec3; 5]], precision: Precision) -> Result<Vec<DVec3>, GpuError> {
+        let r = self.eval_framed(&EvalTarget::Brdf(brdf.clone()), samples, precision)?;
+        Ok(r.into_iter().map(|(v, _)| v).collect())
+    }
+
+    /// `target` at each (V, L, N) sample (the tangent frame from N), with the FIRED_* bits of
+    /// the guards that fired.
+    pub fn eval_points(&self, target: &EvalTarget, samples: &[[DVec3; 3]], precision: Precision) -> Result<Vec<(DVec3, u32)>, GpuError> {
+        let framed: Vec<[DVec3; 5]> = samples
+            .iter()
+            .map(|&[v, l, n]| {
+                let (x, y) = crate::models::geometry::tangent_frame(n);
+                [v, l, n, x, y]
+            })
+            .collect();
+        self.eval_framed(target, &framed, precision)
+    }
+
+    /// `target` at each (V, L, N, X, Y) sample, with the FIRED_* bits of the guards that fired.
+    pub fn eval_framed(&self, target: &EvalTarget, samples: &[[DVec3; 5]], precision: Precision) -> Result<Vec<(DVec3, u32)>, GpuError> {
+        self.require(precision)?;
+        if samples.is_empty() {
+            return Ok(Vec::new());
+        }
+        let sp = self.eval_pipelines(shadergen::generate_eval_with(target, precision, self.f32_math()), precision)?;
+        let per = shadergen::SAMPLE_VECS;
+        let chunks = if precision == Precision::F64 {
+            let packed: Vec<[f64; 4]> = samples.iter().flat_map(|s| s.map(|d| [d.x, d.y, d.z, 0.0])).collect();
+            self.upload_items(&packed, per, precision)?
+        } else {
+            let packed: Vec<[f32; 4]> = samples.iter().flat_map(|s| s.map(|d| [d.x as f32, d.y as f32, d.z as f32, 0.0])).collect();
+            self.upload_items(&packed, per, precision)?
+        };
+        let timing = GpuTiming { invocations: samples.len(), ..sp.timing.clone() };
+        let groups = vec![Group { pipeline: 0, chunks }];
+        let per_item = match target {
+            EvalTarget::Brdf(b) => terms(&crate::models::Shading::Brdf { brdfs: vec![b.clone()] }),
+            EvalTarget::Material { shading, .. } => terms(shading),
+        };
+        let mut pass = PreparedPass { shader: self, sp: Pipelines::Shared(sp), groups, texels: None, order: Vec::new(), per_item, timing };
+        pass.dispatch()?;
+        pass.read_all()
+    }
+
+    /// `plan`'s pipelines from the point-evaluation cache, built and kept there when absent.
+    fn eval_pipelines(&self, plan: ShaderPlan, precision: Precision) -> Result<std::sync::Arc<ScenePipelines>, GpuError> {
+        let key = EvalKey {
+            source: plan.source.clone(),
+            params: plan.params.iter().map(|v| v.to_bits()).collect(),
+            spec_params: plan.spec_params.clone(),
+            precision,
+        };
+        let cache = || self.eval_cache.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some((_, sp)) = cache().iter().find(|(k, _)| *k == key) {
+            return Ok(sp.clone());
+        }
+        let sp = std::sync::Arc::new(self.compile_plan(plan, precision)?);
+        let mut c = cache();
+        if c.len() >= EVAL_CACHE {
+            c.remove(0);
+        }
+        c.push((key, sp.clone()));
+        Ok(sp)
+    }
+}
