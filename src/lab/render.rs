@@ -8,8 +8,8 @@
 //! too. Later scenes reuse the device, the compiler and the caches.
 use crate::error::Result;
 use crate::imageio::radiance::{Quantize, Radiance};
-use crate::pass::shade::FrameScratch;
 use crate::pass::shadergen::{PassOptions, Precision};
+use crate::pass::FrameScratch;
 use crate::pass::{GpuShader, ScenePipelines};
 use crate::scene::gbuffer::GBuffer;
 use crate::scene::pipeline::{prepare_scene, Prepared};

@@ -5,8 +5,8 @@
 //! `GpuShader::value_free_options`), so the code is compiled and its pipelines built once,
 //! and a step that changes only values rewrites only that buffer.
 use crate::base::precision::Precision;
-use crate::pass::shade::GpuShader;
-use crate::pass::shade::ScenePipelines;
+use crate::pass::GpuShader;
+use crate::pass::ScenePipelines;
 use crate::scene::pipeline::{prepare_scene, Prepared};
 use crate::scene::setting::{self, Setting};
 use crate::scene::Scene;

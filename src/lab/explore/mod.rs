@@ -7,7 +7,7 @@ pub mod views;
 
 use crate::base::precision::Precision;
 use crate::models::{Brdf, Convention, Shading};
-use crate::pass::shade::GpuShader;
+use crate::pass::GpuShader;
 use crate::scene::setting::{self, Setting};
 use crate::{Error, Result};
 use glam::DVec3;

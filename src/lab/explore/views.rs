@@ -5,7 +5,7 @@ use crate::base::precision::Precision;
 use crate::cpu::Reference;
 use crate::models::geometry::tangent_frame;
 use crate::models::{Brdf, Geometry, Lit};
-use crate::pass::shade::GpuShader;
+use crate::pass::GpuShader;
 use crate::Result;
 use glam::DVec3;
 use rayon::prelude::*;
