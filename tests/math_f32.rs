@@ -5,7 +5,8 @@
 mod common;
 use common::*;
 use shadelab::lab::stress::Rng;
-use shadelab::pass::math_check_f32::{F32Math, FUNCTIONS, REPLACED};
+use shadelab::models::brdf_file::f32_math::{F32Math, REPLACED};
+use shadelab::pass::math_check_f32::FUNCTIONS;
 
 /// Distance in units in the last place; NaN against NaN is 0, NaN against a number is max. A
 /// reference below the normal range against 0 or another subnormal is 0: lavapipe flushes f32

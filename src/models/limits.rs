@@ -2,7 +2,17 @@
 //! limit glslang fails with "specialization-constant id is too large" for every constant over
 //! it, thousands of lines that do not say what to change.
 use crate::models::{Instance, Kind, Model};
-use crate::pass::shadergen::{MAX_CONSTANT_LIGHTS, SPEC_PARAM_BASE};
+
+// The generated shader's layout (pass::shadergen) is sized by these two; they live here so
+// that the limits below can be computed from them.
+/// Lights up to this count take their values as constants (unrolled, or in constant arrays);
+/// more lights are read from the params buffer in a loop, so that neither the code nor the
+/// specialization data grow without bound.
+pub const MAX_CONSTANT_LIGHTS: usize = 32;
+
+/// The first specialization constant_id of the scene constants: K{i} is constant_id
+/// SPEC_PARAM_BASE + i (0 is the workgroup size, 1 the material).
+pub const SPEC_PARAM_BASE: u32 = 16;
 
 /// glslang accepts `layout(constant_id = N)` for N below 0x7FF (TQualifier::
 /// layoutSpecConstantIdEnd); scene constant i is id SPEC_PARAM_BASE + i (shadergen).

@@ -1,8 +1,9 @@
 //! A pass ready to run, and its dispatch: one submission per material pipeline, one dispatch
 //! per chunk, each submission within the time its units of work allow.
-use super::compile::ScenePipelines;
-use super::session::{GpuShader, GpuTiming, LOCAL_SIZE};
+use super::pipelines::ScenePipelines;
+use super::session::{GpuShader, LOCAL_SIZE};
 use super::shadergen::{PassOptions, Precision};
+use super::timing::GpuTiming;
 use crate::imageio::radiance::Radiance;
 use crate::scene::gbuffer::GBuffer;
 use crate::scene::Scene;

@@ -1,24 +1,14 @@
 //! Point evaluations on the device: one BRDF or one lit material at given (V, L, N) samples,
 //! with the pipelines of recent evaluation plans kept for the next.
-use super::compile::ScenePipelines;
 use super::dispatch::{Group, Pipelines, PreparedPass};
-use super::session::{GpuShader, GpuTiming};
+use super::pipelines::ScenePipelines;
+use super::session::GpuShader;
 use super::shadergen::{self, EvalTarget, Precision, ShaderPlan};
+use super::timing::GpuTiming;
 use super::upload::terms;
 use crate::scene::Brdf;
 use crate::vk::GpuError;
 use glam::DVec3;
-
-/// What makes two point-evaluation pipelines the same.
-#[derive(PartialEq)]
-pub(super) struct EvalKey {
-    source: String,
-    params: Vec<u64>,
-    spec_params: Vec<usize>,
-    precision: Precision,
-}
-
-pub(super) const EVAL_CACHE: usize = 16;
 
 impl GpuShader {
     /// getRadiance of `brdf` at each (V, L, N, X, Y), on the device. The directions travel as
@@ -70,7 +60,7 @@ impl GpuShader {
 
     /// `plan`'s pipelines from the point-evaluation cache, built and kept there when absent.
     fn eval_pipelines(&self, plan: ShaderPlan, precision: Precision) -> Result<std::sync::Arc<ScenePipelines>, GpuError> {
-        let key = EvalKey {
+        let key = super::session::EvalKey {
             source: plan.source.clone(),
             params: plan.params.iter().map(|v| v.to_bits()).collect(),
             spec_params: plan.spec_params.clone(),
@@ -82,7 +72,7 @@ impl GpuShader {
         }
         let sp = std::sync::Arc::new(self.compile_plan(plan, precision)?);
         let mut c = cache();
-        if c.len() >= EVAL_CACHE {
+        if c.len() >= super::session::EVAL_CACHE {
             c.remove(0);
         }
         c.push((key, sp.clone()));

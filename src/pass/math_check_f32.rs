@@ -2,6 +2,7 @@
 //! built-ins and glsl/math_f32.glsl's replacements side by side, how tests/math_f32.rs measures
 //! both against Rust's f64 functions rounded to f32.
 use super::session::GpuShader;
+use crate::models::brdf_file::f32_math::{F32Math, REPLACED};
 use crate::vk::GpuError;
 
 /// Every GLSL float function measured, by name, with its argument count.
@@ -28,32 +29,6 @@ pub const FUNCTIONS: &[(&str, usize)] = &[
     ("atanh", 1),
     ("div", 2),
 ];
-
-/// The functions glsl/math_f32.glsl replaces (`NAME_f`): those whose lavapipe error is above
-/// 2 ulp somewhere in their domain (tests/math_f32.rs measures both).
-pub const REPLACED: &[&str] = &[
-    "exp", "exp2", "log", "log2", "pow", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh", "acosh",
-    "atanh",
-];
-
-/// Which implementation of the f32 functions a shader calls.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
-pub enum F32Math {
-    /// glsl/math_f32.glsl's NAME_f for the REPLACED functions.
-    #[default]
-    Accurate,
-    /// The driver's built-ins.
-    Driver,
-}
-
-impl F32Math {
-    pub fn name(self) -> &'static str {
-        match self {
-            F32Math::Accurate => "accurate",
-            F32Math::Driver => "driver",
-        }
-    }
-}
 
 /// The GLSL call of `function` on (a.x, a.y): the library's NAME_f for the REPLACED ones
 /// (the driver's built-in under MATH_F32_DRIVER), else the built-in.

@@ -7,12 +7,15 @@ pub mod dispatch;
 pub mod eval;
 pub mod math_check;
 pub mod math_check_f32;
+pub mod pipelines;
 pub mod readback;
 pub mod session;
 pub mod shadergen;
+pub mod timing;
 pub mod upload;
 
-pub use compile::ScenePipelines;
 pub use dispatch::PreparedPass;
-pub use session::{GpuShader, GpuTiming};
+pub use pipelines::ScenePipelines;
+pub use session::GpuShader;
+pub use timing::GpuTiming;
 pub use upload::FrameScratch;

@@ -1,8 +1,8 @@
 //! A pass's outputs read back in place from the mapped buffers: the radiance of the covered
 //! pixels, the 8-bit image quantized straight from the outputs, and the raw outputs tests read.
 use super::dispatch::PreparedPass;
-use super::session::ms;
 use super::shadergen::Precision;
+use super::timing::ms;
 use super::upload::FrameScratch;
 use crate::imageio::radiance::{quantize_chunk, Quantize, Radiance};
 use crate::scene::gbuffer::GBuffer;

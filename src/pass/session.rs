@@ -1,41 +1,12 @@
 //! The device session of the shading pass: a Vulkan device with its shader compiler, the
 //! precisions it runs, its validation messages, and the f32 math its passes use. The other
 //! concerns of `GpuShader` are in `compile`, `upload`, `dispatch`, `readback` and `eval`.
-use super::compile::ScenePipelines;
-use super::eval::EvalKey;
+use super::pipelines::ScenePipelines;
 use super::shadergen::{self, glsl_sources, Precision};
 use crate::vk::{Buffer, ContextOptions, GpuContext, GpuError, ShaderCompiler};
-use std::time::Instant;
 
 /// Invocations per workgroup (specialisation constant 0).
 pub const LOCAL_SIZE: u32 = 64;
-
-/// Where the time of one GPU render went, in milliseconds.
-#[derive(Clone, Debug, Default, serde::Serialize)]
-pub struct GpuTiming {
-    /// The confinement checks of the `.brdf` files' code (compile and SPIR-V check; 0 without
-    /// user code).
-    pub confine_ms: f64,
-    pub compile_ms: f64,
-    pub spirv_from_cache: bool,
-    /// Every pipeline is a shader object made from a driver binary an earlier process kept.
-    pub binaries_from_cache: bool,
-    pub pipeline_ms: f64,
-    pub upload_ms: f64,
-    /// The dispatches alone, from timestamp queries (None where the queue has none).
-    pub gpu_ms: Option<f64>,
-    /// Submit to fence signalled, seen from the host.
-    pub dispatch_wall_ms: f64,
-    pub readback_ms: f64,
-    pub chunks: usize,
-    /// The input buffer is the G-buffer's own memory (host-memory import), not a copy.
-    pub input_in_place: bool,
-    pub invocations: usize,
-    /// Outputs that were NaN or Inf when read back (the numeric contract says none).
-    pub nonfinite: usize,
-    /// The model files the specialised shader compiled in.
-    pub models: Vec<&'static str>,
-}
 
 /// A Vulkan device with its shader compiler: create once, render many.
 pub struct GpuShader {
@@ -52,10 +23,6 @@ pub struct GpuShader {
     /// The f32 functions BRDF Explorer files call in every pass and evaluation of this shader
     /// (`--f32-math`; `set_f32_math`): true for the driver's.
     f32_driver_math: std::sync::atomic::AtomicBool,
-}
-
-pub(super) fn ms(t: Instant) -> f64 {
-    t.elapsed().as_secs_f64() * 1e3
 }
 
 impl GpuShader {
@@ -119,3 +86,14 @@ impl GpuShader {
         }
     }
 }
+
+/// What makes two point-evaluation pipelines the same.
+#[derive(PartialEq)]
+pub(super) struct EvalKey {
+    pub(super) source: String,
+    pub(super) params: Vec<u64>,
+    pub(super) spec_params: Vec<usize>,
+    pub(super) precision: Precision,
+}
+
+pub(super) const EVAL_CACHE: usize = 16;

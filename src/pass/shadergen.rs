@@ -13,7 +13,7 @@ mod options;
 mod plan;
 
 pub use crate::base::precision::Precision;
-pub use crate::pass::math_check_f32::F32Math;
+pub use crate::models::brdf_file::f32_math::F32Math;
 pub use codegen::{generate, generate_with, used_materials};
 pub use eval_gen::{generate_copy, generate_eval, generate_eval_with, EvalTarget};
 pub use options::{

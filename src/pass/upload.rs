@@ -1,10 +1,11 @@
 //! A pass's inputs on the device: the parameter block, the covered texels in chunks (imported
 //! in place, gathered per material, packed or copied), the buffer pool of finished passes, and
 //! the host memory a render prefaults for its outputs.
-use super::compile::ScenePipelines;
 use super::dispatch::{Group, Pipelines, PreparedPass};
-use super::session::{ms, GpuShader, LOCAL_SIZE};
+use super::pipelines::ScenePipelines;
+use super::session::{GpuShader, LOCAL_SIZE};
 use super::shadergen::{self, PassOptions, Precision, ShaderPlan};
+use super::timing::ms;
 use crate::base::alloc::PageVec;
 use crate::scene::gbuffer::{GBuffer, Texel};
 use crate::scene::Scene;

@@ -3,6 +3,7 @@
 //! (`translate`), the check of that region's SPIR-V (`confine`), and the model each file
 //! becomes (`model`).
 pub mod confine;
+pub mod f32_math;
 pub mod file;
 pub mod glsl_ast;
 pub mod model;

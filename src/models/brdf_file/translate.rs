@@ -8,7 +8,7 @@
 //! parameters from the scene constants and calls the file's BRDF.
 use super::file::{BrdfFile, ParamKind};
 use crate::base::precision::Precision;
-use crate::pass::math_check_f32::F32Math;
+use crate::models::brdf_file::f32_math::F32Math;
 use std::fmt::Write;
 
 /// GLSL type names of a precision: (scalar, vec3).

@@ -117,10 +117,7 @@ pub enum Constants {
 /// cosines everywhere"; the measurements are in docs/bench/profile.md, section 12).
 pub const PLAIN_COS_MIN: f64 = 0.125;
 
-/// Lights up to this count take their values as constants (unrolled, or in constant arrays);
-/// more lights are read from the params buffer in a loop, so that neither the code nor the
-/// specialization data grow without bound.
-pub const MAX_CONSTANT_LIGHTS: usize = 32;
+pub use crate::models::limits::MAX_CONSTANT_LIGHTS;
 
 /// The default of `PassOptions::max_unrolled_lights`: the heavy scene's 8 lights unrolled shade
 /// faster than the loop over constant arrays (docs/bench/profile.md, section 12). Their shader

@@ -15,9 +15,7 @@ const _: () = assert!(std::mem::size_of::<crate::scene::gbuffer::Texel>() == 32)
 /// specialization constants.
 pub(super) const MIN_UNIFORM_RANGE: u64 = 16384;
 
-/// The first specialization constant_id of the scene constants: K{i} is constant_id
-/// SPEC_PARAM_BASE + i (0 is the workgroup size, 1 the material).
-pub const SPEC_PARAM_BASE: u32 = 16;
+pub use crate::models::limits::SPEC_PARAM_BASE;
 
 /// A generated entry point and the parameter block it reads.
 #[derive(Clone, Debug)]

@@ -164,7 +164,7 @@ fn name_of(p: Precision) -> &'static str {
 /// `code` with glsl/math_f32.glsl's calls back under the built-ins' names.
 pub fn without_library_names(code: &str) -> String {
     let mut s = code.replace("atan2_f(", "atan(").replace("atan2_f (", "atan (");
-    for f in crate::pass::math_check_f32::REPLACED {
+    for f in crate::models::brdf_file::f32_math::REPLACED {
         s = s.replace(&format!("{f}_f("), &format!("{f}(")).replace(&format!("{f}_f ("), &format!("{f} ("));
     }
     s

@@ -72,7 +72,7 @@ impl Retyper<'_, '_> {
         let name = id.0.as_str();
         let (suffix, funcs): (&str, &[&str]) = match self.p {
             Precision::F64 => ("_d", &DOUBLE_FUNCS),
-            Precision::F32 => ("_f", crate::pass::math_check_f32::REPLACED),
+            Precision::F32 => ("_f", crate::models::brdf_file::f32_math::REPLACED),
             Precision::F16 => return,
         };
         let at = span(id);
