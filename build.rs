@@ -1,5 +1,5 @@
-//! Debian's libshaderc_combined.a lacks glslang and its libshaderc.so is underlinked
-//! (design.md, platform facts): link glslang and SPIRV-Tools statically, in dependency order.
+//! Debian's libshaderc_combined.a lacks glslang and its libshaderc.so is underlinked (shaderc
+//! 0.10 with Debian 12's libraries): link glslang and SPIRV-Tools statically, in dependency order.
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-env-changed=SHADERC_LIB_DIR");

@@ -33,6 +33,7 @@ pub mod scene;
 pub mod setting;
 pub mod stress;
 pub mod sweep;
+pub mod timing;
 pub mod vk;
 
 pub use error::{Error, Result};

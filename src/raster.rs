@@ -1,4 +1,5 @@
-//! CPU rasterizer: scene meshes -> G-buffer, in the two conventions of design.md.
+//! CPU rasterizer: scene meshes -> G-buffer, in the two conventions (seed and exact) of
+//! docs/scene-format.md, "Conventions".
 //!
 //! Rows are split into bands rasterized in parallel; every band walks all triangles in file
 //! order, so the strict depth test resolves ties exactly as a serial pass would.
@@ -11,7 +12,7 @@ use rayon::prelude::*;
 /// Near plane of the exact convention, in view-axis distance: triangles are clipped there.
 pub const EXACT_NEAR: f64 = 1e-4;
 
-/// The camera frame of design.md: f forward, r right, u up.
+/// The camera frame (docs/scene-format.md, "Conventions"): f forward, r right, u up.
 #[derive(Clone, Copy, Debug)]
 pub struct Frame {
     pub eye: DVec3,

@@ -14,6 +14,7 @@ use crate::pass::shadergen::{PassOptions, Precision};
 use crate::pass::{GpuShader, ScenePipelines};
 use crate::pipeline::{prepare_scene, Prepared};
 use crate::scene::Scene;
+use crate::timing::ms;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -106,10 +107,6 @@ pub fn check_jobs(jobs: &[Job]) -> crate::error::Result<()> {
         inputs.add_scene(&Scene::load(&job.scene)?);
     }
     jobs.iter().flat_map(|j| std::iter::once(&j.png).chain(&j.exr)).try_for_each(|out| inputs.check_file(out))
-}
-
-fn ms(t: Instant) -> f64 {
-    t.elapsed().as_secs_f64() * 1e3
 }
 
 /// How images are written.

@@ -1,5 +1,5 @@
-//! Scene files (TOML, design.md's contract): parsing with serde, then validation that names the
-//! file, the line and the key of every problem.
+//! Scene files (TOML, the format of docs/scene-format.md): parsing with serde, then validation
+//! that names the file, the line and the key of every problem.
 use crate::error::{Error, Result};
 use crate::models::Role;
 pub use crate::models::{Brdf, Convention, Material, Shading};
@@ -208,7 +208,7 @@ fn v3(v: &V3) -> DVec3 {
 /// colours and albedos stay within 0..=1e6, so colour x colour x the largest Beckmann D
 /// (about 2.5e7 at m = 1e-4) stays inside f32 (where f16 mode keeps them).
 pub const MAX_COORDINATE: f64 = 1e6;
-pub const MAX_COLOR: f64 = 1e6;
+pub use crate::models::registry::MAX_COLOR;
 
 pub(crate) fn finite3(src: &Source, key: &str, v: &V3) -> Result<DVec3> {
     let d = v3(v);

@@ -234,7 +234,7 @@ fn exact_shared_edges_and_vertices_through_pixel_centres_are_covered_exactly_onc
     assert_eq!((inside, on_spoke), (31 * 31, 8 * 15 + 1));
 }
 
-/// Seed convention (the design's rule): a pixel is inside when all three barycentrics are at
+/// Seed convention (docs/scene-format.md): a pixel is inside when all three barycentrics are at
 /// least 0, so each triangle covers exactly the integer sample points of its closed area:
 /// those on its edges and vertices included, shared ones covered by every triangle holding them.
 #[test]

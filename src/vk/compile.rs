@@ -6,6 +6,7 @@
 
 use super::error::GpuError;
 use crate::cache::{self, decode_entry_as};
+use crate::timing::ms;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -242,10 +243,6 @@ impl ShaderCompiler {
     fn known(&self) -> String {
         self.sources.iter().map(|s| s.0).collect::<Vec<_>>().join(", ")
     }
-}
-
-fn ms(start: Instant) -> f64 {
-    start.elapsed().as_secs_f64() * 1e3
 }
 
 #[cfg(test)]
