@@ -7,9 +7,6 @@
 use glam::DVec3;
 use std::sync::OnceLock;
 
-/// Vectors shorter than this normalize to zero instead of 0/0: zero-length interpolated
-/// normals, a light at the surface point, L = -V in the half vector. A zero direction makes
-/// every cosine 0, so the light contributes nothing there.
 pub static NORMALIZE_MIN_LEN: Guard = Guard {
     name: "NORMALIZE_MIN_LEN",
     value: 1.0 / (1u64 << 33) as f64, // 1.16e-10
@@ -17,7 +14,6 @@ pub static NORMALIZE_MIN_LEN: Guard = Guard {
     fires: true,
 };
 
-/// The tangent frame's singular point: within sqrt(this) of N = -Z the frame is fixed.
 pub static FRAME_R2_MIN: Guard = Guard {
     name: "FRAME_R2_MIN",
     value: 1.0 / (1u128 << 64) as f64, // 5.4e-20
@@ -55,7 +51,8 @@ pub struct Guard {
     /// Also the GLSL define (and FIRED_<name>, its bit).
     pub name: &'static str,
     pub value: f64,
-    /// What it prevents, for the guard table (docs/models.md).
+    /// What it prevents, for the guard table (`shadelab models`, docs/models.md): the one place
+    /// a guard's reason is written (its static has no doc comment repeating it).
     pub why: &'static str,
     /// It cuts (and records a FIRED bit); false for a constant of the formula itself.
     pub fires: bool,

@@ -6,8 +6,6 @@ use super::guards::{fired, safe_normalize};
 use super::registry::{cast, Derive, Guard, Kind, Model, Param, Pixel, Role, Stress};
 use glam::DVec3;
 
-/// |<V,N>| below this divides by +-this instead (silhouettes, where the interpolated normal
-/// turns away from the eye).
 pub static CT_VN_MIN: Guard = Guard {
     name: "CT_VN_MIN",
     value: 1.0 / (1u64 << 20) as f64, // 9.54e-7
@@ -15,9 +13,6 @@ pub static CT_VN_MIN: Guard = Guard {
     fires: true,
 };
 
-/// Where the Beckmann exponent t = (1-<N,H>^2)/(<N,H>^2 m^2) exceeds this, D = 0: exp(-t)
-/// underflows while 1/<N,H>^4 overflows (0 * inf); the D it drops is below
-/// e^-100 (1 + 100 m^2)^2 / (4 m^2), under 1e-35 for m <= 100.
 pub static CT_EXPONENT_MAX: Guard = Guard {
     name: "CT_EXPONENT_MAX",
     value: 100.0,

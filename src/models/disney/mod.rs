@@ -12,8 +12,6 @@ use std::f64::consts::PI;
 
 mod reference;
 
-/// ss = 1.25 (Fss (1/(<N,L> + <N,V>) - 0.5) + 0.5) grows without bound as both directions reach
-/// the horizon: the sum is held at this value (the file gives Inf, or NaN through its mix).
 pub static DISNEY_NLV_MIN: Guard = Guard {
     name: "DISNEY_NLV_MIN",
     value: 1.0 / (1u64 << 20) as f64, // 9.54e-7

@@ -7,7 +7,6 @@ use super::guards::fired;
 use super::registry::{cast, Cases, Derive, Guard, Kind, Model, Param, Pixel, Role, Stress};
 use glam::DVec3;
 
-/// tan(beta) = sin(beta) / (cos(beta) + this), the sheet's own constant.
 pub static ON_TAN_EPS: Guard = Guard {
     name: "ON_TAN_EPS",
     value: 1e-4,
@@ -15,8 +14,6 @@ pub static ON_TAN_EPS: Guard = Guard {
     fires: false,
 };
 
-/// Azimuth reading: tangent-plane projections of L or V shorter than this have no azimuth;
-/// the cosine term is 0 there.
 pub static ON_PROJ_MIN: Guard = Guard {
     name: "ON_PROJ_MIN",
     value: 1.0 / (1u64 << 13) as f64, // 1.22e-4
