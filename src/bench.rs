@@ -2,7 +2,9 @@
 //! pass from timestamps, upload, readback, end to end) and on the CPU (raster, f64 reference),
 //! with the `diff` metrics of the result and the bandwidth bound of the pass.
 use crate::compare::{compare, Metrics};
-use crate::output::Quantize;
+use crate::gbuffer::GBuffer;
+use crate::mesh::Mesh;
+use crate::output::{Quantize, Radiance};
 use crate::pass::shadergen::{PassOptions, Precision};
 use crate::pass::GpuShader;
 use crate::pipeline::load_meshes;
@@ -251,70 +253,7 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
             if k == 0 {
                 std::hint::black_box(rasterize(&scene, &meshes));
             }
-            let (raster_ms, gb) = time(cfg.runs, false, || Ok(rasterize(&scene, &meshes)))?;
-            // The f64 reference: the CPU twins, or the device's f64 where a model has none.
-            let twin = crate::cpu::missing_twin(&scene).is_none();
-            let (cpu_f64_ms, reference) = if twin {
-                time(cfg.runs, false, || Ok(crate::cpu::render(&scene, &gb)))?
-            } else {
-                time(cfg.runs, false, || Ok(gpu.render(&scene, &gb, Precision::F64)?.0))?
-            };
-            let covered = gb.covered_count();
-            let q = Quantize::for_convention(scene.convention, false);
-            let mut gcells = Vec::new();
-            for &p in &cfg.precisions {
-                if !gpu.supports(p) {
-                    progress.inc(1);
-                    continue;
-                }
-                let mut uploads = Vec::new();
-                let mut readbacks = Vec::new();
-                let (end_to_end_ms, got) = time(cfg.runs, true, || {
-                    let (img, t) = gpu.render(&scene, &gb, p)?;
-                    uploads.push(t.upload_ms);
-                    readbacks.push(t.readback_ms);
-                    Ok(img)
-                })?;
-                let sp = gpu.compile_scene(&scene, p, &PassOptions::default())?;
-                let passes = pass_times(gpu, &sp, &scene, &gb, cfg.runs)?;
-                // The roof reads and writes the way the scene's own pass does.
-                let copy = gpu.compile_plan(crate::pass::shadergen::generate_copy(p, sp.options().device_addresses), p)?;
-                let copy_floor_ms = Timing::of(pass_times(gpu, &copy, &scene, &gb, cfg.runs)?);
-                let bpp = bytes_per_pixel(p);
-                let memcpy_ms = host_memcpy(covered * bpp, cfg.runs);
-                let (frame_ms, _) = time(cfg.runs, true, || {
-                    let gb = rasterize(&scene, &meshes);
-                    let mut pass = gpu.upload(&sp, &scene, &gb)?;
-                    pass.dispatch()?;
-                    Ok(pass.readback(&gb)?)
-                })?;
-                gcells.push(GpuCell {
-                    precision: p.name().to_string(),
-                    gpu_ms: Timing::of(passes),
-                    upload_ms: Timing::of(uploads),
-                    readback_ms: Timing::of(readbacks),
-                    end_to_end_ms,
-                    roofline_ms: covered as f64 * bpp as f64 / (stream_gbps * 1e9) * 1e3,
-                    copy_floor_ms,
-                    memcpy_ms,
-                    frame_ms,
-                    bytes_per_pixel: bpp,
-                    metrics: compare(&got, &reference, &gb, q),
-                });
-                progress.inc(1);
-            }
-            cells.push(SceneCell {
-                scene: path.file_name().unwrap_or_default().to_string_lossy().into_owned(),
-                path: path.display().to_string(),
-                models: scene.model_names(),
-                reference: if twin { "cpu-f64" } else { "gpu-f64" }.to_string(),
-                width: w,
-                height: h,
-                covered,
-                raster_ms,
-                cpu_f64_ms,
-                gpu: gcells,
-            });
+            cells.push(scene_cell(gpu, cfg, path, &scene, &meshes, stream_gbps, progress)?);
         }
     }
     Ok(Report {
@@ -325,6 +264,101 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
         cells,
         batch: None,
         processes: Vec::new(),
+    })
+}
+
+/// One scene at one size: its raster, its f64 reference and a GPU cell per precision the
+/// device has.
+fn scene_cell(
+    gpu: &GpuShader,
+    cfg: &BenchConfig,
+    path: &Path,
+    scene: &Scene,
+    meshes: &[Mesh],
+    stream_gbps: f64,
+    progress: &indicatif::ProgressBar,
+) -> Result<SceneCell> {
+    let (raster_ms, gb) = time(cfg.runs, false, || Ok(rasterize(scene, meshes)))?;
+    // The f64 reference: the CPU twins, or the device's f64 where a model has none.
+    let twin = crate::cpu::missing_twin(scene).is_none();
+    let (cpu_f64_ms, reference) = if twin {
+        time(cfg.runs, false, || Ok(crate::cpu::render(scene, &gb)))?
+    } else {
+        time(cfg.runs, false, || Ok(gpu.render(scene, &gb, Precision::F64)?.0))?
+    };
+    let covered = gb.covered_count();
+    let frame = Frame { scene, meshes, gb: &gb, reference: &reference, covered, stream_gbps, runs: cfg.runs };
+    let mut gcells = Vec::new();
+    for &p in &cfg.precisions {
+        if !gpu.supports(p) {
+            progress.inc(1);
+            continue;
+        }
+        gcells.push(gpu_cell(gpu, &frame, p)?);
+        progress.inc(1);
+    }
+    Ok(SceneCell {
+        scene: path.file_name().unwrap_or_default().to_string_lossy().into_owned(),
+        path: path.display().to_string(),
+        models: scene.model_names(),
+        reference: if twin { "cpu-f64" } else { "gpu-f64" }.to_string(),
+        width: scene.width,
+        height: scene.height,
+        covered,
+        raster_ms,
+        cpu_f64_ms,
+        gpu: gcells,
+    })
+}
+
+/// What every precision's cell of one scene at one size shares.
+struct Frame<'a> {
+    scene: &'a Scene,
+    meshes: &'a [Mesh],
+    gb: &'a GBuffer,
+    reference: &'a Radiance,
+    covered: usize,
+    stream_gbps: f64,
+    runs: usize,
+}
+
+/// One precision of a scene cell: the pass, its copy floor, upload, readback, warm frame, end
+/// to end, and the error against the reference.
+fn gpu_cell(gpu: &GpuShader, f: &Frame, p: Precision) -> Result<GpuCell> {
+    let (scene, gb, runs) = (f.scene, f.gb, f.runs);
+    let mut uploads = Vec::new();
+    let mut readbacks = Vec::new();
+    let (end_to_end_ms, got) = time(runs, true, || {
+        let (img, t) = gpu.render(scene, gb, p)?;
+        uploads.push(t.upload_ms);
+        readbacks.push(t.readback_ms);
+        Ok(img)
+    })?;
+    let sp = gpu.compile_scene(scene, p, &PassOptions::default())?;
+    let passes = pass_times(gpu, &sp, scene, gb, runs)?;
+    // The roof reads and writes the way the scene's own pass does.
+    let copy = gpu.compile_plan(crate::pass::shadergen::generate_copy(p, sp.options().device_addresses), p)?;
+    let copy_floor_ms = Timing::of(pass_times(gpu, &copy, scene, gb, runs)?);
+    let bpp = bytes_per_pixel(p);
+    let memcpy_ms = host_memcpy(f.covered * bpp, runs);
+    let (frame_ms, _) = time(runs, true, || {
+        let gb = rasterize(scene, f.meshes);
+        let mut pass = gpu.upload(&sp, scene, &gb)?;
+        pass.dispatch()?;
+        Ok(pass.readback(&gb)?)
+    })?;
+    Ok(GpuCell {
+        precision: p.name().to_string(),
+        gpu_ms: Timing::of(passes),
+        upload_ms: Timing::of(uploads),
+        readback_ms: Timing::of(readbacks),
+        end_to_end_ms,
+        roofline_ms: f.covered as f64 * bpp as f64 / (f.stream_gbps * 1e9) * 1e3,
+        copy_floor_ms,
+        memcpy_ms,
+        frame_ms,
+        bytes_per_pixel: bpp,
+        metrics: compare(&got, f.reference, gb, Quantize::for_convention(scene.convention, false)),
     })
 }
 
@@ -478,72 +512,9 @@ pub fn switches(
         let scene = base.resized(size.0, size.1);
         let name = path.file_name().unwrap_or_default().to_string_lossy().into_owned();
         let gb = rasterize(&scene, &load_meshes(&scene)?);
-        let reference = crate::cpu::render(&scene, &gb);
-        let q = Quantize::for_convention(scene.convention, false);
-        // Variants are measured interleaved, one run of each in turn: whatever drifts on a
-        // shared machine (another tenant, worker threads waking) then hits all of them alike.
-        let variants = switch_variants();
-        let mut passes = Vec::new();
-        let mut metrics = Vec::new();
-        for (label, o) in &variants {
-            progress.set_message(format!("{name}: {label}"));
-            let (img, _) = gpu.render_with(&scene, &gb, p, o)?;
-            metrics.push(compare(&img, &reference, &gb, q));
-            let mut pass = gpu.prepare_with(&scene, &gb, p, o)?;
-            pass.dispatch()?;
-            passes.push(pass);
-            progress.inc(1);
-        }
-        let (mut gpu_runs, mut e2e_runs) = (vec![Vec::new(); variants.len()], vec![Vec::new(); variants.len()]);
-        for _ in 0..runs.max(1) {
-            for (k, (_, o)) in variants.iter().enumerate() {
-                gpu_runs[k].push(passes[k].dispatch()?.unwrap_or(f64::NAN));
-                let t = Instant::now();
-                gpu.render_with(&scene, &gb, p, o)?;
-                e2e_runs[k].push(t.elapsed().as_secs_f64() * 1e3);
-            }
-        }
-        drop(passes);
-        let measured: Vec<(String, Timing, Timing, Metrics)> = variants
-            .iter()
-            .zip(gpu_runs.into_iter().zip(e2e_runs).zip(metrics))
-            .map(|((label, _), ((g, e), m))| (label.to_string(), Timing::of(g), Timing::of(e), m))
-            .collect();
-        // The caches: end to end from a fresh context, with and without each cache.
-        let dir = std::env::temp_dir().join(format!("shadelab-bench-cache-{}", std::process::id()));
-        let spirv_dir = dir.join("spirv");
-        let pcache = dir.join("pipeline-cache.bin");
-        let fresh = |spirv: Option<PathBuf>, pipeline: Option<PathBuf>, binaries: bool, compute_pipelines: bool| -> Result<f64> {
-            let shader_binaries = if binaries { spirv.clone() } else { None };
-            let opts = crate::vk::ContextOptions { pipeline_cache: pipeline, shader_binaries, compute_pipelines, ..Default::default() };
-            let s = GpuShader::with_cache(&opts, spirv)?;
-            let t = Instant::now();
-            s.render(&scene, &gb, p)?;
-            let ms = t.elapsed().as_secs_f64() * 1e3;
-            s.ctx.save_pipeline_cache()?;
-            Ok(ms)
-        };
-        fresh(Some(spirv_dir.clone()), Some(pcache.clone()), true, false)?; // fill the caches
-        fresh(Some(spirv_dir.clone()), Some(pcache.clone()), false, true)?;
-        let mut cache_rows = Vec::new();
-        let (spirv, pipeline) = (Some(spirv_dir.clone()), Some(pcache.clone()));
-        let cache_variants: [_; CACHE_VARIANTS] = [
-            ("caches: all on (fresh process)", spirv.clone(), pipeline.clone(), true, false),
-            ("caches: SPIR-V disk cache off", None, pipeline.clone(), true, false),
-            ("caches: shader-object binaries off", spirv.clone(), pipeline.clone(), false, false),
-            ("caches: compute pipelines, not shader objects", spirv.clone(), pipeline.clone(), false, true),
-            ("caches: compute pipelines, VkPipelineCache off", spirv.clone(), None, false, true),
-        ];
-        for (label, spirv, pipeline, binaries, compute_pipelines) in cache_variants {
-            progress.set_message(format!("{name}: {label}"));
-            let mut v = Vec::new();
-            for _ in 0..runs.max(1) {
-                v.push(fresh(spirv.clone(), pipeline.clone(), binaries, compute_pipelines)?);
-            }
-            cache_rows.push((label, Timing::of(v)));
-            progress.inc(1);
-        }
-        let _ = std::fs::remove_dir_all(&dir);
+        let s = SwitchScene { name: &name, scene: &scene, gb: &gb, p, runs, progress };
+        let measured = pass_variants(gpu, &s)?;
+        let cache_rows = cache_variants(&s)?;
         let (b_gpu, b_e2e) = (measured[0].1.median, measured[0].2.median);
         for (label, g, e, m) in measured {
             rows.push(SwitchRow {
@@ -572,4 +543,91 @@ pub fn switches(
         }
     }
     Ok(rows)
+}
+
+/// One scene of `switches`, at its size and precision.
+struct SwitchScene<'a> {
+    name: &'a str,
+    scene: &'a Scene,
+    gb: &'a GBuffer,
+    p: Precision,
+    runs: usize,
+    progress: &'a indicatif::ProgressBar,
+}
+
+/// Every `switch_variants` pass: its label, pass and end-to-end timings, and its error
+/// against the CPU reference.
+fn pass_variants(gpu: &GpuShader, s: &SwitchScene) -> Result<Vec<(String, Timing, Timing, Metrics)>> {
+    let (scene, gb, p) = (s.scene, s.gb, s.p);
+    let reference = crate::cpu::render(scene, gb);
+    let q = Quantize::for_convention(scene.convention, false);
+    // Variants are measured interleaved, one run of each in turn: whatever drifts on a
+    // shared machine (another tenant, worker threads waking) then hits all of them alike.
+    let variants = switch_variants();
+    let mut passes = Vec::new();
+    let mut metrics = Vec::new();
+    for (label, o) in &variants {
+        s.progress.set_message(format!("{}: {label}", s.name));
+        let (img, _) = gpu.render_with(scene, gb, p, o)?;
+        metrics.push(compare(&img, &reference, gb, q));
+        let mut pass = gpu.prepare_with(scene, gb, p, o)?;
+        pass.dispatch()?;
+        passes.push(pass);
+        s.progress.inc(1);
+    }
+    let (mut gpu_runs, mut e2e_runs) = (vec![Vec::new(); variants.len()], vec![Vec::new(); variants.len()]);
+    for _ in 0..s.runs.max(1) {
+        for (k, (_, o)) in variants.iter().enumerate() {
+            gpu_runs[k].push(passes[k].dispatch()?.unwrap_or(f64::NAN));
+            let t = Instant::now();
+            gpu.render_with(scene, gb, p, o)?;
+            e2e_runs[k].push(t.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    drop(passes);
+    Ok(variants
+        .iter()
+        .zip(gpu_runs.into_iter().zip(e2e_runs).zip(metrics))
+        .map(|((label, _), ((g, e), m))| (label.to_string(), Timing::of(g), Timing::of(e), m))
+        .collect())
+}
+
+/// The caches: end to end from a fresh context, with and without each cache.
+fn cache_variants(s: &SwitchScene) -> Result<Vec<(&'static str, Timing)>> {
+    let (scene, gb, p) = (s.scene, s.gb, s.p);
+    let dir = std::env::temp_dir().join(format!("shadelab-bench-cache-{}", std::process::id()));
+    let spirv_dir = dir.join("spirv");
+    let pcache = dir.join("pipeline-cache.bin");
+    let fresh = |spirv: Option<PathBuf>, pipeline: Option<PathBuf>, binaries: bool, compute_pipelines: bool| -> Result<f64> {
+        let shader_binaries = if binaries { spirv.clone() } else { None };
+        let opts = crate::vk::ContextOptions { pipeline_cache: pipeline, shader_binaries, compute_pipelines, ..Default::default() };
+        let shader = GpuShader::with_cache(&opts, spirv)?;
+        let t = Instant::now();
+        shader.render(scene, gb, p)?;
+        let ms = t.elapsed().as_secs_f64() * 1e3;
+        shader.ctx.save_pipeline_cache()?;
+        Ok(ms)
+    };
+    fresh(Some(spirv_dir.clone()), Some(pcache.clone()), true, false)?; // fill the caches
+    fresh(Some(spirv_dir.clone()), Some(pcache.clone()), false, true)?;
+    let mut cache_rows = Vec::new();
+    let (spirv, pipeline) = (Some(spirv_dir.clone()), Some(pcache.clone()));
+    let cache_variants: [_; CACHE_VARIANTS] = [
+        ("caches: all on (fresh process)", spirv.clone(), pipeline.clone(), true, false),
+        ("caches: SPIR-V disk cache off", None, pipeline.clone(), true, false),
+        ("caches: shader-object binaries off", spirv.clone(), pipeline.clone(), false, false),
+        ("caches: compute pipelines, not shader objects", spirv.clone(), pipeline.clone(), false, true),
+        ("caches: compute pipelines, VkPipelineCache off", spirv.clone(), None, false, true),
+    ];
+    for (label, spirv, pipeline, binaries, compute_pipelines) in cache_variants {
+        s.progress.set_message(format!("{}: {label}", s.name));
+        let mut v = Vec::new();
+        for _ in 0..s.runs.max(1) {
+            v.push(fresh(spirv.clone(), pipeline.clone(), binaries, compute_pipelines)?);
+        }
+        cache_rows.push((label, Timing::of(v)));
+        s.progress.inc(1);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    Ok(cache_rows)
 }

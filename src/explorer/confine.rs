@@ -116,6 +116,11 @@ fn debug_names(m: &Module) -> HashMap<u32, String> {
 /// The instructions a function body may hold: arithmetic, logic, conversions, composites,
 /// GLSL.std.450 calls, Function/Private memory and structured control flow.
 fn allowed(op: Op) -> bool {
+    control(op) || memory_and_composites(op) || arithmetic(op) || bits_and_logic(op) || comparisons_and_conversions(op)
+}
+
+/// No-ops and undefined values, debug lines, structured control flow and calls.
+fn control(op: Op) -> bool {
     use Op::*;
     matches!(
         op,
@@ -133,7 +138,15 @@ fn allowed(op: Op) -> bool {
             | SelectionMerge
             | Phi
             | FunctionCall
-            | Variable
+    )
+}
+
+/// Function/Private variables (the storage class is checked apart), composites and GLSL.std.450 calls.
+fn memory_and_composites(op: Op) -> bool {
+    use Op::*;
+    matches!(
+        op,
+        Variable
             | Load
             | Store
             | AccessChain
@@ -149,7 +162,15 @@ fn allowed(op: Op) -> bool {
             | Transpose
             | Select
             | ExtInst
-            | SNegate
+    )
+}
+
+/// Integer, float, vector and matrix arithmetic.
+fn arithmetic(op: Op) -> bool {
+    use Op::*;
+    matches!(
+        op,
+        SNegate
             | FNegate
             | IAdd
             | FAdd
@@ -176,7 +197,15 @@ fn allowed(op: Op) -> bool {
             | MatrixTimesMatrix
             | OuterProduct
             | Dot
-            | ShiftRightLogical
+    )
+}
+
+/// Bit operations, float classes and logic.
+fn bits_and_logic(op: Op) -> bool {
+    use Op::*;
+    matches!(
+        op,
+        ShiftRightLogical
             | ShiftRightArithmetic
             | ShiftLeftLogical
             | BitwiseOr
@@ -200,7 +229,15 @@ fn allowed(op: Op) -> bool {
             | LogicalOr
             | LogicalAnd
             | LogicalNot
-            | IEqual
+    )
+}
+
+/// Comparisons and numeric conversions.
+fn comparisons_and_conversions(op: Op) -> bool {
+    use Op::*;
+    matches!(
+        op,
+        IEqual
             | INotEqual
             | UGreaterThan
             | SGreaterThan

@@ -52,20 +52,7 @@ impl BrdfFile {
     pub fn parse(text: &str, path: &Path) -> Result<BrdfFile> {
         let err = |line: usize, message: String| Error::Scene { file: path.to_path_buf(), line, col: 1, message };
         let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
-        let kind = loop {
-            match lines.next() {
-                None => return Err(err(1, "empty file: expected the kind line (\"analytic\")".into())),
-                Some((_, l)) if l.trim().is_empty() || l.trim_start().starts_with('#') => continue,
-                Some((n, l)) => {
-                    let k = l.trim();
-                    if k != "analytic" {
-                        // The line is not echoed: the file may be anything (a `file =` naming /etc/shadow).
-                        return Err(err(n, "unsupported BRDF kind: the first line must be \"analytic\" (shadelab reads BRDF Explorer's analytic .brdf files)".into()));
-                    }
-                    break k.to_string();
-                }
-            }
-        };
+        let kind = kind_line(&mut lines, &err)?;
         let mut params = Vec::new();
         let mut shader: Option<(String, usize)> = None;
         let mut seen_params = false;
@@ -80,84 +67,19 @@ impl BrdfFile {
                         return Err(err(n, "a second ::begin parameters block".into()));
                     }
                     seen_params = true;
-                    loop {
-                        let Some((n, l)) = lines.next() else { return Err(err(n, "::begin parameters without ::end parameters".into())) };
-                        let t = l.trim();
-                        if t == "::end parameters" {
-                            break;
-                        }
-                        if t.is_empty() || t.starts_with('#') {
-                            continue;
-                        }
-                        if t.starts_with("::") {
-                            return Err(err(n, format!("expected ::end parameters before \"{t}\"")));
-                        }
-                        let p = parse_param(t).map_err(|m| err(n, m))?;
-                        if params.iter().any(|q: &FileParam| q.name == p.0) {
-                            return Err(err(n, format!("parameter `{}` declared twice", p.0)));
-                        }
-                        if params.len() == crate::limits::MAX_FILE_PARAMS {
-                            let most = crate::limits::MAX_FILE_PARAMS;
-                            let why = "the shader takes each as a specialization constant";
-                            return Err(err(
-                                n,
-                                format!(
-                                    "more than {most} parameters: {why}; keep the file to {most} (BRDF Explorer's own have at most 18)"
-                                ),
-                            ));
-                        }
-                        params.push(FileParam { name: p.0, kind: p.1, line: n });
-                    }
+                    parameter_block(&mut lines, n, &mut params, &err)?;
                 }
                 "::begin shader" => {
                     if shader.is_some() {
                         return Err(err(n, "a second ::begin shader block".into()));
                     }
-                    let first = n + 1;
-                    let mut body = String::new();
-                    loop {
-                        let Some((_, l)) = lines.next() else { return Err(err(n, "::begin shader without ::end shader".into())) };
-                        if l.trim() == "::end shader" {
-                            break;
-                        }
-                        body.push_str(l);
-                        body.push('\n');
-                    }
-                    shader = Some((body, first));
+                    shader = Some(shader_block(&mut lines, n, &err)?);
                 }
                 other => return Err(err(n, format!("unexpected line \"{other}\" outside the parameter and shader blocks"))),
             }
         }
         let Some((shader, shader_line)) = shader else { return Err(err(1, "no ::begin shader block".into())) };
-        use super::glsl_ast::{self, ParamType};
-        let typed: Vec<(&str, ParamType)> = params
-            .iter()
-            .map(|p| {
-                let t = match p.kind {
-                    ParamKind::Float { .. } => ParamType::Float,
-                    ParamKind::Bool { .. } => ParamType::Bool,
-                    ParamKind::Color { .. } => ParamType::Color,
-                };
-                (p.name.as_str(), t)
-            })
-            .collect();
-        let mut fields: Vec<&[u8]> = vec![shader.as_bytes()];
-        fields.extend(typed.iter().map(|(n, _)| n.as_bytes()));
-        let prefix = format!("brdf{}", &crate::cache::key_of(&fields)[..8]);
-        let translate = |p: Precision| {
-            let at = match p {
-                Precision::F16 => glsl_ast::Precision::F16,
-                Precision::F32 => glsl_ast::Precision::F32,
-                Precision::F64 => glsl_ast::Precision::F64,
-            };
-            glsl_ast::translate(&shader, &typed, &prefix, at).map_err(|e| Error::Scene {
-                file: path.to_path_buf(),
-                line: shader_line + e.line.max(1) - 1,
-                col: e.col,
-                message: e.message,
-            })
-        };
-        let code = [translate(Precision::F16)?, translate(Precision::F32)?, translate(Precision::F64)?];
+        let (prefix, code) = translate_all(&shader, shader_line, &params, path)?;
         Ok(BrdfFile { path: path.to_path_buf(), kind, params, shader, shader_line, prefix, code })
     }
 
@@ -170,6 +92,112 @@ impl BrdfFile {
     pub fn name(&self) -> String {
         self.path.file_name().map_or_else(|| self.path.display().to_string(), |n| n.to_string_lossy().into_owned())
     }
+}
+
+/// The lines of a file, numbered from 1.
+type Lines<'a> = dyn Iterator<Item = (usize, &'a str)> + 'a;
+/// An error at a line of the file.
+type LineError<'a> = dyn Fn(usize, String) -> Error + 'a;
+
+/// The kind line, the first that is neither blank nor a comment: "analytic".
+fn kind_line(lines: &mut Lines, err: &LineError) -> Result<String> {
+    loop {
+        match lines.next() {
+            None => return Err(err(1, "empty file: expected the kind line (\"analytic\")".into())),
+            Some((_, l)) if l.trim().is_empty() || l.trim_start().starts_with('#') => continue,
+            Some((n, l)) => {
+                let k = l.trim();
+                if k != "analytic" {
+                    // The line is not echoed: the file may be anything (a `file =` naming /etc/shadow).
+                    return Err(err(
+                        n,
+                        "unsupported BRDF kind: the first line must be \"analytic\" (shadelab reads BRDF Explorer's analytic .brdf files)"
+                            .into(),
+                    ));
+                }
+                return Ok(k.to_string());
+            }
+        }
+    }
+}
+
+/// The parameter lines after `::begin parameters` (on line `begin`), up to `::end parameters`.
+fn parameter_block(lines: &mut Lines, begin: usize, params: &mut Vec<FileParam>, err: &LineError) -> Result<()> {
+    loop {
+        let Some((n, l)) = lines.next() else { return Err(err(begin, "::begin parameters without ::end parameters".into())) };
+        let t = l.trim();
+        if t == "::end parameters" {
+            return Ok(());
+        }
+        if t.is_empty() || t.starts_with('#') {
+            continue;
+        }
+        if t.starts_with("::") {
+            return Err(err(n, format!("expected ::end parameters before \"{t}\"")));
+        }
+        let p = parse_param(t).map_err(|m| err(n, m))?;
+        if params.iter().any(|q: &FileParam| q.name == p.0) {
+            return Err(err(n, format!("parameter `{}` declared twice", p.0)));
+        }
+        if params.len() == crate::limits::MAX_FILE_PARAMS {
+            let most = crate::limits::MAX_FILE_PARAMS;
+            let why = "the shader takes each as a specialization constant";
+            return Err(err(
+                n,
+                format!("more than {most} parameters: {why}; keep the file to {most} (BRDF Explorer's own have at most 18)"),
+            ));
+        }
+        params.push(FileParam { name: p.0, kind: p.1, line: n });
+    }
+}
+
+/// The GLSL after `::begin shader` (on line `begin`), up to `::end shader`, and the line it
+/// starts on.
+fn shader_block(lines: &mut Lines, begin: usize, err: &LineError) -> Result<(String, usize)> {
+    let mut body = String::new();
+    loop {
+        let Some((_, l)) = lines.next() else { return Err(err(begin, "::begin shader without ::end shader".into())) };
+        if l.trim() == "::end shader" {
+            return Ok((body, begin + 1));
+        }
+        body.push_str(l);
+        body.push('\n');
+    }
+}
+
+/// The file's name prefix and its shader translated at f16, f32 and f64 (Precision::ALL's
+/// order); a translation error names the file's line.
+fn translate_all(shader: &str, shader_line: usize, params: &[FileParam], path: &Path) -> Result<(String, [String; 3])> {
+    use super::glsl_ast::{self, ParamType};
+    let typed: Vec<(&str, ParamType)> = params
+        .iter()
+        .map(|p| {
+            let t = match p.kind {
+                ParamKind::Float { .. } => ParamType::Float,
+                ParamKind::Bool { .. } => ParamType::Bool,
+                ParamKind::Color { .. } => ParamType::Color,
+            };
+            (p.name.as_str(), t)
+        })
+        .collect();
+    let mut fields: Vec<&[u8]> = vec![shader.as_bytes()];
+    fields.extend(typed.iter().map(|(n, _)| n.as_bytes()));
+    let prefix = format!("brdf{}", &crate::cache::key_of(&fields)[..8]);
+    let translate = |p: Precision| {
+        let at = match p {
+            Precision::F16 => glsl_ast::Precision::F16,
+            Precision::F32 => glsl_ast::Precision::F32,
+            Precision::F64 => glsl_ast::Precision::F64,
+        };
+        glsl_ast::translate(shader, &typed, &prefix, at).map_err(|e| Error::Scene {
+            file: path.to_path_buf(),
+            line: shader_line + e.line.max(1) - 1,
+            col: e.col,
+            message: e.message,
+        })
+    };
+    let code = [translate(Precision::F16)?, translate(Precision::F32)?, translate(Precision::F64)?];
+    Ok((prefix, code))
 }
 
 /// `float NAME MIN MAX DEFAULT`, `bool NAME DEFAULT` or `color NAME R G B`.

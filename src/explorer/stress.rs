@@ -168,27 +168,40 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
             wc_max_rel: 0.0,
             driver_wc_max_rel: None,
         };
-        for (s, g) in set.iter().zip(got) {
-            let bad = match s.family {
-                Family::Singular => &mut row.singular,
-                Family::Random => &mut row.random,
-                Family::Sweep => continue,
-            };
-            bad.nan += g.is_nan() as usize;
-            bad.inf += g.to_array().iter().any(|c| c.is_infinite()) as usize;
-        }
+        count_nonfinite(set, got, &mut row);
         row.wc_max_rel = wc_max_rel(set, got, &reference, floor);
         if p == Precision::F32 {
             row.driver_wc_max_rel = with_driver_math(gpu, || eval(p, &triples)).ok().map(|d| wc_max_rel(set, &d, &reference, floor));
         }
         precisions.push(row);
     }
-    // Reciprocity over the upper-hemisphere random pairs, f64: f(V,L) is the reference already
-    // evaluated, only f(L,V) is new.
+    let reciprocity = reciprocity(&eval, set, &reference, floor);
+    let albedo: Vec<(f64, Option<f64>)> = ANGLES.iter().map(|&a| (a, directional_albedo(&eval, a))).collect();
+    let max_albedo = albedo.iter().filter_map(|a| a.1).reduce(f64::max);
+    let first_nonfinite = first_nonfinite(set, &reference);
+    FileRow { file: name.to_string(), status, compiles: true, precisions, reciprocity, albedo, max_albedo, first_nonfinite }
+}
+
+/// Counts the NaN and Inf outputs of the singular and random samples into `row`.
+fn count_nonfinite(set: &[Sample], got: &[DVec3], row: &mut PrecisionRow) {
+    for (s, g) in set.iter().zip(got) {
+        let bad = match s.family {
+            Family::Singular => &mut row.singular,
+            Family::Random => &mut row.random,
+            Family::Sweep => continue,
+        };
+        bad.nan += g.is_nan() as usize;
+        bad.inf += g.to_array().iter().any(|c| c.is_infinite()) as usize;
+    }
+}
+
+/// Reciprocity over the upper-hemisphere random pairs, f64: f(V,L) is the reference already
+/// evaluated, only f(L,V) is new. None where the swapped evaluation fails.
+fn reciprocity(eval: &Eval, set: &[Sample], reference: &[DVec3], floor: f64) -> Option<f64> {
     let upper: Vec<usize> =
         (0..set.len()).filter(|&i| set[i].family == Family::Random && set[i].l.z > 0.0 && set[i].v.z > 0.0).take(100_000).collect();
     let swapped: Vec<[DVec3; 3]> = upper.iter().map(|&i| [set[i].l, set[i].v, set[i].n]).collect();
-    let reciprocity = match eval(Precision::F64, &swapped) {
+    match eval(Precision::F64, &swapped) {
         Ok(r) => Some(
             upper
                 .iter()
@@ -199,10 +212,12 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
                 .fold(0.0, f64::max),
         ),
         Err(_) => None,
-    };
-    let albedo: Vec<(f64, Option<f64>)> = ANGLES.iter().map(|&a| (a, directional_albedo(&eval, a))).collect();
-    let max_albedo = albedo.iter().filter_map(|a| a.1).reduce(f64::max);
-    let first_nonfinite = set.iter().zip(&reference).find(|(_, r)| !r.is_finite()).map(|(s, r)| {
+    }
+}
+
+/// The first sample whose f64 result is not finite, described.
+fn first_nonfinite(set: &[Sample], reference: &[DVec3]) -> Option<String> {
+    set.iter().zip(reference).find(|(_, r)| !r.is_finite()).map(|(s, r)| {
         format!(
             "{:?}: <N,L> = {:.3e}, <N,V> = {:.3e}, |L+V| = {:.3e} -> {:e}",
             s.family,
@@ -211,8 +226,7 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
             (s.l + s.v).length(),
             r.x
         )
-    });
-    FileRow { file: name.to_string(), status, compiles: true, precisions, reciprocity, albedo, max_albedo, first_nonfinite }
+    })
 }
 
 /// A device evaluation of the file's BRDF at (V, L, N) triples.

@@ -3,6 +3,11 @@ use crate::bench::{Report, SwitchRow};
 use crate::precision::Precision;
 use crate::Result;
 
+/// What the timing columns measure, under the tables.
+const COLUMNS: &str = include_str!("templates/bench-columns.md");
+/// How switches.md reads, above its table.
+const SWITCHES: &str = include_str!("templates/bench-switches.md");
+
 /// The report as markdown tables.
 pub fn markdown(r: &Report) -> String {
     use std::fmt::Write;
@@ -45,7 +50,7 @@ pub fn markdown(r: &Report) -> String {
     if let Some(b) = &r.batch {
         let _ = writeln!(s, "\n`shadelab render` of {} scenes at their own sizes, whole-process wall time, medians: one process {:.1} ms ({:.1} ms per scene), one process per scene {:.1} ms ({:.1} ms per scene, x{:.2}).", b.scenes.len(), b.one_process_ms.median, b.per_scene_ms(), b.separate_processes_ms.median, b.per_process_ms(), b.per_process_ms() / b.per_scene_ms());
     }
-    let _ = writeln!(s, "\ncopy floor: the same pass with a shader that only loads each texel and stores it back; memcpy: the same bytes (texels in, radiance out) copied on the host, all cores; warm frame: raster + upload + pass + readback with compiled pipelines; end to end: shader (SPIR-V cached) + pipelines + upload + pass + readback.");
+    let _ = write!(s, "\n{COLUMNS}");
     s
 }
 
@@ -107,7 +112,8 @@ fn short_path(path: &str, n: usize) -> String {
 
 pub fn switches_markdown(rows: &[SwitchRow], size: (u32, u32), p: Precision) -> String {
     use std::fmt::Write;
-    let mut s = format!("Skip switches at {}x{}, {}; medians in ms, ratios against the all-on baseline of the same scene in the same run. Cache rows time a fresh context: device, shader, pipelines, upload, pass, readback.\n\n", size.0, size.1, p.name());
+    let intro = [("width", size.0.to_string()), ("height", size.1.to_string()), ("precision", p.name().to_string())];
+    let mut s = super::fill(SWITCHES, &intro) + "\n";
     s.push_str("| scene | variant | gpu pass | x baseline | end to end | x baseline | max rel err | max abs err |\n|---|---|---:|---:|---:|---:|---:|---:|\n");
     for r in rows {
         let g = if r.gpu_ms.runs > 0 { format!("{:.2}", r.gpu_ms.median) } else { "-".into() };

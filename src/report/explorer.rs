@@ -2,6 +2,11 @@
 use crate::explorer::stress::{FolderReport, PrecisionRow, ALBEDO_GAIN};
 use std::fmt::Write;
 
+/// The inputs and the columns, under the summary line.
+const INPUTS: &str = include_str!("templates/explorer-inputs.md");
+/// Where the non-finite results come from, after their list.
+const NONFINITE: &str = include_str!("templates/explorer-nonfinite.md");
+
 fn e(x: f64) -> String {
     if x == 0.0 {
         "0".into()
@@ -32,7 +37,12 @@ pub fn markdown(r: &FolderReport, command: &str) -> String {
     let gain: Vec<&str> =
         r.rows.iter().filter(|x| x.max_albedo.is_some_and(|a| a > ALBEDO_GAIN) && x.status == "ok").map(|x| x.file.as_str()).collect();
     let _ = writeln!(s, "**{} files: {compiled} compile at every precision the device has ({diag} of them diagnostic views); {} produce NaN or Inf somewhere; {} reflect more than they receive (albedo > 1).**\n", r.rows.len(), nonfinite.len(), gain.len());
-    let _ = writeln!(s, "Each file at its own default parameters, N = +z with BRDF Explorer's frame, the stress suite's inputs: sweeps, the singular configurations (L = V, L = -V, L = N, V = N, <N,H> -> 0, |L+V| -> 0, <V,N> <= 0 with <L,N> > 0, grazing pairs) and {} seeded random pairs over the whole sphere (below-horizon included). These files have no CPU twin: **the device's f64 evaluation is the reference** (f64 through the project's double exp, log, pow and trigonometry, glsl/math_f64.glsl). NaN/Inf columns: singular NaN/Inf · random NaN/Inf of the device's output. Errors: largest relative error against f64 (worst f32: with the {} f32 elementary functions, --f32-math; the next column with the driver's built-ins: what the driver's math adds to the formula's own f32 error) where <L,N>, <V,N>, <N,H> >= 0.01 and |L+V| >= 0.1, floor 1e-3 of the largest |f64| there. Reciprocity: max |f(V,L) - f(L,V)| / max(|f|, floor), f64, upper hemisphere. Albedo: the largest channel of the directional albedo at 0, 30, 60, 80, 89 degrees (f64, 90 x 180 midpoint rule); bold above {ALBEDO_GAIN} (the quadrature's error is below 1e-4), NaN where the BRDF is not finite over the hemisphere.\n", r.run.random_samples, r.f32_math);
+    let inputs = [
+        ("random_samples", r.run.random_samples.to_string()),
+        ("f32_math", r.f32_math.to_string()),
+        ("albedo_gain", ALBEDO_GAIN.to_string()),
+    ];
+    let _ = writeln!(s, "{}", super::fill(INPUTS, &inputs));
     let _ = writeln!(
         s,
         "| file | status | f64 NaN/Inf | f32 NaN/Inf | f16 NaN/Inf | worst f32 | worst f32, driver's functions | worst f16 | reciprocity | albedo 0/30/60/80/89 deg |"
@@ -69,6 +79,6 @@ pub fn markdown(r: &FolderReport, command: &str) -> String {
     for row in r.rows.iter().filter(|x| x.first_nonfinite.is_some()) {
         let _ = writeln!(s, "- {}: {}", row.file, row.first_nonfinite.as_deref().unwrap_or(""));
     }
-    let _ = writeln!(s, "\nMost come from L = -V (normalize(L + V) of a zero vector), from directions on the horizon (1/(<N,L><N,V>)) and from directions below it (square roots and arc cosines of values out of range); BRDF Explorer's viewer only sends directions above the horizon, so these files were never asked.");
+    let _ = write!(s, "\n{NONFINITE}");
     s
 }

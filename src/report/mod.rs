@@ -20,11 +20,26 @@ pub fn command_line(args: &[String]) -> String {
     std::iter::once("shadelab".to_string()).chain(args.iter().skip(1).map(quote)).collect::<Vec<_>>().join(" ")
 }
 
+/// A report's prose template (`templates/*.md`, kept out of the code) with each `{name}`
+/// replaced by its value.
+pub(crate) fn fill(template: &str, values: &[(&str, String)]) -> String {
+    let mut s = template.to_string();
+    for (name, value) in values {
+        s = s.replace(&format!("{{{name}}}"), value);
+    }
+    s
+}
+
 #[cfg(test)]
 mod tests {
     #[test]
     fn command_lines_quote_what_a_shell_would_split() {
         let args: Vec<String> = ["./target/release/shadelab", "stress", "a b.brdf", "it's", "--samples", "10", ""].map(String::from).into();
         assert_eq!(super::command_line(&args), r"shadelab stress 'a b.brdf' 'it'\''s' --samples 10 ''");
+    }
+
+    #[test]
+    fn templates_are_filled_by_name() {
+        assert_eq!(super::fill("{n} pairs, {n} again, {m}", &[("n", 1000.to_string()), ("m", "x".into())]), "1000 pairs, 1000 again, x");
     }
 }

@@ -242,17 +242,91 @@ pub(crate) fn create_device(
 ) -> Result<CreatedDevice, GpuError> {
     let pd = cand.handle;
     let api = cand.props.api_version;
-    // 1.2 structures (driver properties, shaderFloat16) only where both sides have 1.2.
-    let is_12 = api.min(instance_api) >= vk::API_VERSION_1_2;
-
     // Host memory import: the G-buffer backs the shader's input without a copy.
     // SAFETY: valid physical device.
     let extensions = unsafe { instance.enumerate_device_extension_properties(pd) }.unwrap_or_default();
     let offers = |name: &std::ffi::CStr| extensions.iter().any(|e| e.extension_name_as_c_str() == Ok(name));
-    let host_import = offers(ash::ext::external_memory_host::NAME);
     // Shader objects need Vulkan 1.3 (dynamic rendering in core) on both sides.
     let offered = api.min(instance_api) >= vk::API_VERSION_1_3 && offers(ash::ext::shader_object::NAME);
-    let objects_offered = shader_objects && offered;
+    let chain = Chain {
+        // 1.2 structures (driver properties, shaderFloat16) only where both sides have 1.2.
+        is_12: api.min(instance_api) >= vk::API_VERSION_1_2,
+        host_import: offers(ash::ext::external_memory_host::NAME),
+        objects: shader_objects && offered,
+    };
+    let props = chained_properties(instance, pd, chain);
+    let features = supported_features(instance, pd, chain);
+    let use_objects = chain.objects && features.shader_object;
+    // SHADELAB_NO_ROBUST_ACCESS measures what the bounds checks cost (bench); the other walls
+    // around user code hold without it.
+    let robust = features.core.robust_buffer_access == vk::TRUE && !super::instance::env_flag("SHADELAB_NO_ROBUST_ACCESS");
+    let device = enable(instance, pd, family, chain, &features, use_objects, robust)?;
+
+    let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
+    let ts_bits = families[family as usize].timestamp_valid_bits;
+    let limits = &cand.props.limits;
+    let info = DeviceInfo {
+        name: cand.name.clone(),
+        device_type: type_name(cand.props.device_type).into(),
+        driver: props.driver,
+        api_version: version_string(api),
+        vendor_id: cand.props.vendor_id,
+        device_id: cand.props.device_id,
+        supports_f64: features.f64,
+        supports_f16: features.f16,
+        supports_f16_storage: features.f16_storage,
+        max_storage_buffer_range: limits.max_storage_buffer_range as u64,
+        min_storage_buffer_offset_alignment: limits.min_storage_buffer_offset_alignment.max(1),
+        max_uniform_buffer_range: limits.max_uniform_buffer_range as u64,
+        min_uniform_buffer_offset_alignment: limits.min_uniform_buffer_offset_alignment.max(1),
+        max_memory_allocation_size: props.max_memory_allocation_size,
+        non_coherent_atom_size: limits.non_coherent_atom_size.max(1),
+        max_push_constants_size: limits.max_push_constants_size,
+        max_storage_buffers_per_stage: limits.max_per_stage_descriptor_storage_buffers,
+        max_compute_workgroup_count: limits.max_compute_work_group_count,
+        max_compute_workgroup_size: limits.max_compute_work_group_size,
+        max_compute_workgroup_invocations: limits.max_compute_work_group_invocations,
+        subgroup_size: props.subgroup_size,
+        timestamp_period: limits.timestamp_period,
+        timestamps_supported: ts_bits > 0,
+        timestamp_valid_bits: ts_bits,
+        is_cpu: cand.props.device_type == vk::PhysicalDeviceType::CPU,
+        queue_family: family,
+        host_import_alignment: props.host_import_alignment,
+        shader_objects: use_objects,
+        shader_objects_offered: offered,
+        buffer_device_address: features.bda,
+        robust_buffer_access: robust,
+    };
+    let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
+    Ok((device, info, mem, use_objects.then_some(props.binary_id)))
+}
+
+/// Which optional structures the property and feature chains carry.
+#[derive(Clone, Copy)]
+struct Chain {
+    /// Both sides have Vulkan 1.2.
+    is_12: bool,
+    /// VK_EXT_external_memory_host is offered.
+    host_import: bool,
+    /// VK_EXT_shader_object is offered and asked for.
+    objects: bool,
+}
+
+/// What the properties chain reports, as plain values.
+struct ChainedProperties {
+    subgroup_size: u32,
+    max_memory_allocation_size: u64,
+    /// Driver name and info ("unknown" before Vulkan 1.2).
+    driver: String,
+    /// 0 without host memory import.
+    host_import_alignment: u64,
+    /// The identity of the driver's shader binaries: a cached binary is valid only for the
+    /// same one (meaningful where shader objects are used).
+    binary_id: [u8; 20],
+}
+
+fn chained_properties(instance: &ash::Instance, pd: vk::PhysicalDevice, chain: Chain) -> ChainedProperties {
     let mut subgroup = vk::PhysicalDeviceSubgroupProperties::default();
     let mut maint3 = vk::PhysicalDeviceMaintenance3Properties::default();
     let mut driver = vk::PhysicalDeviceDriverProperties::default();
@@ -260,56 +334,97 @@ pub(crate) fn create_device(
     let mut object_props = vk::PhysicalDeviceShaderObjectPropertiesEXT::default();
     {
         let mut p2 = vk::PhysicalDeviceProperties2::default().push_next(&mut subgroup).push_next(&mut maint3);
-        if host_import {
+        if chain.host_import {
             p2 = p2.push_next(&mut host_props);
         }
-        if objects_offered {
+        if chain.objects {
             p2 = p2.push_next(&mut object_props);
         }
-        if is_12 {
+        if chain.is_12 {
             p2 = p2.push_next(&mut driver);
         }
         // SAFETY: the chain only holds structs of the device's API version.
         unsafe { instance.get_physical_device_properties2(pd, &mut p2) };
     }
+    let driver = if chain.is_12 {
+        let name = driver.driver_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
+        let infos = driver.driver_info_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
+        format!("{name} {infos}").trim().to_string()
+    } else {
+        "unknown".into()
+    };
+    let mut binary_id = [0u8; 20];
+    binary_id[..16].copy_from_slice(&object_props.shader_binary_uuid);
+    binary_id[16..].copy_from_slice(&object_props.shader_binary_version.to_le_bytes());
+    ChainedProperties {
+        subgroup_size: subgroup.subgroup_size,
+        max_memory_allocation_size: maint3.max_memory_allocation_size,
+        driver,
+        host_import_alignment: if chain.host_import { host_props.min_imported_host_pointer_alignment.max(1) } else { 0 },
+        binary_id,
+    }
+}
+
+/// The device's features, and which of those the shaders may use it supports.
+struct Features {
+    core: vk::PhysicalDeviceFeatures,
+    f64: bool,
+    f16: bool,
+    f16_storage: bool,
+    shader_object: bool,
+    bda: bool,
+}
+
+fn supported_features(instance: &ash::Instance, pd: vk::PhysicalDevice, chain: Chain) -> Features {
     let mut storage16 = vk::PhysicalDevice16BitStorageFeatures::default();
     let mut f16i8 = vk::PhysicalDeviceShaderFloat16Int8Features::default();
     let mut objects = vk::PhysicalDeviceShaderObjectFeaturesEXT::default();
     let mut bda = vk::PhysicalDeviceBufferDeviceAddressFeatures::default();
     let core = {
         let mut f2 = vk::PhysicalDeviceFeatures2::default().push_next(&mut storage16);
-        if is_12 {
+        if chain.is_12 {
             f2 = f2.push_next(&mut f16i8).push_next(&mut bda);
         }
-        if objects_offered {
+        if chain.objects {
             f2 = f2.push_next(&mut objects);
         }
         unsafe { instance.get_physical_device_features2(pd, &mut f2) };
         f2.features
     };
-    let supports_f64 = core.shader_float64 == vk::TRUE;
-    let supports_f16 = is_12 && f16i8.shader_float16 == vk::TRUE;
-    let supports_f16_storage = storage16.storage_buffer16_bit_access == vk::TRUE;
-    let use_objects = objects_offered && objects.shader_object == vk::TRUE;
-    let use_bda = is_12 && bda.buffer_device_address == vk::TRUE;
+    Features {
+        core,
+        f64: core.shader_float64 == vk::TRUE,
+        f16: chain.is_12 && f16i8.shader_float16 == vk::TRUE,
+        f16_storage: storage16.storage_buffer16_bit_access == vk::TRUE,
+        shader_object: objects.shader_object == vk::TRUE,
+        bda: chain.is_12 && bda.buffer_device_address == vk::TRUE,
+    }
+}
 
-    // Enable exactly what is supported of what the shaders may use.
-    // SHADELAB_NO_ROBUST_ACCESS measures what the bounds checks cost (bench); the other walls
-    // around user code hold without it.
-    let robust = core.robust_buffer_access == vk::TRUE && !super::instance::env_flag("SHADELAB_NO_ROBUST_ACCESS");
+/// The logical device, with exactly what is supported of what the shaders may use enabled.
+fn enable(
+    instance: &ash::Instance,
+    pd: vk::PhysicalDevice,
+    family: u32,
+    chain: Chain,
+    features: &Features,
+    use_objects: bool,
+    robust: bool,
+) -> Result<ash::Device, GpuError> {
+    let core = &features.core;
     let enabled_core = vk::PhysicalDeviceFeatures::default()
         .robust_buffer_access(robust)
-        .shader_float64(supports_f64)
+        .shader_float64(features.f64)
         .shader_int64(core.shader_int64 == vk::TRUE)
         .shader_int16(core.shader_int16 == vk::TRUE);
-    let mut en_storage16 = vk::PhysicalDevice16BitStorageFeatures::default().storage_buffer16_bit_access(supports_f16_storage);
-    let mut en_f16 = vk::PhysicalDeviceShaderFloat16Int8Features::default().shader_float16(supports_f16);
+    let mut en_storage16 = vk::PhysicalDevice16BitStorageFeatures::default().storage_buffer16_bit_access(features.f16_storage);
+    let mut en_f16 = vk::PhysicalDeviceShaderFloat16Int8Features::default().shader_float16(features.f16);
     let priorities = [1.0f32];
     let queues = [vk::DeviceQueueCreateInfo::default().queue_family_index(family).queue_priorities(&priorities)];
     let mut en_objects = vk::PhysicalDeviceShaderObjectFeaturesEXT::default().shader_object(true);
     let mut en_bda = vk::PhysicalDeviceBufferDeviceAddressFeatures::default().buffer_device_address(true);
     let ext_names: Vec<*const std::ffi::c_char> =
-        [(host_import, ash::ext::external_memory_host::NAME), (use_objects, ash::ext::shader_object::NAME)]
+        [(chain.host_import, ash::ext::external_memory_host::NAME), (use_objects, ash::ext::shader_object::NAME)]
             .into_iter()
             .filter_map(|(on, name)| on.then_some(name.as_ptr()))
             .collect();
@@ -318,70 +433,17 @@ pub(crate) fn create_device(
         .enabled_features(&enabled_core)
         .push_next(&mut en_storage16)
         .enabled_extension_names(&ext_names);
-    if is_12 {
+    if chain.is_12 {
         dci = dci.push_next(&mut en_f16);
     }
     if use_objects {
         dci = dci.push_next(&mut en_objects);
     }
-    if use_bda {
+    if features.bda {
         dci = dci.push_next(&mut en_bda);
     }
     // SAFETY: features enabled are a subset of those reported.
-    let device = unsafe { instance.create_device(pd, &dci, None) }.vk("vkCreateDevice")?;
-
-    let families = unsafe { instance.get_physical_device_queue_family_properties(pd) };
-    let ts_bits = families[family as usize].timestamp_valid_bits;
-    let limits = &cand.props.limits;
-    let driver_text = if is_12 {
-        let name = driver.driver_name_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
-        let infos = driver.driver_info_as_c_str().map(|c| c.to_string_lossy().into_owned()).unwrap_or_default();
-        format!("{name} {infos}").trim().to_string()
-    } else {
-        "unknown".into()
-    };
-    let info = DeviceInfo {
-        name: cand.name.clone(),
-        device_type: type_name(cand.props.device_type).into(),
-        driver: driver_text,
-        api_version: version_string(api),
-        vendor_id: cand.props.vendor_id,
-        device_id: cand.props.device_id,
-        supports_f64,
-        supports_f16,
-        supports_f16_storage,
-        max_storage_buffer_range: limits.max_storage_buffer_range as u64,
-        min_storage_buffer_offset_alignment: limits.min_storage_buffer_offset_alignment.max(1),
-        max_uniform_buffer_range: limits.max_uniform_buffer_range as u64,
-        min_uniform_buffer_offset_alignment: limits.min_uniform_buffer_offset_alignment.max(1),
-        max_memory_allocation_size: maint3.max_memory_allocation_size,
-        non_coherent_atom_size: limits.non_coherent_atom_size.max(1),
-        max_push_constants_size: limits.max_push_constants_size,
-        max_storage_buffers_per_stage: limits.max_per_stage_descriptor_storage_buffers,
-        max_compute_workgroup_count: limits.max_compute_work_group_count,
-        max_compute_workgroup_size: limits.max_compute_work_group_size,
-        max_compute_workgroup_invocations: limits.max_compute_work_group_invocations,
-        subgroup_size: subgroup.subgroup_size,
-        timestamp_period: limits.timestamp_period,
-        timestamps_supported: ts_bits > 0,
-        timestamp_valid_bits: ts_bits,
-        is_cpu: cand.props.device_type == vk::PhysicalDeviceType::CPU,
-        queue_family: family,
-        host_import_alignment: if host_import { host_props.min_imported_host_pointer_alignment.max(1) } else { 0 },
-        shader_objects: use_objects,
-        shader_objects_offered: offered,
-        buffer_device_address: use_bda,
-        robust_buffer_access: robust,
-    };
-    let mem = unsafe { instance.get_physical_device_memory_properties(pd) };
-    // The identity of the driver's binaries: a cached binary is valid only for the same one.
-    let binary_id = use_objects.then(|| {
-        let mut id = [0u8; 20];
-        id[..16].copy_from_slice(&object_props.shader_binary_uuid);
-        id[16..].copy_from_slice(&object_props.shader_binary_version.to_le_bytes());
-        id
-    });
-    Ok((device, info, mem, binary_id))
+    unsafe { instance.create_device(pd, &dci, None) }.vk("vkCreateDevice")
 }
 
 #[cfg(test)]
