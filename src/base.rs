@@ -5,3 +5,4 @@ pub mod alloc;
 pub mod cache;
 pub mod fsutil;
 pub mod precision;
+pub mod timing;

@@ -6,6 +6,7 @@
 //! compiles the scene's shader (or loads its SPIR-V), creates its pipelines and runs one empty
 //! dispatch per pipeline, so that lavapipe's on-first-use compile is paid beside the rasterizer
 //! too. Later scenes reuse the device, the compiler and the caches.
+use crate::base::timing::ms;
 use crate::error::Result;
 use crate::imageio::radiance::{Quantize, Radiance};
 use crate::pass::shadergen::{PassOptions, Precision};
@@ -106,10 +107,6 @@ pub fn check_jobs(jobs: &[Job]) -> crate::error::Result<()> {
         inputs.add_scene(&Scene::load(&job.scene)?);
     }
     jobs.iter().flat_map(|j| std::iter::once(&j.png).chain(&j.exr)).try_for_each(|out| inputs.check_file(out))
-}
-
-fn ms(t: Instant) -> f64 {
-    t.elapsed().as_secs_f64() * 1e3
 }
 
 /// How images are written.

@@ -1,5 +1,5 @@
 //! Where the time of a pass went.
-use std::time::Instant;
+pub(super) use crate::base::timing::ms;
 
 /// Where the time of one GPU render went, in milliseconds.
 #[derive(Clone, Debug, Default, serde::Serialize)]
@@ -26,9 +26,4 @@ pub struct GpuTiming {
     pub nonfinite: usize,
     /// The model files the specialised shader compiled in.
     pub models: Vec<&'static str>,
-}
-
-/// Milliseconds since `t`.
-pub(super) fn ms(t: Instant) -> f64 {
-    t.elapsed().as_secs_f64() * 1e3
 }
