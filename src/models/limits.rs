@@ -1,7 +1,7 @@
 //! How many parameters the generated shader can take, checked when a file is read: past the
 //! limit glslang fails with "specialization-constant id is too large" for every constant over
 //! it, thousands of lines that do not say what to change.
-use crate::models::{Instance, Kind, Model};
+use crate::models::{Body, Instance, Kind, Model};
 
 // The generated shader's layout (pass::shadergen) is sized by these two; they live here so
 // that the limits below can be computed from them.
@@ -38,10 +38,9 @@ const _: () = assert!(3 * MAX_FILE_PARAMS <= MAX_SCENE_BRDF_VALUES);
 /// BRDF Explorer file's; a registry model's colours, ranges and shapes (enums and flags are
 /// literals).
 pub fn shader_values(i: &Instance) -> usize {
-    if i.model.snippet.is_some() {
-        i.values.len()
-    } else {
-        registry_values(i.model)
+    match i.model.body {
+        Body::File(_) => i.values.len(),
+        Body::Builtin(_) => registry_values(i.model),
     }
 }
 

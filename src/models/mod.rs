@@ -11,7 +11,7 @@ pub mod registry;
 pub mod table;
 
 pub use geometry::{tangent_frame, Convention, Geometry, Lit, Surface, View};
-pub use registry::{Instance, Kind, Model, Param, Role};
+pub use registry::{Body, Builtin, Instance, Kind, Model, Param, Role};
 
 use glam::DVec3;
 
@@ -128,7 +128,7 @@ mod tests {
                 let g = Geometry::from_directions(DVec3::Z, DVec3::new(0.6, 0.0, 0.8), DVec3::Z);
                 let _ = base.eval(&Lit { color: DVec3::ONE, ambient: DVec3::ONE }, &g);
             }
-            if let Some(d) = &m.derive {
+            if let Body::Builtin(Builtin { derive: Some(d), .. }) = &m.body {
                 let base = m.values_with(m.stress.first().map_or(&[][..], |s| s.base));
                 let gpu = (d.map)(&base);
                 assert_eq!(gpu.len(), d.kinds.iter().map(|k| k.width()).sum::<usize>(), "{}", m.name);
@@ -142,8 +142,9 @@ impl crate::base::fsutil::Inputs {
     /// Adds the `.brdf` files behind BRDF Explorer instances.
     pub fn add_brdfs(&mut self, brdfs: &[Instance]) {
         for b in brdfs {
-            if let Some(f) = b.model.snippet {
-                self.add(&f.path);
+            match b.model.body {
+                Body::File(f) => self.add(&f.path),
+                Body::Builtin(_) => {}
             }
         }
     }

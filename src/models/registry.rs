@@ -167,6 +167,30 @@ pub struct Model {
     /// Its origin and formula in one line (the model tables of the README and docs/models.md).
     pub summary: &'static str,
     pub params: &'static [Param],
+    /// What the model is made of: a built-in unit or a BRDF Explorer file.
+    pub body: Body,
+    /// Reads the tangent frame (Geometry x, y).
+    pub frame: bool,
+    pub guards: &'static [&'static Guard],
+    pub stress: &'static [Stress],
+    /// The formula as its source writes it, where the model has one.
+    pub reference: Option<Reference>,
+}
+
+/// The kinds of model. Every consumer matches this exhaustively, so that a new kind (measured
+/// tables, compensated lobes) is one the compiler makes each of them handle.
+#[derive(Debug)]
+pub enum Body {
+    /// A unit of the registry (`src/models/<unit>/`): its GLSL and its f64 twin.
+    Builtin(Builtin),
+    /// A BRDF Explorer file: its GLSL is the model (translated per precision), and there is no
+    /// f64 CPU twin: the device's f64 result is its reference.
+    File(&'static crate::models::brdf_file::file::BrdfFile),
+}
+
+/// What a built-in model's unit provides besides its declaration.
+#[derive(Debug)]
+pub struct Builtin {
     /// The GLSL file (name and text) and the function it defines.
     pub glsl: (&'static str, &'static str),
     pub function: &'static str,
@@ -177,15 +201,6 @@ pub struct Model {
     /// The terms the model needs of the view alone (no light, no parameter), computed once per
     /// pixel before the lights instead of once per lit light; None: none.
     pub pixel: Option<Pixel>,
-    /// Reads the tangent frame (Geometry x, y).
-    pub frame: bool,
-    pub guards: &'static [&'static Guard],
-    pub stress: &'static [Stress],
-    /// The formula as its source writes it, where the model has one.
-    pub reference: Option<Reference>,
-    /// A BRDF Explorer file: its GLSL is the model (translated per precision), and there is no
-    /// f64 CPU twin: the device's f64 result is its reference.
-    pub snippet: Option<&'static crate::models::brdf_file::file::BrdfFile>,
 }
 
 /// A model's source formula transcribed literally (the same operations in the same order, in
@@ -224,16 +239,16 @@ impl Model {
     }
     /// The GPU's parameter kinds, in order.
     pub fn gpu_kinds(&self) -> Vec<Kind> {
-        match &self.derive {
-            Some(d) => d.kinds.to_vec(),
-            None => self.params.iter().map(|p| p.kind).collect(),
+        match &self.body {
+            Body::Builtin(Builtin { derive: Some(d), .. }) => d.kinds.to_vec(),
+            Body::Builtin(Builtin { derive: None, .. }) | Body::File(_) => self.params.iter().map(|p| p.kind).collect(),
         }
     }
     /// The values the GPU function receives.
     pub fn gpu_values(&self, values: &[f64]) -> Vec<f64> {
-        match &self.derive {
-            Some(d) => (d.map)(values),
-            None => values.to_vec(),
+        match &self.body {
+            Body::Builtin(Builtin { derive: Some(d), .. }) => (d.map)(values),
+            Body::Builtin(Builtin { derive: None, .. }) | Body::File(_) => values.to_vec(),
         }
     }
     /// Every declared value at its default (None where a key is required).
@@ -267,9 +282,24 @@ impl Model {
         }
         v
     }
-    /// Has an f64 CPU twin (every built-in model; not a BRDF Explorer file).
+    /// Its f64 CPU twin: every built-in model has one, a BRDF Explorer file none.
+    pub fn twin(&self) -> Option<Twin> {
+        match &self.body {
+            Body::Builtin(b) => Some(b.twin),
+            Body::File(_) => None,
+        }
+    }
+    /// The unit's parts of a built-in model. For the registry's own list (`MODELS`), whose
+    /// entries are all built-in; code that treats kinds differently matches `body` instead.
+    pub fn builtin(&self) -> Option<&Builtin> {
+        match &self.body {
+            Body::Builtin(b) => Some(b),
+            Body::File(_) => None,
+        }
+    }
+    /// Has an f64 CPU twin (`twin`).
     pub fn has_cpu_twin(&self) -> bool {
-        self.snippet.is_none()
+        self.twin().is_some()
     }
     pub fn keys(&self) -> Vec<&'static str> {
         self.params.iter().map(|p| p.key).collect()
@@ -299,8 +329,13 @@ impl Instance {
     pub fn with(model: &'static Model, overrides: &[(&str, &[f64])]) -> Instance {
         Instance::new(model, model.values_with(overrides))
     }
+    /// The f64 twin's value; NaN for a model without one (`Model::twin`), which no comparison
+    /// passes: callers choose a reference by `cpu::reference_for` first.
     pub fn eval(&self, lit: &Lit, g: &Geometry) -> DVec3 {
-        (self.model.twin)(&self.values, lit, g)
+        match self.model.twin() {
+            Some(twin) => twin(&self.values, lit, g),
+            None => DVec3::splat(f64::NAN),
+        }
     }
     /// A label for reports: the model name, with a structural choice where it has one
     /// ("oren-nayar" with phi = azimuth is "oren-nayar-azimuth").

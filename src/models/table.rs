@@ -16,7 +16,7 @@ pub fn markdown() -> String {
             Role::Brdf => format!("`model = \"{}\"` in a `brdf` material", m.name),
             Role::Shading => format!("`shading = \"{}\"`", m.name),
         };
-        let unit = m.glsl.0.trim_end_matches(".glsl");
+        let unit = m.builtin().map_or("", |b| b.glsl.0.trim_end_matches(".glsl"));
         let _ = writeln!(s, "| {} | {role} | {} | `src/models/{unit}/` |", m.id, m.summary);
     }
     let _ = writeln!(s, "\n| model | key | kind | default | accepted | meaning |");

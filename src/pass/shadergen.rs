@@ -46,7 +46,7 @@ pub fn glsl_sources() -> &'static [(&'static str, &'static str)] {
     ALL.get_or_init(|| {
         let mut v = COMMON_GLSL.to_vec();
         v.push(reflectance::GLSL);
-        v.extend(MODELS.iter().map(|m| m.glsl));
+        v.extend(MODELS.iter().filter_map(|m| m.builtin()).map(|b| b.glsl));
         v
     })
 }

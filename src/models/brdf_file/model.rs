@@ -3,8 +3,7 @@
 //! the model's code. Built once per file and process, and kept for the process's life (the
 //! registry's models are `'static`).
 use super::file::{BrdfFile, ParamKind};
-use crate::models::{Kind, Model, Param, Role};
-use glam::DVec3;
+use crate::models::{Body, Kind, Model, Param, Role};
 use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Mutex;
@@ -52,16 +51,11 @@ pub fn model(file: BrdfFile) -> &'static Model {
         role: Role::Brdf,
         summary: leak_str(&format!("BRDF Explorer's {}", file.name())),
         params: Box::leak(params.into_boxed_slice()),
-        glsl: ("", ""),
-        function: "",
-        twin: |_, _, _| DVec3::splat(f64::NAN),
-        derive: None,
-        pixel: None,
+        body: Body::File(file),
         frame: true,
         guards: &[],
         stress: &[],
         reference: None,
-        snippet: Some(file),
     });
     cache.get_or_insert_with(HashMap::new).insert(key, m);
     m

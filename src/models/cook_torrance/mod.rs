@@ -3,7 +3,7 @@
 //! F = r0 + (1-r0)(1-|<H,V>|)^5.
 use super::geometry::Geometry;
 use super::guards::{fired, safe_normalize};
-use super::registry::{cast, Derive, Guard, Kind, Model, Param, Pixel, Role, Stress};
+use super::registry::{Body, Builtin, Derive, Guard, Kind, Model, Param, Pixel, Role, Stress, cast};
 use glam::DVec3;
 
 pub static CT_VN_MIN: Guard = Guard {
@@ -31,13 +31,15 @@ pub static MODEL: Model = Model {
         Param::new("r0", Kind::Shape, 0.0, 1.0, "", "Fresnel reflectance at normal incidence, 0..1"),
         Param::new("denominator", Kind::Range, 1e-3, 1e3, "the sheet's 4, the framework's 1", "the sheet's 4, the framework's 1").or(&[4.0]),
     ],
-    glsl: ("cook_torrance.glsl", include_str!("cook_torrance.glsl")),
-    function: "cook_torrance",
-    twin: |v, _, g| get_radiance(cast(v), g),
-    // albedo, 1/m^2, r0, 1/(4 m^2 denominator): the parameter-only terms folded once.
-    derive: Some(Derive { kinds: &[Kind::Color, Kind::Range, Kind::Shape, Kind::Range], map: gpu_values }),
-    // 1/<V,N>: once per pixel, not once per light.
-    pixel: Some(Pixel { ty: "CookTorrancePixel", function: "cook_torrance_pixel" }),
+    body: Body::Builtin(Builtin {
+        glsl: ("cook_torrance.glsl", include_str!("cook_torrance.glsl")),
+        function: "cook_torrance",
+        twin: |v, _, g| get_radiance(cast(v), g),
+        // albedo, 1/m^2, r0, 1/(4 m^2 denominator): the parameter-only terms folded once.
+        derive: Some(Derive { kinds: &[Kind::Color, Kind::Range, Kind::Shape, Kind::Range], map: gpu_values }),
+        // 1/<V,N>: once per pixel, not once per light.
+        pixel: Some(Pixel { ty: "CookTorrancePixel", function: "cook_torrance_pixel" }),
+    }),
     frame: false,
     guards: &[&CT_VN_MIN, &CT_EXPONENT_MAX],
     stress: &[Stress {
@@ -60,7 +62,6 @@ pub static MODEL: Model = Model {
         bounds: (1e-5, 0.15),
     }],
     reference: None,
-    snippet: None,
 };
 
 /// The packed values, typed (declaration order).

@@ -6,7 +6,7 @@
 //! on the host in f64 (`derived`); the GPU receives them as constants.
 use super::geometry::{Geometry, Half};
 use super::guards::fired;
-use super::registry::{cast, Derive, Guard, Kind, Model, Param, Reference, Role, Stress, MAX_COLOR};
+use super::registry::{Body, Builtin, Derive, Guard, Kind, MAX_COLOR, Model, Param, Reference, Role, Stress, cast};
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -40,14 +40,16 @@ pub static MODEL: Model = Model {
         Param::new("clearcoat", Kind::Range, 0.0, MAX_COLOR, WEIGHT, "clearcoat").or(&[0.0]),
         Param::new("clearcoat_gloss", Kind::Shape, 0.0, 1.0, MIX, "clearcoatGloss").or(&[1.0]),
     ],
-    glsl: ("disney.glsl", include_str!("disney.glsl")),
-    function: "disney",
-    twin: |v, _, g| get_radiance(&derived(cast(v)), g),
-    derive: Some(Derive {
-        kinds: &[Kind::Color, Kind::Color, Kind::Color, Kind::Shape, Kind::Shape, Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Range],
-        map: |v| derived(cast(v)).pack(),
+    body: Body::Builtin(Builtin {
+        glsl: ("disney.glsl", include_str!("disney.glsl")),
+        function: "disney",
+        twin: |v, _, g| get_radiance(&derived(cast(v)), g),
+        derive: Some(Derive {
+            kinds: &[Kind::Color, Kind::Color, Kind::Color, Kind::Shape, Kind::Shape, Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Range],
+            map: |v| derived(cast(v)).pack(),
+        }),
+        pixel: None,
     }),
-    pixel: None,
     frame: true,
     guards: &[&DISNEY_NLV_MIN],
     stress: &[Stress {
@@ -98,7 +100,6 @@ pub static MODEL: Model = Model {
         ],
         formula: |v, d| reference::disney(cast(v), d),
     }),
-    snippet: None,
 };
 
 /// The packed values, typed (declaration order).

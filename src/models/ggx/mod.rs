@@ -5,7 +5,7 @@
 //! (1 when `fresnel` is off). Written in forms equal to the file's in exact arithmetic that stay
 //! accurate and finite where the file's are not (see the comments).
 use super::geometry::{Geometry, Half};
-use super::registry::{cast, Derive, Kind, Model, Param, Reference, Role, Stress, MAX_COLOR};
+use super::registry::{Body, Builtin, Derive, Kind, MAX_COLOR, Model, Param, Reference, Role, Stress, cast};
 use glam::DVec3;
 use std::f64::consts::PI;
 
@@ -25,12 +25,14 @@ pub static MODEL: Model = Model {
         Param::new("ior", Kind::Shape, 1.001, 100.0, "the dielectric Fresnel term needs ior > 1", "index of refraction of the Fresnel term").or(&[2.0]),
         Param::flag("fresnel", "the full dielectric Fresnel term (the file's useFresnel); off: F = 1"),
     ],
-    glsl: ("ggx.glsl", include_str!("ggx.glsl")),
-    function: "ggx",
-    twin: |v, _, g| get_radiance(cast(v), g),
-    // kd/pi, ks, alpha^2, alpha^2/pi, ior^2 - 1, fresnel: the parameter-only terms folded once.
-    derive: Some(Derive { kinds: &[Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Shape, Kind::Bool], map: gpu_values }),
-    pixel: None,
+    body: Body::Builtin(Builtin {
+        glsl: ("ggx.glsl", include_str!("ggx.glsl")),
+        function: "ggx",
+        twin: |v, _, g| get_radiance(cast(v), g),
+        // kd/pi, ks, alpha^2, alpha^2/pi, ior^2 - 1, fresnel: the parameter-only terms folded once.
+        derive: Some(Derive { kinds: &[Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Shape, Kind::Bool], map: gpu_values }),
+        pixel: None,
+    }),
     frame: false,
     guards: &[],
     stress: &[Stress {
@@ -57,7 +59,6 @@ pub static MODEL: Model = Model {
         names: &[("kd", "Kd"), ("ks", "Ks"), ("alpha", "alphaG"), ("ior", "ior"), ("fresnel", "useFresnel")],
         formula: |v, d| reference::walter(cast(v), d),
     }),
-    snippet: None,
 };
 
 /// The packed values, typed (declaration order); `fresnel` is 0 or 1.

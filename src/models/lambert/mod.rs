@@ -1,6 +1,6 @@
 //! Lambert renderer (sheet task 1): I = I_light * <L,N> * albedo where <L,N> > 0.
 use super::geometry::{Geometry, Lit};
-use super::registry::{Kind, Model, Param, Role, Stress, MAX_COLOR};
+use super::registry::{Body, Builtin, Kind, MAX_COLOR, Model, Param, Role, Stress};
 use glam::DVec3;
 
 pub static MODEL: Model = Model {
@@ -9,11 +9,13 @@ pub static MODEL: Model = Model {
     role: Role::Shading,
     summary: "sheet task 1: light colour <L,N> albedo where <L,N> > 0 (the scalar MATERIAL_ALBEDO)",
     params: &[Param::new("albedo", Kind::Range, 0.0, MAX_COLOR, "radiance must stay finite in f32", "a number, the sheet's MATERIAL_ALBEDO")],
-    glsl: ("lambert.glsl", include_str!("lambert.glsl")),
-    function: "lambert_radiance",
-    twin: |v, lit, g| radiance(v[0], lit, g),
-    derive: None,
-    pixel: None,
+    body: Body::Builtin(Builtin {
+        glsl: ("lambert.glsl", include_str!("lambert.glsl")),
+        function: "lambert_radiance",
+        twin: |v, lit, g| radiance(v[0], lit, g),
+        derive: None,
+        pixel: None,
+    }),
     frame: false,
     guards: &[],
     stress: &[Stress {
@@ -32,7 +34,6 @@ pub static MODEL: Model = Model {
         bounds: (2e-7, 1e-3),
     }],
     reference: None,
-    snippet: None,
 };
 
 /// The renderer with the sheet's scalar albedo.

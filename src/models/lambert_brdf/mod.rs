@@ -1,5 +1,5 @@
 //! Lambert BRDF (sheet task 3a): getRadiance = albedo.
-use super::registry::{cast, Model, Param, Role, Stress};
+use super::registry::{Body, Builtin, Model, Param, Role, Stress, cast};
 use glam::DVec3;
 
 pub static MODEL: Model = Model {
@@ -8,11 +8,13 @@ pub static MODEL: Model = Model {
     role: Role::Brdf,
     summary: "sheet task 3a: albedo (not divided by pi: the sheet's convention)",
     params: &[Param::color("albedo", "[r, g, b]")],
-    glsl: ("lambert_brdf.glsl", include_str!("lambert_brdf.glsl")),
-    function: "lambert_brdf",
-    twin: |v, _, _| *cast::<DVec3>(v),
-    derive: None,
-    pixel: None,
+    body: Body::Builtin(Builtin {
+        glsl: ("lambert_brdf.glsl", include_str!("lambert_brdf.glsl")),
+        function: "lambert_brdf",
+        twin: |v, _, _| *cast::<DVec3>(v),
+        derive: None,
+        pixel: None,
+    }),
     frame: false,
     guards: &[],
     stress: &[Stress {
@@ -25,7 +27,6 @@ pub static MODEL: Model = Model {
         bounds: (1e-7, 1e-7),
     }],
     reference: None,
-    snippet: None,
 };
 
 /// The BRDF with this albedo.

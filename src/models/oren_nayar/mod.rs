@@ -4,7 +4,7 @@
 //! lengths, the cosine of a difference comes from the product formula.
 use super::geometry::Geometry;
 use super::guards::fired;
-use super::registry::{cast, Cases, Derive, Guard, Kind, Model, Param, Pixel, Role, Stress};
+use super::registry::{Body, Builtin, Cases, Derive, Guard, Kind, Model, Param, Pixel, Role, Stress, cast};
 use glam::DVec3;
 
 pub static ON_TAN_EPS: Guard = Guard {
@@ -40,13 +40,15 @@ pub static MODEL: Model = Model {
         Param::new("sigma2", Kind::Shape, 0.0, 1e4, "f16 carries it: its range ends at 65504", "the sheet's sigma^2, a number >= 0"),
         Param::choice("phi", PHI, "the sheet's cos(theta_i - theta_o), or the azimuth difference"),
     ],
-    glsl: ("oren_nayar.glsl", include_str!("oren_nayar.glsl")),
-    function: "oren_nayar",
-    twin: |v, _, g| get_radiance(cast(v), g),
-    // albedo, A, B, phi: the parameter-only terms folded once.
-    derive: Some(Derive { kinds: &[Kind::Color, Kind::Shape, Kind::Shape, Kind::Enum(PHI)], map: gpu_values }),
-    // V's tangent-plane projection and sine: once per pixel, not once per light.
-    pixel: Some(Pixel { ty: "OrenNayarPixel", function: "oren_nayar_pixel" }),
+    body: Body::Builtin(Builtin {
+        glsl: ("oren_nayar.glsl", include_str!("oren_nayar.glsl")),
+        function: "oren_nayar",
+        twin: |v, _, g| get_radiance(cast(v), g),
+        // albedo, A, B, phi: the parameter-only terms folded once.
+        derive: Some(Derive { kinds: &[Kind::Color, Kind::Shape, Kind::Shape, Kind::Enum(PHI)], map: gpu_values }),
+        // V's tangent-plane projection and sine: once per pixel, not once per light.
+        pixel: Some(Pixel { ty: "OrenNayarPixel", function: "oren_nayar_pixel" }),
+    }),
     frame: false,
     guards: &[&ON_TAN_EPS, &ON_PROJ_MIN],
     stress: &[
@@ -54,7 +56,6 @@ pub static MODEL: Model = Model {
         Stress { id: "oren-nayar-azimuth", base: &[("albedo", &[0.7; 3]), ("sigma2", &[0.1]), ("phi", &[1.0])], cases: CASES, scale_keys: &["albedo"], energy: &[&[("sigma2", &[1.0])]], bounds: (1e-6, 4e-3) },
     ],
     reference: None,
-    snippet: None,
 };
 
 const PHI: &[&str] = &["polar", "azimuth"];

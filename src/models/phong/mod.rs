@@ -2,7 +2,7 @@
 //! I = rA*IA + rD*IC*max(0,<L,N>) + rS*IC*max(0,<R,V>)^m, R = 2<L,N>N - L,
 //! the specular term only where <L,N> > 0, and x^0 = 1 (lavapipe's pow(0,0) is 0).
 use super::geometry::{Geometry, Lit};
-use super::registry::{Cases, cast, Derive, Kind, Model, Param, Role, Stress};
+use super::registry::{Body, Builtin, Cases, Derive, Kind, Model, Param, Role, Stress, cast};
 use glam::DVec3;
 
 const SHININESS: Cases = &[
@@ -26,12 +26,14 @@ pub static MODEL: Model = Model {
         Param::color("specular", "[r, g, b]"),
         Param::new("shininess", Kind::Shape, 1e-3, 1e4, "f16 overflows at 65504; smaller values round to 0 in f16 and f32 exponents", "a number >= 0").or_zero(),
     ],
-    glsl: ("phong.glsl", include_str!("phong.glsl")),
-    function: "phong_radiance",
-    twin: |v, lit, g| radiance(cast(v), lit, g),
-    // The shininess as a small integer where it is one: the shader multiplies instead of pow.
-    derive: Some(Derive { kinds: &[Kind::Color, Kind::Color, Kind::Color, Kind::Shape, Kind::Int], map: int_shininess }),
-    pixel: None,
+    body: Body::Builtin(Builtin {
+        glsl: ("phong.glsl", include_str!("phong.glsl")),
+        function: "phong_radiance",
+        twin: |v, lit, g| radiance(cast(v), lit, g),
+        // The shininess as a small integer where it is one: the shader multiplies instead of pow.
+        derive: Some(Derive { kinds: &[Kind::Color, Kind::Color, Kind::Color, Kind::Shape, Kind::Int], map: int_shininess }),
+        pixel: None,
+    }),
     frame: false,
     guards: &[],
     stress: &[Stress {
@@ -43,7 +45,6 @@ pub static MODEL: Model = Model {
         bounds: (1e-6, 5e-3),
     }],
     reference: None,
-    snippet: None,
 };
 
 /// The packed values, typed (declaration order).

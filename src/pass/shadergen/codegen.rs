@@ -5,7 +5,7 @@ use super::generic::generate_generic;
 use super::options::{bounded_cost, Constants, MathVariant, PassOptions, MAX_CONSTANT_LIGHTS, PLAIN_COS_MIN};
 use super::plan::{uniform_bytes, ShaderPlan, UserCode, LIGHT_STRIDE, MIN_UNIFORM_RANGE, SAMPLE_VECS, SPEC_PARAM_BASE};
 use super::{F32Math, Precision};
-use crate::models::{guards, reflectance, Brdf, Convention, Instance, Kind, Shading, MODELS};
+use crate::models::{guards, reflectance, Body, Brdf, Builtin, Convention, Instance, Kind, Shading, MODELS};
 use crate::scene::Scene;
 use std::collections::BTreeSet;
 use std::fmt::Write;
@@ -72,18 +72,27 @@ impl Gen {
     /// The call of one model's GLSL function with its values as scene constants (structural
     /// values as literals), then `tail` (the geometry, and a renderer's light).
     fn call(&mut self, i: &Instance, tail: &str) -> String {
-        let m = i.model;
-        if let Some(file) = m.snippet {
-            // Every value a scene constant (bools too: the file reads them as expressions).
-            let first = self.push(&i.values);
-            let name = format!("explorer{}", self.explorers);
-            self.explorers += 1;
-            self.frame = true;
-            self.add_user_code(file);
-            self.snippets.push_str(&crate::models::brdf_file::translate::wrapper(file, &name, first, self.precision));
-            return format!("{name}(g)");
+        match &i.model.body {
+            Body::Builtin(b) => self.call_builtin(i, b, tail),
+            Body::File(file) => self.call_file(i, file),
         }
-        self.used.insert(m.glsl.0);
+    }
+
+    /// A BRDF Explorer file's call: its wrapper over the confined user code.
+    fn call_file(&mut self, i: &Instance, file: &'static crate::models::brdf_file::file::BrdfFile) -> String {
+        // Every value a scene constant (bools too: the file reads them as expressions).
+        let first = self.push(&i.values);
+        let name = format!("explorer{}", self.explorers);
+        self.explorers += 1;
+        self.frame = true;
+        self.add_user_code(file);
+        self.snippets.push_str(&crate::models::brdf_file::translate::wrapper(file, &name, first, self.precision));
+        format!("{name}(g)")
+    }
+
+    fn call_builtin(&mut self, i: &Instance, b: &Builtin, tail: &str) -> String {
+        let m = i.model;
+        self.used.insert(b.glsl.0);
         self.frame |= m.frame;
         let values = m.gpu_values(&i.values);
         let mut args = Vec::new();
@@ -97,12 +106,12 @@ impl Gen {
             });
             at += kind.width();
         }
-        if let Some(px) = &m.pixel {
+        if let Some(px) = &b.pixel {
             self.pixels.insert((px.ty, px.function));
             args.push(pixel_var(px.function));
         }
         args.push(tail.to_string());
-        format!("{}({})", m.function, args.join(", "))
+        format!("{}({})", b.function, args.join(", "))
     }
 
     /// A file's user region, once per shader however many materials use the file.
@@ -243,7 +252,7 @@ pub(super) fn header(precision: Precision, seed: bool, lights: usize, eval: bool
 
 /// The used model files, in registry order.
 pub(super) fn includes(src: &mut String, used: &BTreeSet<&'static str>) {
-    let files = std::iter::once(reflectance::GLSL.0).chain(MODELS.iter().map(|m| m.glsl.0));
+    let files = std::iter::once(reflectance::GLSL.0).chain(MODELS.iter().filter_map(|m| m.builtin()).map(|b| b.glsl.0));
     for f in files.filter(|f| used.contains(f)) {
         let _ = writeln!(src, "#include \"{f}\"");
     }

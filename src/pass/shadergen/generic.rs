@@ -47,7 +47,7 @@ pub(super) fn generate_generic(scene: &Scene, precision: Precision, o: &PassOpti
     src.push_str("#include \"generic.glsl\"\n#include \"main.glsl\"\n");
     let used = used_materials(scene);
     let materials = if o.material_pipelines { used.into_iter().collect() } else { vec![0] };
-    let models = MODELS.iter().map(|m| m.glsl.0).collect();
+    let models = MODELS.iter().filter_map(|m| m.builtin()).map(|b| b.glsl.0).collect();
     ShaderPlan {
         source: src,
         params: p,
@@ -89,18 +89,19 @@ fn interpreter() -> String {
             at += kind.width();
         }
         // Per-pixel terms computed at the call: the interpreter hoists nothing.
-        if let Some(px) = &m.pixel {
+        if let Some(px) = m.builtin().and_then(|b| b.pixel.as_ref()) {
             v.push(format!("{}(g.n, g.v, g.nv)", px.function));
         }
         v.join(", ")
     };
     let mut s = String::from("\n// Generated from the model registry (shadergen::interpreter).\nCVEC3 brdf_record(uint b, Geometry g) {\n    int code = int(prm[b]);\n");
-    for (c, m) in MODELS.iter().enumerate().filter(|(_, m)| m.role == Role::Brdf) {
-        let _ = writeln!(s, "    if (code == {c}) return {}({}, g);", m.function, args(m, "b"));
+    let units = || MODELS.iter().enumerate().filter_map(|(c, m)| m.builtin().map(|b| (c, *m, b)));
+    for (c, m, b) in units().filter(|(_, m, _)| m.role == Role::Brdf) {
+        let _ = writeln!(s, "    if (code == {c}) return {}({}, g);", b.function, args(m, "b"));
     }
     s.push_str("    return CVEC3(0);\n}\n\nCVEC3 model_record(uint o, int i, Geometry g) {\n    int code = int(prm[o]);\n");
-    for (c, m) in MODELS.iter().enumerate().filter(|(_, m)| m.role == Role::Shading) {
-        let _ = writeln!(s, "    if (code == {c}) return {}({}, light_color(i), light_ambient(i), g);", m.function, args(m, "o"));
+    for (c, m, b) in units().filter(|(_, m, _)| m.role == Role::Shading) {
+        let _ = writeln!(s, "    if (code == {c}) return {}({}, light_color(i), light_ambient(i), g);", b.function, args(m, "o"));
     }
     s.push_str("    return CVEC3(0);\n}\n");
     s
