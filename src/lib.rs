@@ -18,6 +18,8 @@ pub mod cpu;
 pub mod figure;
 pub mod pass;
 
+pub mod eval;
+
 pub mod lab;
 
 pub mod report;

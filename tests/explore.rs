@@ -5,7 +5,8 @@
 mod common;
 use common::{scratch_dir, shadelab};
 use glam::DVec3;
-use shadelab::lab::explore::views::{self, Evaluator};
+use shadelab::eval::Evaluator;
+use shadelab::lab::explore::views;
 use shadelab::models::{find, Brdf, Role};
 use std::path::PathBuf;
 

@@ -38,7 +38,7 @@ fn rel(a: DVec3, b: DVec3) -> f64 {
 
 /// A few upper-hemisphere direction sets with N = +z and BRDF Explorer's frame.
 fn directions() -> Vec<[DVec3; 5]> {
-    let mut rng = shadelab::lab::stress::Rng::new(9);
+    let mut rng = shadelab::eval::Rng::new(9);
     (0..6)
         .map(|_| {
             let mut up = || loop {

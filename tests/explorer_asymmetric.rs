@@ -4,7 +4,7 @@
 mod common;
 use common::*;
 use glam::DVec3;
-use shadelab::lab::stress::Rng;
+use shadelab::eval::Rng;
 use shadelab::models::tangent_frame;
 use shadelab::pass::shadergen::{EvalTarget, Precision};
 use std::path::PathBuf;

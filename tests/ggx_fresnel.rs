@@ -3,7 +3,8 @@
 //! cancellation-free form against the file's literal form in f64 where that one is accurate.
 mod common;
 use common::*;
-use shadelab::lab::stress::{reference, run_case, samples, Case};
+use shadelab::eval::samples;
+use shadelab::lab::stress::{reference, run_case, Case};
 use shadelab::models::ggx::{self, Ggx};
 use shadelab::pass::shadergen::{EvalTarget, Precision};
 

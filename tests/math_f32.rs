@@ -4,7 +4,7 @@
 //! normal exponent, both signs) and near the hard points.
 mod common;
 use common::*;
-use shadelab::lab::stress::Rng;
+use shadelab::eval::Rng;
 use shadelab::models::brdf_file::f32_math::{F32Math, REPLACED};
 use shadelab::pass::math_check_f32::FUNCTIONS;
 

@@ -6,7 +6,7 @@
 //! underflow edges) and at the IEEE special values, the sign of a zero included.
 mod common;
 use common::*;
-use shadelab::lab::stress::Rng;
+use shadelab::eval::Rng;
 
 /// Distance in units in the last place; NaN against NaN is 0, NaN against a number is max.
 fn ulps(a: f64, b: f64) -> u64 {

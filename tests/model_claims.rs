@@ -5,7 +5,7 @@
 //! Lambert BRDF, Oren-Nayar up to 3.8, Disney up to 1.18 (1.26 without metal, clearcoat and
 //! sheen) at grazing incidence, GGX below 1.
 use glam::DVec3;
-use shadelab::lab::stress::Rng;
+use shadelab::eval::Rng;
 use shadelab::models::{brdf_radiance, Brdf};
 use std::f64::consts::PI;
 

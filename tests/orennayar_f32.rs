@@ -61,8 +61,8 @@ fn oren_nayar_f32(l: [f32; 3], v: [f32; 3], n: [f32; 3], rho: f32, sigma: f32) -
 /// seed 1, with the sweeps and singular configurations, rounded to f32 as the device gets
 /// them), where it measures f32: the well-conditioned ones.
 fn samples() -> Vec<[DVec3; 3]> {
-    let set = shadelab::lab::stress::samples(1_000_000, 1);
-    set.iter().filter(|s| shadelab::lab::stress::well_conditioned(s)).map(|s| [s.v, s.l, s.n]).collect()
+    let set = shadelab::eval::samples(1_000_000, 1);
+    set.iter().filter(|s| shadelab::eval::well_conditioned(s)).map(|s| [s.v, s.l, s.n]).collect()
 }
 
 /// The largest relative error of `got` against `want` (floor 1e-3 of the largest |want|, as

@@ -7,7 +7,7 @@
 mod common;
 use common::*;
 use glam::DVec3;
-use shadelab::lab::stress::Rng;
+use shadelab::eval::Rng;
 use shadelab::models::{tangent_frame, Geometry, Instance, Kind, Lit, Model, MODELS};
 use shadelab::pass::shadergen::{EvalTarget, Precision};
 

@@ -5,6 +5,7 @@
 mod common;
 use common::*;
 use glam::DVec3;
+use shadelab::eval::{samples, well_conditioned, Family, Sample};
 use shadelab::lab::stress::*;
 use shadelab::models::cook_torrance::{self, CookTorrance};
 use shadelab::models::lambert_brdf;

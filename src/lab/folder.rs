@@ -3,7 +3,7 @@
 //! error against the device's f64 (the reference of a model without a CPU twin), Helmholtz
 //! reciprocity and the directional albedo (a white furnace; above 1 the BRDF gains energy).
 use crate::base::precision::Precision;
-use crate::lab::stress::{samples, well_conditioned, Family, Sample};
+use crate::eval::{samples, well_conditioned, Family, Sample};
 use crate::models::brdf_file::file::BrdfFile;
 use crate::models::brdf_file::model::{model, DIAGNOSTIC};
 use crate::models::Instance;
@@ -239,6 +239,6 @@ fn directional_albedo(eval: &Eval, theta_l_deg: f64) -> Option<f64> {
         let triples: Vec<[DVec3; 3]> = p.iter().map(|&(v, l)| [v, l, DVec3::Z]).collect();
         Ok(eval(Precision::F64, &triples)?)
     };
-    let sum = crate::lab::explore::views::directional_albedo(&pairs, theta_l_deg, crate::lab::explore::views::ALBEDO_GRID).ok()?;
+    let sum = crate::eval::directional_albedo(&pairs, theta_l_deg, crate::eval::ALBEDO_GRID).ok()?;
     sum.is_finite().then(|| sum.max_element())
 }

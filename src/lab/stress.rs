@@ -2,6 +2,7 @@
 //! configurations, parameter extremes and seeded random directions, against the f64 CPU
 //! reference; the geometric hazards through the real pixel path; guard masks compared between
 //! CPU and GPU; reciprocity and directional albedo of the BRDFs.
+use crate::eval::{samples, well_conditioned, Family, Rng, Sample};
 use crate::models::guards::{self, take_fired};
 use crate::models::registry::Stress;
 use crate::models::{
@@ -82,118 +83,6 @@ fn describe(id: &str, b: &Brdf) -> String {
         at += p.kind.width();
     }
     s
-}
-
-/// Which family of inputs a sample belongs to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum Family {
-    Sweep,
-    Singular,
-    Random,
-}
-
-#[derive(Clone, Copy, Debug)]
-pub struct Sample {
-    pub v: DVec3,
-    pub l: DVec3,
-    pub n: DVec3,
-    pub family: Family,
-}
-
-/// Rounds to what the GPU reads (f32), so both sides evaluate the same inputs.
-fn f32_exact(d: DVec3) -> DVec3 {
-    d.as_vec3().as_dvec3()
-}
-
-pub fn dir(theta_cos: f64, phi: f64) -> DVec3 {
-    let s = (1.0 - theta_cos * theta_cos).max(0.0).sqrt();
-    DVec3::new(s * phi.cos(), s * phi.sin(), theta_cos)
-}
-
-/// Polar-angle cosines of the sweeps: 0..90 degrees every 2 degrees plus cosines 1e-8..1e-1.
-pub fn sweep_cosines() -> Vec<f64> {
-    let mut c: Vec<f64> = (0..=45).map(|k| (k as f64 * 2.0).to_radians().cos()).collect();
-    c.extend((1..=7).map(|e| 10f64.powi(-(9 - e))));
-    c
-}
-
-/// A deterministic generator (SplitMix64): the suite must be reproducible and seedable.
-pub struct Rng(u64);
-impl Rng {
-    pub fn new(seed: u64) -> Rng {
-        Rng(seed)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub fn sphere(&mut self) -> DVec3 {
-        let z = 2.0 * self.uniform() - 1.0;
-        dir(z, std::f64::consts::TAU * self.uniform())
-    }
-}
-
-/// Sweeps (theta_l, theta_v, phi difference 0..180), the singular configurations and
-/// `random` seeded random pairs over the whole sphere (below-horizon included), N = +z.
-pub fn samples(random: usize, seed: u64) -> Vec<Sample> {
-    let n = DVec3::Z;
-    let mut s = Vec::new();
-    let mut push = |v: DVec3, l: DVec3, family: Family| s.push(Sample { v: f32_exact(v), l: f32_exact(l), n, family });
-    let cosines = sweep_cosines();
-    for &cl in &cosines {
-        for &cv in &cosines {
-            for k in 0..=12 {
-                let phi = (k as f64 * 15.0).to_radians();
-                push(dir(cv, 0.0), dir(cl, phi), Family::Sweep);
-            }
-        }
-    }
-    let mut rng = Rng::new(seed ^ 0x5EED);
-    for _ in 0..200 {
-        let a = rng.sphere();
-        let a = DVec3::new(a.x, a.y, a.z.abs().max(1e-3)).normalize();
-        push(a, a, Family::Singular); // L = V
-        push(a, -a, Family::Singular); // L = -V
-        push(a, n, Family::Singular); // L = N
-        push(n, a, Family::Singular); // V = N
-    }
-    for e in 1..=8 {
-        let eps = 10f64.powi(-e);
-        for k in 0..16 {
-            let az = k as f64 / 16.0 * std::f64::consts::PI;
-            // <N,H> -> 0: L and V near the horizon, mirrored across the azimuth plane.
-            push(dir(eps, az), dir(eps, -az), Family::Singular);
-            // |L+V| -> 0: V = -L + a small perturbation.
-            let l = dir(0.5, az);
-            push((-l + DVec3::new(eps, -eps, 0.5 * eps)).normalize(), l, Family::Singular);
-            // <V,N> <= 0 with <L,N> > 0.
-            push(dir(-eps, az), dir(0.7, az + 1.0), Family::Singular);
-            push(dir(0.0, az), dir(0.7, az + 1.0), Family::Singular);
-            // Grazing L and V together.
-            push(dir(eps, az), dir(eps, az + 0.5), Family::Singular);
-        }
-    }
-    for _ in 0..random {
-        let (v, l) = (rng.sphere(), rng.sphere());
-        push(v, l, Family::Random);
-    }
-    s
-}
-
-/// Where errors are a property of the formula and its precision, not of a singularity:
-/// both directions at least 0.01 above the horizon, <N,H> at least 0.01, and L and V at
-/// least 0.1 from opposite (|L+V| >= 0.1; closer, the half vector is a cancellation that
-/// costs f16 directions 1 % and more).
-pub fn well_conditioned(s: &Sample) -> bool {
-    let (nl, nv) = (s.l.dot(s.n), s.v.dot(s.n));
-    let h = s.l + s.v;
-    nl >= 0.01 && nv >= 0.01 && h.length() >= 0.1 && h.normalize().dot(s.n) >= 0.01
 }
 
 /// The CPU f64 value of `target` at a sample, with the guards that fired.
@@ -434,8 +323,8 @@ pub fn reciprocity(b: &Brdf, samples: &[Sample]) -> f64 {
 /// Directional albedo of the green channel (the caller passes an albedo-1 BRDF): explore's
 /// white furnace on the CPU twin, on a finer 180 x 360 grid.
 pub fn directional_albedo(b: &Brdf, theta_l_deg: f64) -> f64 {
-    let cpu = crate::lab::explore::views::Evaluator { gpu: None };
-    crate::lab::explore::views::directional_albedo(&|p| cpu.eval(b, p), theta_l_deg, (180, 360)).map_or(f64::NAN, |a| a.y)
+    let cpu = crate::eval::Evaluator { gpu: None };
+    crate::eval::directional_albedo(&|p| cpu.eval(b, p), theta_l_deg, (180, 360)).map_or(f64::NAN, |a| a.y)
 }
 
 fn inf3(v: DVec3) -> bool {

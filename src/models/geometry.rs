@@ -169,7 +169,7 @@ mod tests {
     #[test]
     fn the_tangent_frame_is_orthonormal_right_handed_and_continuous() {
         assert_eq!(tangent_frame(DVec3::Z), (DVec3::X, DVec3::Y));
-        let mut rng = crate::lab::stress::Rng::new(5);
+        let mut rng = crate::eval::Rng::new(5);
         for i in 0..100_000 {
             let mut n = rng.sphere();
             if i % 10 == 0 {

@@ -6,6 +6,7 @@ pub mod sphere;
 pub mod views;
 
 use crate::base::precision::Precision;
+use crate::eval::Evaluator;
 use crate::models::{Brdf, Convention, Shading};
 use crate::pass::GpuShader;
 use crate::scene::setting::{self, Setting};
@@ -13,7 +14,7 @@ use crate::{Error, Result};
 use glam::DVec3;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use views::{Evaluator, Lobe, Lobe3d, LobeError, Slice};
+use views::{Lobe, Lobe3d, LobeError, Slice};
 
 /// One BRDF to draw, with the name its plots give it.
 #[derive(Clone, Debug)]

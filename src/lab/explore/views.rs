@@ -2,62 +2,14 @@
 //! `models::geometry::tangent_frame`: the lobe in the plane of incidence (the X-N plane), the
 //! theta_h/theta_d image slice (Burley 2012, phi_d = 90 degrees) and the directional albedo.
 use crate::base::precision::Precision;
-use crate::cpu::Reference;
-use crate::models::geometry::tangent_frame;
-use crate::models::{Brdf, Geometry, Lit};
+use crate::eval::albedo::{directional_albedo, ALBEDO_GRID};
+use crate::eval::directions::{frame, hemisphere_direction, in_plane};
+use crate::eval::evaluator::Evaluator;
+use crate::models::Brdf;
 use crate::pass::GpuShader;
 use crate::Result;
 use glam::DVec3;
-use rayon::prelude::*;
 use serde::Serialize;
-
-/// Evaluates a BRDF at (V, L) pairs with N = +z: the f64 CPU twin where the model has one,
-/// else the device at f64 (f32 where the device has no f64).
-pub struct Evaluator<'a> {
-    pub gpu: Option<&'a GpuShader>,
-}
-
-/// The frame every view is drawn in.
-pub fn frame() -> (DVec3, DVec3, DVec3) {
-    let (x, y) = tangent_frame(DVec3::Z);
-    (x, y, DVec3::Z)
-}
-
-impl Evaluator<'_> {
-    pub fn eval(&self, b: &Brdf, pairs: &[(DVec3, DVec3)]) -> Result<Vec<DVec3>> {
-        let (x, y, n) = frame();
-        let Reference::Device(p) = self.reference(b) else {
-            return Ok(pairs.par_iter().map(|&(v, l)| b.eval(&Lit::NONE, &Geometry::with_frame(v, l, n, x, y))).collect());
-        };
-        let gpu = self.gpu.ok_or_else(|| crate::Error::NoCpuTwin { scene: "explore".into(), model: b.model.summary.to_string() })?;
-        let framed: Vec<[DVec3; 5]> = pairs.iter().map(|&(v, l)| [v, l, n, x, y]).collect();
-        Ok(gpu.eval_brdf(b, &framed, p)?)
-    }
-
-    /// Where the reference values come from (`cpu::reference_for`): f64 where the device has
-    /// it, else f32.
-    fn reference(&self, b: &Brdf) -> Reference {
-        crate::cpu::reference_for([b.model], self.gpu.is_some_and(|g| g.supports(Precision::F64)))
-    }
-
-    /// Where the reference values come from, for reports.
-    pub fn source(&self, b: &Brdf) -> &'static str {
-        self.reference(b).name()
-    }
-}
-
-/// The direction at polar angle `t` and azimuth `p` (radians) in the frame (X, Y, N).
-fn hemisphere_direction((x, y, n): (DVec3, DVec3, DVec3), t: f64, p: f64) -> DVec3 {
-    x * (t.sin() * p.cos()) + y * (t.sin() * p.sin()) + n * t.cos()
-}
-
-/// A direction in the frame at polar angle `theta` (degrees, negative: toward -X) in the
-/// X-N plane.
-pub fn in_plane(theta_deg: f64) -> DVec3 {
-    let (x, _, n) = frame();
-    let t = theta_deg.to_radians();
-    x * t.sin() + n * t.cos()
-}
 
 /// The scalar a plot shows of an RGB value: the mean of the channels.
 pub fn mean(c: DVec3) -> f64 {
@@ -197,33 +149,6 @@ pub fn slice(e: &Evaluator, b: &Brdf, cells: usize, phi_d: f64) -> Result<Slice>
     }
     let f = e.eval(b, &pairs)?;
     Ok(Slice { cells, phi_d, f: at.iter().map(|i| i.map(|i| f[i].to_array())).collect() })
-}
-
-/// The integral of f cos(theta_v) over the view hemisphere (midpoint rule on a `grid` =
-/// (theta, phi) grid; 90 x 180 for the views), light at `theta_l_deg`, per channel. A white furnace: above 1 the BRDF
-/// reflects more than it receives.
-/// The views' albedo grid (theta x phi cells).
-pub const ALBEDO_GRID: (usize, usize) = (90, 180);
-
-/// A batch evaluation of one BRDF at (V, L) pairs in `frame()`.
-pub type PairEval<'a> = dyn Fn(&[(DVec3, DVec3)]) -> Result<Vec<DVec3>> + 'a;
-
-pub fn directional_albedo(eval: &PairEval, theta_l_deg: f64, (nt, np): (usize, usize)) -> Result<DVec3> {
-    let l = in_plane(-theta_l_deg);
-    let (dt, dp) = (std::f64::consts::FRAC_PI_2 / nt as f64, std::f64::consts::TAU / np as f64);
-    let (x, y, n) = frame();
-    let mut pairs = Vec::with_capacity(nt * np);
-    let mut weights = Vec::with_capacity(nt * np);
-    for i in 0..nt {
-        let t = (i as f64 + 0.5) * dt;
-        for j in 0..np {
-            let p = (j as f64 + 0.5) * dp;
-            pairs.push((hemisphere_direction((x, y, n), t, p), l));
-            weights.push(t.cos() * t.sin() * dt * dp);
-        }
-    }
-    let f = eval(&pairs)?;
-    Ok(f.iter().zip(&weights).map(|(v, w)| *v * *w).sum())
 }
 
 /// Directional albedo at each of `angles`.
