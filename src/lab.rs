@@ -1,7 +1,6 @@
 //! The lab's commands: render, compare, sweep, bench, stress, explore and the BRDF folder
 //! report, with the work limits they check before starting and their man pages.
 pub mod bench;
-pub mod bench_probe;
 pub mod compare;
 pub mod explore;
 pub mod folder;
