@@ -26,7 +26,7 @@ pub struct PrecisionRow {
     pub singular: Bad,
     pub random: Bad,
     /// Largest relative error against f64 where both directions are well above the horizon
-    /// (stress::well_conditioned) and f64 is finite; floor 1e-3 x the largest |f64| there.
+    /// (eval::well_conditioned) and f64 is finite; floor 1e-3 x the largest |f64| there.
     pub wc_max_rel: f64,
     /// At f32, the same with the driver's elementary functions in place of the accurate
     /// library (`--f32-math`): what the driver's math adds to the formula's own f32 error.
