@@ -99,6 +99,19 @@ impl Shading {
     }
 }
 
+/// The files behind instances, as inputs a command's outputs are checked against.
+impl crate::base::fsutil::Inputs {
+    /// Adds the `.brdf` files behind BRDF Explorer instances.
+    pub fn add_brdfs(&mut self, brdfs: &[Instance]) {
+        for b in brdfs {
+            match b.model.body {
+                Body::File(f) => self.add(&f.path),
+                Body::Builtin(_) => {}
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,19 +145,6 @@ mod tests {
                 let base = m.values_with(m.stress.first().map_or(&[][..], |s| s.base));
                 let gpu = (d.map)(&base);
                 assert_eq!(gpu.len(), d.kinds.iter().map(|k| k.width()).sum::<usize>(), "{}", m.name);
-            }
-        }
-    }
-}
-
-/// The files behind instances, as inputs a command's outputs are checked against.
-impl crate::base::fsutil::Inputs {
-    /// Adds the `.brdf` files behind BRDF Explorer instances.
-    pub fn add_brdfs(&mut self, brdfs: &[Instance]) {
-        for b in brdfs {
-            match b.model.body {
-                Body::File(f) => self.add(&f.path),
-                Body::Builtin(_) => {}
             }
         }
     }

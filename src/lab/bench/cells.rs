@@ -79,11 +79,10 @@ pub(super) fn scene_cell(
 ) -> Result<SceneCell> {
     let (raster_ms, gb) = time(cfg.runs, false, || Ok(rasterize(scene, meshes)))?;
     // The f64 reference: the CPU twins, or the device's f64 where a model has none.
-    let twin = crate::cpu::missing_twin(scene).is_none();
-    let (cpu_f64_ms, reference) = if twin {
-        time(cfg.runs, false, || Ok(crate::cpu::render(scene, &gb)))?
-    } else {
-        time(cfg.runs, false, || Ok(gpu.render(scene, &gb, Precision::F64)?.0))?
+    let held_to = crate::cpu::scene_reference(scene, true);
+    let (cpu_f64_ms, reference) = match held_to {
+        crate::cpu::Reference::Cpu => time(cfg.runs, false, || Ok(crate::cpu::render(scene, &gb)))?,
+        crate::cpu::Reference::Device(p) => time(cfg.runs, false, || Ok(gpu.render(scene, &gb, p)?.0))?,
     };
     let covered = gb.covered_count();
     let frame = Frame { scene, meshes, gb: &gb, reference: &reference, covered, stream_gbps, runs: cfg.runs };
@@ -100,7 +99,7 @@ pub(super) fn scene_cell(
         scene: path.file_name().unwrap_or_default().to_string_lossy().into_owned(),
         path: path.display().to_string(),
         models: scene.model_names(),
-        reference: if twin { "cpu-f64" } else { "gpu-f64" }.to_string(),
+        reference: held_to.name().to_string(),
         width: scene.width,
         height: scene.height,
         covered,
