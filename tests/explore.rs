@@ -278,3 +278,20 @@ fn the_lobe_errors_measure_the_device_precisions() {
     assert!(max("f16") < 5e-2 && max("f16") > 10.0 * max("f32"), "f16 {}", max("f16"));
     common::finish(&gpu);
 }
+
+#[test]
+fn a_brdf_files_lobe_errors_show_what_the_drivers_f32_math_adds() {
+    use shadelab::models::brdf_file::{file::BrdfFile, model::model};
+    let gpu = common::lavapipe();
+    let m = model(BrdfFile::load(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/brdf-explorer/orennayar.brdf")).unwrap());
+    let b = Brdf::new(m, m.defaults().unwrap());
+    let device = Evaluator { gpu: Some(&gpu) };
+    let lobe = views::lobe(&device, &b, 30.0, 1.0).unwrap();
+    let errors = views::lobe_errors(&gpu, &b, &lobe).unwrap();
+    let max = |p: &str| errors.iter().find(|e| e.precision == p).unwrap().rel.iter().copied().filter(|x| !x.is_nan()).fold(0.0, f64::max);
+    // tests/orennayar_f32.rs: the accurate library's f32 within 1e-5 at the defaults, the
+    // driver's acos, sin, tan and pow about 4e-4 (lavapipe's asin/acos are 1e3 ulp off).
+    assert!(max("f32") < 1e-5, "f32 {}", max("f32"));
+    assert!(max("f32-driver") > 10.0 * max("f32"), "driver {} accurate {}", max("f32-driver"), max("f32"));
+    common::finish(&gpu);
+}

@@ -208,7 +208,7 @@ pub fn markdown(r: &ExploreReport, files: &[(String, String)]) -> String {
     let _ = writeln!(s, "Measured {} on {}; device {} (driver {}).\n", r.date, r.machine, r.device.name, r.device.driver);
     let _ = writeln!(
         s,
-        "| subject | model | numbers from | lobe peak (theta_o at each incidence) | max albedo | f32 max rel err | f16 max rel err |\n|---|---|---|---|---:|---:|---:|"
+        "| subject | model | numbers from | lobe peak (theta_o at each incidence) | max albedo | f32 max rel err | f32, other f32 math | f16 max rel err |\n|---|---|---|---|---:|---:|---:|---:|"
     );
     for v in &r.subjects {
         let peaks: Vec<String> = v.lobes.iter().map(|l| format!("{}°: {}°", l.theta_i, l.peak_theta_o)).collect();
@@ -227,8 +227,18 @@ pub fn markdown(r: &ExploreReport, files: &[(String, String)]) -> String {
                 format!("{e:.1e}")
             }
         };
-        let _ =
-            writeln!(s, "| {} | {} | {} | {} | {max:.3} | {} | {} |", v.name, v.model, v.source, peaks.join(", "), err("f32"), err("f16"));
+        // A BRDF Explorer file's f32 with the f32 math not chosen (`--f32-math`), else "-".
+        let other = if v.lobe_errors.iter().any(|e| e.precision == "f32-driver") { err("f32-driver") } else { err("f32-accurate") };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {max:.3} | {} | {other} | {} |",
+            v.name,
+            v.model,
+            v.source,
+            peaks.join(", "),
+            err("f32"),
+            err("f16")
+        );
     }
     let l = r.light;
     let _ = writeln!(

@@ -5,7 +5,8 @@ use crate::base::precision::Precision;
 use crate::eval::albedo::{directional_albedo, ALBEDO_GRID};
 use crate::eval::directions::{frame, hemisphere_direction, in_plane};
 use crate::eval::evaluator::Evaluator;
-use crate::models::Brdf;
+use crate::models::brdf_file::f32_math::F32Math;
+use crate::models::{Body, Brdf};
 use crate::pass::GpuShader;
 use crate::Result;
 use glam::DVec3;
@@ -85,6 +86,9 @@ pub struct LobeError {
     pub rel: Vec<f64>,
 }
 
+/// The lobe's f32 and f16 errors against its f64 values; for a BRDF Explorer file also f32 with
+/// the other f32 math (`--f32-math`): the driver's built-ins beside the accurate library, so a
+/// reader sees the formula's own f32 error and what the driver's functions add.
 pub fn lobe_errors(gpu: &GpuShader, b: &Brdf, lobe: &Lobe) -> Result<Vec<LobeError>> {
     let (x, y, n) = frame();
     let l = in_plane(-lobe.theta_i);
@@ -92,19 +96,33 @@ pub fn lobe_errors(gpu: &GpuShader, b: &Brdf, lobe: &Lobe) -> Result<Vec<LobeErr
     let want: Vec<DVec3> = lobe.f.iter().map(|v| DVec3::from_array(*v)).collect();
     let scale = want.iter().filter(|v| v.is_finite()).map(|v| v.abs().max_element()).fold(0.0, f64::max);
     let floor = 1e-3 * if scale > 0.0 { scale } else { 1.0 };
-    let mut out = Vec::new();
-    for p in [Precision::F32, Precision::F16].into_iter().filter(|&p| gpu.supports(p)) {
-        let got = gpu.eval_brdf(b, &framed, p)?;
-        let rel = got
-            .iter()
+    let rel = |got: Vec<DVec3>| -> Vec<f64> {
+        got.iter()
             .zip(&want)
             .map(|(g, w)| match (g.is_finite(), w.is_finite()) {
                 (_, false) => f64::NAN,
                 (false, true) => f64::INFINITY,
                 _ => (0..3).map(|c| (g[c] - w[c]).abs() / w[c].abs().max(floor)).fold(0.0, f64::max),
             })
-            .collect();
-        out.push(LobeError { precision: p.name(), theta_i: lobe.theta_i, rel });
+            .collect()
+    };
+    let mut out = Vec::new();
+    for p in [Precision::F32, Precision::F16].into_iter().filter(|&p| gpu.supports(p)) {
+        out.push(LobeError { precision: p.name(), theta_i: lobe.theta_i, rel: rel(gpu.eval_brdf(b, &framed, p)?) });
+    }
+    let calls_f32_math = match b.model.body {
+        Body::File(_) => true,
+        Body::Builtin(_) => false,
+    };
+    if calls_f32_math && gpu.supports(Precision::F32) {
+        let (mine, other, label) = match gpu.f32_math() {
+            F32Math::Accurate => (F32Math::Accurate, F32Math::Driver, "f32-driver"),
+            F32Math::Driver => (F32Math::Driver, F32Math::Accurate, "f32-accurate"),
+        };
+        gpu.set_f32_math(other);
+        let got = gpu.eval_brdf(b, &framed, Precision::F32);
+        gpu.set_f32_math(mine);
+        out.push(LobeError { precision: label, theta_i: lobe.theta_i, rel: rel(got?) });
     }
     Ok(out)
 }
