@@ -2,6 +2,8 @@
 #![allow(dead_code)]
 use std::path::PathBuf;
 
+pub mod oren_nayar_f32;
+
 /// `../shared/seed-framework` beside the project (override: SHADELAB_SEED_DIR). Missing data
 /// fails the test, so that a suite without it cannot pass unseen; SHADELAB_SEED_OPTIONAL=1
 /// skips those tests instead (with a note), for a checkout without the shared data.
