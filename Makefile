@@ -62,9 +62,10 @@ bench: build mesa
 	  --sizes 1920x1080 --precision f32 --runs 7 --report docs/bench/mesa22
 	env $(MESA_ENV) $(CARGO) bench --bench raster --bench cpu_reference
 
-# The stress suite over 10^6 random direction pairs per case: regenerates docs/accuracy.md.
+# The stress suite over 10^6 random direction pairs per case: regenerates docs/accuracy/ (an
+# output set of its own: accuracy.md, its plots and page).
 accuracy: build mesa
-	env $(MESA_ENV) ./target/release/shadelab stress --samples 1000000 --report docs
+	env $(MESA_ENV) ./target/release/shadelab stress --samples 1000000 --report docs/accuracy
 
 # The lab on BRDF Explorer's 40 files (../shared/brdf-explorer): regenerates docs/explorer/.
 explorer: build mesa

@@ -119,6 +119,13 @@ fn image_bytes_are_refused_on_a_terminal() {
         // Neither PNG's nor EXR's magic reached the terminal.
         assert!(!out.contains("PNG") && !out.contains("v/1\u{1}"), "{args}: no image bytes: {out}");
     }
+    // compare's maps to stdout: refused before any comparison, with compare's exit 4.
+    let demo = format!("{}/docs/demo.png", env!("CARGO_MANIFEST_DIR"));
+    for option in ["--flip", "--error-map"] {
+        let (code, out) = on_a_terminal(&format!("compare {demo} {demo} {option} -"));
+        assert!(code == 4 && out.contains(&format!("refusing to write image data to a terminal ({option} -)")), "{option}: {code} {out}");
+        assert!(!out.contains("PNG"), "{option}: no image bytes: {out}");
+    }
     // A pipe is no terminal: the bytes flow.
     let o = std::process::Command::new(env!("CARGO_BIN_EXE_shadelab"))
         .args(["render", &scene("lambert.toml"), "--device", "cpu", "-o", "-"])

@@ -9,7 +9,7 @@ use shadelab::eval::Rng;
 use shadelab::models::{brdf_radiance, Brdf};
 use std::f64::consts::PI;
 
-/// The energy tables' BRDFs by label (the labels of docs/accuracy.md).
+/// The energy tables' BRDFs by label (the labels of docs/accuracy/accuracy.md).
 fn brdfs() -> Vec<(String, Brdf)> {
     shadelab::lab::stress::energy_brdfs().into_iter().map(|(label, _, b)| (label, b)).collect()
 }

@@ -12,7 +12,7 @@ use shadelab::models::lambert_brdf;
 use shadelab::models::oren_nayar::{self, OrenNayar};
 use shadelab::pass::shadergen::{EvalTarget, Precision};
 
-/// 20 000 random pairs plus the sweeps and singular sets (seed 1, as docs/accuracy.md).
+/// 20 000 random pairs plus the sweeps and singular sets (seed 1, as docs/accuracy/accuracy.md).
 fn sample_set() -> Vec<Sample> {
     samples(20_000, 1)
 }

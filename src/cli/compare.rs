@@ -68,6 +68,11 @@ pub fn run(args: CompareArgs) -> Result<Outcome> {
     let mut inputs = shadelab::base::fsutil::Inputs::new("compare");
     inputs.add(&reference);
     inputs.add(&test);
+    let terminal = error_map.iter().map(|p| ("--error-map", p)).chain(flip.iter().map(|p| ("--flip", p)));
+    if let Err(e) = terminal.into_iter().try_for_each(|(option, p)| super::refuse_terminal_for(option, p)) {
+        // Exit 4, as for an unreadable image: no comparison was made.
+        return Ok(Outcome::Refused { message: e.to_string(), code: 4 });
+    }
     if let Err(e) = error_map.iter().chain(&flip).try_for_each(|out| inputs.check_file(out)) {
         // Exit 4, as for an unreadable image: no comparison was made.
         return Ok(Outcome::Refused { message: e.to_string(), code: 4 });

@@ -193,9 +193,14 @@ pub fn parse_vec3(s: &str) -> Result<DVec3, String> {
 /// `-` (stdout) refused where stdout is a terminal, as gzip refuses: image bytes there are
 /// unreadable and can leave the terminal in a bad state.
 pub fn refuse_terminal(path: &std::path::Path) -> Result<()> {
+    refuse_terminal_for("-o", path)
+}
+
+/// `refuse_terminal` for the option `option` (in the message).
+pub fn refuse_terminal_for(option: &str, path: &std::path::Path) -> Result<()> {
     use std::io::IsTerminal;
     if path.as_os_str() == "-" && std::io::stdout().is_terminal() {
-        bail!("refusing to write image data to a terminal (-o -): redirect stdout (`> out.png`, `| display`) or name a file");
+        bail!("refusing to write image data to a terminal ({option} -): redirect stdout (`> out.png`, `| display`) or name a file");
     }
     Ok(())
 }
