@@ -11,6 +11,8 @@ pub enum Marker {
     /// A line without a marker (a series drawn as a curve).
     Line,
     Dashed,
+    /// A dotted curve: a third series that may lie on a solid one (f32 with the driver's math).
+    Dotted,
 }
 
 #[derive(Clone, Debug)]
@@ -54,6 +56,12 @@ where
         Marker::Dashed => {
             for k in [-12, -2, 8] {
                 area.draw(&(origin() + PathElement::new(vec![(k, 0), (k + 5, 0)], rgb(c).stroke_width(3)))).map_err(draw_err)?;
+            }
+            Ok(())
+        }
+        Marker::Dotted => {
+            for k in [-12, -6, 0, 6, 12] {
+                area.draw(&(origin() + Circle::new((k, 0), 2, rgb(c).filled()))).map_err(draw_err)?;
             }
             Ok(())
         }

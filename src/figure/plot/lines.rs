@@ -123,6 +123,7 @@ fn draw_chart(area: &Area, p: &LinePlot, x: &Axis, y: &Axis) -> Result<()> {
             let run: Vec<(f64, f64)> = run.iter().filter_map(map).collect();
             match s.marker {
                 Marker::Dashed => chart.draw_series(DashedLineSeries::new(run.clone(), 8, 5, c.stroke_width(2))),
+                Marker::Dotted => chart.draw_series(DashedLineSeries::new(run.clone(), 2, 5, c.stroke_width(3))),
                 _ => chart.draw_series(LineSeries::new(run.clone(), c.stroke_width(2))),
             }
             .map_err(draw_err)?;

@@ -28,7 +28,8 @@ fn lobe_series(r: &ExploreReport, k: usize) -> Vec<Series> {
         .collect()
 }
 
-/// The error series at incidence `a`: per subject, f32 as a line and f16 dashed.
+/// The error series at incidence `a`: per subject, f32 as a line, f16 dashed, f32 with the other
+/// f32 math (a BRDF Explorer file) dotted.
 fn error_series(r: &ExploreReport, a: f64) -> Vec<Series> {
     let mut out = Vec::new();
     for (i, s) in r.subjects.iter().enumerate() {
@@ -38,8 +39,10 @@ fn error_series(r: &ExploreReport, a: f64) -> Vec<Series> {
             // the errors that matter.
             let pts: Vec<(f64, f64)> = l.theta_o.iter().zip(&e.rel).map(|(&t, &v)| (t, if v > 0.0 { v.max(1e-17) } else { v })).collect();
             let mut series = Series::curve(format!("{} {}", s.name, e.precision), color(i), envelope(&pts, ENVELOPE_DEG));
-            if e.precision == "f16" {
-                series.marker = plot::Marker::Dashed;
+            match e.precision {
+                "f16" => series.marker = plot::Marker::Dashed,
+                "f32-driver" | "f32-accurate" => series.marker = plot::Marker::Dotted,
+                _ => {}
             }
             out.push(series);
         }
