@@ -7,11 +7,12 @@ pub mod guards;
 pub mod limits;
 pub mod params;
 pub mod reflectance;
+pub mod sample;
 pub mod registry;
 pub mod table;
 
 pub use geometry::{tangent_frame, Convention, Geometry, Lit, Surface, View};
-pub use registry::{Body, Builtin, Instance, Kind, Model, Param, Role};
+pub use registry::{Body, Builtin, Instance, Kind, Model, Param, Role, Sampler};
 
 use glam::DVec3;
 

@@ -201,6 +201,22 @@ pub struct Builtin {
     /// The terms the model needs of the view alone (no light, no parameter), computed once per
     /// pixel before the lights instead of once per lit light; None: none.
     pub pixel: Option<Pixel>,
+    /// Its importance sampler (`models::sample` holds the shared lobes); None for the shading
+    /// models, which are renderers, not BRDFs.
+    pub sampler: Option<Sampler>,
+}
+
+/// A BRDF's importance sampler in the local frame N = +z, X = +x, Y = +y: given the view
+/// direction wo = V (the twin's V) it draws the light direction wi = L.
+#[derive(Clone, Copy, Debug)]
+pub struct Sampler {
+    /// (declared values as `Twin` takes them, wo, u in [0,1)^2) -> (wi, pdf(wo, wi) per
+    /// steradian); None: a lost sample (wi below the horizon), so the pdf's mass may be < 1.
+    pub sample: fn(&[f64], DVec3, [f64; 2]) -> Option<(DVec3, f64)>,
+    /// The density of `sample` at wi (0 below the horizon and where it cannot draw).
+    pub pdf: fn(&[f64], DVec3, DVec3) -> f64,
+    /// One line for `shadelab models` and docs/models.md.
+    pub lobe: &'static str,
 }
 
 /// A model's source formula transcribed literally (the same operations in the same order, in
@@ -296,6 +312,10 @@ impl Model {
             Body::Builtin(b) => Some(b),
             Body::File(_) => None,
         }
+    }
+    /// Its importance sampler: built-in BRDFs have one; shading models and files none.
+    pub fn sampler(&self) -> Option<&Sampler> {
+        self.builtin().and_then(|b| b.sampler.as_ref())
     }
     /// Has an f64 CPU twin (`twin`).
     pub fn has_cpu_twin(&self) -> bool {

@@ -6,6 +6,8 @@ use super::guards::{fired, safe_normalize};
 use super::registry::{Body, Builtin, Derive, Guard, Kind, Model, Param, Pixel, Role, Stress, cast};
 use glam::DVec3;
 
+pub mod sample;
+
 pub static CT_VN_MIN: Guard = Guard {
     name: "CT_VN_MIN",
     value: 1.0 / (1u64 << 20) as f64, // 9.54e-7
@@ -39,6 +41,7 @@ pub static MODEL: Model = Model {
         derive: Some(Derive { kinds: &[Kind::Color, Kind::Range, Kind::Shape, Kind::Range], map: gpu_values }),
         // 1/<V,N>: once per pixel, not once per light.
         pixel: Some(Pixel { ty: "CookTorrancePixel", function: "cook_torrance_pixel" }),
+        sampler: Some(sample::SAMPLER),
     }),
     frame: false,
     guards: &[&CT_VN_MIN, &CT_EXPONENT_MAX],

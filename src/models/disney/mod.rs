@@ -11,6 +11,7 @@ use glam::DVec3;
 use std::f64::consts::PI;
 
 mod reference;
+pub mod sample;
 
 pub static DISNEY_NLV_MIN: Guard = Guard {
     name: "DISNEY_NLV_MIN",
@@ -49,6 +50,7 @@ pub static MODEL: Model = Model {
             map: |v| derived(cast(v)).pack(),
         }),
         pixel: None,
+        sampler: Some(sample::SAMPLER),
     }),
     frame: true,
     guards: &[&DISNEY_NLV_MIN],

@@ -10,6 +10,7 @@ use glam::DVec3;
 use std::f64::consts::PI;
 
 mod reference;
+pub mod sample;
 
 const WEIGHT: &str = "radiance must stay finite in f32";
 
@@ -32,6 +33,7 @@ pub static MODEL: Model = Model {
         // kd/pi, ks, alpha^2, alpha^2/pi, ior^2 - 1, fresnel: the parameter-only terms folded once.
         derive: Some(Derive { kinds: &[Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Shape, Kind::Bool], map: gpu_values }),
         pixel: None,
+        sampler: Some(sample::SAMPLER),
     }),
     frame: false,
     guards: &[],

@@ -15,6 +15,7 @@ pub static MODEL: Model = Model {
         twin: |v, lit, g| radiance(v[0], lit, g),
         derive: None,
         pixel: None,
+        sampler: None,
     }),
     frame: false,
     guards: &[],

@@ -14,6 +14,8 @@ pub static MODEL: Model = Model {
         twin: |v, _, _| *cast::<DVec3>(v),
         derive: None,
         pixel: None,
+        // The cosine lobe: the BRDF is constant, so the weight f cos / pdf is too.
+        sampler: Some(super::sample::COSINE),
     }),
     frame: false,
     guards: &[],

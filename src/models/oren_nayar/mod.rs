@@ -48,6 +48,8 @@ pub static MODEL: Model = Model {
         derive: Some(Derive { kinds: &[Kind::Color, Kind::Shape, Kind::Shape, Kind::Enum(PHI)], map: gpu_values }),
         // V's tangent-plane projection and sine: once per pixel, not once per light.
         pixel: Some(Pixel { ty: "OrenNayarPixel", function: "oren_nayar_pixel" }),
+        // The cosine lobe, for both phi readings (the diffuse shape; phi does not move it).
+        sampler: Some(super::sample::COSINE),
     }),
     frame: false,
     guards: &[&ON_TAN_EPS, &ON_PROJ_MIN],

@@ -33,6 +33,7 @@ pub static MODEL: Model = Model {
         // The shininess as a small integer where it is one: the shader multiplies instead of pow.
         derive: Some(Derive { kinds: &[Kind::Color, Kind::Color, Kind::Color, Kind::Shape, Kind::Int], map: int_shininess }),
         pixel: None,
+        sampler: None,
     }),
     frame: false,
     guards: &[],
