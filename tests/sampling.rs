@@ -20,25 +20,41 @@ fn model(id: &str) -> &'static models::Model {
     models::MODELS.iter().copied().find(|m| m.id == id).unwrap()
 }
 
-/// (label, instance, roughness shown) for every case of the table.
-fn cases() -> Vec<(String, Instance, String)> {
-    let mut v = Vec::new();
-    v.push(("lambert-brdf".into(), Instance::with(model("lambert-brdf"), &[("albedo", &[0.7; 3])]), "-".into()));
+/// One case of the table: a label, the instance, its roughness as shown, and the width of its
+/// lobe in radians-ish (the microfacet alpha; None: a diffuse model).
+struct Case {
+    label: String,
+    b: Instance,
+    rough: String,
+    width: Option<f64>,
+}
+
+fn cases() -> Vec<Case> {
+    let case = |label: &str, b: Instance, rough: String, width| Case { label: label.into(), b, rough, width };
+    let mut v = vec![case("lambert-brdf", Instance::with(model("lambert-brdf"), &[("albedo", &[0.7; 3])]), "-".into(), None)];
     for phi in [0.0, 1.0] {
         let b = Instance::with(model("oren-nayar"), &[("albedo", &[0.7; 3]), ("sigma2", &[0.5]), ("phi", &[phi])]);
-        v.push((b.label(), b, "s2=0.5".into()));
+        v.push(case(&b.label(), b, "s2=0.5".into(), None));
     }
     for r in ROUGH {
         let ct = Instance::with(model("cook-torrance"), &[("albedo", &[0.7; 3]), ("roughness", &[r]), ("r0", &[0.2])]);
-        v.push(("cook-torrance".into(), ct, format!("m={r}")));
+        v.push(case("cook-torrance", ct, format!("m={r}"), Some(r)));
         let ggx = Instance::with(model("ggx"), &[("kd", &[0.3]), ("ks", &[0.7]), ("alpha", &[r]), ("ior", &[1.5]), ("fresnel", &[1.0])]);
-        v.push(("ggx".into(), ggx, format!("a={r}")));
+        v.push(case("ggx", ggx, format!("a={r}"), Some(r)));
         let disney = model("disney");
         let base = disney.stress[0].base;
         let d = Instance::with(disney, &[base, &[("roughness", &[r])]].concat());
-        v.push(("disney".into(), d, format!("r={r}")));
+        // Disney's alphas are about roughness^2 (0.001 at the least).
+        v.push(case("disney", d, format!("r={r}"), Some((r * r).max(1e-3))));
     }
     v
+}
+
+/// `directional_albedo`'s 1-degree midpoint grid resolves the lobe: diffuse, or a microfacet
+/// lobe at least 0.25 wide seen from above 85 degrees (there it is clipped by the horizon,
+/// and the grid's errors reach 5 %).
+fn grid_resolves(c: &Case, theta: f64) -> bool {
+    c.width.is_none_or(|w| w >= 0.25 && theta < 85.0)
 }
 
 fn wo(theta: f64) -> DVec3 {
@@ -47,12 +63,14 @@ fn wo(theta: f64) -> DVec3 {
 
 /// The directional albedo at wo by quadrature: `directional_albedo` (the light's place swapped
 /// with the view's, so that it integrates f(wo, L) <N,L> over L: Cook-Torrance is not
-/// reciprocal), or, for lobes narrower than its 1-degree grid, the adaptive quadrature over the
-/// sampler's bins with the draws as hints.
-fn albedo(b: &Instance, theta: f64, narrow: bool, d: &Drawn) -> DVec3 {
+/// reciprocal) where its grid resolves the lobe, else the adaptive quadrature over the
+/// sampler's upper bins with the draws as hints.
+fn albedo(b: &Instance, theta: f64, resolved: bool, d: &Drawn) -> DVec3 {
     let f = |wi: DVec3| b.eval(&Lit::NONE, &Geometry::from_directions(wo(theta), wi, DVec3::Z));
-    if !narrow {
-        let eval = |pairs: &[(DVec3, DVec3)]| Ok(pairs.iter().map(|&(v, l)| b.eval(&Lit::NONE, &Geometry::from_directions(l, v, DVec3::Z))).collect());
+    if resolved {
+        let eval = |pairs: &[(DVec3, DVec3)]| {
+            Ok(pairs.iter().map(|&(v, l)| b.eval(&Lit::NONE, &Geometry::from_directions(l, v, DVec3::Z))).collect())
+        };
         return directional_albedo(&eval, theta, ALBEDO_GRID).unwrap();
     }
     let channel = |k: usize| {
@@ -67,10 +85,11 @@ fn albedo(b: &Instance, theta: f64, narrow: bool, d: &Drawn) -> DVec3 {
     DVec3::new(channel(0), channel(1), channel(2))
 }
 
-fn row(label: &str, theta: f64, rough: &str, v: &Verdict, q: DVec3) -> String {
+fn row(c: &Case, theta: f64, v: &Verdict, q: DVec3, resolved: bool) -> String {
+    let how = if resolved { "grid" } else { "adaptive" };
     format!(
-        "| {label} | {theta} | {rough} | {N} | {:.1} | {} | {:.3} | {:.6} | {:.6} | {:.4} ± {:.4} | {:.4} |",
-        v.chi2.statistic, v.chi2.dof, v.chi2.p, v.mass, v.kept, v.furnace.x, v.furnace_se.x, q.x
+        "| {} | {theta} | {} | {N} | {:.1} | {} | {:.4} | {:.6} | {:.6} | {:.4} ± {:.4} | {:.4} ({how}) |",
+        c.label, c.rough, v.chi2.statistic, v.chi2.dof, v.chi2.p, v.mass, v.kept, v.furnace.x, v.furnace_se.x, q.x
     )
 }
 
@@ -80,24 +99,26 @@ fn every_brdf_sampler_matches_its_density() {
     let cases = cases();
     let alpha = sidak(FAMILY_ALPHA, cases.len() * ANGLES.len());
     println!("per-test alpha {alpha:.3e} (Sidak over {} cases)", cases.len() * ANGLES.len());
-    println!("| model | wo (deg) | roughness | N | chi2 | dof | p | pdf mass | kept | furnace (x) ± se | quadrature (x) |");
+    println!("| model | wo (deg) | roughness | N | chi2 | dof | p | pdf mass | kept | furnace (x) ± se | quadrature albedo (x) |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|");
     let mut failures = Vec::new();
-    for (seed, (label, b, rough)) in cases.iter().enumerate() {
+    for (seed, c) in cases.iter().enumerate() {
         for (k, &theta) in ANGLES.iter().enumerate() {
-            let (d, v) = check(b, wo(theta), N, (seed * 8 + k) as u64, GRID).expect("a BRDF has a sampler");
-            let narrow = rough.ends_with("=0.001");
-            let q = albedo(b, theta, narrow, &d);
-            println!("{}", row(label, theta, rough, &v, q));
-            let case = format!("{label} {rough} wo={theta}");
+            let (d, v) = check(&c.b, wo(theta), N, (seed * 8 + k) as u64, GRID).expect("a BRDF has a sampler");
+            let resolved = grid_resolves(c, theta);
+            let q = albedo(&c.b, theta, resolved, &d);
+            println!("{}", row(c, theta, &v, q, resolved));
+            let case = format!("{} {} wo={theta}", c.label, c.rough);
             if v.chi2.p < alpha {
                 failures.push(format!("{case}: chi2 p = {:.3e}", v.chi2.p));
             }
             if d.bad > 0 || d.mismatch > 1e-9 {
                 failures.push(format!("{case}: {} bad pdfs, pdf mismatch {:.2e}", d.bad, d.mismatch));
             }
-            let lossless = d.lost == 0 && (label.starts_with("lambert") || label.starts_with("oren"));
-            let noise = 5.0 * (v.kept * (1.0 - v.kept) / N as f64).sqrt() + 1e-6;
+            let lossless = d.lost == 0 && c.width.is_none();
+            // The kept fraction is binomial about the mass (the null hypothesis).
+            let m = v.mass.min(1.0);
+            let noise = 5.0 * (m * (1.0 - m) / N as f64).sqrt() + 2.0 / N as f64;
             if (lossless && (v.mass - 1.0).abs() > 1e-6) || v.mass > 1.0 + 1e-6 || (v.mass - v.kept).abs() > noise {
                 failures.push(format!("{case}: mass {} against kept {}", v.mass, v.kept));
             }
@@ -134,8 +155,11 @@ const BECKMANN_M_NOT_M2: Sampler = Sampler {
 };
 
 /// Disney's sampler with wi and wo swapped in its pdf.
-const DISNEY_SWAPPED: Sampler =
-    Sampler { sample: models::disney::sample::SAMPLER.sample, pdf: |v, wo, wi| (models::disney::sample::SAMPLER.pdf)(v, wi, wo), lobe: "wrong" };
+const DISNEY_SWAPPED: Sampler = Sampler {
+    sample: models::disney::sample::SAMPLER.sample,
+    pdf: |v, wo, wi| (models::disney::sample::SAMPLER.pdf)(v, wi, wo),
+    lobe: "wrong",
+};
 
 #[test]
 fn wrong_samplers_are_rejected() {
@@ -144,7 +168,11 @@ fn wrong_samplers_are_rejected() {
     let ct = Instance::with(model("cook-torrance"), &[("albedo", &[0.7; 3]), ("roughness", &[0.5]), ("r0", &[0.2])]);
     let disney = model("disney");
     let dy = Instance::with(disney, &[disney.stress[0].base, &[("anisotropic", &[0.9]), ("roughness", &[0.5])]].concat());
-    for (name, s, b) in [("ggx pdf without 1/(4<wo,h>)", GGX_NO_JACOBIAN, ggx), ("beckmann m for m^2", BECKMANN_M_NOT_M2, ct), ("disney pdf(wi, wo)", DISNEY_SWAPPED, dy)] {
+    for (name, s, b) in [
+        ("ggx pdf without 1/(4<wo,h>)", GGX_NO_JACOBIAN, ggx),
+        ("beckmann m for m^2", BECKMANN_M_NOT_M2, ct),
+        ("disney pdf(wi, wo)", DISNEY_SWAPPED, dy),
+    ] {
         let (_, v) = check_with(&s, &b, wo(60.0), N, 7, GRID);
         println!("{name}: chi2 {:.1}, dof {}, p {:.3e} (must be below {alpha:.3e})", v.chi2.statistic, v.chi2.dof, v.chi2.p);
         assert!(v.chi2.p < alpha, "{name} passed: p = {}", v.chi2.p);

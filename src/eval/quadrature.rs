@@ -135,7 +135,11 @@ fn both(f: &dyn Fn(DVec3) -> f64, (a, b): (Cell, Cell), hints: &[Hint], depth: u
 fn hint_axis(c: Cell, hints: &[Hint]) -> Axis {
     let spread = |g: fn(&Hint) -> f64, (lo, hi): (f64, f64)| {
         let (a, b) = hints.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), h| (a.min(g(h)), b.max(g(h))));
-        if hints.len() < 2 { 0.0 } else { (b - a) / (hi - lo) }
+        if hints.len() < 2 {
+            0.0
+        } else {
+            (b - a) / (hi - lo)
+        }
     };
     let (su, sp) = (spread(|h| h.u, c.u), spread(|h| h.phi, c.phi));
     if su.max(sp) >= 0.25 {
@@ -163,7 +167,10 @@ mod tests {
         let w = 1e-6;
         let f = move |d: DVec3| (-(1.0 - d.z) / w).exp() / (std::f64::consts::TAU * w);
         let top = Cell { u: (0.96, 1.0), phi: (0.0, 0.0628) };
-        let hints = [Hint { u: 1.0 - w, phi: 0.03, value: f(crate::eval::dir(1.0 - w, 0.03)) }, Hint { u: 1.0 - 2.0 * w, phi: 0.01, value: f(crate::eval::dir(1.0 - 2.0 * w, 0.01)) }];
+        let hints = [
+            Hint { u: 1.0 - w, phi: 0.03, value: f(crate::eval::dir(1.0 - w, 0.03)) },
+            Hint { u: 1.0 - 2.0 * w, phi: 0.01, value: f(crate::eval::dir(1.0 - 2.0 * w, 0.01)) },
+        ];
         let got = integrate(&f, top, &hints, 1e-12) * std::f64::consts::TAU / 0.0628;
         assert!((got - 1.0).abs() < 1e-6, "{got}");
     }

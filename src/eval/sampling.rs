@@ -62,10 +62,23 @@ const CHUNKS: u64 = 64;
 /// N draws at wo in the local frame, seeded (chunks of their own generators, in parallel);
 /// `f` is the BRDF at (wo, wi) for the furnace.
 pub fn draw(s: &Sampler, values: &[f64], wo: DVec3, n: u64, seed: u64, grid: Grid, f: &(dyn Fn(DVec3) -> DVec3 + Sync)) -> Drawn {
+    // Each chunk starts at a state drawn from the seed's own stream: SplitMix states that
+    // differ by multiples of its increment would give shifted copies of one stream.
+    let mut root = Rng::new(seed);
+    let states: Vec<u64> = (0..CHUNKS).map(|_| root.next_u64()).collect();
     let chunk = |c: u64| {
-        let mut rng = Rng::new(seed.wrapping_mul(0x2545_F491_4F6C_DD1D) ^ (c + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let mut rng = Rng::new(states[c as usize]);
         let count = n / CHUNKS + u64::from(c < n % CHUNKS);
-        let mut d = Drawn { n: count, counts: vec![0; grid.bins()], lost: 0, weight: DVec3::ZERO, weight2: DVec3::ZERO, mismatch: 0.0, bad: 0, hints: Vec::new() };
+        let mut d = Drawn {
+            n: count,
+            counts: vec![0; grid.bins()],
+            lost: 0,
+            weight: DVec3::ZERO,
+            weight2: DVec3::ZERO,
+            mismatch: 0.0,
+            bad: 0,
+            hints: Vec::new(),
+        };
         for _ in 0..count {
             let Some((wi, p)) = (s.sample)(values, wo, [rng.uniform(), rng.uniform()]) else {
                 d.lost += 1;

@@ -7,8 +7,8 @@ pub mod guards;
 pub mod limits;
 pub mod params;
 pub mod reflectance;
-pub mod sample;
 pub mod registry;
+pub mod sample;
 pub mod table;
 
 pub use geometry::{tangent_frame, Convention, Geometry, Lit, Surface, View};
