@@ -30,6 +30,7 @@ pub fn run(args: ModelsArgs) -> Result<()> {
             for k in shadelab::models::params::describe(m) {
                 println!("    {k}");
             }
+            println!("    {}", shadelab::models::table::sampler_line(m));
         }
     }
     Ok(())

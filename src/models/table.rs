@@ -1,6 +1,6 @@
-//! The model, key and guard tables of docs/models.md, written from the declarations (`shadelab
-//! models --markdown`; tests/cli.rs keeps docs/models.md's copy, and the README's copy of the
-//! first table, equal to it).
+//! The model, key, sampler and guard tables of docs/models.md, written from the declarations
+//! (`shadelab models --markdown`; tests/cli.rs keeps docs/models.md's copy, and the README's
+//! copy of the first table, equal to it).
 use super::guards;
 use super::registry::{short, Kind, Role};
 use super::MODELS;
@@ -35,12 +35,26 @@ pub fn markdown() -> String {
             let _ = writeln!(s, "| {} | `{}` | {kind} | {default} | {} | {} |", m.id, p.key, accepted.replace('|', "\\|"), p.doc);
         }
     }
+    let _ = writeln!(s, "\n| model | importance sampler |");
+    let _ = writeln!(s, "|---|---|");
+    for m in MODELS {
+        let _ = writeln!(s, "| {} | {} |", m.id, sampler_line(m).replace('|', "\\|"));
+    }
     let _ = writeln!(s, "\n| guard | threshold | where and why |");
     let _ = writeln!(s, "|---|---|---|");
     for g in guards::all() {
         let _ = writeln!(s, "| `{}` | {} | {} |", g.name, threshold(g.value), g.why.replace('|', "\\|"));
     }
     s
+}
+
+/// "sampler: LOBE" (the model's `Sampler`), or that it has none because it is not a BRDF.
+pub fn sampler_line(m: &super::registry::Model) -> String {
+    match m.sampler() {
+        Some(s) => format!("sampler: {}", s.lobe),
+        None if m.role == Role::Shading => "no sampler (not a BRDF)".into(),
+        None => "no sampler".into(),
+    }
 }
 
 /// 2^-20 (9.54e-7) for powers of two below 1, the value otherwise.
