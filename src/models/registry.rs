@@ -206,13 +206,16 @@ pub struct Builtin {
     pub sampler: Option<Sampler>,
 }
 
+/// A sampler's draw: (values, wo, u) -> (wi, pdf), see `Sampler::sample`.
+pub type SampleFn = fn(&[f64], DVec3, [f64; 2]) -> Option<(DVec3, f64)>;
+
 /// A BRDF's importance sampler in the local frame N = +z, X = +x, Y = +y: given the view
 /// direction wo = V (the twin's V) it draws the light direction wi = L.
 #[derive(Clone, Copy, Debug)]
 pub struct Sampler {
     /// (declared values as `Twin` takes them, wo, u in [0,1)^2) -> (wi, pdf(wo, wi) per
     /// steradian); None: a lost sample (wi below the horizon), so the pdf's mass may be < 1.
-    pub sample: fn(&[f64], DVec3, [f64; 2]) -> Option<(DVec3, f64)>,
+    pub sample: SampleFn,
     /// The density of `sample` at wi (0 below the horizon and where it cannot draw).
     pub pdf: fn(&[f64], DVec3, DVec3) -> f64,
     /// One line for `shadelab models` and docs/models.md.
