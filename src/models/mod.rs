@@ -8,10 +8,11 @@ pub mod limits;
 pub mod params;
 pub mod reflectance;
 pub mod registry;
+pub mod sample;
 pub mod table;
 
 pub use geometry::{tangent_frame, Convention, Geometry, Lit, Surface, View};
-pub use registry::{Body, Builtin, Instance, Kind, Model, Param, Role};
+pub use registry::{Body, Builtin, Instance, Kind, Model, Param, Role, Sampler};
 
 use glam::DVec3;
 
