@@ -141,6 +141,7 @@ const GGX_NO_JACOBIAN: Sampler = Sampler {
         (models::ggx::sample::SAMPLER.pdf)(v, wo, wi) * 4.0 * wo.dot(h)
     },
     lobe: "wrong",
+    ..models::ggx::sample::SAMPLER
 };
 
 /// Beckmann normals drawn with tan^2 = -m ln(1 - u) instead of -m^2 ln(1 - u).
@@ -152,6 +153,7 @@ const BECKMANN_M_NOT_M2: Sampler = Sampler {
     },
     pdf: models::cook_torrance::sample::SAMPLER.pdf,
     lobe: "wrong",
+    ..models::cook_torrance::sample::SAMPLER
 };
 
 /// Disney's sampler with wi and wo swapped in its pdf.
@@ -159,6 +161,7 @@ const DISNEY_SWAPPED: Sampler = Sampler {
     sample: models::disney::sample::SAMPLER.sample,
     pdf: |v, wo, wi| (models::disney::sample::SAMPLER.pdf)(v, wi, wo),
     lobe: "wrong",
+    ..models::disney::sample::SAMPLER
 };
 
 #[test]
@@ -192,6 +195,7 @@ fn the_chi_square_is_calibrated() {
         sample: |_, _, u| Some((shadelab::eval::dir(2.0 * u[0] - 1.0, std::f64::consts::TAU * u[1]), 0.25 / std::f64::consts::PI)),
         pdf: |_, _, _| 0.25 / std::f64::consts::PI,
         lobe: "uniform sphere",
+        ..models::sample::COSINE
     };
     let grid = Grid { cos: 10, phi: 20 };
     let (d, v) = check_with(&UNIFORM, &b, DVec3::Z, 100_000, 3, grid);

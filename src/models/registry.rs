@@ -220,6 +220,21 @@ pub struct Sampler {
     pub pdf: fn(&[f64], DVec3, DVec3) -> f64,
     /// One line for `shadelab models` and docs/models.md.
     pub lobe: &'static str,
+    /// The same sampler in GLSL, for the device.
+    pub glsl: SamplerGlsl,
+}
+
+/// A sampler's GLSL twin: `<function>_sample(values..., VEC3 wo, SVEC2 u, out VEC3 wi, out REAL
+/// pdf) -> bool` and `<function>_pdf(values..., VEC3 wo, VEC3 wi) -> REAL` in `glsl` (after the
+/// shared lobes, `sample.glsl`), each value a REAL.
+#[derive(Clone, Copy, Debug)]
+pub struct SamplerGlsl {
+    /// (file name, source).
+    pub glsl: (&'static str, &'static str),
+    pub function: &'static str,
+    /// Declared values -> the functions' values, folded on the host in f64 as the f64 sampler
+    /// folds them (the shading pass's `derive` folds for the BRDF, not for its sampler).
+    pub values: fn(&[f64]) -> Vec<f64>,
 }
 
 /// A model's source formula transcribed literally (the same operations in the same order, in

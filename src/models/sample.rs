@@ -2,7 +2,7 @@
 //! Y = +y (wo = V, wi = L): the cosine lobe, mirror reflection about a half vector, the
 //! anisotropic GGX (GTR2) distribution with its visible normals (Heitz 2018), and the lobe
 //! choice of a one-sample mixture. Each unit's `sample.rs` builds its `Sampler` from these.
-use super::registry::Sampler;
+use super::registry::{Sampler, SamplerGlsl};
 use glam::DVec3;
 use std::f64::consts::{FRAC_1_PI, PI, TAU};
 
@@ -11,7 +11,12 @@ pub const COSINE: Sampler = Sampler {
     sample: |_, _, u| cosine_sample(u),
     pdf: |_, _, wi| cosine_pdf(wi),
     lobe: "cosine-weighted hemisphere: pdf <N,L>/pi, mass 1",
+    glsl: SamplerGlsl { glsl: GLSL, function: "cosine", values: |_| Vec::new() },
 };
+
+/// The shared lobes in GLSL (the twins of this file's functions), included before any
+/// sampler's own file.
+pub const GLSL: (&str, &str) = ("sample.glsl", include_str!("sample.glsl"));
 
 /// Malley's method: a uniform disk point lifted to the hemisphere.
 pub fn cosine_sample(u: [f64; 2]) -> Option<(DVec3, f64)> {

@@ -59,7 +59,7 @@ impl GpuShader {
     }
 
     /// `plan`'s pipelines from the point-evaluation cache, built and kept there when absent.
-    fn eval_pipelines(&self, plan: ShaderPlan, precision: Precision) -> Result<std::sync::Arc<ScenePipelines>, GpuError> {
+    pub(super) fn eval_pipelines(&self, plan: ShaderPlan, precision: Precision) -> Result<std::sync::Arc<ScenePipelines>, GpuError> {
         let key = super::session::EvalKey {
             source: plan.source.clone(),
             params: plan.params.iter().map(|v| v.to_bits()).collect(),

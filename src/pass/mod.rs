@@ -9,6 +9,7 @@ pub mod math_check;
 pub mod math_check_f32;
 pub mod pipelines;
 pub mod readback;
+pub mod sample;
 pub mod session;
 pub mod shadergen;
 pub mod timing;

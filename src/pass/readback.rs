@@ -26,6 +26,19 @@ impl PreparedPass<'_> {
         Ok(())
     }
 
+    /// Every output's four components as f64, in item order (samplers' point evaluations).
+    pub(super) fn read_all4(&self) -> Result<Vec<[f64; 4]>, GpuError> {
+        let mut out = Vec::with_capacity(self.timing.invocations);
+        for (_, output, _) in self.groups.iter().flat_map(|g| &g.chunks) {
+            if self.sp.precision == Precision::F64 {
+                output.with_contents(|src: &[[f64; 4]]| out.extend_from_slice(src))?;
+            } else {
+                output.with_contents(|src: &[[f32; 4]]| out.extend(src.iter().map(|v| v.map(f64::from))))?;
+            }
+        }
+        Ok(out)
+    }
+
     /// The 8-bit image straight from the mapped outputs, background black, without an f64
     /// radiance frame in between (what `render` writes when no EXR is asked for; the same
     /// bytes as `readback` + `Radiance::to_rgb8`).

@@ -5,12 +5,13 @@
 //!
 //! Its parts: `options` (what a pass may do), `plan` (a generated shader and its layouts),
 //! `codegen` (the specialised generator), `generic` (the interpreting shader), `eval_gen`
-//! (point evaluations, the copy-only roof).
+//! (point evaluations, the copy-only roof), `sample_gen` (samplers' point evaluations).
 mod codegen;
 mod eval_gen;
 mod generic;
 mod options;
 mod plan;
+mod sample_gen;
 
 pub use crate::base::precision::Precision;
 pub use crate::models::brdf_file::f32_math::F32Math;
@@ -20,6 +21,7 @@ pub use options::{
     bounded_cost, Constants, MathVariant, PassOptions, DEFAULT_UNROLLED_LIGHTS, MAX_CONSTANT_LIGHTS, MAX_MATERIAL_PIPELINES,
     MAX_SPECIALISED_TERMS, PLAIN_COS_MIN,
 };
+pub use sample_gen::{generate_sample, SampleOp};
 pub use plan::{ShaderPlan, UserCode, LIGHT_STRIDE, SAMPLE_VECS, SPEC_PARAM_BASE};
 
 use crate::models::{reflectance, MODELS};
@@ -36,6 +38,7 @@ const COMMON_GLSL: &[(&str, &str)] = &[
     ("generic.glsl", include_str!("../../glsl/generic.glsl")),
     ("main.glsl", include_str!("../../glsl/main.glsl")),
     ("eval_main.glsl", include_str!("../../glsl/eval_main.glsl")),
+    ("sample_main.glsl", include_str!("../../glsl/sample_main.glsl")),
     ("stream_copy.comp", include_str!("../../glsl/stream_copy.comp")),
 ];
 
@@ -47,6 +50,12 @@ pub fn glsl_sources() -> &'static [(&'static str, &'static str)] {
         let mut v = COMMON_GLSL.to_vec();
         v.push(reflectance::GLSL);
         v.extend(MODELS.iter().filter_map(|m| m.builtin()).map(|b| b.glsl));
+        // The samplers' files (the shared lobes once).
+        for s in MODELS.iter().filter_map(|m| m.builtin()?.sampler) {
+            if !v.iter().any(|f| f.0 == s.glsl.glsl.0) {
+                v.push(s.glsl.glsl);
+            }
+        }
         v
     })
 }

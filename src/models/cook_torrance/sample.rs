@@ -2,7 +2,7 @@
 //! D(h) <N,h>, D normalised: exp(-tan^2 / m^2) / (pi m^2 cos^4), the sheet's D times 4/pi),
 //! wo reflected about h; pdf(wi) = D(h) <N,h> / (4 <wo,h>). A wi below the horizon is lost,
 //! so the pdf's mass is below 1 (more so for rough m and grazing wo).
-use super::super::registry::{cast, Sampler};
+use super::super::registry::{cast, Sampler, SamplerGlsl};
 use super::super::sample::{half, reflected};
 use super::CookTorrance;
 use glam::DVec3;
@@ -12,6 +12,11 @@ pub const SAMPLER: Sampler = Sampler {
     sample,
     pdf,
     lobe: "Beckmann normals (D(h) <N,h>, m = roughness) reflected: pdf D <N,h> / (4 <V,h>); below-horizon samples lost",
+    glsl: SamplerGlsl {
+        glsl: ("cook_torrance_sample.glsl", include_str!("cook_torrance_sample.glsl")),
+        function: "cook_torrance",
+        values: |v| vec![cast::<CookTorrance>(v).m],
+    },
 };
 
 /// A Beckmann normal of width m: tan^2(theta) = -m^2 ln(1 - u0), phi = 2 pi u1.

@@ -5,7 +5,7 @@
 //! (20 lum(Cspec0) + 1) / 21 (never 0, so the lobe that Fresnel keeps at grazing is always
 //! drawn); clearcoat 0.25 clearcoat (20 0.04 + 1) / 21. pdf is the mixture's; specular and
 //! clearcoat samples below the horizon are lost.
-use super::super::registry::{cast, Sampler};
+use super::super::registry::{cast, Sampler, SamplerGlsl};
 use super::super::sample::{choose, cosine_pdf, cosine_sample, ggx_vndf_pdf, ggx_vndf_sample, half, reflect};
 use super::{derived, Derived};
 use glam::DVec3;
@@ -15,7 +15,15 @@ pub const SAMPLER: Sampler = Sampler {
     sample,
     pdf,
     lobe: "mixture: cosine (diffuse), anisotropic GTR2 visible normals, GTR1 normals, weighted by the lobes' albedos; below-horizon samples lost",
+    glsl: SamplerGlsl { glsl: ("disney_sample.glsl", include_str!("disney_sample.glsl")), function: "disney", values: gpu_values },
 };
+
+/// The GLSL sampler's values: the lobes' weights, ax, ay, GTR1's a^2 and normalisation.
+fn gpu_values(v: &[f64]) -> Vec<f64> {
+    let d = derived(cast(v));
+    let [wd, ws, wc] = weights(&d);
+    vec![wd, ws, wc, d.ax, d.ay, d.gtr1_a2, d.gtr1_norm]
+}
 
 fn lum(c: DVec3) -> f64 {
     0.3 * c.x + 0.6 * c.y + 0.1 * c.z

@@ -2,7 +2,7 @@
 //! (Heitz 2018) reflected, else the cosine lobe of kd/pi (both 0: the cosine lobe). pdf =
 //! w D_v(h) / (4 <V,h>) + (1 - w) <N,L>/pi with D_v(h) = G1(V) <V,h> D(h) / <N,V>. A specular
 //! wi below the horizon is lost.
-use super::super::registry::{cast, Sampler};
+use super::super::registry::{cast, Sampler, SamplerGlsl};
 use super::super::sample::{choose, cosine_pdf, cosine_sample, ggx_vndf_pdf, ggx_vndf_sample};
 use super::Ggx;
 use glam::DVec3;
@@ -11,6 +11,15 @@ pub const SAMPLER: Sampler = Sampler {
     sample,
     pdf,
     lobe: "ks/(ks+kd) GGX visible normals (Heitz 2018) reflected, else cosine: pdf the mixture's; below-horizon samples lost",
+    glsl: SamplerGlsl {
+        glsl: ("ggx_sample.glsl", include_str!("ggx_sample.glsl")),
+        function: "ggx",
+        // The specular weight and alpha (the BRDF's GPU values fold alpha into alpha^2).
+        values: |v| {
+            let p: &Ggx = cast(v);
+            vec![spec_weight(p), p.alpha]
+        },
+    },
 };
 
 /// The specular lobe's weight.
