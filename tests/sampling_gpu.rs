@@ -15,24 +15,36 @@ use std::time::Instant;
 const DRAWS: usize = 3000;
 const ANGLES: [f64; 4] = [0.0, 30.0, 60.0, 85.0];
 const ROUGH: [f64; 4] = [1e-3, 0.1, 0.5, 1.0];
-/// f64: relative on pdf, absolute on wi's components (a unit vector).
+/// f64: relative on pdf, absolute on wi's components (a unit vector). Measured worst 1.31e-12
+/// (pdf, cook-torrance m = 0.001) and 9.06e-14 (wi, ggx a = 0.001).
 const F64_PDF: f64 = 1e-9;
 const F64_WI: f64 = 1e-9;
-/// f32: a draw's pdf against the device's pdf() at the wi it returned.
+/// f32: a draw's pdf against the device's pdf() at the wi it returned (the rule;
+/// measured worst 7.07e-4, cook-torrance m = 0.001, where pdf ~ exp(-tan^2/m^2) / m^2 moves
+/// by that much within wi's f32 rounding as the two shaders round differently; 3.3e-6 at
+/// m = 0.1, 0 for the other models).
 const F32_CONSISTENCY: f64 = 1e-3;
 
 fn model(id: &str) -> &'static models::Model {
     models::MODELS.iter().copied().find(|m| m.id == id).unwrap()
 }
 
-/// The f32 bounds of one model against its twin at the f32-rounded inputs: (wi, pdf relative,
-/// fraction of draws lost by one side only), each at most 10x the worst measured (beside it).
-fn f32_bounds(id: &str) -> (f64, f64, f64) {
+/// The f32 bounds of one model against its twin at the f32-rounded inputs, over its cases:
+/// (wi's components, pdf relative), each at most 10x the worst measured on lavapipe (Mesa 25,
+/// the figure beside it). The twin folds its values in f64 where the device reads them rounded
+/// to f32, and a narrow lobe's density moves with wi at f32's rounding: ggx and disney's
+/// VNDF and GTR1 lobes at alpha 1e-4 to 1e-2 carry the largest.
+fn f32_bounds(id: &str) -> (f64, f64) {
     match id {
-        "lambert-brdf" | "oren-nayar" => (1e-6, 1e-6, 0.0),
-        "cook-torrance" => (1e-3, 1e-1, 1e-3),
-        "ggx" => (1e-3, 1e-1, 1e-3),
-        _ => (1e-3, 1e-1, 1e-3),
+        // measured 4.04e-7, 1.55e-7
+        "lambert-brdf" | "oren-nayar" => (4e-6, 1.5e-6),
+        // measured 4.46e-6 (m = 1), 1.12e-5 (m = 1)
+        "cook-torrance" => (4e-5, 1e-4),
+        // measured 1.13e-5 (a = 0.1), 3.22e-4 (a = 0.001)
+        "ggx" => (1e-4, 3e-3),
+        // measured 8.10e-4 (r = 0.1), 2.97e-2 (r = 0.1)
+        "disney" => (8e-3, 0.25),
+        other => panic!("no f32 bounds for {other}"),
     }
 }
 
@@ -57,7 +69,7 @@ fn cases() -> Vec<(String, Instance)> {
 /// The inputs: each view angle with DRAWS uniform (u1, u2), rounded to f32 at f32 (the device
 /// reads them so; the twin draws from the same values).
 fn inputs(precision: Precision) -> Vec<(DVec3, [f64; 2])> {
-    let mut rng = Rng::new(0x5a3d_1e);
+    let mut rng = Rng::new(0x005a_3d1e);
     let round = |x: f64| if precision == Precision::F32 { x as f32 as f64 } else { x };
     let mut v = Vec::new();
     for theta in ANGLES {
@@ -140,12 +152,14 @@ fn device_samplers_match_their_f64_twins() {
                 "{label:<28} {p:>4} {:>10.2e} {:>10.2e} {:>10.2e} {:>6}/{:<5} of {n}",
                 r.wi, r.pdf, r.consistency, r.lost_one, r.lost_both
             );
-            let ok = if precision == Precision::F64 {
-                r.wi <= F64_WI && r.pdf <= F64_PDF && r.consistency <= F64_PDF && r.lost_one == 0
-            } else {
-                let (wi, pdf, lost) = f32_bounds(b.model.id);
-                r.wi <= wi && r.pdf <= pdf && r.consistency <= F32_CONSISTENCY && r.lost_one as f64 <= lost * n as f64
-            };
+            // The same draws lost at both precisions (measured: no draw lost by one side only).
+            let ok = r.lost_one == 0
+                && if precision == Precision::F64 {
+                    r.wi <= F64_WI && r.pdf <= F64_PDF && r.consistency <= F64_PDF
+                } else {
+                    let (wi, pdf) = f32_bounds(b.model.id);
+                    r.wi <= wi && r.pdf <= pdf && r.consistency <= F32_CONSISTENCY
+                };
             if !ok {
                 fails.push(format!("{label} {p}"));
             }

@@ -12,7 +12,12 @@ impl GpuShader {
     /// `brdf`'s sampler at each (wo, u): Some((wi, pdf)), None for a lost draw. The inputs
     /// travel as f32 at f32 (a twin should draw from the f32-rounded values), as f64 at f64;
     /// f16 is refused.
-    pub fn sample_brdf(&self, brdf: &Instance, wo_and_u: &[(DVec3, [f64; 2])], precision: Precision) -> Result<Vec<Option<(DVec3, f64)>>, GpuError> {
+    pub fn sample_brdf(
+        &self,
+        brdf: &Instance,
+        wo_and_u: &[(DVec3, [f64; 2])],
+        precision: Precision,
+    ) -> Result<Vec<Option<(DVec3, f64)>>, GpuError> {
         let inputs: Vec<[DVec3; 2]> = wo_and_u.iter().map(|&(wo, u)| [wo, DVec3::new(u[0], u[1], 0.0)]).collect();
         let out = self.sampler_pass(brdf, SampleOp::Sample, &inputs, precision)?;
         Ok(out.into_iter().map(|v| (v[3] >= 0.0).then(|| (DVec3::new(v[0], v[1], v[2]), v[3]))).collect())
@@ -51,7 +56,8 @@ impl GpuShader {
         };
         let timing = GpuTiming { invocations: inputs.len(), ..sp.timing.clone() };
         let groups = vec![Group { pipeline: 0, chunks }];
-        let mut pass = PreparedPass { shader: self, sp: Pipelines::Shared(sp), groups, texels: None, order: Vec::new(), per_item: 1, timing };
+        let mut pass =
+            PreparedPass { shader: self, sp: Pipelines::Shared(sp), groups, texels: None, order: Vec::new(), per_item: 1, timing };
         pass.dispatch()?;
         pass.read_all4()
     }

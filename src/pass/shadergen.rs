@@ -21,8 +21,8 @@ pub use options::{
     bounded_cost, Constants, MathVariant, PassOptions, DEFAULT_UNROLLED_LIGHTS, MAX_CONSTANT_LIGHTS, MAX_MATERIAL_PIPELINES,
     MAX_SPECIALISED_TERMS, PLAIN_COS_MIN,
 };
-pub use sample_gen::{generate_sample, SampleOp};
 pub use plan::{ShaderPlan, UserCode, LIGHT_STRIDE, SAMPLE_VECS, SPEC_PARAM_BASE};
+pub use sample_gen::{generate_sample, SampleOp};
 
 use crate::models::{reflectance, MODELS};
 use std::sync::OnceLock;
