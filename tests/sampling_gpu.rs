@@ -32,8 +32,9 @@ fn model(id: &str) -> &'static models::Model {
 /// The f32 bounds of one model against its twin at the f32-rounded inputs, over its cases:
 /// (wi's components, pdf relative), each at most 10x the worst measured on lavapipe (Mesa 25,
 /// the figure beside it). The twin folds its values in f64 where the device reads them rounded
-/// to f32, and a narrow lobe's density moves with wi at f32's rounding: ggx and disney's
-/// VNDF and GTR1 lobes at alpha 1e-4 to 1e-2 carry the largest.
+/// to f32, and a narrow lobe's density moves with wi at f32's rounding. Disney's worst draws are
+/// its clearcoat lobe's (u0 above 0.98): the mixture's rescaled (u0 - lo) / wc carries u0's
+/// f32 spacing divided by wc (about 0.02), and GTR1's 1 - a^2^(1 - u) cancels.
 fn f32_bounds(id: &str) -> (f64, f64) {
     match id {
         // measured 4.04e-7, 1.55e-7
