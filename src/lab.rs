@@ -1,4 +1,4 @@
-//! The lab's commands: render, compare, sweep, bench, stress, explore and the BRDF folder
+//! The lab's commands: render, compare, sweep, bench, stress, explore, sampling and the BRDF folder
 //! report, with the work limits they check before starting and their man pages.
 pub mod bench;
 pub mod compare;
@@ -8,5 +8,6 @@ pub mod images;
 pub mod limits;
 pub mod manpage;
 pub mod render;
+pub mod sampling;
 pub mod stress;
 pub mod sweep;

@@ -67,5 +67,6 @@ fn run(cli: Cli) -> Result<Outcome> {
         Command::Sweep(a) => done(cli::sweep::run(a)),
         Command::Bench(a) => done(cli::bench::run(a)),
         Command::Stress(a) => cli::stress::run(a),
+        Command::Sampling(a) => cli::sampling::run(a),
     }
 }

@@ -11,6 +11,7 @@ pub mod gbuffer;
 pub mod man;
 pub mod models;
 pub mod render;
+pub mod sampling;
 pub mod stress;
 pub mod sweep;
 
@@ -76,6 +77,10 @@ pub enum Command {
     /// Render one scene for each value of --set (a grid for several) in one process on one
     /// device: one PNG per value and a labelled contact sheet.
     Sweep(sweep::SweepArgs),
+    /// Check BRDFs' importance samplers against their densities: chi-square over (cos theta,
+    /// phi) bins, pdf mass, sample/pdf consistency, white furnace against quadrature; drawn on
+    /// the CPU (f64 twin samplers). sampling.json, index.md and a histogram PNG per test.
+    Sampling(sampling::SamplingArgs),
     /// List the lighting models, their keys and the guards (from the model registry).
     Models(models::ModelsArgs),
     /// Print a shell completion script (bash, zsh, fish, elvish, powershell) to stdout.

@@ -19,6 +19,12 @@ pub const MAX_BENCH_RENDERS: u64 = 10_000;
 /// Evaluations of one `stress`: samples x cases x precisions (about 3 us each with the f64
 /// reference: 10^9 is under an hour; the default, 10^6 samples over every model, is 1.7 x 10^8).
 pub const MAX_STRESS_EVALUATIONS: u64 = 1_000_000_000;
+/// Bins of one `sampling` test (cos theta x phi): each test holds two histograms of them and
+/// integrates the pdf over every bin (Mitsuba's 101 x 202 is 20,402).
+pub const MAX_SAMPLING_BINS: u64 = 1_000_000;
+/// Draws of one `sampling`: subjects x `--wo` angles x `--samples` (about 10^7 a second on the
+/// reference machine: 10^10 is under half an hour).
+pub const MAX_SAMPLING_DRAWS: u64 = 10_000_000_000;
 
 /// The product of `factors` ((name, count) pairs), refused past `limit` with every factor named:
 /// "sweep: 1000000000 steps (1000 values of a x 1000 values of b x ...) is more than the 1000

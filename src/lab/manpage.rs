@@ -41,6 +41,11 @@ pub fn exit_status(sub: Option<&str>) -> Vec<(&'static str, &'static str)> {
             ("1", "Built-in models: some output was NaN or Inf; or another error."),
             ("2", "Built-in models: a documented error bound (well-conditioned region, default parameters) is exceeded (also a usage error). With FILES the report is the result: 0 once it is written, whatever it finds."),
         ],
+        Some("sampling") => &[
+            ("0", "Every test passed (chi-square at the Sidak-corrected level, pdf mass, sample/pdf consistency, furnace against quadrature)."),
+            ("1", "An error: unknown model, a model or file without a sampler, a view angle outside [0, 90], bad --samples or --bins, too much work."),
+            ("2", "A test failed (the report is written and names why); also a usage error."),
+        ],
         _ => &[],
     };
     let mut v: Vec<(&str, &str)> = COMMON.iter().filter(|(code, _)| !own.iter().any(|(c, _)| c == code)).copied().collect();

@@ -82,7 +82,7 @@ fn draw_pixels(area: &Area, grid: &Grid) -> Result<()> {
     Ok(())
 }
 
-fn draw_cells(area: &Area, grid: &Grid, x: &Axis, y: &Axis) -> Result<()> {
+pub(super) fn draw_cells(area: &Area, grid: &Grid, x: &Axis, y: &Axis) -> Result<()> {
     let style = AxesStyle { label_px: 15.0, desc_px: 17.0, grid: None };
     let mut chart =
         axes_chart(ChartBuilder::on(area).margin(16).margin_right(40).x_label_area_size(50).y_label_area_size(60), x, y, &style)?;
@@ -97,7 +97,7 @@ fn draw_cells(area: &Area, grid: &Grid, x: &Axis, y: &Axis) -> Result<()> {
     Ok(())
 }
 
-fn draw_bar(area: &Area, bar: &ColorBar) -> Result<()> {
+pub(super) fn draw_bar(area: &Area, bar: &ColorBar) -> Result<()> {
     let a = &bar.axis;
     let mut chart = ChartBuilder::on(area)
         .margin(10)

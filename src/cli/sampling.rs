@@ -1,0 +1,90 @@
+//! `sampling`: the importance samplers of BRDFs checked against their densities.
+use super::{note, progress, Outcome};
+use anyhow::Result;
+use shadelab::base::fsutil::OutputSet;
+use shadelab::eval::sampling::Grid;
+use shadelab::lab::sampling as lib;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct SamplingArgs {
+    /// A built-in BRDF by name (ggx, cook-torrance, disney, oren-nayar, lambert-brdf) at its
+    /// defaults, a [brdf] TOML file as `eval` takes, or a scene (each BRDF of its materials).
+    #[arg(value_name = "MODEL|SCENE")]
+    subject: String,
+    /// KEY=A..B:N, KEY=a,b,c or KEY=x: each value becomes a further subject (KEY as in the
+    /// [brdf] table: `alpha`; a scene's full path: materials.NAME.brdfs.1.roughness).
+    #[arg(long = "set", value_parser = shadelab::scene::setting::parse)]
+    set: Vec<shadelab::scene::setting::Setting>,
+    // --wo, --samples and --bins are read in `run`, so that a bad value is an error (exit 1),
+    // not clap's usage error (2: a failed test).
+    /// View angles from the normal, degrees in [0, 90], comma separated.
+    #[arg(long, default_value = "0,30,60,85", allow_hyphen_values = true)]
+    wo: String,
+    /// Draws per test (1..=1e10; 1e6 is read).
+    #[arg(long, default_value = "1000000")]
+    samples: String,
+    /// Histogram bins, COSxPHI: rows of cos theta over [-1, 1] by columns of phi (Mitsuba's
+    /// 101x202).
+    #[arg(long, default_value = "101x202")]
+    bins: String,
+    /// The seed of the first test; the k-th test (subjects in order, each at its angles in
+    /// order, from 0) draws with SEED + k.
+    #[arg(long, default_value_t = lib::Options::default().seed)]
+    seed: u64,
+    /// The output directory (sampling.json, index.md, a PNG per test).
+    #[arg(short, long, default_value = "sampling")]
+    output: PathBuf,
+}
+
+/// A count of draws: a whole number or one written as 1e6, within 1..=1e10.
+fn parse_wo(s: &str) -> Result<Vec<f64>, String> {
+    s.split(',').map(|a| a.trim().parse::<f64>().map_err(|_| format!("\"{a}\" is not an angle in degrees"))).collect()
+}
+
+fn parse_samples(s: &str) -> Result<u64, String> {
+    let x: f64 = s.trim().parse().map_err(|_| format!("\"{s}\" is not a number"))?;
+    if !(x >= 1.0 && x <= lib::MAX_SAMPLES as f64 && x.fract() == 0.0) {
+        return Err(format!("{s}: expected a whole number of draws in 1..={}", lib::MAX_SAMPLES));
+    }
+    Ok(x as u64)
+}
+
+fn parse_bins(s: &str) -> Result<Grid, String> {
+    let (c, p) = s.trim().split_once('x').ok_or_else(|| format!("expected COSxPHI (101x202), got \"{s}\""))?;
+    let count = |t: &str| t.trim().parse::<usize>().map_err(|_| format!("\"{t}\" in \"{s}\" is not a whole number"));
+    Ok(Grid { cos: count(c)?, phi: count(p)? })
+}
+
+pub fn run(args: SamplingArgs) -> Result<Outcome> {
+    let SamplingArgs { subject, set, wo, samples, bins, seed, output } = args;
+    let flag = |name: &str, m: String| anyhow::anyhow!("sampling: {name}: {m}");
+    let wo = parse_wo(&wo).map_err(|m| flag("--wo", m))?;
+    let samples = parse_samples(&samples).map_err(|m| flag("--samples", m))?;
+    let grid = parse_bins(&bins).map_err(|m| flag("--bins", m))?;
+    let opts = lib::Options { wo, samples, grid, seed };
+    let subjects = lib::load(&subject, &set)?;
+    lib::validate(&subjects, &opts)?;
+    let mut inputs = shadelab::base::fsutil::Inputs::new("sampling");
+    if std::path::Path::new(&subject).is_file() {
+        inputs.add(std::path::Path::new(&subject));
+    }
+    let out = OutputSet::begin(&output, &inputs, &lib::file_names(&subjects, &opts))?;
+    note(format!("{} tests, {} draws each, {}", subjects.len() * opts.wo.len(), opts.samples, lib::DRAWN_ON));
+    let bar = progress(0);
+    let r = lib::run(&subjects, &opts, &bar)?;
+    lib::write(&r, opts.grid, out.dir())?;
+    out.commit()?;
+    bar.finish_and_clear();
+    for t in &r.tests {
+        let chi2 = t.chi2.map_or_else(|| "inf".to_string(), |c| format!("{c:.1}"));
+        let verdict = if t.pass { "pass".to_string() } else { format!("FAIL ({})", t.failures.join("; ")) };
+        println!("{:<32} wo {:>5}  chi2 {chi2:>10} dof {:>6} p {:.3e}  {verdict}", t.subject, t.wo, t.dof, t.p);
+    }
+    println!("{} of {} tests passed (alpha {:.3e} each, {}); {}", r.passed, r.tests.len(), r.alpha, lib::DRAWN_ON, output.display());
+    note(format!("report in {} (index.md, sampling.json, a PNG per test)", output.display()));
+    if r.failed > 0 {
+        return Ok(Outcome::Failed(format!("sampling: {} of {} tests failed", r.failed, r.tests.len())));
+    }
+    Ok(Outcome::Done)
+}
