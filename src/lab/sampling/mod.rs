@@ -9,8 +9,8 @@ pub use subjects::{load, Subject};
 
 use crate::eval::chi2::sidak;
 use crate::eval::quadrature::{integrate, Hint};
-use crate::eval::sampling::{check, masses, Drawn, Grid, Verdict};
-use crate::models::{Geometry, Instance, Lit};
+use crate::eval::sampling::{check_with, masses, Drawn, Grid, Verdict};
+use crate::models::{Geometry, Instance, Lit, Sampler};
 use crate::{Error, Result};
 use glam::DVec3;
 use rayon::prelude::*;
@@ -176,15 +176,20 @@ pub fn failures(d: &Drawn, v: &Verdict, q: DVec3, alpha: f64) -> Vec<String> {
     out
 }
 
-/// One test: the draws, their verdict, the quadrature albedo.
+/// One test of the subject's own sampler.
 fn one(s: &Subject, theta: f64, seed: u64, o: &Options, alpha: f64) -> Result<Test> {
     let no_sampler = || Error::Setting { file: s.name.clone().into(), message: subjects::NO_SAMPLER.into() };
-    let sampler = s.brdf.model.sampler().ok_or_else(no_sampler)?;
-    let (d, v) = check(&s.brdf, wo(theta), o.samples, seed, o.grid).ok_or_else(no_sampler)?;
+    Ok(test_with(s.brdf.model.sampler().ok_or_else(no_sampler)?, s, theta, seed, o, alpha))
+}
+
+/// One test of any sampler against the subject's BRDF (a deliberately wrong one, in the
+/// tests): the draws, their verdict, the quadrature albedo, held to `alpha`.
+pub fn test_with(sampler: &Sampler, s: &Subject, theta: f64, seed: u64, o: &Options, alpha: f64) -> Test {
+    let (d, v) = check_with(sampler, &s.brdf, wo(theta), o.samples, seed, o.grid);
     let expected: Vec<f64> = masses(sampler, &s.brdf.values, wo(theta), o.grid, &d.hints).iter().map(|m| m * d.n as f64).collect();
     let q = quadrature_albedo(&s.brdf, wo(theta), o.grid, &d);
     let failures = failures(&d, &v, q, alpha);
-    Ok(Test {
+    Test {
         subject: s.name.clone(),
         model: s.brdf.model.name.to_string(),
         wo: theta,
@@ -208,7 +213,7 @@ fn one(s: &Subject, theta: f64, seed: u64, o: &Options, alpha: f64) -> Result<Te
         plot: plot_name(&s.name, theta),
         observed: d.counts.clone(),
         expected,
-    })
+    }
 }
 
 /// Draws and judges every subject at every angle (`bar` counts the tests).

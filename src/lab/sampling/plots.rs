@@ -2,7 +2,7 @@
 //! their normalised difference (obs - exp) / sqrt(exp) side by side over (phi, cos theta), as
 //! Mitsuba's chi-square test draws them; index.md's table.
 use super::{SamplingReport, Test, DRAWN_ON};
-use crate::eval::sampling::Grid;
+use crate::eval::sampling::{Grid, MIN_EXPECTED};
 use crate::figure::plot::{heat_panels, Axis, ColorBar, Grid as Colors, HeatPanel, Scale, EXACT_ZERO};
 use crate::Result;
 use std::f64::consts::TAU;
@@ -28,9 +28,10 @@ fn bar(label: &str, lo: f64, hi: f64) -> ColorBar {
 pub fn histograms(path: &Path, t: &Test, grid: Grid) -> Result<()> {
     let top = t.observed.iter().map(|&o| o as f64).chain(t.expected.iter().copied()).fold(1.0, f64::max);
     let counts = bar("draws per bin", 0.0, top);
-    let shade = |x: f64| if x == 0.0 { EXACT_ZERO } else { counts.color(x) };
-    let observed = colors(grid, |k| shade(t.observed[k] as f64));
-    let expected = colors(grid, |k| shade(t.expected[k]));
+    // Grey only outside the density's support: an empty bin where draws are expected is a count.
+    let shade = |k: usize, x: f64| if t.observed[k] == 0 && t.expected[k] == 0.0 { EXACT_ZERO } else { counts.color(x) };
+    let observed = colors(grid, |k| shade(k, t.observed[k] as f64));
+    let expected = colors(grid, |k| shade(k, t.expected[k]));
     let diff = |k: usize| {
         let (o, e) = (t.observed[k] as f64, t.expected[k]);
         if e > 0.0 {
@@ -39,8 +40,12 @@ pub fn histograms(path: &Path, t: &Test, grid: Grid) -> Result<()> {
             (o > 0.0).then_some(f64::INFINITY)
         }
     };
-    let span = (0..grid.bins()).filter_map(diff).filter(|d| d.is_finite()).fold(1.0, |m: f64, d| m.max(d.abs()));
-    let dbar = bar("(obs - exp) / sqrt(exp)", -span, span);
+    // The bar spans the bins the test compares one by one (the rarer ones are pooled, and one
+    // draw where 0.01 is expected would stretch it to 10): those are clipped to its ends.
+    let compared = (0..grid.bins()).filter(|&k| t.expected[k] >= MIN_EXPECTED).filter_map(diff);
+    let span = compared.fold(3.0, |m: f64, d| m.max(d.abs()));
+    let span = span.ceil();
+    let dbar = ColorBar { axis: Axis::fixed("(obs - exp) / sqrt(exp)", Scale::Linear, -span, span).with_ticks(9), notes: Vec::new() };
     let differences = colors(grid, |k| match diff(k) {
         None => EXACT_ZERO,
         Some(d) if d.is_infinite() => IMPOSSIBLE,
@@ -56,7 +61,7 @@ pub fn histograms(path: &Path, t: &Test, grid: Grid) -> Result<()> {
     let title = format!("{} at wo = {} deg: chi2 {chi2}, {} dof, p = {:.3e}, {verdict}", t.subject, t.wo, t.dof, t.p);
     let notes = vec![
         format!("N = {}, {} x {} bins (cos theta x phi), lost draws {}; {DRAWN_ON}", t.n, grid.cos, grid.phi, t.lost),
-        "grey: nothing observed or expected; red: draws where nothing is expected".to_string(),
+        format!("grey: nothing observed or expected; red: draws where nothing is expected; bins expected below {MIN_EXPECTED} clipped to the bar's ends"),
     ];
     let x = Axis::fixed("phi (radians)", Scale::Linear, 0.0, TAU).with_ticks(5);
     let y = Axis::fixed("cos theta", Scale::Linear, -1.0, 1.0).with_ticks(5);
