@@ -107,6 +107,7 @@ const GGX_NO_JACOBIAN: Sampler = Sampler {
         (models::ggx::sample::SAMPLER.pdf)(v, wo, wi) * 4.0 * wo.dot(h)
     },
     lobe: "wrong",
+    ..models::ggx::sample::SAMPLER
 };
 
 /// There is no honest flag that makes a correct sampler fail, so the failing path (the
