@@ -89,15 +89,16 @@ views: build mesa
 # The confinement target (mutated .brdf shader bodies, each accepted one compiled and its
 # SPIR-V checked twice) also starts from BRDF Explorer's 40 files, read where they lie; it runs
 # without LeakSanitizer, since glslang (C++, inside libshaderc) leaks about 500 bytes on every
-# shader that fails to compile.
+# shader that fails to compile: -detect_leaks=0 for libFuzzer's checks during the run, and
+# ASAN_OPTIONS=detect_leaks=0 for the report at exit, which would otherwise fail the target.
 FUZZ_TARGETS := scene brdf obj spirv_cache explorer_file confine
 FUZZ_SECONDS ?= 30
 fuzz:
 	@command -v cargo-fuzz >/dev/null || $(CARGO) install cargo-fuzz --locked
 	cd fuzz && for t in $(FUZZ_TARGETS); do \
-	  seeds=""; leaks=""; \
-	  if [ $$t = confine ]; then seeds=$(CURDIR)/../shared/brdf-explorer; leaks=-detect_leaks=0; fi; \
-	  cargo +nightly fuzz run -O $$t corpus/$$t $$seeds -- -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $$leaks || exit 1; \
+	  seeds=""; leaks=""; asan=""; \
+	  if [ $$t = confine ]; then seeds=$(CURDIR)/../shared/brdf-explorer; leaks=-detect_leaks=0; asan=detect_leaks=0; fi; \
+	  ASAN_OPTIONS=$$asan cargo +nightly fuzz run -O $$t corpus/$$t $$seeds -- -max_total_time=$(FUZZ_SECONDS) -max_len=4096 $$leaks || exit 1; \
 	done
 
 clippy:
