@@ -111,13 +111,7 @@ fn measure(gpu: &GpuShader, path: &Path, set: &[Sample]) -> Row {
         r.into_iter().map(|(v, _)| v).collect::<Vec<DVec3>>()
     };
     let reference = eval(Precision::F64, F32Math::Accurate);
-    let scale = set
-        .iter()
-        .zip(&reference)
-        .filter(|(s, r)| well_conditioned(s) && r.is_finite())
-        .map(|(_, r)| r.abs().max_element())
-        .fold(0.0, f64::max);
-    let floor = 1e-3 * if scale > 0.0 { scale } else { 1.0 };
+    let floor = shadelab::eval::samples::relative_floor(set, &reference);
     let emulated = emulate(path, set);
     // Outside the well-conditioned region f32 may overflow where f64 does not (g_duer's 1e64).
     for (i, (e, r)) in emulated.iter().zip(&reference).enumerate() {

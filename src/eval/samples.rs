@@ -90,3 +90,16 @@ pub fn well_conditioned(s: &Sample) -> bool {
     let h = s.l + s.v;
     nl >= 0.01 && nv >= 0.01 && h.length() >= 0.1 && h.normalize().dot(s.n) >= 0.01
 }
+
+/// The floor of a relative error against `reference` over `set`: 1e-3 of the largest |value| at
+/// the well-conditioned samples where it is finite (1e-3 where there is none), so that a value
+/// near zero is held to the scale of the function, not to itself.
+pub fn relative_floor(set: &[Sample], reference: &[glam::DVec3]) -> f64 {
+    let scale = set
+        .iter()
+        .zip(reference)
+        .filter(|(s, r)| well_conditioned(s) && r.is_finite())
+        .map(|(_, r)| r.abs().max_element())
+        .fold(0.0, f64::max);
+    1e-3 * if scale > 0.0 { scale } else { 1.0 }
+}

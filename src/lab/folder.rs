@@ -3,6 +3,7 @@
 //! error against the device's f64 (the reference of a model without a CPU twin), Helmholtz
 //! reciprocity and the directional albedo (a white furnace; above 1 the BRDF gains energy).
 use crate::base::precision::Precision;
+use crate::eval::samples::relative_floor;
 use crate::eval::{samples, well_conditioned, Family, Sample};
 use crate::models::brdf_file::file::BrdfFile;
 use crate::models::brdf_file::model::{model, DIAGNOSTIC};
@@ -133,13 +134,7 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
         Ok(r) => r,
         Err(e) => return failed(name, format!("does not compile at f64: {e}")),
     };
-    let scale = set
-        .iter()
-        .zip(&reference)
-        .filter(|(s, r)| well_conditioned(s) && r.is_finite())
-        .map(|(_, r)| r.abs().max_element())
-        .fold(0.0, f64::max);
-    let floor = 1e-3 * if scale > 0.0 { scale } else { 1.0 };
+    let floor = relative_floor(set, &reference);
     let mut precisions = Vec::new();
     let mut status = if DIAGNOSTIC.contains(&name) { "diagnostic view".to_string() } else { "ok".to_string() };
     for p in [Precision::F64, Precision::F32, Precision::F16] {
