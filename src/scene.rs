@@ -438,11 +438,7 @@ fn material(src: &Source, name: &str, t: &Table, span: Range<usize>) -> Result<(
 /// has no scene constants (the test `registry_scenes_fit` holds the rest).
 fn check_brdf_values(src: &Source, entries: &mut [(String, Range<usize>, &crate::models::Instance)]) -> Result<()> {
     use crate::models::limits::{shader_values, MAX_SCENE_BRDF_VALUES, SHADER_CONSTANTS};
-    let is_file = |i: &crate::models::Instance| match i.model.body {
-        crate::models::Body::File(_) => true,
-        crate::models::Body::Builtin(_) => false,
-    };
-    if !entries.iter().any(|(_, _, i)| is_file(i)) {
+    if !entries.iter().any(|(_, _, i)| i.model.is_user_code()) {
         return Ok(());
     }
     entries.sort_by_key(|(_, span, _)| span.start);

@@ -48,15 +48,6 @@ fn wc_max_rel(set: &[Sample], got: &[DVec3], reference: &[DVec3], floor: f64) ->
     m
 }
 
-/// `eval` at f32 with the driver's functions, the shader's setting restored after.
-fn with_driver_math<T>(gpu: &GpuShader, eval: impl FnOnce() -> T) -> T {
-    let kept = gpu.f32_math();
-    gpu.set_f32_math(crate::pass::shadergen::F32Math::Driver);
-    let r = eval();
-    gpu.set_f32_math(kept);
-    r
-}
-
 #[derive(Clone, Debug, Serialize)]
 pub struct FileRow {
     pub file: String,
@@ -166,7 +157,9 @@ fn file_row(gpu: &GpuShader, path: &std::path::Path, name: &str, set: &[Sample])
         count_nonfinite(set, got, &mut row);
         row.wc_max_rel = wc_max_rel(set, got, &reference, floor);
         if p == Precision::F32 {
-            row.driver_wc_max_rel = with_driver_math(gpu, || eval(p, &triples)).ok().map(|d| wc_max_rel(set, &d, &reference, floor));
+            let driver = gpu.eval_points_with(&target, &triples, p, crate::pass::shadergen::F32Math::Driver);
+            row.driver_wc_max_rel =
+                driver.ok().map(|d| wc_max_rel(set, &d.into_iter().map(|(v, _)| v).collect::<Vec<_>>(), &reference, floor));
         }
         precisions.push(row);
     }

@@ -335,6 +335,14 @@ impl Model {
     pub fn sampler(&self) -> Option<&Sampler> {
         self.builtin().and_then(|b| b.sampler.as_ref())
     }
+    /// A user's code (a BRDF Explorer file): confined, always specialised (no interpreter
+    /// record), its cost unknown, its f32 functions the `--f32-math` library's.
+    pub fn is_user_code(&self) -> bool {
+        match self.body {
+            Body::File(_) => true,
+            Body::Builtin(_) => false,
+        }
+    }
     /// Has an f64 CPU twin (`twin`).
     pub fn has_cpu_twin(&self) -> bool {
         self.twin().is_some()

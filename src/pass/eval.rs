@@ -3,7 +3,7 @@
 use super::dispatch::{Group, Pipelines, PreparedPass};
 use super::pipelines::ScenePipelines;
 use super::session::GpuShader;
-use super::shadergen::{self, EvalTarget, Precision, ShaderPlan};
+use super::shadergen::{self, EvalTarget, F32Math, Precision, ShaderPlan};
 use super::timing::GpuTiming;
 use super::upload::terms;
 use crate::scene::Brdf;
@@ -15,13 +15,30 @@ impl GpuShader {
     /// f32 at f16 and f32 (a reference should be computed from the f32-rounded values), as f64
     /// at f64.
     pub fn eval_brdf(&self, brdf: &Brdf, samples: &[[DVec3; 5]], precision: Precision) -> Result<Vec<DVec3>, GpuError> {
-        let r = self.eval_framed(&EvalTarget::Brdf(brdf.clone()), samples, precision)?;
+        self.eval_brdf_with(brdf, samples, precision, self.f32_math())
+    }
+
+    /// `eval_brdf` with the f32 functions `math` names instead of the shader's setting (a
+    /// comparison of the two without changing what other evaluations use).
+    pub fn eval_brdf_with(&self, brdf: &Brdf, samples: &[[DVec3; 5]], precision: Precision, math: F32Math) -> Result<Vec<DVec3>, GpuError> {
+        let r = self.eval_framed_with(&EvalTarget::Brdf(brdf.clone()), samples, precision, math)?;
         Ok(r.into_iter().map(|(v, _)| v).collect())
     }
 
     /// `target` at each (V, L, N) sample (the tangent frame from N), with the FIRED_* bits of
     /// the guards that fired.
     pub fn eval_points(&self, target: &EvalTarget, samples: &[[DVec3; 3]], precision: Precision) -> Result<Vec<(DVec3, u32)>, GpuError> {
+        self.eval_points_with(target, samples, precision, self.f32_math())
+    }
+
+    /// `eval_points` with the f32 functions `math` names.
+    pub fn eval_points_with(
+        &self,
+        target: &EvalTarget,
+        samples: &[[DVec3; 3]],
+        precision: Precision,
+        math: F32Math,
+    ) -> Result<Vec<(DVec3, u32)>, GpuError> {
         let framed: Vec<[DVec3; 5]> = samples
             .iter()
             .map(|&[v, l, n]| {
@@ -29,16 +46,27 @@ impl GpuShader {
                 [v, l, n, x, y]
             })
             .collect();
-        self.eval_framed(target, &framed, precision)
+        self.eval_framed_with(target, &framed, precision, math)
     }
 
     /// `target` at each (V, L, N, X, Y) sample, with the FIRED_* bits of the guards that fired.
     pub fn eval_framed(&self, target: &EvalTarget, samples: &[[DVec3; 5]], precision: Precision) -> Result<Vec<(DVec3, u32)>, GpuError> {
+        self.eval_framed_with(target, samples, precision, self.f32_math())
+    }
+
+    /// `eval_framed` with the f32 functions `math` names.
+    pub fn eval_framed_with(
+        &self,
+        target: &EvalTarget,
+        samples: &[[DVec3; 5]],
+        precision: Precision,
+        math: F32Math,
+    ) -> Result<Vec<(DVec3, u32)>, GpuError> {
         self.require(precision)?;
         if samples.is_empty() {
             return Ok(Vec::new());
         }
-        let sp = self.eval_pipelines(shadergen::generate_eval_with(target, precision, self.f32_math()), precision)?;
+        let sp = self.eval_pipelines(shadergen::generate_eval_with(target, precision, math), precision)?;
         let per = shadergen::SAMPLE_VECS;
         let chunks = if precision == Precision::F64 {
             let packed: Vec<[f64; 4]> = samples.iter().flat_map(|s| s.map(|d| [d.x, d.y, d.z, 0.0])).collect();

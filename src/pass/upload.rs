@@ -61,10 +61,7 @@ fn units_per_pixel(scene: &Scene) -> u64 {
 }
 
 pub(super) fn terms(s: &crate::models::Shading) -> u64 {
-    let w = |i: &crate::models::Instance| match i.model.body {
-        crate::models::Body::File(_) => crate::vk::timeout::USER_TERM_UNITS,
-        crate::models::Body::Builtin(_) => 1,
-    };
+    let w = |i: &crate::models::Instance| if i.model.is_user_code() { crate::vk::timeout::USER_TERM_UNITS } else { 1 };
     s.instances().iter().map(w).sum::<u64>().max(1)
 }
 

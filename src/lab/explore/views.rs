@@ -6,7 +6,7 @@ use crate::eval::albedo::{directional_albedo, ALBEDO_GRID};
 use crate::eval::directions::{frame, hemisphere_direction, in_plane};
 use crate::eval::evaluator::Evaluator;
 use crate::models::brdf_file::f32_math::F32Math;
-use crate::models::{Body, Brdf};
+use crate::models::Brdf;
 use crate::pass::GpuShader;
 use crate::Result;
 use glam::DVec3;
@@ -110,19 +110,13 @@ pub fn lobe_errors(gpu: &GpuShader, b: &Brdf, lobe: &Lobe) -> Result<Vec<LobeErr
     for p in [Precision::F32, Precision::F16].into_iter().filter(|&p| gpu.supports(p)) {
         out.push(LobeError { precision: p.name(), theta_i: lobe.theta_i, rel: rel(gpu.eval_brdf(b, &framed, p)?) });
     }
-    let calls_f32_math = match b.model.body {
-        Body::File(_) => true,
-        Body::Builtin(_) => false,
-    };
-    if calls_f32_math && gpu.supports(Precision::F32) {
-        let (mine, other, label) = match gpu.f32_math() {
-            F32Math::Accurate => (F32Math::Accurate, F32Math::Driver, "f32-driver"),
-            F32Math::Driver => (F32Math::Driver, F32Math::Accurate, "f32-accurate"),
+    if b.model.is_user_code() && gpu.supports(Precision::F32) {
+        let (other, label) = match gpu.f32_math() {
+            F32Math::Accurate => (F32Math::Driver, "f32-driver"),
+            F32Math::Driver => (F32Math::Accurate, "f32-accurate"),
         };
-        gpu.set_f32_math(other);
-        let got = gpu.eval_brdf(b, &framed, Precision::F32);
-        gpu.set_f32_math(mine);
-        out.push(LobeError { precision: label, theta_i: lobe.theta_i, rel: rel(got?) });
+        let got = gpu.eval_brdf_with(b, &framed, Precision::F32, other)?;
+        out.push(LobeError { precision: label, theta_i: lobe.theta_i, rel: rel(got) });
     }
     Ok(out)
 }

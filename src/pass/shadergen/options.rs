@@ -154,11 +154,7 @@ pub fn bounded_cost(scene: &Scene, mut o: PassOptions) -> PassOptions {
     // User code never runs beside device addresses: robust buffer access (where the device
     // has it) then bounds every access of the pass, and no pointer into memory is in scope.
     // A BRDF Explorer file has no interpreter record: its scene is always specialised.
-    let needs_specialised = |i: &crate::models::Instance| match i.model.body {
-        crate::models::Body::File(_) => true,
-        crate::models::Body::Builtin(_) => false,
-    };
-    if scene.materials.iter().any(|m| m.shading.instances().iter().any(needs_specialised)) {
+    if scene.materials.iter().any(|m| m.shading.instances().iter().any(|i| i.model.is_user_code())) {
         o.specialize = true;
         o.device_addresses = false;
     }
