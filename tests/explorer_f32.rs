@@ -105,9 +105,7 @@ fn measure(gpu: &GpuShader, path: &Path, set: &[Sample]) -> Row {
     let target = EvalTarget::Brdf(Instance::new(m, m.defaults().unwrap_or_default()));
     let triples: Vec<[DVec3; 3]> = set.iter().map(|s| [s.v, s.l, s.n]).collect();
     let eval = |p: Precision, math: F32Math| {
-        gpu.set_f32_math(math);
-        let r = gpu.eval_points(&target, &triples, p).unwrap_or_else(|e| panic!("{file}: {e}"));
-        gpu.set_f32_math(F32Math::Accurate);
+        let r = gpu.eval_points_with(&target, &triples, p, math).unwrap_or_else(|e| panic!("{file}: {e}"));
         r.into_iter().map(|(v, _)| v).collect::<Vec<DVec3>>()
     };
     let reference = eval(Precision::F64, F32Math::Accurate);

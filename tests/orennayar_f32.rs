@@ -40,9 +40,7 @@ fn errors(gpu: &shadelab::pass::GpuShader, values: Vec<f64>) -> Errors {
     let target = EvalTarget::Brdf(Instance::new(m, values));
     let set = samples();
     let eval = |p: Precision, math: F32Math| {
-        gpu.set_f32_math(math);
-        let r = gpu.eval_points(&target, &set, p).unwrap();
-        gpu.set_f32_math(F32Math::Accurate);
+        let r = gpu.eval_points_with(&target, &set, p, math).unwrap();
         r.into_iter().map(|(v, _)| v.x).collect::<Vec<f64>>()
     };
     let reference = eval(Precision::F64, F32Math::Accurate);

@@ -3,6 +3,8 @@
 //! density's mass against the draws kept, sample/pdf consistency, and the white furnace mean
 //! against the quadrature albedo; three deliberately wrong samplers that the same test must
 //! reject; and the chi-square's own calibration. `--nocapture` prints the table.
+mod common;
+use common::wrong_samplers::GGX_NO_JACOBIAN;
 use glam::DVec3;
 use shadelab::eval::chi2::sidak;
 use shadelab::eval::quadrature::{integrate, Hint};
@@ -132,17 +134,6 @@ fn every_brdf_sampler_matches_its_density() {
     println!("{} cases in {:.1} s", cases.len() * ANGLES.len(), t0.elapsed().as_secs_f64());
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
-
-/// The GGX lobe with its pdf missing the 1/(4 <wo,h>) Jacobian.
-const GGX_NO_JACOBIAN: Sampler = Sampler {
-    sample: models::ggx::sample::SAMPLER.sample,
-    pdf: |v, wo, wi| {
-        let h = (wo + wi).normalize();
-        (models::ggx::sample::SAMPLER.pdf)(v, wo, wi) * 4.0 * wo.dot(h)
-    },
-    lobe: "wrong",
-    ..models::ggx::sample::SAMPLER
-};
 
 /// Beckmann normals drawn with tan^2 = -m ln(1 - u) instead of -m^2 ln(1 - u).
 const BECKMANN_M_NOT_M2: Sampler = Sampler {

@@ -2,10 +2,11 @@
 //! `eval::sampling::check` gives; wrong input is refused (exit 1) with the key named; a wrong
 //! sampler fails the same test the command runs (the command's exit 2).
 mod common;
+use common::wrong_samplers::GGX_NO_JACOBIAN;
 use common::*;
 use shadelab::eval::sampling::{check, Grid};
 use shadelab::lab::sampling::{self as lib, Options, Subject};
-use shadelab::models::{self, Sampler};
+use shadelab::models;
 
 const GRID: Grid = Grid { cos: 50, phi: 100 };
 const N: u64 = 200_000;
@@ -98,17 +99,6 @@ fn wrong_input_is_refused_with_the_key_named() {
     }
     assert!(!dir.join("out").exists(), "nothing is written for refused input");
 }
-
-/// The GGX lobe with its pdf missing the 1/(4 <wo,h>) Jacobian (tests/sampling.rs).
-const GGX_NO_JACOBIAN: Sampler = Sampler {
-    sample: models::ggx::sample::SAMPLER.sample,
-    pdf: |v, wo, wi| {
-        let h = (wo + wi).normalize();
-        (models::ggx::sample::SAMPLER.pdf)(v, wo, wi) * 4.0 * wo.dot(h)
-    },
-    lobe: "wrong",
-    ..models::ggx::sample::SAMPLER
-};
 
 /// There is no honest flag that makes a correct sampler fail, so the failing path (the
 /// command's exit 2: a report with failed tests) is held here on the test the command runs.

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 pub mod oren_nayar_f32;
+pub mod wrong_samplers;
 
 /// `../shared/seed-framework` beside the project (override: SHADELAB_SEED_DIR). Missing data
 /// fails the test, so that a suite without it cannot pass unseen; SHADELAB_SEED_OPTIONAL=1
