@@ -4,7 +4,7 @@
 //! error against the twin's table at a fine rule (order 24); with ALPHA,MU arguments, those
 //! cells at each rule against the twin's adaptive quadrature. docs/energy.md reports both.
 use shadelab::base::precision::Precision;
-use shadelab::eval::energy::{albedo, Rule};
+use shadelab::eval::energy::{albedo, Rule, Shape};
 use shadelab::lab::energy::{self as lib, Options};
 
 fn rules() -> Vec<Rule> {
@@ -77,7 +77,7 @@ fn main() {
         println!("alpha {r} mu {mu}: adaptive {reference:.10}");
         for rule in rules() {
             let eval = lib::pair_eval(None, &b, Precision::F64);
-            let e = albedo(&eval, &[mu], &rule, true).unwrap()[0].x;
+            let e = albedo(&eval, &[mu], &rule, &Shape::SYMMETRIC).unwrap()[0].x;
             println!("  {rule:?}: {e:.10} rel {:.2e}", (e / reference - 1.0).abs());
         }
     }

@@ -7,7 +7,7 @@ mod common;
 use common::*;
 use glam::DVec3;
 use shadelab::base::precision::Precision;
-use shadelab::eval::energy::{albedo_and_average, Rule};
+use shadelab::eval::energy::{albedo_and_average, Rule, Shape};
 use shadelab::lab::energy::{self as lib, Options};
 use std::f64::consts::PI;
 
@@ -85,7 +85,7 @@ fn a_lambertian_of_albedo_one_has_e_avg_one() {
     let b = shadelab::models::lambert_brdf::instance(DVec3::splat(1.0 / PI));
     for p in [Precision::F32, Precision::F64] {
         let eval = lib::pair_eval(Some(&gpu), &b, p);
-        let (e, avg) = albedo_and_average(&eval, &[0.05, 0.5, 1.0], &Rule::DEFAULT, 8, true).unwrap();
+        let (e, avg) = albedo_and_average(&eval, &[0.05, 0.5, 1.0], &Rule::DEFAULT, 8, &Shape::SYMMETRIC).unwrap();
         let tol = if p == Precision::F32 { 1e-6 } else { 1e-12 };
         assert!((avg - 1.0).abs().max_element() < tol, "{p:?}: E_avg {avg}");
         assert!(e.iter().all(|e| (*e - 1.0).abs().max_element() < tol), "{p:?}: E {e:?}");
@@ -195,8 +195,8 @@ fn ggx_furnace(rough: &[f64], mus: &[f64]) -> f64 {
     let mut worst: f64 = 0.0;
     println!("| alpha | NoV | single scatter | compensated |\n|---|---|---|---|");
     for &r in rough {
-        let e1 = albedo_of(&ggx_white(r, false), mus, &Rule::DEFAULT, true);
-        let e2 = albedo_of(&ggx_white(r, true), mus, &Rule::DEFAULT, true);
+        let e1 = albedo_of(&ggx_white(r, false), mus, &Rule::DEFAULT, &Shape::SYMMETRIC);
+        let e2 = albedo_of(&ggx_white(r, true), mus, &Rule::DEFAULT, &Shape::SYMMETRIC);
         for ((mu, a), b) in mus.iter().zip(&e1).zip(&e2) {
             println!("| {r} | {mu} | {:.5} | {:.6} |", a.x, b.x);
             worst = worst.max((b.x - 1.0).abs());

@@ -102,6 +102,11 @@ fn walter_and_disney_files_agree_with_their_formulas_and_the_built_in_models() {
             assert!(eb <= WALTER_BUILTIN_F64, "walter.brdf against the built-in ggx: {eb:.3e}");
         }
     }
+    disney_file_agrees_with_its_formula(&dir, &files);
+}
+
+/// disney.brdf at its defaults and at set values against the file's formula written again.
+fn disney_file_agrees_with_its_formula(dir: &std::path::Path, files: &std::path::Path) {
     let set = disney::Disney {
         base_color: DVec3::new(0.6, 0.3, 0.1),
         metallic: 0.3,
@@ -114,6 +119,7 @@ fn walter_and_disney_files_agree_with_their_formulas_and_the_built_in_models() {
         sheen_tint: 0.3,
         clearcoat: 0.6,
         clearcoat_gloss: 0.4,
+        multiscatter: 0.0,
     };
     let defaults = disney::Disney {
         base_color: DVec3::new(0.82, 0.67, 0.16),
@@ -127,6 +133,7 @@ fn walter_and_disney_files_agree_with_their_formulas_and_the_built_in_models() {
         sheen_tint: 0.5,
         clearcoat: 0.0,
         clearcoat_gloss: 1.0,
+        multiscatter: 0.0,
     };
     let set_params = "baseColor = [0.6, 0.3, 0.1]\nmetallic = 0.3\nsubsurface = 0.5\nspecular = 0.7\nroughness = 0.3\nspecularTint = 0.4\nanisotropic = 0.6\nsheen = 0.5\nsheenTint = 0.3\nclearcoat = 0.6\nclearcoatGloss = 0.4\n";
     for (tag, params, p) in [("defaults", "", defaults), ("set", set_params, set)] {

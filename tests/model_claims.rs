@@ -42,16 +42,19 @@ fn asymmetry(b: &Brdf) -> f64 {
 }
 
 #[test]
-fn lambert_oren_nayar_ggx_and_disney_are_reciprocal_to_rounding() {
+fn lambert_oren_nayar_ggx_disney_and_the_textbook_cook_torrance_are_reciprocal_to_rounding() {
     let mut checked = 0;
-    for (label, b) in brdfs().into_iter().filter(|(l, _)| !l.starts_with("cook-torrance")) {
+    // The sheet's Cook-Torrance is not (below); its `normalized` form is.
+    let sheet = |l: &str| l.starts_with("cook-torrance") && !l.contains("normalized");
+    for (label, b) in brdfs().into_iter().filter(|(l, _)| !sheet(l)) {
         let a = asymmetry(&b);
         eprintln!("{label}: asymmetry {a:.2e}");
-        // Measured: at most 3.70e-16 (ggx), 0 for lambert-brdf, oren-nayar and disney.
+        // Measured: at most 3.70e-16 (ggx), 0 for lambert-brdf, oren-nayar, disney and the
+        // textbook cook-torrance.
         assert!(a <= 3.4e-15, "{label}: {a:.3e}");
         checked += 1;
     }
-    assert_eq!(checked, 10, "lambert-brdf, 3 oren-nayar, 4 ggx (one multiscatter), 2 disney");
+    assert_eq!(checked, 13, "lambert-brdf, 3 oren-nayar, 4 ggx (one multiscatter), 3 disney (one), 2 cook-torrance (one)");
 }
 
 /// The sheet's Cook-Torrance divides by <V,N> alone: f(V,L) / f(L,V) = <L,N> / <V,N>.

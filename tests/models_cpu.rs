@@ -23,7 +23,7 @@ const RED: DVec3 = DVec3::new(1.0, 0.0, 0.0);
 const GREY: DVec3 = DVec3::new(0.7, 0.7, 0.7);
 
 fn ct(albedo: DVec3, m: f64, r0: f64, denominator: f64) -> Brdf {
-    CookTorrance { albedo, m, r0, denominator }.instance()
+    CookTorrance { albedo, m, r0, denominator, normalized: 0.0, multiscatter: 0.0 }.instance()
 }
 fn on(albedo: DVec3, sigma2: f64, phi: f64) -> Brdf {
     OrenNayar { albedo, sigma2, phi }.instance()
@@ -213,4 +213,44 @@ fn two_lights_equal_the_sum_of_one_light_renders() {
         lit += (a.length() > 0.0) as usize;
     }
     assert!(lit > 1000, "the scene must light a good part of the image ({lit} pixels)");
+}
+
+/// `normalized`: the textbook Cook-Torrance, written again here from its published form
+/// (Cook and Torrance 1982 with Walter et al. 2007's 4 <N,L><N,V>): albedo F D G /
+/// (4 <N,L><N,V>), D = exp(-tan^2 theta_H / m^2) / (pi m^2 cos^4 theta_H), the V-groove G and
+/// Schlick's F; and the sheet's form is it times pi <N,L> / denominator.
+#[test]
+fn cook_torrance_normalized_is_the_textbook_lobe_and_the_sheet_rescales_it() {
+    let albedo = DVec3::new(0.9, 0.6, 0.3);
+    let dirs = directions(4000);
+    for (m, r0) in [(0.05, 0.04), (0.3, 0.5), (1.0, 0.9)] {
+        let textbook = CookTorrance { albedo, m, r0, denominator: 4.0, normalized: 1.0, multiscatter: 0.0 }.instance();
+        let sheet = ct(albedo, m, r0, 2.5);
+        let n = DVec3::Z;
+        let mut checked = 0;
+        for w in dirs.chunks(2) {
+            let (v, l) = (w[0], w[1]);
+            let (nl, nv) = (n.dot(l), n.dot(v));
+            let got = brdf_radiance(&textbook, v, l, n);
+            if !(nl > 1e-3 && nv > 1e-3) {
+                if nl <= 0.0 || nv <= 0.0 {
+                    assert_eq!(got, DVec3::ZERO, "{v} {l}");
+                }
+                continue;
+            }
+            let h = (l + v).normalize();
+            let (nh, vh) = (n.dot(h), v.dot(h));
+            let tan2 = (1.0 - nh * nh) / (nh * nh);
+            let d = (-tan2 / (m * m)).exp() / (std::f64::consts::PI * m * m * nh.powi(4));
+            let g = 1f64.min(2.0 * nh * nv / vh).min(2.0 * nh * nl / vh);
+            let f = r0 + (1.0 - r0) * (1.0 - vh).powi(5);
+            let want = albedo * (f * d * g / (4.0 * nl * nv));
+            assert!((got - want).abs().max_element() <= 1e-11 * want.max_element().max(1e-6), "m {m}: {got} against {want}");
+            let rescaled = want * (std::f64::consts::PI * nl / 2.5);
+            let s = brdf_radiance(&sheet, v, l, n);
+            assert!((s - rescaled).abs().max_element() <= 1e-11 * rescaled.max_element().max(1e-6), "m {m}: sheet {s} against {rescaled}");
+            checked += 1;
+        }
+        assert!(checked > 400, "{checked}");
+    }
 }

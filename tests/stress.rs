@@ -93,7 +93,7 @@ fn reciprocal_models_are_reciprocal_and_cook_torrance_is_not() {
         // Measured 0 for all three (tests/model_claims.rs measures the same); a few ulps allowed.
         assert!(reciprocity(&b, &s) <= 1e-15, "{b:?}: {}", reciprocity(&b, &s));
     }
-    let ct = CookTorrance { albedo, m: 0.4, r0: 0.2, denominator: 4.0 }.instance();
+    let ct = CookTorrance { albedo, m: 0.4, r0: 0.2, denominator: 4.0, normalized: 0.0, multiscatter: 0.0 }.instance();
     assert!(reciprocity(&ct, &s) > 0.1, "the sheet's Cook-Torrance divides by <V,N> only");
 }
 

@@ -212,6 +212,9 @@ pub struct Builtin {
     /// instance reads none. A unit with one takes the region's base (`uint`) after its values;
     /// it is `0u` where the instance reads none.
     pub region: Option<RegionFn>,
+    /// Where its value kinks inside the hemisphere, for the energy rule's panel ends
+    /// (`energy::rule::KinkFn`); None: smooth there.
+    pub kinks: Option<crate::models::energy::rule::KinkFn>,
 }
 
 /// The samples of a unit's region for declared values (see `Builtin::region`).

@@ -54,6 +54,7 @@ pub fn glsl_sources() -> &'static [(&'static str, &'static str)] {
         let mut v = COMMON_GLSL.to_vec();
         v.push(reflectance::GLSL);
         v.push(crate::models::measured::model::GLSL);
+        v.push(crate::models::energy::GLSL);
         v.extend(MODELS.iter().filter_map(|m| m.builtin()).map(|b| b.glsl));
         // The samplers' files (the shared lobes once).
         for s in MODELS.iter().filter_map(|m| m.builtin()?.sampler) {

@@ -2,7 +2,7 @@
 //! Gauss-Legendre over (cos theta_L, phi_L) cells, `eval::quadrature`, the half-vector nodes
 //! with the largest values as its hints), or for a model without a twin the device at f64
 //! with a finer half-vector rule.
-use super::{at, symmetric, Options, Subject, Table};
+use super::{at, shape, Options, Subject, Table};
 use crate::base::precision::Precision;
 use crate::eval::energy::{albedo, nodes, view, Rule};
 use crate::eval::quadrature::{integrate, Cell, Hint};
@@ -43,7 +43,7 @@ pub fn independent_albedo(b: &Brdf, mu: f64) -> DVec3 {
     let v = view(mu);
     let f = |l: DVec3| b.eval(&Lit::NONE, &Geometry::with_frame(v, l, n, x, y));
     let mut near: Vec<(DVec3, f64)> =
-        nodes(mu, &Rule::DEFAULT, false).into_iter().map(|(l, _)| (l, f(l).max_element() * l.z.max(0.0))).collect();
+        nodes(mu, &Rule::DEFAULT, &shape(b)).into_iter().map(|(l, _)| (l, f(l).max_element() * l.z.max(0.0))).collect();
     near.sort_by(|a, b| b.1.total_cmp(&a.1));
     near.truncate(64);
     let (nu, np) = (4, 8);
@@ -84,7 +84,7 @@ pub fn spot_check(gpu: Option<&GpuShader>, s: &Subject, o: &Options, t: &Table) 
             (true, _) | (false, None) => independent_albedo(&b, t.mu[i]),
             (false, Some(g)) => {
                 let p = if g.supports(Precision::F64) { Precision::F64 } else { Precision::F32 };
-                albedo(&super::pair_eval(Some(g), &b, p), &[t.mu[i]], &finer, symmetric(&b))?[0]
+                albedo(&super::pair_eval(Some(g), &b, p), &[t.mu[i]], &finer, &shape(&b))?[0]
             }
         };
         let table = DVec3::from_array(t.e[k][i]);

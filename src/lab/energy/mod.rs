@@ -15,7 +15,7 @@ pub use subject::{load, Subject};
 pub use write::{file_names, write};
 
 use crate::base::precision::Precision;
-use crate::eval::energy::{albedo_and_average, table_mu, Rule};
+use crate::eval::energy::{albedo_and_average, average_nodes, nodes, table_mu, Rule, Shape};
 use crate::models::{Brdf, Geometry, Lit};
 use crate::pass::GpuShader;
 use crate::Result;
@@ -107,9 +107,10 @@ pub fn rows(s: &Subject, o: &Options) -> Vec<Option<f64>> {
     }
 }
 
-/// Models that see only L, V and N are symmetric about the plane of V and N.
-pub fn symmetric(b: &Brdf) -> bool {
-    !b.model.frame
+/// What the rule needs of `b`: models that see only L, V and N are symmetric about the plane
+/// of V and N; a built-in may declare where its value kinks.
+pub fn shape(b: &Brdf) -> Shape {
+    Shape { symmetric: !b.model.frame, kinks: b.model.builtin().and_then(|u| u.kinks) }
 }
 
 /// An evaluation of one BRDF at (V, L) pairs: on the device at `precision`, else (None) the
@@ -143,7 +144,7 @@ pub fn table(gpu: Option<&GpuShader>, s: &Subject, o: &Options, precision: Preci
     for rk in &ks {
         let b = rk.map_or_else(|| s.brdf.clone(), |r| at(s, r));
         let eval = pair_eval(gpu, &b, precision);
-        let (ek, ak) = albedo_and_average(&eval, &mu, &o.rule, o.avg_order, symmetric(&b))?;
+        let (ek, ak) = albedo_and_average(&eval, &mu, &o.rule, o.avg_order, &shape(&b))?;
         e.push(ek.iter().map(|v| v.to_array()).collect());
         e_avg.push(ak.to_array());
         bar.inc(1);
@@ -185,8 +186,9 @@ pub fn run(gpu: &GpuShader, s: &Subject, o: &Options, bar: &indicatif::ProgressB
     let table = table(Some(gpu), s, o, Precision::F32, bar)?;
     let seconds = t0.elapsed().as_secs_f64();
     let (spot_checks, reference) = spot_check(Some(gpu), s, o, &table)?;
-    let per = o.rule.nodes_per_view(symmetric(&s.brdf));
-    let evaluations = per * table.e.len() * (o.res + 3 * o.avg_order);
+    let views: Vec<f64> = table.mu.iter().copied().chain(average_nodes(o.avg_order).iter().map(|a| a.0)).collect();
+    let per_row: usize = views.iter().map(|&mu| nodes(mu, &o.rule, &shape(&s.brdf)).len()).sum();
+    let evaluations = per_row * table.e.len();
     Ok(EnergyReport {
         date: crate::lab::bench::today(),
         machine: crate::lab::bench::machine_description(),

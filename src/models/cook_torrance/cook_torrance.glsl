@@ -35,8 +35,16 @@ REAL fresnel(REAL vh, REAL r0) {
 #endif
 }
 
-CVEC3 cook_torrance(CVEC3 albedo, CREAL inv_m2, REAL r0, CREAL k, CookTorrancePixel px, Geometry g) {
-    if (px.vn_clamped) guards_fired |= FIRED_CT_VN_MIN;
+// multiscatter (multiscatter.rs): the compensation table, read as Table::e_at reads it.
+#include "energy_table.glsl"
+
+// `normalized` (mod.rs's textbook): albedo F D G / (4 <N,L><N,V>), k = 1/(4 pi m^2) instead of
+// 1/(4 m^2 denominator), G / (<N,L><N,V>) in place of G / <V,N>, 0 unless <N,L>, <N,V> > 0.
+// `use_ms`: + ms_scale (1 - E~(<N,L>))(1 - E~(<N,V>)), times <N,L> in the sheet's form.
+CVEC3 cook_torrance(CVEC3 albedo, CREAL inv_m2, REAL r0, CREAL k, int normalized, int use_ms, CVEC3 ms_scale, REAL ms_row,
+                    CREAL ms_fy, uint ms_base, CookTorrancePixel px, Geometry g) {
+    if (normalized != 0 && !(g.nl > REAL(0) && g.nv > REAL(0))) return CVEC3(0);
+    if (normalized == 0 && px.vn_clamped) guards_fired |= FIRED_CT_VN_MIN;
     GEOM_VEC3 w = GEOM_VEC3(g.l + g.v);
     GEOM_REAL w2 = dot(w, w);
     GEOM_REAL len = sqrt(w2);
@@ -62,8 +70,23 @@ CVEC3 cook_torrance(CVEC3 albedo, CREAL inv_m2, REAL r0, CREAL k, CookTorrancePi
     CREAL q = CREAL(w2) * r2;
     // G as a comparison: <V,W> = 0 gives 1 (0/0 otherwise); <V,H> = <V,W>/|W|.
     CREAL gw = CREAL(2) * abs(nw) * CREAL(min(abs(g.nv), abs(g.nl)));
-    CREAL geo = gw >= abs(vw) ? CREAL(1) : gw / abs(vw);
+    CREAL geo;
+    if (normalized != 0) {
+        // As the twin's textbook: <V,H> = |W|/2 (= <L,H>: reciprocal for directions not quite
+        // unit), so <V,W> is |W|^2/2; G / (<N,L><N,V>) as geometry_over_cosines:
+        // 2 <N,H> / (<V,H> max(<N,L>, <N,V>)) off G's 1 branch, no 0/0 at the horizon.
+        vw = CREAL(0.5) * CREAL(w2);
+        CREAL nl = CREAL(g.nl), nv = CREAL(g.nv);
+        geo = gw >= vw ? CREAL(1) / (nl * nv) : CREAL(2) * nw / (vw * max(nl, nv));
+    } else {
+        geo = (gw >= abs(vw) ? CREAL(1) : gw / abs(vw)) * px.rcp_vn;
+    }
     CREAL dg = exp_c(-t) * k * q * q * geo;
-    CREAL s = CREAL(fresnel(REAL(vw * nw * rr), r0)) * dg * px.rcp_vn;
-    return albedo * (cut ? CREAL(0) : s);
+    CREAL s = CREAL(fresnel(REAL(vw * nw * rr), r0)) * dg;
+    CVEC3 rad = albedo * (cut ? CREAL(0) : s);
+    if (use_ms != 0 && g.nl > REAL(0) && g.nv > REAL(0)) {
+        CREAL form = normalized != 0 ? CREAL(1) : CREAL(g.nl);
+        rad += ms_scale * (energy_table_loss(ms_base, CREAL(g.nl), CREAL(g.nv), uint(ms_row), ms_fy) * form);
+    }
+    return rad;
 }

@@ -20,8 +20,12 @@ REAL disney_smith(REAL c, REAL a) {
     return REAL(1) / (c + sqrt(a + b - a * b));
 }
 
+// multiscatter (multiscatter.rs): GGX's compensation table, read as Table::e_at reads it.
+#include "energy_table.glsl"
+
 CVEC3 disney(CVEC3 diffuse_color, CVEC3 sheen_color, CVEC3 spec0, REAL subsurface, REAL roughness,
-             CREAL ax, CREAL ay, CREAL clearcoat, CREAL gtr1_a2, CREAL gtr1_norm, CREAL gtr2_norm, Geometry g) {
+             CREAL ax, CREAL ay, CREAL clearcoat, CREAL gtr1_a2, CREAL gtr1_norm, CREAL gtr2_norm,
+             CVEC3 ms_scale, REAL ms_row, CREAL ms_fy, uint ms_base, Geometry g) {
     REAL nl = g.nl, nv = g.nv;
     Half hf;
     if (!upper_half(g, hf)) return CVEC3(0);
@@ -52,5 +56,6 @@ CVEC3 disney(CVEC3 diffuse_color, CVEC3 sheen_color, CVEC3 spec0, REAL subsurfac
     CREAL dr = t > CREAL(0) ? gtr1_norm / t : CREAL(0);
     CREAL fr = CREAL(0.04) * (CREAL(1) - fh) + fh;
     CREAL gr = CREAL(disney_smith(nl, REAL(0.0625)) * disney_smith(nv, REAL(0.0625)));
-    return diffuse * diffuse_color + fh * sheen_color + (gs * ds) * fs + CVEC3(clearcoat * gr * fr * dr);
+    CVEC3 ms = ms_scale != CVEC3(0) ? ms_scale * energy_table_loss(ms_base, CREAL(nl), CREAL(nv), uint(ms_row), ms_fy) : CVEC3(0);
+    return diffuse * diffuse_color + fh * sheen_color + (gs * ds) * fs + ms + CVEC3(clearcoat * gr * fr * dr);
 }

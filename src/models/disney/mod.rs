@@ -10,6 +10,7 @@ use super::registry::{Body, Builtin, Derive, Guard, Kind, MAX_COLOR, Model, Para
 use glam::DVec3;
 use std::f64::consts::PI;
 
+pub mod multiscatter;
 mod reference;
 pub mod sample;
 
@@ -40,18 +41,35 @@ pub static MODEL: Model = Model {
         Param::new("sheen_tint", Kind::Shape, 0.0, 1.0, MIX, "sheenTint").or(&[0.5]),
         Param::new("clearcoat", Kind::Range, 0.0, MAX_COLOR, WEIGHT, "clearcoat").or(&[0.0]),
         Param::new("clearcoat_gloss", Kind::Shape, 0.0, 1.0, MIX, "clearcoatGloss").or(&[1.0]),
+        Param::flag("multiscatter", "Kulla-Conty 2017 multiple-scattering compensation of the specular lobe (docs/energy.md)"),
     ],
     body: Body::Builtin(Builtin {
         glsl: ("disney.glsl", include_str!("disney.glsl")),
         function: "disney",
         twin: |v, _, g| get_radiance(&derived(cast(v)), g),
         derive: Some(Derive {
-            kinds: &[Kind::Color, Kind::Color, Kind::Color, Kind::Shape, Kind::Shape, Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Range, Kind::Range],
+            kinds: &[
+                Kind::Color,
+                Kind::Color,
+                Kind::Color,
+                Kind::Shape,
+                Kind::Shape,
+                Kind::Range,
+                Kind::Range,
+                Kind::Range,
+                Kind::Range,
+                Kind::Range,
+                Kind::Range,
+                Kind::Color,
+                Kind::Shape,
+                Kind::Range,
+            ],
             map: |v| derived(cast(v)).pack(),
         }),
         pixel: None,
         sampler: Some(sample::SAMPLER),
-        region: None,
+        region: Some(multiscatter::region),
+        kinks: None,
     }),
     frame: true,
     guards: &[&DISNEY_NLV_MIN],
@@ -81,9 +99,15 @@ pub static MODEL: Model = Model {
             ("clearcoat_gloss=0", &[("clearcoat_gloss", &[0.0])]),
             ("base_color=0", &[("base_color", &[0.0; 3])]),
             ("weights=1e6", &[("base_color", &[1e6; 3]), ("specular", &[1e6]), ("sheen", &[1e6]), ("clearcoat", &[1e6])]),
+            ("multiscatter", &[("multiscatter", &[1.0])]),
+            ("multiscatter roughness=1", &[("multiscatter", &[1.0]), ("roughness", &[1.0])]),
+            ("multiscatter anisotropic=0", &[("multiscatter", &[1.0]), ("anisotropic", &[0.0])]),
         ],
         scale_keys: &["base_color", "specular", "sheen", "clearcoat"],
-        energy: &[&[("metallic", &[0.0]), ("clearcoat", &[0.0]), ("sheen", &[0.0])]],
+        energy: &[
+            &[("metallic", &[0.0]), ("clearcoat", &[0.0]), ("sheen", &[0.0])],
+            &[("base_color", &[1.0; 3]), ("metallic", &[1.0]), ("clearcoat", &[0.0]), ("anisotropic", &[0.0]), ("multiscatter", &[1.0])],
+        ],
         bounds: (2e-6, 0.1),
     }],
     reference: Some(Reference {
@@ -120,6 +144,7 @@ pub struct Disney {
     pub sheen_tint: f64,
     pub clearcoat: f64,
     pub clearcoat_gloss: f64,
+    pub multiscatter: f64,
 }
 
 impl Disney {
@@ -148,6 +173,11 @@ pub struct Derived {
     pub gtr1_norm: f64,
     /// GTR2's normalisation 1 / (pi ax ay).
     pub gtr2_norm: f64,
+    /// The specular lobe's compensation (`multiscatter`): its scale per channel (zero when
+    /// off) and the table's row and weight at alpha.
+    pub ms_scale: DVec3,
+    pub ms_row: f64,
+    pub ms_fy: f64,
 }
 
 fn mix(a: f64, b: f64, t: f64) -> f64 {
@@ -169,6 +199,7 @@ pub fn derived(p: &Disney) -> Derived {
     // GTR1 with a = mix(0.1, 0.001, gloss) < 1: the file's `a >= 1` branch is never taken.
     let a = mix(0.1, 0.001, p.clearcoat_gloss);
     let a2 = a * a;
+    let (ms_scale, ms_row, ms_fy) = multiscatter::folded(p.multiscatter != 0.0, spec0, ax, ay);
     Derived {
         diffuse: cdlin * (1.0 - p.metallic) / PI,
         sheen,
@@ -181,6 +212,9 @@ pub fn derived(p: &Disney) -> Derived {
         gtr1_a2: a2,
         gtr1_norm: (a2 - 1.0) / (PI * a2.ln()),
         gtr2_norm: 1.0 / (PI * ax * ay),
+        ms_scale,
+        ms_row,
+        ms_fy,
     }
 }
 
@@ -191,6 +225,8 @@ impl Derived {
             v.extend(c.to_array());
         }
         v.extend([self.subsurface, self.roughness, self.ax, self.ay, self.clearcoat, self.gtr1_a2, self.gtr1_norm, self.gtr2_norm]);
+        v.extend(self.ms_scale.to_array());
+        v.extend([self.ms_row, self.ms_fy]);
         v
     }
 }
@@ -244,5 +280,6 @@ pub fn get_radiance(d: &Derived, g: &Geometry) -> DVec3 {
     let dr = if t > 0.0 { d.gtr1_norm / t } else { 0.0 };
     let fr = mix(0.04, 1.0, fh);
     let gr = smith(nl, 0.0625) * smith(nv, 0.0625);
-    diffuse * d.diffuse + fh * d.sheen + gs * ds * fs + DVec3::splat(d.clearcoat * gr * fr * dr)
+    let ms = multiscatter::lobe(d, nl, nv);
+    diffuse * d.diffuse + fh * d.sheen + gs * ds * fs + ms + DVec3::splat(d.clearcoat * gr * fr * dr)
 }

@@ -38,7 +38,8 @@ impl Rule {
     /// The rule `shadelab energy` uses (docs/energy.md: accuracy against time).
     pub const DEFAULT: Rule = Rule { order: 12, theta_panels: 5, phi_panels: 2 };
 
-    /// Evaluations per view direction.
+    /// Evaluations per view direction without kinks (each kink inside a panel adds `order`
+    /// per phi_H node).
     pub fn nodes_per_view(&self, symmetric: bool) -> usize {
         let quarters = if symmetric { 2 } else { 4 };
         self.order * self.theta_panels * self.order * self.phi_panels * quarters
@@ -91,16 +92,92 @@ pub fn view(mu: f64) -> DVec3 {
     x * (1.0 - mu * mu).max(0.0).sqrt() + n * mu
 }
 
+/// Where a lobe's value kinks inside the hemisphere: functions of (<N,H>, <N,V>, <N,L>, <V,H>)
+/// whose sign changes there (Cook-Torrance's G = min(1, a, b) switches branch where a = 1,
+/// b = 1 or a = b). Gauss-Legendre converges only algebraically across a kink (2.2e-3 for
+/// Cook-Torrance at order 12); with a panel end on it, as fast as inside a smooth lobe.
+pub type KinkFn = fn(f64, f64, f64, f64) -> [f64; 3];
+
+/// What the rule needs of the integrand besides its values.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Shape {
+    /// It sees only L, V and N: symmetric about the plane of V and N (phi_H over [0, pi], twice).
+    pub symmetric: bool,
+    pub kinks: Option<KinkFn>,
+}
+
+impl Shape {
+    pub const SYMMETRIC: Shape = Shape { symmetric: true, kinks: None };
+}
+
+/// Scan points per phi_H line when looking for kinks (then bisection to rounding).
+const KINK_SCAN: usize = 256;
+
+/// The theta_H in (0, top) where one of `kinks` changes sign along the line phi_H = phi, V at
+/// <N,V> = mu in the X-N plane: a scan, then bisection.
+fn kinks_on(kinks: KinkFn, mu: f64, sin_v: f64, phi: f64, top: f64) -> Vec<f64> {
+    let at = |t: f64| {
+        let (st, ct) = t.sin_cos();
+        let vh = sin_v * st * phi.cos() + mu * ct;
+        kinks(ct, mu, 2.0 * vh * ct - mu, vh)
+    };
+    let mut out = Vec::new();
+    let ts: Vec<f64> = (0..=KINK_SCAN).map(|k| top * k as f64 / KINK_SCAN as f64).collect();
+    let vals: Vec<[f64; 3]> = ts.iter().map(|&t| at(t)).collect();
+    for j in 0..3 {
+        for k in 0..KINK_SCAN {
+            let (fa, fb) = (vals[k][j], vals[k + 1][j]);
+            if !(fa * fb < 0.0) {
+                continue;
+            }
+            let (mut a, mut b) = (ts[k], ts[k + 1]);
+            for _ in 0..80 {
+                let m = 0.5 * (a + b);
+                if m <= a || m >= b {
+                    break;
+                }
+                if (at(m)[j] < 0.0) == (fa < 0.0) {
+                    a = m;
+                } else {
+                    b = m;
+                }
+            }
+            out.push(0.5 * (a + b));
+        }
+    }
+    out
+}
+
+/// `panels` with each one cut at the points of `at` inside it.
+fn cut(panels: Vec<(f64, f64)>, at: &[f64]) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(panels.len() + at.len());
+    for (a, b) in panels {
+        let mut ends: Vec<f64> = at.iter().copied().filter(|&t| t > a && t < b).collect();
+        ends.sort_by(f64::total_cmp);
+        let mut lo = a;
+        for t in ends.into_iter().chain(std::iter::once(b)) {
+            out.push((lo, t));
+            lo = t;
+        }
+    }
+    out
+}
+
 /// The (L, weight) pairs whose sum of f(L, V) weight is E at <N,V> = mu (`view(mu)`); weight
 /// holds <N,L>, the Jacobian 4 <V,H> and the area element sin theta_H.
-pub fn nodes(mu: f64, rule: &Rule, symmetric: bool) -> Vec<(DVec3, f64)> {
+pub fn nodes(mu: f64, rule: &Rule, shape: &Shape) -> Vec<(DVec3, f64)> {
+    let symmetric = shape.symmetric;
     let (x, y, n) = frame();
     let v = view(mu);
     let sin_v = (1.0 - mu * mu).max(0.0).sqrt();
     let gl = gauss_legendre(rule.order);
     // phi_H over [0, pi/2] graded toward pi/2, mirrored onto [pi/2, pi], then [pi, 2 pi].
+    // A kinked lobe gets one more phi_H panel per quarter: its kink curves' roots enter and
+    // leave the theta_H range along phi_H, which the inner integral feels as kinks in phi_H
+    // (Cook-Torrance's textbook form at mu = 1/64: 1.8e-4 with 2 panels, 2.5e-6 with 3).
+    let phi_panels = rule.phi_panels + usize::from(shape.kinks.is_some());
     let quarter: Vec<(f64, f64)> =
-        graded(FRAC_PI_2, rule.phi_panels).into_iter().flat_map(|(a, b)| panel(&gl, a, b).collect::<Vec<_>>()).collect();
+        graded(FRAC_PI_2, phi_panels).into_iter().flat_map(|(a, b)| panel(&gl, a, b).collect::<Vec<_>>()).collect();
     let mut phis: Vec<(f64, f64)> = quarter.iter().map(|&(p, w)| (FRAC_PI_2 - p, w)).collect();
     phis.extend(quarter.iter().map(|&(p, w)| (FRAC_PI_2 + p, w)));
     if symmetric {
@@ -112,7 +189,11 @@ pub fn nodes(mu: f64, rule: &Rule, symmetric: bool) -> Vec<(DVec3, f64)> {
     let mut out = Vec::with_capacity(rule.nodes_per_view(symmetric));
     for &(phi, wp) in &phis {
         let top = FRAC_PI_4 + 0.5 * (sin_v * phi.cos()).atan2(mu);
-        for (a, b) in graded(top, rule.theta_panels) {
+        let mut panels = graded(top, rule.theta_panels);
+        if let Some(k) = shape.kinks {
+            panels = cut(panels, &kinks_on(k, mu, sin_v, phi, top));
+        }
+        for (a, b) in panels {
             for (t, wt) in panel(&gl, a, b) {
                 let (st, ct) = t.sin_cos();
                 let h = x * (st * phi.cos()) + y * (st * phi.sin()) + n * ct;
@@ -142,13 +223,12 @@ pub type Pairs<'a> = dyn Fn(&[(DVec3, DVec3)]) -> Vec<DVec3> + Sync + 'a;
 pub type Lobe<'a> = dyn Fn(f64, &[(DVec3, DVec3)]) -> Vec<DVec3> + Sync + 'a;
 
 /// E at each of `mus` from an f64 evaluation at (V, L) pairs, the views in parallel.
-pub fn albedo_of(eval: &Pairs<'_>, mus: &[f64], rule: &Rule, symmetric: bool) -> Vec<DVec3> {
+pub fn albedo_of(eval: &Pairs<'_>, mus: &[f64], rule: &Rule, shape: &Shape) -> Vec<DVec3> {
     use rayon::prelude::*;
     mus.par_iter()
         .map(|&mu| {
             let v = view(mu);
-            let (pairs, weights): (Vec<(DVec3, DVec3)>, Vec<f64>) =
-                nodes(mu, rule, symmetric).into_iter().map(|(l, w)| ((v, l), w)).unzip();
+            let (pairs, weights): (Vec<(DVec3, DVec3)>, Vec<f64>) = nodes(mu, rule, shape).into_iter().map(|(l, w)| ((v, l), w)).unzip();
             eval(&pairs).iter().zip(&weights).map(|(f, w)| *f * *w).sum()
         })
         .collect()
@@ -180,8 +260,8 @@ mod tests {
     fn a_constant_brdf_reflects_pi_times_itself() {
         // int <N,L> dw = pi over the hemisphere, at every view (the horizon limit in H is exact).
         for mu in [0.02, 0.3, 0.7, 1.0] {
-            for sym in [false, true] {
-                let e: f64 = nodes(mu, &Rule::DEFAULT, sym).iter().map(|n| n.1).sum();
+            for symmetric in [false, true] {
+                let e: f64 = nodes(mu, &Rule::DEFAULT, &Shape { symmetric, kinks: None }).iter().map(|n| n.1).sum();
                 assert!((e / PI - 1.0).abs() < 1e-10, "mu {mu}: {e}");
             }
         }

@@ -7,12 +7,12 @@
 //! held as f32 (what a shader would read); E_avg is the average of the
 //! interpolant itself (2 int E~(mu) mu dmu, exact for the piecewise-linear E~), so that the
 //! compensated furnace is 1 + (E - E~)(mu_o): its error is the interpolation's alone.
-use super::rule::{albedo_of, gauss_legendre, Lobe, Rule};
+use super::rule::{albedo_of, gauss_legendre, Lobe, Rule, Shape};
 use glam::DVec3;
 
 /// The table's nodes per axis.
-pub const RES_MU: usize = 64;
-pub const RES_R: usize = 64;
+pub const RES_MU: usize = 128;
+pub const RES_R: usize = 128;
 /// The smallest node of either axis, 2^-10 (a literal every precision holds exactly); below it
 /// (and above 1) the reading clamps.
 pub const MIN: f64 = 1.0 / 1024.0;
@@ -40,12 +40,12 @@ pub fn coord(t: f64, res: usize) -> (usize, f64) {
 
 impl Table {
     /// Builds it from `lobe(r)`, the F = 1 lobe's f64 evaluation at (V, L) pairs.
-    pub fn build(lobe: &Lobe<'_>, rule: &Rule) -> Table {
+    pub fn build(lobe: &Lobe<'_>, rule: &Rule, shape: &Shape) -> Table {
         let mus: Vec<f64> = (0..RES_MU).map(|i| node(i, RES_MU)).collect();
         let mut e = Vec::with_capacity(RES_MU * RES_R);
         for k in 0..RES_R {
             let r = node(k, RES_R);
-            e.extend(albedo_of(&|p: &[(DVec3, DVec3)]| lobe(r, p), &mus, rule, true).iter().map(|v| v.x as f32));
+            e.extend(albedo_of(&|p: &[(DVec3, DVec3)]| lobe(r, p), &mus, rule, shape).iter().map(|v| v.x as f32));
         }
         let e_avg = (0..RES_R).map(|k| average(&e[k * RES_MU..(k + 1) * RES_MU]) as f32).collect();
         Table { e, e_avg }
@@ -64,6 +64,12 @@ impl Table {
         let lo = at(k, i) + (at(k, i + 1) - at(k, i)) * fx;
         let hi = at(k + 1, i) + (at(k + 1, i + 1) - at(k + 1, i)) * fx;
         lo + (hi - lo) * fy
+    }
+
+    /// (1 - E~(nl))(1 - E~(nv)) at the r coordinate `r`: the product first, symmetric in
+    /// (nl, nv) to the last bit (as the GLSL's energy_table_loss).
+    pub fn loss(&self, nl: f64, nv: f64, r: (usize, f64)) -> f64 {
+        (1.0 - self.e_at(nl, r)) * (1.0 - self.e_at(nv, r))
     }
 
     /// E_avg~ at r, linear in ln r.

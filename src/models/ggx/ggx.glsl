@@ -21,25 +21,8 @@ REAL ggx_fresnel(REAL c, REAL e) {
     return REAL(0.5) * a * a * (REAL(1) + b * b);
 }
 
-// multiscatter (multiscatter.rs): the compensation table's E~ at mu, bilinear in (ln mu,
-// ln alpha) exactly as Table::e, the alpha row k and its weight fy folded on the host; the
-// table is 64 x 64 f32 at `base` in the params buffer, mu fastest, nodes 2^-10 (1 - i/63).
-#define GGX_MS_RES 64u
-CREAL ggx_ms_e(uint base, CREAL mu, uint k, CREAL fy) {
-#if PRECISION_F64
-    CREAL u = CREAL(1) + log2_d(max(mu, CREAL(1.0 / 1024.0))) / CREAL(10);
-#else
-    CREAL u = CREAL(1) + log2(max(mu, CREAL(1.0 / 1024.0))) / CREAL(10);
-#endif
-    CREAL x = clamp(u * CREAL(GGX_MS_RES - 1u), CREAL(0), CREAL(GGX_MS_RES - 1u));
-    uint i = min(uint(x), GGX_MS_RES - 2u);
-    CREAL fx = x - CREAL(i);
-    uint r0 = base + k * GGX_MS_RES + i, r1 = r0 + GGX_MS_RES;
-    CREAL a = CREAL(prm[r0]), b = CREAL(prm[r0 + 1u]), c = CREAL(prm[r1]), d = CREAL(prm[r1 + 1u]);
-    CREAL lo = a + (b - a) * fx;
-    CREAL hi = c + (d - c) * fx;
-    return lo + (hi - lo) * fy;
-}
+// multiscatter (multiscatter.rs): the compensation table, read as Table::e_at reads it.
+#include "energy_table.glsl"
 
 CVEC3 ggx(CREAL kd_pi, CREAL ks, CREAL a2, CREAL a2_pi, REAL ior2m1, int use_fresnel, int use_ms, CREAL ms_scale, REAL ms_row,
           CREAL ms_fy, uint ms_base, Geometry g) {
@@ -55,7 +38,7 @@ CVEC3 ggx(CREAL kd_pi, CREAL ks, CREAL a2, CREAL a2_pi, REAL ior2m1, int use_fre
     CREAL spec = ks * d * CREAL(fr) * ggx_smith_over_cos(nl, a2) * ggx_smith_over_cos(nv, a2);
     if (use_ms != 0 && ms_scale != CREAL(0)) {
         uint k = uint(ms_row);
-        spec += ms_scale * ((CREAL(1) - ggx_ms_e(ms_base, CREAL(nl), k, ms_fy)) * (CREAL(1) - ggx_ms_e(ms_base, CREAL(nv), k, ms_fy)));
+        spec += ms_scale * energy_table_loss(ms_base, CREAL(nl), CREAL(nv), k, ms_fy);
     }
     return CVEC3(kd_pi + spec);
 }

@@ -41,6 +41,7 @@ pub static MODEL: Model = Model {
         pixel: None,
         sampler: Some(sample::SAMPLER),
         region: Some(multiscatter::region),
+        kinks: None,
     }),
     frame: false,
     guards: &[],

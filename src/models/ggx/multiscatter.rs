@@ -6,10 +6,9 @@
 //! F_avg^2 E_avg / (1 - F_avg (1 - E_avg)) is Kulla and Conty's tint, with F_avg = 2 int F mu
 //! dmu of this model's own dielectric Fresnel term (1 with Fresnel off, where F_ms = 1).
 use super::{fresnel, get_radiance, Ggx};
-use crate::models::energy::{self, rule, table, Table};
+use crate::models::energy::{self, rule, Table};
 use crate::models::Geometry;
 use glam::DVec3;
-use std::f64::consts::PI;
 use std::sync::OnceLock;
 
 /// GGX's F = 1 lobe (ks = 1, kd = 0, fresnel off, uncompensated) at alpha.
@@ -25,7 +24,7 @@ pub fn table() -> &'static Table {
         energy::cached("ggx F=1", &|alpha, pairs| {
             let p = white(alpha);
             pairs.iter().map(|&(v, l)| get_radiance(&p, &Geometry::with_frame(v, l, DVec3::Z, x, y))).collect()
-        })
+        }, &rule::Shape::SYMMETRIC)
     })
 }
 
@@ -40,10 +39,7 @@ pub fn f_avg(ior: f64) -> f64 {
     rule::average_nodes(16).iter().map(|&(mu, w)| w * fresnel(mu, ior)).sum()
 }
 
-/// Kulla and Conty's tint F_avg^2 E_avg / (1 - F_avg (1 - E_avg)) (1 at F_avg = 1).
-pub fn tint(f_avg: f64, e_avg: f64) -> f64 {
-    f_avg * f_avg * e_avg / (1.0 - f_avg * (1.0 - e_avg))
-}
+pub use crate::models::energy::tint;
 
 /// What the GLSL receives: (scale, row, fy), scale = ks F_ms / (pi (1 - E_avg~)) (0 where
 /// E_avg~ is 1, the mirror's limit, or the key is off) and the table's r coordinate at alpha.
@@ -51,12 +47,9 @@ pub fn folded(p: &Ggx) -> (f64, f64, f64) {
     if p.multiscatter == 0.0 {
         return (0.0, 0.0, 0.0);
     }
-    let t = table();
-    let (k, fy) = table::coord(p.alpha, table::RES_R);
-    let e_avg = t.e_avg(p.alpha);
-    let f = if p.fresnel != 0.0 { tint(f_avg(p.ior), e_avg) } else { 1.0 };
-    let scale = if e_avg < 1.0 { p.ks * f / (PI * (1.0 - e_avg)) } else { 0.0 };
-    (scale, k as f64, fy)
+    let fold = energy::Fold::at(table(), p.alpha);
+    let f = if p.fresnel != 0.0 { tint(f_avg(p.ior), fold.e_avg) } else { 1.0 };
+    (p.ks * f * fold.norm, fold.row as f64, fold.fy)
 }
 
 /// The compensation lobe of the twin at <N,L>, <N,V> (both >= 0).
@@ -65,8 +58,5 @@ pub fn lobe(p: &Ggx, nl: f64, nv: f64) -> f64 {
     if scale == 0.0 {
         return 0.0;
     }
-    let t = table();
-    let r = (k as usize, fy);
-    // The product first: symmetric in (nl, nv) to the last bit.
-    scale * ((1.0 - t.e_at(nl, r)) * (1.0 - t.e_at(nv, r)))
+    scale * table().loss(nl, nv, (k as usize, fy))
 }

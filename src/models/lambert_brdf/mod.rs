@@ -17,6 +17,7 @@ pub static MODEL: Model = Model {
         // The cosine lobe: the BRDF is constant, so the weight f cos / pdf is too.
         sampler: Some(super::sample::COSINE),
         region: None,
+        kinks: None,
     }),
     frame: false,
     guards: &[],

@@ -51,6 +51,7 @@ pub static MODEL: Model = Model {
         // The cosine lobe, for both phi readings (the diffuse shape; phi does not move it).
         sampler: Some(super::sample::COSINE),
         region: None,
+        kinks: None,
     }),
     frame: false,
     guards: &[&ON_TAN_EPS, &ON_PROJ_MIN],

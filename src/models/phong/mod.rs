@@ -35,6 +35,7 @@ pub static MODEL: Model = Model {
         pixel: None,
         sampler: None,
         region: None,
+        kinks: None,
     }),
     frame: false,
     guards: &[],

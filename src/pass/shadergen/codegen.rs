@@ -279,6 +279,7 @@ pub(super) fn header(precision: Precision, seed: bool, lights: usize, eval: bool
     // The generic shader reads the light count from the params block (offset 3).
     let _ = writeln!(src, "#define LIGHT_BASE {}u", if o.specialize { 3 } else { 4 });
     let _ = writeln!(src, "#define LIGHT_STRIDE {LIGHT_STRIDE}u\n#define SAMPLE_VECS {SAMPLE_VECS}u");
+    let _ = writeln!(src, "#define ENERGY_TABLE_RES_MU {}u", crate::models::energy::table::RES_MU);
     for (k, v) in guards::glsl_defines() {
         let _ = writeln!(src, "#define {k} {v}");
     }
