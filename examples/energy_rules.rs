@@ -1,11 +1,10 @@
-//! The half-vector rule of `eval::energy` against time: with no arguments, the 32 x 32 GGX
-//! table (fresnel off) on the device in f32 and on the f64 CPU twin at several rules (RULES=
-//! "order,theta,phi;..."), each timed (median of RUNS, default 3) and its largest relative
-//! error against the twin's table at a fine rule (order 24); with ALPHA,MU arguments, those
-//! cells at each rule against the twin's adaptive quadrature. docs/energy.md reports both.
+//! The half-vector rule of `eval::energy` at single cells: for each ALPHA,MU argument, E of the
+//! GGX white furnace at each rule (RULES="order,theta,phi;...") in f64 on the CPU twin, against
+//! the twin's adaptive quadrature (docs/energy.md, "How"). The whole table's run time against
+//! error at several rules is `shadelab bench --energy-only` (docs/energy.md, "Speed").
 use shadelab::base::precision::Precision;
 use shadelab::eval::energy::{albedo, Rule};
-use shadelab::lab::energy::{self as lib, Options};
+use shadelab::lab::energy as lib;
 
 fn rules() -> Vec<Rule> {
     let text = std::env::var("RULES").unwrap_or_else(|_| "6,5,2;8,5,2;12,5,2;16,5,2".into());
@@ -15,48 +14,6 @@ fn rules() -> Vec<Rule> {
             Rule { order: v[0], theta_panels: v[1], phi_panels: v[2] }
         })
         .collect()
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
-}
-
-fn worst(a: &lib::Table, b: &lib::Table) -> f64 {
-    let cells = a.e.iter().flatten().zip(b.e.iter().flatten()).chain(a.e_avg.iter().zip(&b.e_avg));
-    cells.map(|(x, y)| (x[0] / y[0] - 1.0).abs()).fold(0.0, f64::max)
-}
-
-fn tables(s: &lib::Subject) {
-    let runs: usize = std::env::var("RUNS").ok().and_then(|r| r.parse().ok()).unwrap_or(3);
-    let hidden = indicatif::ProgressBar::hidden();
-    let fine = Options { rule: Rule { order: 24, theta_panels: 5, phi_panels: 2 }, avg_order: 16, ..Default::default() };
-    let reference = lib::table(None, s, &fine, Precision::F64, &hidden).unwrap();
-    let gpu = shadelab::pass::GpuShader::new(&Default::default()).unwrap();
-    println!("| rule (order x theta x phi panels) | nodes per view | device f32 s | device error | CPU f64 s | CPU error |");
-    println!("|---|---|---|---|---|---|");
-    for rule in rules() {
-        let o = Options { rule, ..Default::default() };
-        let time = |gpu: Option<&shadelab::pass::GpuShader>, p| {
-            let mut t = Vec::new();
-            let mut table = None;
-            for _ in 0..runs {
-                let t0 = std::time::Instant::now();
-                table = Some(lib::table(gpu, s, &o, p, &hidden).unwrap());
-                t.push(t0.elapsed().as_secs_f64());
-            }
-            (median(t), worst(&table.unwrap(), &reference))
-        };
-        let (gs, ge) = time(Some(&gpu), Precision::F32);
-        let (cs, ce) = time(None, Precision::F64);
-        println!(
-            "| {} x {} x {} | {} | {gs:.2} | {ge:.2e} | {cs:.2} | {ce:.2e} |",
-            rule.order,
-            rule.theta_panels,
-            rule.phi_panels,
-            rule.nodes_per_view(true)
-        );
-    }
 }
 
 fn main() {
@@ -69,7 +26,8 @@ fn main() {
         })
         .collect();
     if cells.is_empty() {
-        return tables(&s);
+        eprintln!("usage: energy_rules ALPHA,MU... (the table's run time against error: shadelab bench --energy-only)");
+        std::process::exit(2);
     }
     for (r, mu) in cells {
         let b = lib::at(&s, r);

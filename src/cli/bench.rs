@@ -50,10 +50,23 @@ pub struct BenchArgs {
     /// fit-runtime-vs-error.png (beside a full report's files).
     #[arg(long, conflicts_with_all = ["switches", "replot"])]
     fit_only: bool,
+    /// Add the `energy` rows (the 32 x 32 GGX albedo table at four rule orders, device f32
+    /// against the f64 CPU twin, run time against error; about a minute and a half on
+    /// lavapipe at --runs 3) and energy-runtime-vs-error.png.
+    #[arg(long, conflicts_with_all = ["energy_only", "fit_only", "switches", "sampling", "replot"])]
+    energy: bool,
+    /// Only the `energy` rows: printed, and with --report written there as energy.md and
+    /// energy-runtime-vs-error.png (beside a full report's files).
+    #[arg(long, conflicts_with_all = ["switches", "replot", "sampling", "fit_only"])]
+    energy_only: bool,
 }
 
 pub fn run(args: BenchArgs) -> Result<()> {
-    let BenchArgs { scenes, gpu, sizes, precision, runs, json, report, switches, sampling, draws, replot, fit, fit_only } = args;
+    if args.energy_only {
+        return super::bench_energy::energy_rows_only(&args.gpu, args.runs, args.json.as_deref(), args.report.as_deref());
+    }
+    let BenchArgs { scenes, gpu, sizes, precision, runs, json, report, switches, sampling, draws, replot, fit, fit_only, energy, .. } =
+        args;
     if let Some(dir) = replot {
         return rebuild(&dir);
     }
@@ -114,6 +127,7 @@ pub fn run(args: BenchArgs) -> Result<()> {
     if fit {
         r.fits = shadelab::lab::fit::bench::rows(&shader, runs.min(FIT_RUNS), &progress(0))?;
     }
+    r.energy = super::bench_energy::rows_if(energy, &shader, runs)?;
     let md = shadelab::report::bench::markdown(&r);
     println!("{md}");
     let text = serde_json::to_string_pretty(&r)?;
@@ -218,6 +232,9 @@ fn write_bench_report(r: &shadelab::lab::bench::Report, dir: &std::path::Path, m
     if !r.fits.is_empty() {
         shadelab::report::bench_fit::plot(&r.fits, &fit_title(r), &dir.join(shadelab::report::bench::FIT_PLOT))?;
     }
+    if !r.energy.is_empty() {
+        super::bench_energy::plot(r, dir)?;
+    }
     let page = format!("# shadelab bench\n\n{md}\n![run time against error](runtime-vs-error.png)\n");
     shadelab::figure::html::write(&dir.join("report.html"), "shadelab bench", &page, dir)?;
     Ok(())
@@ -245,6 +262,7 @@ fn fit_rows_only(gpu: &GpuArgs, runs: usize, json: Option<&std::path::Path>, rep
         batch: None,
         processes: Vec::new(),
         fits: rows,
+        energy: Vec::new(),
     };
     let md = format!(
         "Measured {} on {}; device {} (driver {}).\n{}",

@@ -2,6 +2,7 @@
 //! parsers of argument values, status lines, and how a command ended. One module per command
 //! holds its arguments and its handler.
 pub mod bench;
+mod bench_energy;
 pub mod compare;
 pub mod completions;
 pub mod diff;

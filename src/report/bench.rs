@@ -54,12 +54,16 @@ pub fn markdown(r: &Report) -> String {
     if !r.fits.is_empty() {
         s.push_str(&super::bench_fit::markdown(&r.fits));
     }
+    if !r.energy.is_empty() {
+        s.push_str(&super::bench_energy::markdown(&r.energy));
+    }
     s
 }
 
 /// The files of a bench report directory (switches.md of an earlier --switches run is
 /// replaced with the rest).
-pub const REPORT_FILES: [&str; 6] = ["report.md", "report.json", "runtime-vs-error.png", "report.html", "switches.md", FIT_PLOT];
+pub const REPORT_FILES: [&str; 7] =
+    ["report.md", "report.json", "runtime-vs-error.png", "report.html", "switches.md", FIT_PLOT, super::bench_energy::ENERGY_PLOT];
 
 /// The fit rows' run time against error (written where the report has fit rows).
 pub const FIT_PLOT: &str = "fit-runtime-vs-error.png";

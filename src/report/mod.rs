@@ -1,6 +1,7 @@
 //! Report writing: markdown tables and plots of the benchmark and the stress suite, and the
 //! plots they draw (plotters, one embedded font).
 pub mod bench;
+pub mod bench_energy;
 pub mod bench_fit;
 pub mod bench_sampling;
 pub mod explorer;

@@ -8,6 +8,7 @@
 mod axis;
 mod colorbar;
 mod hemisphere;
+mod labelled;
 mod legend;
 mod lines;
 mod panels;
@@ -18,6 +19,7 @@ mod sheet;
 pub use axis::{Axis, Scale};
 pub use colorbar::{heat_image, ramp, ColorBar, Grid, EXACT_ZERO};
 pub use hemisphere::{hemisphere, Surface};
+pub use labelled::{labelled_points, LabelledPlot, LabelledSeries};
 pub use legend::{Entry, Marker};
 pub use lines::{lines, y_axis, LinePlot, Mark, Series};
 pub use panels::{heat_panels, HeatPanel};

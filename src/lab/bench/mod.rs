@@ -4,6 +4,7 @@
 //! draws per second (`sampling`).
 mod builtin;
 mod cells;
+mod energy_row;
 mod fit_row;
 mod power;
 pub mod probe;
@@ -15,6 +16,7 @@ mod timing;
 
 pub use builtin::BuiltinScenes;
 pub use cells::{bytes_per_pixel, BenchConfig, GpuCell, SceneCell};
+pub use energy_row::{fastest_within, pareto_rows, EnergyOn, EnergyRow};
 pub use fit_row::FitRow;
 pub use power::{power, PowerRow, POWER_ALPHA};
 pub use process::{process_costs, BatchCost, ProcessCost};
@@ -46,6 +48,9 @@ pub struct Report {
     /// `shadelab fit`'s run time against its residual (absent from older reports).
     #[serde(default)]
     pub fits: Vec<FitRow>,
+    /// `shadelab energy`'s table, run time against error (absent from older reports).
+    #[serde(default)]
+    pub energy: Vec<EnergyRow>,
 }
 
 pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar) -> Result<Report> {
@@ -75,5 +80,6 @@ pub fn run(gpu: &GpuShader, cfg: &BenchConfig, progress: &indicatif::ProgressBar
         batch: None,
         processes: Vec::new(),
         fits: Vec::new(),
+        energy: Vec::new(),
     })
 }

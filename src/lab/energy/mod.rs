@@ -4,6 +4,7 @@
 //! against the f64 CPU twin integrated independently (`quadrature::integrate`, adaptive in
 //! (cos theta_L, phi_L)); the table in the forms engines load (`write`). A subject without a
 //! parameter (a MERL table) has one row, E(mu) and its E_avg, and no r.
+pub mod bench;
 mod check;
 pub mod compensation;
 pub mod subject;
