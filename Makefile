@@ -55,7 +55,7 @@ test: deps mesa
 BENCH_SCENES = $(wildcard ../shared/seed-framework/scenes/*.toml) assets/scenes/*.toml
 bench: build mesa
 	env $(MESA_ENV) ./target/release/shadelab bench $(BENCH_SCENES) \
-	  --sizes 500x480,1920x1080,3840x2160 --runs 7 --fit --report docs/bench
+	  --sizes 500x480,1920x1080,3840x2160 --runs 7 --fit --energy --report docs/bench
 	env $(MESA_ENV) ./target/release/shadelab bench $(BENCH_SCENES) --switches \
 	  --sizes 1920x1080 --precision f32 --runs 5 --report docs/bench
 	SHADELAB_SYSTEM_MESA=1 ./target/release/shadelab bench $(BENCH_SCENES) \

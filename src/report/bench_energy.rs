@@ -119,6 +119,7 @@ pub fn plot(rows: &[EnergyRow], subtitle: &str, path: &std::path::Path) -> Resul
         "numbers: Gauss-Legendre nodes".to_string(),
         "per panel (the rule's order)".to_string(),
         format!("reference: twin at order {}", REFERENCE.order),
+        format!("driver shader cache {}", if rows.iter().any(|r| r.driver_cache_off) { "off" } else { "on" }),
     ];
     let p = LabelledPlot {
         title: "shadelab energy, the 32 x 32 GGX table: run time against error",

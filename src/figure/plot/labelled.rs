@@ -47,7 +47,7 @@ pub fn labelled_points(path: &Path, p: &LabelledPlot) -> Result<()> {
     for (_, label) in [p.x_goal, p.y_goal].into_iter().flatten() {
         entries.push(Entry { name: label.to_string(), color: GOAL, marker: Marker::Dashed });
     }
-    let mut notes = vec!["lines: each series'".to_string(), "Pareto front".to_string()];
+    let mut notes = vec!["lines: the Pareto front".to_string(), "of each series".to_string()];
     notes.extend(p.notes.iter().cloned());
     let lw = legend::width(&entries, &notes);
     let width = super::scatter::picture_width(p.title, W + lw).max(super::scatter::picture_width(p.subtitle, W + lw));
