@@ -51,8 +51,8 @@ pub struct BenchArgs {
     #[arg(long, conflicts_with_all = ["switches", "replot"])]
     fit_only: bool,
     /// Add the `energy` rows (the 32 x 32 GGX albedo table at four rule orders, device f32
-    /// against the f64 CPU twin, run time against error; about a minute and a half on
-    /// lavapipe at --runs 3) and energy-runtime-vs-error.png.
+    /// against the f64 CPU twin, run time against error; about 20 s on lavapipe at --runs 3,
+    /// a minute with the driver's shader cache off) and energy-runtime-vs-error.png.
     #[arg(long, conflicts_with_all = ["energy_only", "fit_only", "switches", "sampling", "replot"])]
     energy: bool,
     /// Only the `energy` rows: printed, and with --report written there as energy.md and
