@@ -14,7 +14,7 @@ export SHADELAB_SYSTEM_MESA
 TEST_ENV := SHADELAB_VALIDATION=1 MESA_SHADER_CACHE_DISABLE=true \
             SHADELAB_CACHE_DIR=$(CURDIR)/target/spirv-cache-test
 
-.PHONY: all deps mesa build demo test bench accuracy explorer views sampling fuzz clippy fmt clean
+.PHONY: all deps mesa build demo test bench accuracy explorer views sampling energy-sheet fuzz clippy fmt clean
 
 all: build
 
@@ -82,6 +82,18 @@ views: build mesa
 	env $(MESA_ENV) ./target/release/shadelab explore assets/brdfs/disney.toml ../shared/brdf-explorer/disney.brdf -o docs/explore/views/disney
 	env $(MESA_ENV) ./target/release/shadelab sweep $(SEED_CT) --set materials.teapot.brdfs.1.roughness=0.05..0.75:8 \
 	  -o docs/sweep/seed-cook-torrance --vs-processes
+
+# The energy sweep sheet (docs/energy/spheres.png): lit spheres of GGX's white lobe, alpha
+# 0.1..1 across, single scattering and multiscatter = true down, by `shadelab sweep` on
+# assets/scenes/energy/ggx.toml. A model that gains `multiscatter` adds its scene there (its
+# white-furnace keys) and a line here with its roughness key, into docs/energy/spheres-MODEL.png.
+ENERGY_BRDF = materials.sphere.brdfs.0
+energy-sheet: build mesa
+	rm -rf target/energy-sheet
+	env $(MESA_ENV) ./target/release/shadelab sweep assets/scenes/energy/ggx.toml --set $(ENERGY_BRDF).alpha=0.1..1:10 \
+	  --set $(ENERGY_BRDF).multiscatter=false,true -o target/energy-sheet/ggx
+	mkdir -p docs/energy
+	cp target/energy-sheet/ggx/sheet.png docs/energy/spheres.png
 
 # The samplers' full report (docs/sampling/): every built-in BRDF at 1e7 draws per view and
 # four roughnesses on the device, BRDF Explorer's 40 files with their generic samplers, one

@@ -13,4 +13,5 @@ pub mod render;
 pub mod sampling;
 pub mod stress;
 pub mod sweep;
+pub mod sweep_grid;
 pub mod tabulate;

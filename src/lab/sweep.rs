@@ -147,8 +147,14 @@ pub fn run(gpu: &GpuShader, plan: &Plan, precision: Precision, dir: &Path, bar: 
     }
     let stem = path.file_stem().map_or_else(String::new, |s| s.to_string_lossy().into_owned());
     let title = format!("{stem}: {}", sets.iter().map(|s| s.key.as_str()).collect::<Vec<_>>().join(" x "));
-    let cols = sets.get(1).map_or(4, |s| s.values.len());
-    crate::figure::plot::contact_sheet(&dir.join("sheet.png"), &title, &tiles, cols, SHEET_TILE)?;
+    if let Some(g) = crate::lab::sweep_grid::Grid::of(sets) {
+        let cells: Vec<_> = tiles.into_iter().enumerate().map(|(k, (_, img))| (g.cell(k), img)).collect();
+        let title = format!("{stem}: {} (columns) x {} (rows)", sets[0].key, sets[1].key);
+        crate::figure::plot::grid_sheet(&dir.join("sheet.png"), &title, &g.cols, &g.rows, &cells, SHEET_TILE)?;
+    } else {
+        let cols = sets.get(1).map_or(4, |s| s.values.len());
+        crate::figure::plot::contact_sheet(&dir.join("sheet.png"), &title, &tiles, cols, SHEET_TILE)?;
+    }
     let mut later: Vec<f64> = steps.iter().skip(1).map(|s| s.ms).collect();
     later.sort_by(f64::total_cmp);
     Ok(SweepReport {

@@ -7,6 +7,7 @@
 //! decades on log axes (with 2 and 5 between them on short ones).
 mod axis;
 mod colorbar;
+mod grid_sheet;
 mod hemisphere;
 mod legend;
 mod lines;
@@ -17,6 +18,7 @@ mod sheet;
 
 pub use axis::{Axis, Scale};
 pub use colorbar::{heat_image, ramp, ColorBar, Grid, EXACT_ZERO};
+pub use grid_sheet::grid_sheet;
 pub use hemisphere::{hemisphere, Surface};
 pub use legend::{Entry, Marker};
 pub use lines::{lines, y_axis, LinePlot, Mark, Series};
