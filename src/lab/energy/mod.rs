@@ -12,6 +12,7 @@ mod write_row;
 
 pub use check::{independent_albedo as check_albedo, spot_check, SpotCheck};
 pub use subject::{load, Subject};
+pub(crate) use write::{e_lines, e_mu_plot, mean};
 pub use write::{file_names, write};
 
 use crate::base::precision::Precision;

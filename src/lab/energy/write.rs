@@ -140,7 +140,7 @@ float energy_e_avg(float r, int c) {
 }
 ";
 
-pub(super) fn mean(c: &[f64; 3]) -> f64 {
+pub(crate) fn mean(c: &[f64; 3]) -> f64 {
     (c[0] + c[1] + c[2]) / 3.0
 }
 
@@ -157,7 +157,7 @@ fn plots(r: &EnergyReport, dir: &Path) -> Result<()> {
             Series::new(format!("{param} = {:.3}", t.r[k]), PALETTE[j % PALETTE.len()], pts)
         })
         .collect();
-    e_mu_plot(&format!("{}: directional albedo E(mu) per {param}", r.subject), &series, dir)?;
+    e_mu_plot(&format!("{}: directional albedo E(mu) per {param}", r.subject), &series, &dir.join("e_mu.png"))?;
     let avg = vec![Series::new("E_avg", PALETTE[0], t.r.iter().zip(&t.e_avg).map(|(&x, c)| (x, mean(c))).collect())];
     let title = format!("{}: E_avg = 2 int E(mu) mu dmu against {param}", r.subject);
     let x_label = param.to_string();
@@ -205,13 +205,13 @@ fn index_md(r: &EnergyReport) -> String {
     s
 }
 
-/// e_mu.png: E against mu, one series per row of the table, E = 1 marked.
-pub(super) fn e_mu_plot(title: &str, series: &[Series], dir: &Path) -> Result<()> {
-    plot::lines(&dir.join("e_mu.png"), &e_lines(title, series))
+/// e_mu.png (at `path`): E against mu, one series per row of the table, E = 1 marked.
+pub(crate) fn e_mu_plot(title: &str, series: &[Series], path: &Path) -> Result<()> {
+    plot::lines(path, &e_lines(title, series))
 }
 
 /// The energy plots' frame: E on a linear axis over mu in [0, 1], E = 1 marked.
-fn e_lines<'a>(title: &'a str, series: &'a [Series]) -> LinePlot<'a> {
+pub(crate) fn e_lines<'a>(title: &'a str, series: &'a [Series]) -> LinePlot<'a> {
     LinePlot {
         title,
         x_label: "mu = <N,V>",

@@ -79,7 +79,7 @@ fn plot_e_mu(r: &EnergyReport, dir: &Path) -> Result<()> {
     let t = &r.table;
     let pts = t.mu.iter().zip(&t.e[0]).map(|(&m, c)| (m, mean(c))).collect();
     let series = vec![Series::new(format!("E(mu), E_avg = {:.4}", mean(&t.e_avg[0])), PALETTE[0], pts)];
-    e_mu_plot(&format!("{}: directional albedo E(mu) (no parameter)", r.subject), &series, dir)
+    e_mu_plot(&format!("{}: directional albedo E(mu) (no parameter)", r.subject), &series, &dir.join("e_mu.png"))
 }
 
 fn index_md(r: &EnergyReport) -> String {

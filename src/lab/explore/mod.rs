@@ -1,6 +1,7 @@
 //! `shadelab explore`: BRDF Explorer's views as files, for any BRDF the lab knows (a `[brdf]`
 //! file as `eval` takes, a scene's BRDF materials, a BRDF Explorer `.brdf` file), several in
 //! one plot, and `--set` values overlaid as further subjects.
+pub mod energy;
 pub mod plots;
 pub mod sphere;
 pub mod views;
@@ -65,6 +66,8 @@ pub struct SubjectViews {
     /// The lit sphere's file, and the device precision it was shaded at.
     pub sphere: String,
     pub sphere_precision: &'static str,
+    /// E(mu) over the roughness-like parameter, or why the subject has none.
+    pub energy: energy::EnergyView,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -174,6 +177,7 @@ pub fn file_names(subjects: &[Subject], o: &Options) -> Vec<String> {
     }
     for s in subjects {
         v.extend([format!("sphere-{}.png", slug(&s.name)), format!("slice-{}.png", slug(&s.name))]);
+        v.extend(energy::file_names(&s.name, &s.brdf));
     }
     v
 }
@@ -200,6 +204,7 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
         let sphere = format!("sphere-{}.png", slug(&s.name));
         let (precision, radiance) = render_sphere(gpu, &s.brdf, o)?;
         spheres.push((sphere.clone(), radiance));
+        let energy = energy::view(gpu, &s.name, &s.brdf)?;
         views.push(SubjectViews {
             name: s.name.clone(),
             model: s.brdf.label(),
@@ -211,6 +216,7 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
             albedo,
             sphere,
             sphere_precision: precision.name(),
+            energy,
         });
         bar.inc(1);
     }
@@ -232,7 +238,8 @@ pub fn run(gpu: &GpuShader, subjects: &[Subject], o: &Options, dir: &Path, bar: 
     let files = plots::write(&report, o, dir)?;
     let json = serde_json::to_string(&report).expect("the report serializes");
     crate::base::fsutil::write_atomic(&dir.join("explore.json"), json.as_bytes()).map_err(|e| Error::io(dir.join("explore.json"), e))?;
-    let md = plots::markdown(&report, &files);
+    energy::write(&report, dir)?;
+    let md = plots::markdown(&report, &files) + &energy::markdown(&report);
     crate::base::fsutil::write_atomic(&dir.join("index.md"), md.as_bytes()).map_err(|e| Error::io(dir.join("index.md"), e))?;
     crate::figure::html::write(&dir.join("report.html"), "shadelab explore", &md, dir)?;
     Ok(report)
