@@ -47,7 +47,7 @@ fn a_ggx_report_has_the_energy_of_its_own_values_and_a_lambertian_says_why_not()
     let (offset, p) = shadelab::lab::explore::energy::subject_param(&brdf).unwrap().unwrap();
     assert_eq!(p.key, "alpha");
     let s = energy::Subject { name: "ggx".into(), brdf, param: Some(p), offset };
-    let o = energy::Options { res: shadelab::lab::explore::energy::RES, range: (0.01, 1.0), ..Default::default() };
+    let o = shadelab::lab::explore::energy::options((0.01, 1.0));
     let hidden = indicatif::ProgressBar::hidden();
     let twin = energy::table(None, &s, &o, Precision::F64, &hidden).unwrap();
     let own = energy::table(None, &energy::Subject { param: None, ..s.clone() }, &o, Precision::F64, &hidden).unwrap();

@@ -7,6 +7,7 @@ use super::{slug, ExploreReport, SubjectViews};
 use crate::base::precision::Precision;
 use crate::figure::plot::{self, LinePlot, Mark, Series, PALETTE};
 use crate::lab::energy::{self, e_lines, e_mu_plot, mean, Table};
+use crate::models::energy::rule::Rule;
 use crate::models::{Body, Brdf, Param};
 use crate::pass::GpuShader;
 use crate::Result;
@@ -18,6 +19,9 @@ use std::path::Path;
 pub const RES: usize = 16;
 /// The parameter's range where its bounds allow: `shadelab energy`'s default.
 const RANGE: (f64, f64) = (0.01, 1.0);
+/// The half-vector rule at order 8 rather than `shadelab energy`'s 12: 44 % of the evaluations,
+/// at a plot's accuracy (largest error 1.2e-4 over a 32 x 32 GGX table, docs/energy.md).
+pub const RULE: Rule = Rule { order: 8, ..Rule::DEFAULT };
 /// Curves of the table drawn in e_mu (every few rows), besides the subject's own.
 const CURVES: usize = 6;
 /// The subject's own curve and mark.
@@ -71,6 +75,11 @@ fn range(p: &Param) -> (f64, f64) {
     }
 }
 
+/// The table's options over `range`: RES cells per side, RULE.
+pub fn options(range: (f64, f64)) -> energy::Options {
+    energy::Options { range, res: RES, rule: RULE, ..Default::default() }
+}
+
 /// The subject's energy view (the device in f32, f64 where f32 is missing).
 pub fn view(gpu: &GpuShader, name: &str, b: &Brdf) -> Result<EnergyView> {
     let precision = if gpu.supports(Precision::F32) { Precision::F32 } else { Precision::F64 };
@@ -94,7 +103,7 @@ pub fn view(gpu: &GpuShader, name: &str, b: &Brdf) -> Result<EnergyView> {
     let t0 = std::time::Instant::now();
     let hidden = indicatif::ProgressBar::hidden();
     let mut s = energy::Subject { name: name.to_string(), brdf: b.clone(), param: None, offset: 0 };
-    let mut o = energy::Options { res: RES, ..Default::default() };
+    let mut o = options(RANGE);
     // The subject as it is: one row (a MERL table's whole table).
     let own = energy::table(Some(gpu), &s, &o, precision, &hidden)?;
     if let Some((offset, p)) = found {
@@ -163,7 +172,7 @@ pub fn write(r: &ExploreReport, dir: &Path) -> Result<()> {
         ];
         let marks = [Mark { at: value, label: mine, color: OWN }];
         let title = format!("{}: E_avg = 2 int E(mu) mu dmu against {param}", v.name);
-        let p = LinePlot { x_label: param, x_range: None, marks: &marks, ..e_lines(&title, &avg) };
+        let p = LinePlot { x_label: param, y_label: "E_avg (mean of r, g, b)", x_range: None, marks: &marks, ..e_lines(&title, &avg) };
         plot::lines(&dir.join(e_avg_file(&v.name)), &p)?;
     }
     Ok(())
