@@ -1,6 +1,8 @@
 //! The explore report's Energy section: a GGX subject's table (device, f32) against the same
 //! table from the f64 CPU twin, at the subject's own values (ks 0.7, not the white furnace),
-//! its plots written and linked; a Lambertian says in one line why it has none.
+//! its plots written and linked; a Lambertian says in one line why it has none; a `.brdf` file
+//! that gains energy is flagged. energy's own reading of a `.brdf` file with --set is explore's.
+//! The energy sweep sheet: `sweep` over GGX's alpha and multiscatter in one grid.
 mod common;
 use common::{scratch_dir, shadelab};
 use shadelab::base::precision::Precision;
@@ -23,9 +25,12 @@ fn a_ggx_report_has_the_energy_of_its_own_values_and_a_lambertian_says_why_not()
     std::fs::write(&ggx, "[brdf]\nmodel = \"ggx\"\nkd = 0.0\nks = 0.7\nalpha = 0.4\n").unwrap();
     let lambert = dir.join("lambert.toml");
     std::fs::write(&lambert, "[brdf]\nmodel = \"lambert\"\nalbedo = [0.8, 0.8, 0.8]\n").unwrap();
+    // E = (1 + roughness) everywhere: a file that gains energy.
+    let gain = dir.join("gain.brdf");
+    std::fs::write(&gain, "analytic\n::begin parameters\nfloat roughness 0.01 1 0.5\n::end parameters\n::begin shader\nvec3 BRDF( vec3 L, vec3 V, vec3 N, vec3 X, vec3 Y )\n{\n    return vec3((1.0 + roughness) / 3.14159265);\n}\n::end shader\n").unwrap();
     let out = dir.join("views");
-    let (code, _, err) =
-        shadelab(&["explore", ggx.to_str().unwrap(), lambert.to_str().unwrap(), "-o", out.to_str().unwrap(), "--angles", "0", "-q"]);
+    let files = [ggx.to_str().unwrap(), lambert.to_str().unwrap(), gain.to_str().unwrap()];
+    let (code, _, err) = shadelab(&[&["explore"][..], &files, &["-o", out.to_str().unwrap(), "--angles", "0", "-q"]].concat());
     assert_eq!(code, 0, "{err}");
     let md = std::fs::read_to_string(out.join("index.md")).unwrap();
     let section = &md[md.find("## Energy").expect("an Energy section")..];
@@ -38,6 +43,9 @@ fn a_ggx_report_has_the_energy_of_its_own_values_and_a_lambertian_says_why_not()
     let why = section.lines().find(|l| l.starts_with("- `lambert`")).expect("a line for the Lambertian");
     assert!(why.contains("no roughness-like parameter"), "{why}");
     assert!(!out.join("energy-lambert-e_mu.png").exists());
+    let gains = &section[section.find("### gain.brdf").expect("the .brdf file's section")..];
+    assert!(gains.contains("gains energy") && gains.contains("refused"), "{gains}");
+    assert!(section[..section.find("### gain.brdf").unwrap()].contains("no energy gained"));
 
     // The numbers: the same table from the f64 twin, over the same rows, at ks 0.7.
     let j: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("explore.json")).unwrap()).unwrap();
@@ -94,4 +102,18 @@ fn a_ggx_sweep_over_alpha_and_multiscatter_makes_one_grid_sheet() {
     let sheet = image::open(out.join("sheet.png")).unwrap();
     assert!(sheet.width() > 10 * 200 && sheet.width() < 10 * 200 + 400, "{}", sheet.width());
     assert!(sheet.height() > 2 * 200 && sheet.height() < 3 * 200, "{}", sheet.height());
+}
+
+#[test]
+fn energy_reads_a_brdf_file_with_its_settings_as_explore_does() {
+    let walter = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/brdf-explorer/walter.brdf");
+    let sets = [shadelab::scene::setting::parse("alphaG=0.3").unwrap()];
+    let e = energy::load(walter.to_str().unwrap(), &sets, None).unwrap();
+    let x = shadelab::lab::explore::load(&walter, &sets).unwrap().pop().unwrap();
+    assert_eq!((e.name.as_str(), &e.brdf.values), (x.name.as_str(), &x.brdf.values));
+    assert_eq!(e.name, "walter.brdf alphaG=0.3");
+    assert_eq!(e.brdf.values[e.offset], 0.3);
+    let bad = [shadelab::scene::setting::parse("nope=1").unwrap()];
+    let err = energy::load(walter.to_str().unwrap(), &bad, None).unwrap_err().to_string();
+    assert!(err.contains("walter.brdf") && err.contains("nope"), "{err}");
 }
