@@ -7,6 +7,7 @@
 //! decades on log axes (with 2 and 5 between them on short ones).
 mod axis;
 mod colorbar;
+mod grid_sheet;
 mod hemisphere;
 mod labelled;
 mod legend;
@@ -18,6 +19,7 @@ mod sheet;
 
 pub use axis::{Axis, Scale};
 pub use colorbar::{heat_image, ramp, ColorBar, Grid, EXACT_ZERO};
+pub use grid_sheet::grid_sheet;
 pub use hemisphere::{hemisphere, Surface};
 pub use labelled::{labelled_points, LabelledPlot, LabelledSeries};
 pub use legend::{Entry, Marker};
