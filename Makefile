@@ -92,8 +92,11 @@ energy-sheet: build mesa
 	rm -rf target/energy-sheet
 	env $(MESA_ENV) ./target/release/shadelab sweep assets/scenes/energy/ggx.toml --set $(ENERGY_BRDF).alpha=0.1..1:10 \
 	  --set $(ENERGY_BRDF).multiscatter=false,true -o target/energy-sheet/ggx
+	for m in cook-torrance disney; do env $(MESA_ENV) ./target/release/shadelab sweep assets/scenes/energy/$$m.toml \
+	  --set $(ENERGY_BRDF).roughness=0.1..1:10 --set $(ENERGY_BRDF).multiscatter=false,true -o target/energy-sheet/$$m || exit 1; done
 	mkdir -p docs/energy
 	cp target/energy-sheet/ggx/sheet.png docs/energy/spheres.png
+	for m in cook-torrance disney; do cp target/energy-sheet/$$m/sheet.png docs/energy/spheres-$$m.png; done
 
 # The samplers' full report (docs/sampling/): every built-in BRDF at 1e7 draws per view and
 # four roughnesses on the device, BRDF Explorer's 40 files with their generic samplers, one
