@@ -9,6 +9,7 @@ use glam::DVec3;
 use shadelab::base::precision::Precision;
 use shadelab::eval::energy::{albedo_and_average, Rule, Shape};
 use shadelab::lab::energy::{self as lib, Options};
+use shadelab::scene::setting::Setting;
 use std::f64::consts::PI;
 
 /// E of GGX (F = 1, ks = 1, kd = 0) at <N,V> = mu: tan^2 theta_H = alpha^2 t / (1 - t) maps t
@@ -66,15 +67,28 @@ fn the_ggx_table_on_the_device_matches_an_independent_f64_integration() {
     finish(&gpu);
 }
 
+/// The goal of 1e-4 for every built-in with a roughness, Cook-Torrance's kinked G included (the
+/// sheet's form and the textbook one, at the 32 x 32 table whose mu = 1/64 cells were the
+/// hardest: 2.2e-3 without the kinks as panel ends, 1.8e-4 without the extra phi_H panel).
 #[test]
 fn the_rules_f64_result_agrees_with_the_adaptive_quadrature_of_the_twin() {
-    let s = ggx();
-    let o = Options { range: (0.01, 1.0), res: 4, ..Default::default() };
-    let t = lib::table(None, &s, &o, Precision::F64, &indicatif::ProgressBar::hidden()).unwrap();
-    let (checks, what) = lib::spot_check(None, &s, &o, &t).unwrap();
-    assert!(what.contains("adaptive"), "{what}");
-    for c in &checks {
-        assert!(c.relative <= 1e-4, "{c:?}");
+    let normalized = Setting { key: "normalized".into(), values: vec![toml::Value::Boolean(true)] };
+    let subjects = [
+        (ggx(), 4),
+        (lib::load("cook-torrance", &[], None).unwrap(), 32),
+        (lib::load("cook-torrance", &[normalized], None).unwrap(), 32),
+        (lib::load("disney", &[], None).unwrap(), 4),
+    ];
+    for (s, res) in subjects {
+        let o = Options { range: (0.01, 1.0), res, ..Default::default() };
+        let t = lib::table(None, &s, &o, Precision::F64, &indicatif::ProgressBar::hidden()).unwrap();
+        let (checks, what) = lib::spot_check(None, &s, &o, &t).unwrap();
+        assert!(what.contains("adaptive"), "{what}");
+        let worst = checks.iter().map(|c| c.relative).fold(0.0, f64::max);
+        println!("{}: largest spot-check error {worst:.2e}", s.name);
+        for c in &checks {
+            assert!(c.relative <= 1e-4, "{}: {c:?}", s.name);
+        }
     }
 }
 

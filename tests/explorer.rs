@@ -139,7 +139,7 @@ fn disney_file_agrees_with_its_formula(dir: &std::path::Path, files: &std::path:
     for (tag, params, p) in [("defaults", "", defaults), ("set", set_params, set)] {
         let toml = format!("[brdf]\nmodel = \"explorer\"\nfile = \"{}\"\n[brdf.params]\n{params}", files.join("disney.brdf").display());
         for (k, d) in directions().into_iter().enumerate() {
-            let j = eval_json(&toml, &dir, &format!("d-{tag}-{k}"), d);
+            let j = eval_json(&toml, dir, &format!("d-{tag}-{k}"), d);
             let want = (disney::MODEL.reference.as_ref().unwrap().formula)(
                 &p.instance().values,
                 &[col(&j, "l"), col(&j, "v"), col(&j, "n"), col(&j, "x"), col(&j, "y")],

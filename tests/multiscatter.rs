@@ -23,7 +23,9 @@ const MU: [f64; 11] = [0.05, 0.06, 0.08, 0.1, 0.2, 0.35, 0.5, 0.7, 0.85, 0.95, 1
 /// The compensated models in their white-furnace settings (`lib::load`'s: ggx kd 0, ks 1,
 /// Fresnel off; cook-torrance albedo 1, r0 1, here its textbook form; disney base colour 1,
 /// metallic 1, no clearcoat or sheen), and the parameter the rows run over.
-const MODELS: [(&str, &[(&str, bool)], &str); 3] =
+/// (model, its flags besides `multiscatter`, its roughness key).
+type Compensated = (&'static str, &'static [(&'static str, bool)], &'static str);
+const MODELS: [Compensated; 3] =
     [("ggx", &[], "alpha"), ("cook-torrance", &[("normalized", true)], "roughness"), ("disney", &[], "roughness")];
 
 /// A model in its white-furnace setting, compensated or not.

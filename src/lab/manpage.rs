@@ -12,6 +12,7 @@ pub const ENVIRONMENT: &[(&str, &str)] = &[
     ("SHADELAB_COMPUTE_PIPELINES", "1, true, yes or on: dispatch through compute pipelines instead of shader objects (VK_EXT_shader_object)."),
     ("VK_DRIVER_FILES", "The Vulkan loader's list of driver manifests. Unset (and VK_ICD_FILENAMES unset): shadelab pins lavapipe itself, unless --gpu names a device."),
     ("VK_ICD_FILENAMES", "The loader's older name for VK_DRIVER_FILES, read where that is unset."),
+    ("MESA_SHADER_CACHE_DISABLE", "Mesa's own switch of its driver shader cache; shadelab reads it only to say in `bench --energy`'s report whether the driver's cache was off (true, or anything but 0 and false), as most of a device table's time is then compilation."),
     ("NODEVICE_SELECT", "Set by shadelab to 1 when it runs on lavapipe alone (Mesa's device-select layer is not loaded); an existing value is kept."),
 ];
 

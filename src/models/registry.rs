@@ -179,6 +179,9 @@ pub struct Model {
 
 /// The kinds of model. Every consumer matches this exhaustively, so that a new kind (measured
 /// tables, compensated lobes) is one the compiler makes each of them handle.
+// The variants live in statics (the registry's declarations) and are never moved at run
+// time, so the size difference costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug)]
 pub enum Body {
     /// A unit of the registry (`src/models/<unit>/`): its GLSL and its f64 twin.

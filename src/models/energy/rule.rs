@@ -125,9 +125,10 @@ fn kinks_on(kinks: KinkFn, mu: f64, sin_v: f64, phi: f64, top: f64) -> Vec<f64> 
     let ts: Vec<f64> = (0..=KINK_SCAN).map(|k| top * k as f64 / KINK_SCAN as f64).collect();
     let vals: Vec<[f64; 3]> = ts.iter().map(|&t| at(t)).collect();
     for j in 0..3 {
-        for k in 0..KINK_SCAN {
-            let (fa, fb) = (vals[k][j], vals[k + 1][j]);
-            if !(fa * fb < 0.0) {
+        for (k, w) in vals.windows(2).enumerate() {
+            let (fa, fb) = (w[0][j], w[1][j]);
+            let p = fa * fb;
+            if p.is_nan() || p >= 0.0 {
                 continue;
             }
             let (mut a, mut b) = (ts[k], ts[k + 1]);
