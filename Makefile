@@ -83,10 +83,10 @@ views: build mesa
 	env $(MESA_ENV) ./target/release/shadelab sweep $(SEED_CT) --set materials.teapot.brdfs.1.roughness=0.05..0.75:8 \
 	  -o docs/sweep/seed-cook-torrance --vs-processes
 
-# The energy sweep sheet (docs/energy/spheres.png): lit spheres of GGX's white lobe, alpha
-# 0.1..1 across, single scattering and multiscatter = true down, by `shadelab sweep` on
-# assets/scenes/energy/ggx.toml. A model that gains `multiscatter` adds its scene there (its
-# white-furnace keys) and a line here with its roughness key, into docs/energy/spheres-MODEL.png.
+# The energy sweep sheets (docs/energy/spheres.png, spheres-cook-torrance.png,
+# spheres-disney.png): lit spheres of each compensated unit's white lobe, roughness 0.1..1
+# across, single scattering and multiscatter = true down, by `shadelab sweep` on
+# assets/scenes/energy/MODEL.toml (its white-furnace keys).
 ENERGY_BRDF = materials.sphere.brdfs.0
 energy-sheet: build mesa
 	rm -rf target/energy-sheet

@@ -12,6 +12,7 @@ pub mod manpage;
 pub mod render;
 pub mod sampling;
 pub mod stress;
+pub mod subjects;
 pub mod sweep;
 pub mod sweep_grid;
 pub mod tabulate;

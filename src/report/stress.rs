@@ -182,8 +182,17 @@ pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'sta
         r.error_vs_roughness.iter().map(|(p, pts)| Series::new(format!("cook-torrance {p}"), series_color(p), pts.clone())).collect();
     let rough = plot("cook-torrance max rel error (well-conditioned) vs roughness m", "m", "max rel error", Scale::Log, &series, None);
     lines(&dir.join("accuracy-vs-roughness.png"), &rough)?;
-    let series: Vec<_> =
-        r.directional_albedo.iter().zip(PALETTE.iter().cycle()).map(|((n, pts), c)| Series::new(n.clone(), *c, pts.clone())).collect();
+    // Past the palette's twelve colours the series repeat them dashed (no dots), so that no
+    // two share a look.
+    let albedo_series = |(i, (n, pts)): (usize, &(String, Vec<(f64, f64)>))| {
+        let s = Series::new(n.clone(), PALETTE[i % PALETTE.len()], pts.clone());
+        if i < PALETTE.len() {
+            s
+        } else {
+            Series { marker: crate::figure::plot::Marker::Dashed, ..s }
+        }
+    };
+    let series: Vec<_> = r.directional_albedo.iter().enumerate().map(albedo_series).collect();
     let albedo = plot(
         "directional albedo vs incidence (above the line: more out than in)",
         "theta_l (degrees)",

@@ -42,30 +42,15 @@ pub fn load(subject: &str, sets: &[Setting], param: Option<&str>) -> Result<Subj
     if path.extension().is_some_and(|e| e == "binary") {
         return table(subject, sets, param);
     }
-    let (name, brdf) = if path.extension().is_some_and(|e| e == "brdf") { explorer_file(path, sets)? } else { builtin(subject, sets)? };
+    let (name, brdf) = if path.extension().is_some_and(|e| e == "brdf") {
+        let mut v = crate::lab::subjects::load(path, sets)?;
+        let s = v.pop().ok_or_else(|| error(subject, "no BRDF in the file".into()))?;
+        (s.name, s.brdf)
+    } else {
+        builtin(subject, sets)?
+    };
     let (offset, p) = find_param(brdf.model, param).map_err(|m| error(subject, m))?;
     Ok(Subject { name, brdf, param: Some(*p), offset })
-}
-
-/// A BRDF Explorer file at its sliders' defaults with `sets` (one value each; `m` means
-/// `brdf.params.m`), named as `explore::load` names it (its file name, then " key=value"). Read
-/// here rather than through explore, which draws energy's plots in its report.
-fn explorer_file(path: &Path, sets: &[Setting]) -> Result<(String, Brdf)> {
-    let abs = std::fs::canonicalize(path).map_err(|e| Error::io(path, e))?;
-    let file = toml::Value::String(abs.display().to_string());
-    let mut doc: toml::Table = toml::from_str(&format!("[brdf]\nmodel = \"explorer\"\nfile = {file}\n[brdf.params]\n"))
-        .map_err(|e| Error::Setting { file: path.to_path_buf(), message: e.to_string() })?;
-    let mut name = path.file_name().map_or_else(|| "brdf".to_string(), |s| s.to_string_lossy().into_owned());
-    for s in sets {
-        let full = if s.key.starts_with("brdf.") { s.key.clone() } else { format!("brdf.params.{}", s.key) };
-        setting::apply(&mut doc, &full, &s.values[0])
-            .map_err(|m| Error::Setting { file: path.to_path_buf(), message: format!("--set {m}") })?;
-        name.push_str(&format!(" {}={}", s.key, setting::show(&s.values[0])));
-    }
-    let text = toml::to_string(&doc).map_err(|e| Error::Setting { file: path.to_path_buf(), message: e.to_string() })?;
-    let combo: Vec<(String, toml::Value)> = sets.iter().map(|s| (s.key.clone(), s.values[0].clone())).collect();
-    let brdf = crate::scene::parse_brdf(&text, path).map_err(|e| setting::blame(e, &combo))?;
-    Ok((name, brdf))
 }
 
 /// A MERL table at its default (trilinear) lookup: no parameter to run over, no key to set.
