@@ -184,8 +184,8 @@ pub fn write_plots(r: &StressReport, dir: &std::path::Path) -> Result<Vec<(&'sta
     lines(&dir.join("accuracy-vs-roughness.png"), &rough)?;
     // Past the palette's twelve colours the series repeat them dashed (no dots), so that no
     // two share a look.
-    let albedo_series = |(i, (n, pts)): (usize, &(String, Vec<(f64, f64)>))| {
-        let s = Series::new(n.clone(), PALETTE[i % PALETTE.len()], pts.clone());
+    let albedo_series = |(i, row): (usize, &(String, Vec<_>))| {
+        let s = Series::new(row.0.clone(), PALETTE[i % PALETTE.len()], row.1.clone());
         if i < PALETTE.len() {
             s
         } else {
