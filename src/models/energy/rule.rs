@@ -116,14 +116,22 @@ const KINK_SCAN: usize = 256;
 /// The theta_H in (0, top) where one of `kinks` changes sign along the line phi_H = phi, V at
 /// <N,V> = mu in the X-N plane: a scan, then bisection.
 fn kinks_on(kinks: KinkFn, mu: f64, sin_v: f64, phi: f64, top: f64) -> Vec<f64> {
-    let at = |t: f64| {
-        let (st, ct) = t.sin_cos();
-        let vh = sin_v * st * phi.cos() + mu * ct;
+    let s = sin_v * phi.cos();
+    let at = |(st, ct): (f64, f64)| {
+        let vh = s * st + mu * ct;
         kinks(ct, mu, 2.0 * vh * ct - mu, vh)
     };
+    // The scan's sines and cosines by rotation (one sin_cos per line, not one per point: this
+    // scan was most of a Cook-Torrance table's build); the bisection evaluates exactly.
+    let step = top / KINK_SCAN as f64;
+    let (sd, cd) = step.sin_cos();
+    let mut sc = (0.0, 1.0);
+    let mut vals = Vec::with_capacity(KINK_SCAN + 1);
+    for _ in 0..=KINK_SCAN {
+        vals.push(at(sc));
+        sc = (sc.0 * cd + sc.1 * sd, sc.1 * cd - sc.0 * sd);
+    }
     let mut out = Vec::new();
-    let ts: Vec<f64> = (0..=KINK_SCAN).map(|k| top * k as f64 / KINK_SCAN as f64).collect();
-    let vals: Vec<[f64; 3]> = ts.iter().map(|&t| at(t)).collect();
     for j in 0..3 {
         for (k, w) in vals.windows(2).enumerate() {
             let (fa, fb) = (w[0][j], w[1][j]);
@@ -131,13 +139,13 @@ fn kinks_on(kinks: KinkFn, mu: f64, sin_v: f64, phi: f64, top: f64) -> Vec<f64> 
             if p.is_nan() || p >= 0.0 {
                 continue;
             }
-            let (mut a, mut b) = (ts[k], ts[k + 1]);
-            for _ in 0..80 {
+            let (mut a, mut b) = (step * k as f64, step * (k + 1) as f64);
+            while b - a > 1e-13 * top {
                 let m = 0.5 * (a + b);
                 if m <= a || m >= b {
                     break;
                 }
-                if (at(m)[j] < 0.0) == (fa < 0.0) {
+                if (at(m.sin_cos())[j] < 0.0) == (fa < 0.0) {
                     a = m;
                 } else {
                     b = m;
