@@ -200,11 +200,24 @@ fn the_files_hold_the_table_in_their_documented_layouts() {
     }
 }
 
+/// The F = 1 GGX lobe at alpha, single scattering plus (with `compensated`) the table's lobe
+/// (1 - E(<N,L>))(1 - E(<N,V>)) / (pi (1 - E_avg)) added here, apart from the unit's
+/// `multiscatter` key, at (V, L) pairs in the evaluation frame.
+fn ggx_white(alpha: f64, compensated: bool) -> impl Fn(&[(DVec3, DVec3)]) -> Vec<DVec3> + Sync {
+    use shadelab::models::ggx::{get_radiance, multiscatter};
+    let t = multiscatter::table();
+    let (x, y) = shadelab::models::tangent_frame(DVec3::Z);
+    move |pairs: &[(DVec3, DVec3)]| {
+        let single = |v, l| get_radiance(&multiscatter::white(alpha), &shadelab::models::Geometry::with_frame(v, l, DVec3::Z, x, y));
+        let added = |v: DVec3, l: DVec3| if compensated && l.z > 0.0 && v.z > 0.0 { t.lobe(l.z, v.z, alpha) } else { 0.0 };
+        pairs.iter().map(|&(v, l)| single(v, l) + added(v, l)).collect()
+    }
+}
+
 /// The white furnace of GGX's F = 1 lobe compensated by the table (f64, through the
 /// half-vector rule) and of its single-scattering lobe, over roughness and view; prints the
 /// table docs/energy.md shows and returns the largest |E - 1| of the compensated one.
 fn ggx_furnace(rough: &[f64], mus: &[f64]) -> f64 {
-    use shadelab::lab::energy::compensation::ggx_white;
     use shadelab::models::energy::rule::albedo_of;
     let mut worst: f64 = 0.0;
     println!("| alpha | NoV | single scatter | compensated |\n|---|---|---|---|");
@@ -228,7 +241,7 @@ fn compensated_ggx_keeps_the_white_furnace_within_1e3() {
     println!("largest |furnace - 1|: {worst:.2e}");
     assert!(worst <= 1e-3, "{worst}");
     // The lobe is reciprocal by its form; the table's reading is too (the same E at both ends).
-    let t = shadelab::lab::energy::compensation::ggx_table();
+    let t = shadelab::models::ggx::multiscatter::table();
     for (a, b) in [(0.1, 0.7), (0.05, 1.0), (0.3, 0.31)] {
         assert_eq!(t.lobe(a, b, 0.4), t.lobe(b, a, 0.4));
     }

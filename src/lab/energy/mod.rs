@@ -6,7 +6,6 @@
 //! parameter (a MERL table) has one row, E(mu) and its E_avg, and no r.
 pub mod bench;
 mod check;
-pub mod compensation;
 pub mod subject;
 mod write;
 mod write_row;
@@ -17,7 +16,7 @@ pub(crate) use write::{e_lines, e_mu_plot, mean};
 pub use write::{file_names, write};
 
 use crate::base::precision::Precision;
-use crate::eval::energy::{albedo_and_average, average_nodes, nodes, table_mu, Rule, Shape};
+use crate::eval::energy::{albedo_and_average, table_mu, Rule, Shape};
 use crate::models::{Brdf, Geometry, Lit};
 use crate::pass::GpuShader;
 use crate::Result;
@@ -138,7 +137,20 @@ pub fn pair_eval<'a>(
 /// The table of `s` over `o`: each r one batch on the device at `precision` (None: the f64
 /// CPU twin); `bar` counts the r values.
 pub fn table(gpu: Option<&GpuShader>, s: &Subject, o: &Options, precision: Precision, bar: &indicatif::ProgressBar) -> Result<Table> {
+    counted_table(gpu, s, o, precision, bar).map(|(t, _)| t)
+}
+
+/// `table` and the evaluations it took (counted as they are made: a kinked lobe's node count
+/// varies by view).
+fn counted_table(
+    gpu: Option<&GpuShader>,
+    s: &Subject,
+    o: &Options,
+    precision: Precision,
+    bar: &indicatif::ProgressBar,
+) -> Result<(Table, usize)> {
     let mu = table_mu(o.res);
+    let mut evaluations = 0;
     let ks = rows(s, o);
     bar.set_length(ks.len() as u64);
     let mut e = Vec::with_capacity(ks.len());
@@ -146,12 +158,18 @@ pub fn table(gpu: Option<&GpuShader>, s: &Subject, o: &Options, precision: Preci
     for rk in &ks {
         let b = rk.map_or_else(|| s.brdf.clone(), |r| at(s, r));
         let eval = pair_eval(gpu, &b, precision);
-        let (ek, ak) = albedo_and_average(&eval, &mu, &o.rule, o.avg_order, &shape(&b))?;
+        let count = std::sync::atomic::AtomicUsize::new(0);
+        let counted = |p: &[(DVec3, DVec3)]| {
+            count.fetch_add(p.len(), std::sync::atomic::Ordering::Relaxed);
+            eval(p)
+        };
+        let (ek, ak) = albedo_and_average(&counted, &mu, &o.rule, o.avg_order, &shape(&b))?;
+        evaluations += count.into_inner();
         e.push(ek.iter().map(|v| v.to_array()).collect());
         e_avg.push(ak.to_array());
         bar.inc(1);
     }
-    Ok(Table { mu, r: ks.into_iter().flatten().collect(), e, e_avg })
+    Ok((Table { mu, r: ks.into_iter().flatten().collect(), e, e_avg }, evaluations))
 }
 
 /// Everything one run found, as energy.json holds it.
@@ -185,12 +203,9 @@ pub struct EnergyReport {
 /// The table on the device in f32 with its spot checks and timing.
 pub fn run(gpu: &GpuShader, s: &Subject, o: &Options, bar: &indicatif::ProgressBar) -> Result<EnergyReport> {
     let t0 = std::time::Instant::now();
-    let table = table(Some(gpu), s, o, Precision::F32, bar)?;
+    let (table, evaluations) = counted_table(Some(gpu), s, o, Precision::F32, bar)?;
     let seconds = t0.elapsed().as_secs_f64();
     let (spot_checks, reference) = spot_check(Some(gpu), s, o, &table)?;
-    let views: Vec<f64> = table.mu.iter().copied().chain(average_nodes(o.avg_order).iter().map(|a| a.0)).collect();
-    let per_row: usize = views.iter().map(|&mu| nodes(mu, &o.rule, &shape(&s.brdf)).len()).sum();
-    let evaluations = per_row * table.e.len();
     Ok(EnergyReport {
         date: crate::lab::bench::today(),
         machine: crate::lab::bench::machine_description(),

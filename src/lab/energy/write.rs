@@ -79,21 +79,35 @@ pub(super) fn put_tables(r: &EnergyReport, dir: &Path, (e, a): (&[f32], &[f32]),
 fn sidecar(r: &EnergyReport, n: usize) -> String {
     let res = r.res;
     let range = r.range.unwrap_or_default();
-    let v = serde_json::json!({
+    sidecar_with(
+        r,
+        n,
+        serde_json::json!({
+            "res_param": res,
+            "param": r.param,
+            "range": range,
+            "param_values": format!("{} + (k + 0.5) / {res} * ({} - {}), k = 0..{res}", range[0], range[1], range[0]),
+            "E": { "offset_bytes": 0, "shape": [res, res, n], "index": "(k * res_mu + i) * channels + c" },
+            "E_avg": { "offset_bytes": 4 * res * res * n, "shape": [res, n], "index": "k * channels + c" },
+        }),
+    )
+}
+
+/// The sidecar of either layout: the fields they share, and `layout`'s (an object).
+pub(super) fn sidecar_with(r: &EnergyReport, n: usize, layout: serde_json::Value) -> String {
+    let res = r.res;
+    let mut v = serde_json::json!({
         "subject": r.subject,
         "format": "little-endian IEEE 754 binary32, no header",
         "channels": n,
         "channel_names": suffixes(n),
         "res_mu": res,
-        "res_param": res,
-        "param": r.param,
-        "range": range,
         "mu": format!("(i + 0.5) / {res}, i = 0..{res}"),
-        "param_values": format!("{} + (k + 0.5) / {res} * ({} - {}), k = 0..{res}", range[0], range[1], range[0]),
-        "E": { "offset_bytes": 0, "shape": [res, res, n], "index": "(k * res_mu + i) * channels + c" },
-        "E_avg": { "offset_bytes": 4 * res * res * n, "shape": [res, n], "index": "k * channels + c" },
         "E_avg_definition": "2 * integral over mu in [0, 1] of E(mu) mu",
     });
+    if let (Some(m), serde_json::Value::Object(l)) = (v.as_object_mut(), layout) {
+        m.extend(l);
+    }
     serde_json::to_string_pretty(&v).expect("the sidecar serializes")
 }
 

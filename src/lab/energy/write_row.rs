@@ -1,7 +1,7 @@
 //! The outputs of a table without a parameter (a MERL table): E(mu) alone, one row, and its
 //! E_avg, one number per channel; the same files as `write` less e_avg.png, each saying that
 //! the row stands for no parameter value rather than one.
-use super::write::{e_mu_plot, flat, floats, fmt_s, mean, put_tables, suffixes};
+use super::write::{e_mu_plot, flat, floats, fmt_s, mean, put_tables, sidecar_with, suffixes};
 use super::EnergyReport;
 use crate::figure::plot::{Series, PALETTE};
 use crate::imageio::exr::{Attributes, Chan};
@@ -32,21 +32,17 @@ pub fn write(r: &EnergyReport, dir: &Path) -> Result<()> {
 
 fn sidecar(r: &EnergyReport, n: usize) -> String {
     let res = r.res;
-    let v = serde_json::json!({
-        "subject": r.subject,
-        "format": "little-endian IEEE 754 binary32, no header",
-        "channels": n,
-        "channel_names": suffixes(n),
-        "res_mu": res,
-        "rows": 1,
-        "param": null,
-        "param_values": NO_PARAM,
-        "mu": format!("(i + 0.5) / {res}, i = 0..{res}"),
-        "E": { "offset_bytes": 0, "shape": [res, n], "index": "i * channels + c" },
-        "E_avg": { "offset_bytes": 4 * res * n, "shape": [n], "index": "c" },
-        "E_avg_definition": "2 * integral over mu in [0, 1] of E(mu) mu",
-    });
-    serde_json::to_string_pretty(&v).expect("the sidecar serializes")
+    sidecar_with(
+        r,
+        n,
+        serde_json::json!({
+            "rows": 1,
+            "param": null,
+            "param_values": NO_PARAM,
+            "E": { "offset_bytes": 0, "shape": [res, n], "index": "i * channels + c" },
+            "E_avg": { "offset_bytes": 4 * res * n, "shape": [n], "index": "c" },
+        }),
+    )
 }
 
 fn glsl(r: &EnergyReport, e: &[f32], a: &[f32], n: usize) -> String {

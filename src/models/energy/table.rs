@@ -82,11 +82,7 @@ impl Table {
     /// The compensation lobe's value without its tint: (1 - E~(mu_i))(1 - E~(mu_o)) / (pi (1 -
     /// E_avg~)), 0 where E_avg~ is 1 (the mirror's limit, where 1 - E~ is 0 too).
     pub fn lobe(&self, nl: f64, nv: f64, r: f64) -> f64 {
-        let d = 1.0 - self.e_avg(r);
-        if d <= 0.0 {
-            return 0.0;
-        }
-        (1.0 - self.e(nl, r)) * (1.0 - self.e(nv, r)) / (std::f64::consts::PI * d)
+        super::Fold::at(self, r).lobe(self, nl, nv)
     }
 
     /// Its payload in the cache: f32 little-endian, E then E_avg.

@@ -12,7 +12,7 @@ use glam::DVec3;
 use std::sync::OnceLock;
 
 /// GGX's F = 1 lobe (ks = 1, kd = 0, fresnel off, uncompensated) at alpha.
-fn white(alpha: f64) -> Ggx {
+pub fn white(alpha: f64) -> Ggx {
     Ggx { kd: 0.0, ks: 1.0, alpha, ior: 2.0, fresnel: 0.0, multiscatter: 0.0 }
 }
 
@@ -34,9 +34,20 @@ pub fn region(v: &[f64]) -> Option<&'static [f32]> {
 }
 
 /// 2 int_0^1 F(mu) mu dmu of the dielectric Fresnel term (Gauss-Legendre, 3 x 16 nodes: F is
-/// smooth in mu on [0, 1]).
+/// smooth in mu on [0, 1]). The twin folds it on every evaluation (it receives the declared
+/// values), so the nodes are built once and the last ior's average is kept per thread: a
+/// render or a table evaluates one parameter set many times.
 pub fn f_avg(ior: f64) -> f64 {
-    rule::average_nodes(16).iter().map(|&(mu, w)| w * fresnel(mu, ior)).sum()
+    static NODES: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    thread_local!(static LAST: std::cell::Cell<Option<(u64, f64)>> = const { std::cell::Cell::new(None) });
+    LAST.with(|last| match last.get() {
+        Some((bits, v)) if bits == ior.to_bits() => v,
+        _ => {
+            let v = NODES.get_or_init(|| rule::average_nodes(16)).iter().map(|&(mu, w)| w * fresnel(mu, ior)).sum();
+            last.set(Some((ior.to_bits(), v)));
+            v
+        }
+    })
 }
 
 pub use crate::models::energy::tint;
